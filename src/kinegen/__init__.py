@@ -1,0 +1,12 @@
+"""kinegen: exact, fast kinematics and dynamics code for robots.
+
+``kinegen.robot(name_or_path)`` parses a robot file, ``kinegen.load(robot)`` builds and loads its
+kernels, ``kinegen.count(robot, quantity)`` gives the operation count, and
+``kinegen.closed_form(robot, quantity)`` the simplified SymPy matrix.
+"""
+__version__ = "0.1.0"
+
+from . import errors  # noqa: E402
+from .api import closed_form, count, load, robot  # noqa: E402
+
+__all__ = ["__version__", "closed_form", "count", "errors", "load", "robot"]

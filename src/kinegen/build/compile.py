@@ -1,0 +1,146 @@
+"""Compile emitted C with cffi (API mode) into a content-addressed cache and import it.
+
+The cache entry of a source is ``<cache>/build/<robot>-<hash>/`` holding the extension module and
+a manifest with its SHA-256. Builds happen in a private temporary folder that is renamed into place,
+so two processes building the same kernels at once both end up with one complete entry; an entry
+whose manifest or checksum does not match is rebuilt, never imported.
+"""
+from __future__ import annotations
+
+import ctypes.util
+import hashlib
+import importlib.machinery
+import importlib.util
+import json
+import os
+import platform
+import shutil
+import sys
+import tempfile
+from pathlib import Path
+
+from ..errors import BuildError
+
+_LOADED: dict[str, object] = {}
+
+
+def _cpu_tag() -> str:
+    try:
+        with open("/proc/cpuinfo", encoding="ascii", errors="replace") as f:
+            flags = next((line for line in f if line.startswith("flags")), "")
+    except OSError:
+        flags = ""
+    return hashlib.sha256((platform.machine() + flags).encode()).hexdigest()[:8]
+
+
+def use_libmvec() -> bool:
+    """glibc's vector math library is there (x86_64 Linux): let GCC vectorize sin/cos in batch loops."""
+    return sys.platform.startswith("linux") and platform.machine() in ("x86_64", "AMD64") \
+        and ctypes.util.find_library("mvec") is not None
+
+
+def compile_flags() -> tuple[list[str], list[str], list[tuple[str, str]]]:
+    """(compile args, libraries, macros). ``$KINEGEN_CFLAGS`` replaces the compile args.
+
+    No flag reassociates arithmetic: ``-fno-math-errno`` only drops errno writes of libm calls, and
+    ``-fno-builtin-sin/cos`` lets the libmvec SIMD declarations take effect (NaN in, NaN out holds).
+    """
+    env = os.environ.get("KINEGEN_CFLAGS")
+    if env is not None:
+        args = env.split()
+    else:
+        args = ["-O3", "-march=native", "-fno-math-errno", "-std=c99"]
+    libs, macros = ["m"], []
+    if use_libmvec() and env is None:
+        args += ["-fno-builtin-sin", "-fno-builtin-cos"]
+        libs.append("mvec")
+        macros.append(("KINEGEN_LIBMVEC", "1"))
+    return args, libs, macros
+
+
+def build_key(robot: str, c_source: str, cdef: str) -> str:
+    import cffi
+    args, libs, macros = compile_flags()
+    h = hashlib.sha256()
+    for part in (c_source, cdef, repr((args, libs, macros)), sys.version, cffi.__version__, _cpu_tag()):
+        h.update(part.encode())
+        h.update(b"\0")
+    return f"{robot}-{h.hexdigest()[:20]}"
+
+
+def _valid(entry: Path) -> Path | None:
+    """The module file of a complete, uncorrupted cache entry, else None."""
+    try:
+        manifest = json.loads((entry / "manifest.json").read_text(encoding="utf-8"))
+        module = entry / manifest["file"]
+        if hashlib.sha256(module.read_bytes()).hexdigest() != manifest["sha256"]:
+            return None
+        return module
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
+
+
+def _compile(tmp: Path, module_name: str, c_source: str, cdef: str) -> Path:
+    import cffi
+    args, libs, macros = compile_flags()
+    ffi = cffi.FFI()
+    ffi.cdef(cdef)
+    ffi.set_source(module_name, c_source, extra_compile_args=args, libraries=libs, define_macros=macros)
+    try:
+        built = Path(ffi.compile(tmpdir=str(tmp), verbose=False))
+    except Exception as exc:  # cffi wraps distutils/setuptools compile and link errors
+        compiler = os.environ.get("CC", "cc")
+        found = shutil.which(compiler.split()[0]) if compiler else None
+        hint = (f"no C compiler found ('{compiler}' is not on PATH); install gcc or set CC"
+                if found is None else f"the compiler '{compiler}' failed")
+        raise BuildError(f"building the C kernels failed: {hint}: {exc}. "
+                         "Use kinegen.load(..., backend='numpy') to run without a compiler.") from None
+    final = tmp / built.name
+    if built != final:
+        shutil.move(str(built), final)
+    manifest = {"file": final.name, "sha256": hashlib.sha256(final.read_bytes()).hexdigest(),
+                "module": module_name}
+    (tmp / "manifest.json").write_text(json.dumps(manifest), encoding="utf-8")
+    for leftover in tmp.iterdir():  # keep the module and manifest only
+        if leftover.name not in (final.name, "manifest.json"):
+            shutil.rmtree(leftover, ignore_errors=True) if leftover.is_dir() else leftover.unlink()
+    return final
+
+
+def build(robot: str, c_source: str, cdef: str, root: Path) -> tuple[object, Path]:
+    """Compile (or reuse) and import the cffi module of ``c_source``; returns (module, cache entry)."""
+    key = build_key(robot, c_source, cdef)
+    module_name = "_kinegen_" + key.replace("-", "_")
+    entry = root / "build" / key
+    if module_name in _LOADED:
+        return _LOADED[module_name], entry
+    module_file = _valid(entry)
+    if module_file is None:
+        entry.parent.mkdir(parents=True, exist_ok=True)
+        tmp = Path(tempfile.mkdtemp(prefix=f".{key}.", dir=entry.parent))
+        try:
+            _compile(tmp, module_name, c_source, cdef)
+            if entry.exists() and _valid(entry) is None:  # corrupt: move it aside, then replace
+                trash = Path(tempfile.mkdtemp(prefix=f".trash-{key}.", dir=entry.parent))
+                try:
+                    os.replace(entry, trash / "old")
+                except OSError:
+                    pass
+                shutil.rmtree(trash, ignore_errors=True)
+            try:
+                os.rename(tmp, entry)
+            except OSError:
+                pass  # another process won the race; its entry is checked below
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+        module_file = _valid(entry)
+        if module_file is None:
+            raise BuildError(f"cache entry {entry} is unusable after building; remove it and retry")
+    spec = importlib.util.spec_from_file_location(module_name, module_file)
+    try:
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+    except ImportError as exc:
+        raise BuildError(f"cannot import the compiled kernels {module_file}: {exc}") from None
+    _LOADED[module_name] = module
+    return module, entry

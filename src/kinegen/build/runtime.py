@@ -1,0 +1,209 @@
+"""Python callables over compiled (cffi) or NumPy kernels: one sample ``(dof,)`` or a batch ``(n, dof)``."""
+from __future__ import annotations
+
+import types
+
+import numpy as np
+
+from ..errors import ShapeError
+from ..model import Robot, load_robot, param_vector
+from ..pipeline import Bundle, KernelInfo, cache_root, cached_bundle
+from .compile import build
+
+BACKENDS = ("c", "numpy")
+
+
+class KernelFunction:
+    """One quantity: ``f(q)`` with q of shape (dof,) gives one result, (n, dof) gives n results."""
+
+    def __init__(self, owner: "Kernels", info: KernelInfo, one=None, batch=None, ffi=None, py=None):
+        self.__name__ = self.name = info.name
+        self._owner = owner
+        self.info = info
+        self.data_inputs = [(n, tuple(s)) for n, s in info.inputs if n != "params"]
+        self.takes_params = any(n == "params" for n, _ in info.inputs)
+        self.output_shape = tuple(info.outputs[0][1])
+        self._one, self._batch, self._ffi, self._py = one, batch, ffi, py
+        self._shape0 = self.data_inputs[0][1] if self.data_inputs else ()
+        self._buf = ffi.from_buffer if ffi is not None else None
+        self._extra: tuple = ()
+        self._call = self._fast_call() if one is not None and len(self.data_inputs) == 1 else None
+        self.__doc__ = (f"{info.name}({', '.join(n for n, _ in self.data_inputs)}) -> array of shape "
+                        f"{self.output_shape} (or (n, ...) for a batch); {info.ops['mul']} Mu, "
+                        f"{info.ops['add']} Ad")
+
+    def __repr__(self) -> str:
+        return f"<kinegen kernel {self.info.cname} ({self._owner.backend})>"
+
+    def _arrays(self, args) -> tuple[list[np.ndarray], int | None]:
+        if len(args) != len(self.data_inputs):
+            names = ", ".join(n for n, _ in self.data_inputs)
+            raise TypeError(f"{self.name}() takes {len(self.data_inputs)} array(s) ({names}), got {len(args)}")
+        arrays, batch = [], None
+        for (name, shape), arg in zip(self.data_inputs, args):
+            try:
+                a = np.ascontiguousarray(arg, dtype=np.float64)
+            except (TypeError, ValueError):
+                raise ShapeError(f"{self.name}: {name} must be an array of real numbers of shape "
+                                 f"{shape} or (n, {', '.join(map(str, shape))})") from None
+            if a.shape == shape:
+                n = None
+            elif a.ndim == len(shape) + 1 and a.shape[1:] == shape:
+                n = a.shape[0]
+            else:
+                raise ShapeError(f"{self.name}: {name} has shape {a.shape}; expected {shape} "
+                                 f"or (n, {', '.join(map(str, shape))})")
+            if arrays and n != batch:
+                raise ShapeError(f"{self.name}: {name} has shape {a.shape} but the first input has "
+                                 f"{'no batch axis' if batch is None else f'{batch} samples'}")
+            batch = n
+            arrays.append(a)
+        return arrays, batch
+
+    def _out(self, out, n: int | None) -> np.ndarray:
+        shape = self.output_shape if n is None else (n,) + self.output_shape
+        if out is None:
+            return np.empty(shape)
+        if not (isinstance(out, np.ndarray) and out.dtype == np.float64 and out.shape == shape
+                and out.flags.c_contiguous and out.flags.writeable):
+            raise ShapeError(f"{self.name}: out must be a writable C-contiguous float64 array of "
+                             f"shape {shape}")
+        return out
+
+    def __call__(self, *args, out: np.ndarray | None = None) -> np.ndarray:
+        """Evaluate; ``out`` (optional) receives the result without allocating."""
+        return self._general(args, out)
+
+    def public(self):
+        """The callable users get as ``kernels.<quantity>``: the fast closure where there is one."""
+        f = self._call or self
+        if f is not self:
+            f.__name__ = f.__qualname__ = self.name
+            f.__doc__ = self.__doc__
+            f.kernel = self
+        return f
+
+    def _general(self, args, out):
+        arrays, n = self._arrays(args)
+        if self._py is not None:
+            result = self._py(*arrays, *((self._owner.params,) if self.takes_params else ()))
+            if out is not None:
+                self._out(out, n)[...] = result
+                return out
+            return result
+        res = self._out(out, n)
+        buf = self._buf
+        ptrs = [buf(x) for x in arrays]
+        if n is None:
+            self._one(*ptrs, *self._extra, buf(res))
+        elif n:
+            self._batch(n, *ptrs, *self._extra, buf(res))
+        return res
+
+    def _fast_call(self):
+        """A closure for the common case: one float64 C-contiguous sample of a one-input kernel.
+
+        It keeps the cdata pointers of the last ``q`` and ``out`` it saw, so a control loop that
+        refills the same arrays pays for argument checks and the C call only (the arrays are held,
+        so their memory cannot move while cached).
+        """
+        general, buf, one, empty = self._general, self._buf, self._one, np.empty
+        shape0, out_shape, f64, ndarray = self._shape0, self.output_shape, _F64, np.ndarray
+        last = [None, None, None, None]  # q, its pointer, out, its pointer
+
+        def call(*args, out=None):
+            if len(args) != 1:
+                return general(args, out)
+            q = args[0]
+            if type(q) is not ndarray or q.dtype is not f64 or q.shape != shape0:
+                return general(args, out)
+            if q is last[0]:
+                pq = last[1]
+            else:
+                try:
+                    pq = buf(q)  # raises for a non-contiguous view
+                except (BufferError, ValueError, TypeError):
+                    return general(args, out)
+                last[0], last[1] = q, pq
+            if out is None:
+                res = empty(out_shape)
+                one(pq, *self._extra, buf(res))
+                return res
+            if out is not last[2]:
+                last[2], last[3] = self._out(out, None), buf(out)
+            one(pq, *self._extra, last[3])
+            return out
+
+        return call
+
+
+_F64 = np.dtype(np.float64)
+
+
+class Kernels:
+    """The kernels of one robot: methods named after quantities (``fk``, ``link_transforms``, …)."""
+
+    def __init__(self, robot: Robot, bundle: Bundle, backend: str, params=None, module=None, entry=None):
+        self.robot = robot
+        self.backend = backend
+        self.numeric = bundle.numeric
+        self.bundle = bundle
+        self.cache_entry = entry
+        self.quantities = [k.name for k in bundle.kernels]
+        self._ffi = getattr(module, "ffi", None)
+        self._functions: list[KernelFunction] = []
+        namespace = None
+        if backend == "numpy":
+            namespace = types.ModuleType(f"kinegen_numpy_{robot.name}")
+            exec(compile(bundle.numpy_source, f"<kinegen {robot.name}_numpy.py>", "exec"), namespace.__dict__)
+        for info in bundle.kernels:
+            if backend == "c":
+                f = KernelFunction(self, info, getattr(module.lib, info.cname),
+                                   getattr(module.lib, info.cname + "_batch"), self._ffi)
+            else:
+                f = KernelFunction(self, info, py=getattr(namespace, info.name))
+            setattr(self, info.name, f.public())
+            self._functions.append(f)
+        self.params = params
+
+    @property
+    def params(self) -> np.ndarray:
+        """Run-time parameter values in declaration order (a copy; assign to change them)."""
+        return self._params.copy()
+
+    @params.setter
+    def params(self, value) -> None:
+        vec = param_vector(self.robot, value)
+        if self.numeric and value is not None and not np.array_equal(vec, param_vector(self.robot, None)):
+            raise ValueError("these kernels were generated with numeric (baked-in) parameters; "
+                             "load with numeric=False to change parameters at run time")
+        self._params = vec
+        if self._ffi is not None:
+            ptr = self._ffi.from_buffer(self._params)
+            for f in self._functions:
+                f._extra = (ptr,) if f.takes_params else ()
+
+    @property
+    def param_names(self) -> list[str]:
+        return [p.name for p in self.robot.parameters]
+
+    @property
+    def dof(self) -> int:
+        return self.robot.dof
+
+    def __repr__(self) -> str:
+        return (f"<kinegen kernels of {self.robot.name} ({self.backend}, "
+                f"{'numeric' if self.numeric else 'symbolic'} parameters): {', '.join(self.quantities)}>")
+
+
+def load(robot: Robot | str, backend: str = "c", params=None, numeric: bool = False) -> Kernels:
+    """``kinegen.load``: generate (cached), compile (cached) and wrap the kernels of ``robot``."""
+    if backend not in BACKENDS:
+        raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
+    if not isinstance(robot, Robot):
+        robot = load_robot(robot)
+    bundle = cached_bundle(robot, numeric)
+    if backend == "numpy":
+        return Kernels(robot, bundle, backend, params)
+    module, entry = build(robot.name, bundle.c_source, bundle.cdef, cache_root())
+    return Kernels(robot, bundle, backend, params, module, entry)

@@ -1,0 +1,1 @@
+"""SymPy derivations; each quantity is a function ``(robot, numeric) -> Kernel``."""

@@ -1,0 +1,68 @@
+"""Expression printers for C and NumPy that emit exactly the operations opcount counts.
+
+Constant subexpressions print as one double literal (shortest round-trip repr); integer powers
+print as repeated products; negative powers as one division.
+"""
+from __future__ import annotations
+
+import sympy as sp
+from sympy.printing.c import C99CodePrinter
+from sympy.printing.numpy import NumPyPrinter
+
+
+def literal(value: sp.Expr) -> str:
+    x = float(sp.N(value, 20))
+    text = repr(x)
+    if text in ("inf", "-inf", "nan"):
+        raise ValueError(f"constant {value} is not finite")
+    if "e" not in text and "." not in text:
+        text += ".0"
+    return text
+
+
+class _PowMixin:
+    def _print(self, expr, **kwargs):
+        if isinstance(expr, sp.Basic) and expr.is_number and not isinstance(expr, sp.Tuple):
+            text = literal(expr)
+            return f"({text})" if text.startswith("-") and kwargs.get("_wrap_negative") else text
+        return super()._print(expr, **kwargs)
+
+    def _print_Pow(self, expr, rational=False):
+        base, exp = expr.base, expr.exp
+        b = self.parenthesize(base, sp.printing.precedence.PRECEDENCE["Mul"] + 1)
+        if exp.is_Integer and int(exp) > 0:
+            return "*".join([b] * int(exp))
+        if exp.is_Integer and int(exp) < 0:
+            return f"1.0/({'*'.join([b] * -int(exp))})"
+        if exp == sp.Rational(1, 2):
+            return f"{self._sqrt}({self._print(base)})"
+        if exp == sp.Rational(-1, 2):
+            return f"1.0/{self._sqrt}({self._print(base)})"
+        return f"{self._pow}({self._print(base)}, {self._print(exp)})"
+
+
+class CPrinter(_PowMixin, C99CodePrinter):
+    """C99 with plain double literals and no pow() for integer powers."""
+    _sqrt = "sqrt"
+    _pow = "pow"
+
+    def __init__(self):
+        super().__init__({"math_macros": {}})
+
+
+class NumpyPrinter(_PowMixin, NumPyPrinter):
+    """NumPy source with short names (``from numpy import sin, cos, ...`` in the module)."""
+    _sqrt = "sqrt"
+    _pow = "power"
+
+    def __init__(self):
+        super().__init__({"fully_qualified_modules": False, "allow_unknown_functions": False})
+
+    def _print_sin(self, e):
+        return f"sin({self._print(e.args[0])})"
+
+    def _print_cos(self, e):
+        return f"cos({self._print(e.args[0])})"
+
+    def _print_atan2(self, e):
+        return f"arctan2({self._print(e.args[0])}, {self._print(e.args[1])})"

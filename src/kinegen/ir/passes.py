@@ -1,0 +1,170 @@
+"""Passes over a Kernel: exact zero/one folding with copy propagation, dead-assignment removal,
+sin/cos sharing, common-subexpression elimination and deterministic renaming.
+
+SymPy folds ``0*x``, ``1*x`` and ``x + 0`` exactly whenever an expression is rebuilt, so folding is
+done by propagating constants and copies forward and rebuilding each right-hand side.
+"""
+from __future__ import annotations
+
+import re
+from collections.abc import Iterable
+
+import sympy as sp
+
+from .kernel import Kernel, Tensor, is_trivial
+
+TRIG = (sp.sin, sp.cos)
+
+
+def propagate_copies(k: Kernel) -> Kernel:
+    """Substitute assignments whose value is a number, a symbol or a negated symbol; fold the rest."""
+    subs: dict[sp.Symbol, sp.Expr] = {}
+    body = []
+    for lhs, rhs in k.assignments:
+        rhs = rhs.xreplace(subs) if subs else rhs
+        if is_trivial(rhs):
+            subs[lhs] = rhs
+        else:
+            body.append((lhs, rhs))
+    return k.with_body(body, _map_outputs(k.outputs, lambda e: e.xreplace(subs) if subs else e))
+
+
+def remove_dead(k: Kernel) -> Kernel:
+    """Drop assignments that no output depends on."""
+    live: set[sp.Symbol] = set()
+    for t in k.outputs:
+        for e in t.entries:
+            live |= e.free_symbols
+    body = []
+    for lhs, rhs in reversed(k.assignments):
+        if lhs in live:
+            body.append((lhs, rhs))
+            live |= rhs.free_symbols
+    return k.with_body(reversed(body), k.outputs)
+
+
+def share_trig(k: Kernel) -> Kernel:
+    """Compute sin and cos of each angle once, as named intermediates ``s1 = sin(q1)``, ``c23`` …"""
+    calls: dict[sp.Expr, sp.Symbol] = {}
+    used = {s.name for s in k.input_symbols} | {lhs.name for lhs, _ in k.assignments}
+
+    def name_for(call: sp.Expr) -> sp.Symbol:
+        if call not in calls:
+            base = ("_s" if call.func is sp.sin else "_c") + _angle_tag(call.args[0])
+            name, n = base, 1
+            while name in used:
+                n += 1
+                name = f"{base}_{n}"
+            used.add(name)
+            calls[call] = sp.Symbol(name, real=True)
+        return calls[call]
+
+    def replace(e: sp.Expr) -> sp.Expr:
+        found = sorted(e.atoms(*TRIG), key=sp.default_sort_key)
+        return e.xreplace({c: name_for(c) for c in found}) if found else e
+
+    body = [(lhs, replace(rhs)) for lhs, rhs in k.assignments]
+    outputs = _map_outputs(k.outputs, replace)
+    head = [(sym, call) for call, sym in calls.items()]
+    return k.with_body(schedule(head + body, k.outputs), outputs)
+
+
+def _angle_tag(arg: sp.Expr) -> str:
+    """'1' for q1, '23' for q2 + q3 (q_2_3 style when an index has two digits), else a hash tag."""
+    terms = sp.Add.make_args(arg)
+    idx = []
+    for t in terms:
+        m = re.fullmatch(r"q(\d+)", str(t))
+        if not m:
+            return "_" + re.sub(r"\W", "", str(arg))[:12] or "x"
+        idx.append(m.group(1))
+    idx.sort(key=int)
+    return "".join(idx) if all(len(i) == 1 for i in idx) else "_".join(idx)
+
+
+def cse(k: Kernel) -> Kernel:
+    """Common-subexpression elimination over every right-hand side at once (sympy.cse)."""
+    exprs = list(k.expressions())
+    if not exprs:
+        return k
+    taken = {s.name for s in k.input_symbols} | {lhs.name for lhs, _ in k.assignments}
+    gen = (sp.Symbol(f"_x{i}", real=True) for i in _count() if f"_x{i}" not in taken)
+    replacements, reduced = sp.cse(exprs, symbols=gen, order="canonical", list=True)
+    n = len(k.assignments)
+    body = [(lhs, reduced[i]) for i, (lhs, _) in enumerate(k.assignments)]
+    rest = iter(reduced[n:])
+    outputs = tuple(Tensor(t.name, t.shape, tuple(next(rest) for _ in t.entries)) for t in k.outputs)
+    return k.with_body(schedule(list(replacements) + body, outputs), outputs)
+
+
+def _count():
+    i = 0
+    while True:
+        yield i
+        i += 1
+
+
+def schedule(assignments: list[tuple[sp.Symbol, sp.Expr]], outputs: Iterable[Tensor]):
+    """Order assignments so each comes after what it uses and just before its first use."""
+    defs = {lhs: rhs for lhs, rhs in assignments}
+    done: set[sp.Symbol] = set()
+    order: list[tuple[sp.Symbol, sp.Expr]] = []
+
+    def visit(sym: sp.Symbol) -> None:
+        stack = [(sym, False)]
+        while stack:
+            s, expanded = stack.pop()
+            if s in done:
+                continue
+            if expanded:
+                done.add(s)
+                order.append((s, defs[s]))
+                continue
+            stack.append((s, True))
+            deps = sorted((d for d in defs[s].free_symbols if d in defs and d not in done),
+                          key=sp.default_sort_key, reverse=True)
+            stack.extend((d, False) for d in deps)
+
+    for lhs, _ in assignments:
+        if not lhs.name.startswith("_x"):
+            visit(lhs)
+    for t in outputs:
+        for e in t.entries:
+            for d in sorted(e.free_symbols & defs.keys(), key=sp.default_sort_key):
+                visit(d)
+    return order
+
+
+def rename(k: Kernel) -> Kernel:
+    """Deterministic readable names: s1/c1 for trig of joint angles, t0, t1, … for the rest."""
+    taken = {s.name for s in k.input_symbols}
+    mapping: dict[sp.Symbol, sp.Symbol] = {}
+    counter = 0
+    for lhs, _ in k.assignments:
+        if lhs.name.startswith(("_s", "_c")):
+            name = lhs.name[1:]
+            while name in taken:
+                name += "_"
+        else:
+            name = f"t{counter}"
+            while name in taken:
+                counter += 1
+                name = f"t{counter}"
+            counter += 1
+        taken.add(name)
+        mapping[lhs] = sp.Symbol(name, real=True)
+    body = [(mapping[lhs], rhs.xreplace(mapping)) for lhs, rhs in k.assignments]
+    return k.with_body(body, _map_outputs(k.outputs, lambda e: e.xreplace(mapping)))
+
+
+def optimize(k: Kernel) -> Kernel:
+    """The standard pipeline: fold, share trig, CSE, fold again, drop dead code, rename."""
+    k = remove_dead(propagate_copies(k))
+    k = share_trig(k)
+    k = cse(k)
+    k = remove_dead(propagate_copies(k))
+    return rename(k)
+
+
+def _map_outputs(outputs: tuple[Tensor, ...], f) -> tuple[Tensor, ...]:
+    return tuple(Tensor(t.name, t.shape, tuple(f(e) for e in t.entries)) for t in outputs)

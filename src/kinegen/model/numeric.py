@@ -1,0 +1,59 @@
+"""Plain-number view of a robot, for the NumPy reference (which knows nothing of SymPy)."""
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import sympy as sp
+
+from ..errors import ModelError
+from .types import Robot
+
+
+@dataclass(frozen=True)
+class NumericChain:
+    """DH rows and constant frames as floats; base/tool as (xyz, rpy) pairs, None when absent."""
+    convention: str
+    types: tuple[str, ...]
+    alpha: np.ndarray
+    a: np.ndarray
+    d: np.ndarray
+    theta: np.ndarray
+    offset: np.ndarray
+    base: tuple[np.ndarray, np.ndarray] | None
+    tool: tuple[np.ndarray, np.ndarray] | None
+    points: tuple[tuple[int, np.ndarray], ...]
+
+
+def param_vector(robot: Robot, params: Mapping[str, float] | Sequence[float] | np.ndarray | None) -> np.ndarray:
+    """The run-time ``params`` array in declaration order, defaults overridden by ``params``."""
+    values = np.array(robot.default_params(), dtype=np.float64)
+    if params is None:
+        return values
+    names = [p.name for p in robot.parameters]
+    if isinstance(params, Mapping):
+        for key, val in params.items():
+            if key not in names:
+                raise ModelError(f"unknown parameter name '{key}'", source=robot.name, field="params",
+                                 expected="one of " + (", ".join(names) or "(no parameters)"))
+            values[names.index(key)] = float(val)
+        return values
+    arr = np.asarray(params, dtype=np.float64)
+    if arr.shape != values.shape:
+        raise ModelError("wrong number of parameters", source=robot.name, field="params",
+                         value=arr.shape, expected=f"shape ({len(names)},) in the order {names}")
+    return arr.copy()
+
+
+def numeric_chain(robot: Robot, params=None) -> NumericChain:
+    values = param_vector(robot, params)
+    subs = {p.symbol: sp.Float(v, 17) for p, v in zip(robot.parameters, values)}
+    num = lambda e: float(sp.sympify(e).xreplace(subs).evalf(17))
+    col = lambda attr: np.array([num(getattr(j, attr)) for j in robot.joints])
+    frame = lambda f: None if f is None else (np.array([num(v) for v in f.xyz]), np.array([num(v) for v in f.rpy]))
+    return NumericChain(
+        convention=robot.convention, types=tuple(j.type for j in robot.joints),
+        alpha=col("alpha"), a=col("a"), d=col("d"), theta=col("theta"), offset=col("offset"),
+        base=frame(robot.base), tool=frame(robot.tool),
+        points=tuple((p.link, np.array([num(v) for v in p.xyz])) for p in robot.points))

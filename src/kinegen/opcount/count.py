@@ -1,0 +1,93 @@
+"""Count multiplications, additions, divisions, square roots and function calls.
+
+Conventions (architecture page): a multiplication is each binary product of non-constant factors
+and each product by a constant other than ±1 (x**2 is one); an addition is each binary sum or
+difference; negation is free. The C and NumPy printers emit exactly the operations counted here.
+"""
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import sympy as sp
+
+from ..ir.kernel import Kernel
+
+
+@dataclass(frozen=True)
+class OpCount:
+    mul: int = 0
+    add: int = 0
+    div: int = 0
+    sqrt: int = 0
+    trig: int = 0  # sin, cos, atan2 and other calls
+
+    def __add__(self, other: "OpCount") -> "OpCount":
+        return OpCount(*(a + b for a, b in zip(self.astuple(), other.astuple())))
+
+    def astuple(self) -> tuple[int, int, int, int, int]:
+        return (self.mul, self.add, self.div, self.sqrt, self.trig)
+
+    @property
+    def flops(self) -> int:
+        """Mu + Ad, the figure the papers compare."""
+        return self.mul + self.add
+
+    def asdict(self) -> dict[str, int]:
+        return {**asdict(self), "flops": self.flops}
+
+    def __str__(self) -> str:
+        return f"{self.mul} Mu + {self.add} Ad, {self.div} Div, {self.sqrt} sqrt, {self.trig} calls"
+
+
+ZERO = OpCount()
+
+
+def count_expr(e: sp.Expr) -> OpCount:
+    """Operations needed to evaluate ``e`` as the printers emit it."""
+    if e.is_Atom or e.is_number:  # constants print as one literal
+        return ZERO
+    if e.is_Add:
+        total = OpCount(add=len(e.args) - 1)
+        for a in e.args:
+            total += count_expr(a)
+        return total
+    if e.is_Mul:
+        coeff, factors = e.as_coeff_mul()
+        num, den = [], []
+        for f in factors:
+            if f.is_Pow and f.exp.is_Number and f.exp < 0:
+                den.append(f.base ** (-f.exp))
+            else:
+                num.append(f)
+        terms = len(num) + (1 if abs(coeff) != 1 else 0)
+        total = OpCount(mul=max(0, terms - 1) + max(0, len(den) - 1), div=1 if den else 0)
+        for f in num + den:
+            total += count_expr(f)
+        return total
+    if e.is_Pow:
+        base, exp = e.base, e.exp
+        inner = count_expr(base)
+        if exp.is_Integer:
+            n = int(exp)
+            if n > 0:
+                return inner + OpCount(mul=n - 1)
+            return inner + OpCount(mul=-n - 1, div=1)
+        if exp == sp.Rational(1, 2):
+            return inner + OpCount(sqrt=1)
+        if exp == sp.Rational(-1, 2):
+            return inner + OpCount(sqrt=1, div=1)
+        return inner + count_expr(exp) + OpCount(trig=1)
+    if isinstance(e, sp.Function):
+        total = OpCount(trig=1)
+        for a in e.args:
+            total += count_expr(a)
+        return total
+    raise TypeError(f"cannot count operations of {type(e).__name__}: {e}")
+
+
+def count_kernel(k: Kernel) -> OpCount:
+    """Sum over every assignment and output entry of the kernel as emitted."""
+    total = ZERO
+    for e in k.expressions():
+        total += count_expr(e)
+    return total

@@ -1,0 +1,65 @@
+"""Operation-count and model tables as Markdown and JSON (text only; the CLI prints them)."""
+from __future__ import annotations
+
+import json
+
+from ..model import Robot
+from ..model.expr import show_value
+from ..opcount import OpCount
+
+COLUMNS = ("mul", "add", "div", "sqrt", "trig", "flops")
+HEADINGS = ("Mu", "Ad", "Div", "sqrt", "calls", "Mu+Ad")
+
+
+def markdown_table(headings, rows) -> str:
+    cells = [list(map(str, headings))] + [[str(c) for c in r] for r in rows]
+    widths = [max(len(r[i]) for r in cells) for i in range(len(headings))]
+    line = lambda r: "| " + " | ".join(c.ljust(w) for c, w in zip(r, widths)) + " |"
+    rule = "|" + "|".join("-" * (w + 2) for w in widths) + "|"
+    return "\n".join([line(cells[0]), rule] + [line(r) for r in cells[1:]])
+
+
+def ops_markdown(robot: Robot, counts: dict[str, OpCount], numeric: bool) -> str:
+    mode = "numeric parameters" if numeric else "symbolic parameters"
+    rows = [[f"{robot.name}_{name}", *(c.asdict()[k] for k in COLUMNS)] for name, c in counts.items()]
+    return (f"Operation counts of the emitted kernels of {robot.name} ({mode}); "
+            f"calls are sin/cos and other functions.\n\n" + markdown_table(("kernel",) + HEADINGS, rows))
+
+
+def ops_json(robot: Robot, counts: dict[str, OpCount], numeric: bool) -> str:
+    return json.dumps({"robot": robot.name, "numeric": numeric,
+                       "kernels": {name: c.asdict() for name, c in counts.items()}}, indent=2, sort_keys=True)
+
+
+_s = show_value
+
+
+def robot_summary(robot: Robot) -> str:
+    """The parsed model: DH table, parameters, inertial and drive data, frames and points."""
+    out = [f"{robot.name}: {robot.description}",
+           f"source: {robot.source}", f"convention: {robot.convention}   dof: {robot.dof}   "
+           f"length unit: {robot.length_unit}   gravity: [{', '.join(map(_s, robot.gravity))}]", ""]
+    var = lambda j: ("q" if j.type == "R" else _s(j.theta)), lambda j: (_s(j.d) if j.type == "R" else "q")
+    heads = ("joint", "type", "alpha", "a", "theta", "d", "offset", "limits")
+    rows = [[j.index, j.type, _s(j.alpha), _s(j.a), var[0](j), var[1](j), _s(j.offset),
+             "" if j.limits is None else f"[{_s(j.limits[0])}, {_s(j.limits[1])}]"] for j in robot.joints]
+    out += ["DH table" + (" (modified: alpha_{i-1}, a_{i-1}, theta_i, d_i)" if robot.convention == "modified"
+                          else " (standard: theta_i, d_i, a_i, alpha_i)"), markdown_table(heads, rows), ""]
+    if robot.parameters:
+        out += ["Parameters", markdown_table(("name", "value"), [[p.name, _s(p.value)] for p in robot.parameters]), ""]
+    rows = [[j.index, _s(j.inertia.mass), "[" + ", ".join(map(_s, j.inertia.com)) + "]",
+             "[" + ", ".join(map(_s, j.inertia.inertia)) + "]"] for j in robot.joints]
+    out += ["Inertial data (link frames; inertia about the COM: Ixx, Iyy, Izz, Ixy, Ixz, Iyz)",
+            markdown_table(("link", "mass", "com", "inertia"), rows), ""]
+    drives = [j for j in robot.joints if j.drive is not None]
+    if drives:
+        rows = [[j.index, _s(j.drive.motor_inertia), _s(j.drive.gear_ratio), _s(j.drive.viscous),
+                 "[" + ", ".join(map(_s, j.drive.coulomb)) + "]"] for j in drives]
+        out += ["Drives", markdown_table(("joint", "motor_inertia", "gear_ratio", "viscous", "coulomb"), rows), ""]
+    for label, frame in (("base", robot.base), ("tool", robot.tool)):
+        if frame is not None:
+            out.append(f"{label}: xyz [{', '.join(map(_s, frame.xyz))}], rpy [{', '.join(map(_s, frame.rpy))}]")
+    if robot.points:
+        out += ["Points of interest", markdown_table(("name", "link", "xyz"),
+                [[p.name, p.link, "[" + ", ".join(map(_s, p.xyz)) + "]"] for p in robot.points])]
+    return "\n".join(out).rstrip() + "\n"
