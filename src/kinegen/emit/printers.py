@@ -27,11 +27,26 @@ class _PowMixin:
             return f"({text})" if text.startswith("-") and kwargs.get("_wrap_negative") else text
         return super()._print(expr, **kwargs)
 
+    def _print_Mul(self, expr):
+        consts = [a for a in expr.args if a.is_number]
+        if consts:
+            rest = [a for a in expr.args if not a.is_number]
+            c = sp.Mul(*consts)
+            prod = sp.Mul(*rest)
+            body = self.parenthesize(prod, sp.printing.precedence.PRECEDENCE["Mul"], strict=True) \
+                if rest else "1.0"
+            if c == 1:
+                return body
+            if c == -1:
+                return "-" + body
+            return f"{literal(c)}*{body}" if not body.startswith("-") else f"{literal(-c)}*{body[1:]}"
+        return super()._print_Mul(expr)
+
     def _print_Pow(self, expr, rational=False):
         base, exp = expr.base, expr.exp
         b = self.parenthesize(base, sp.printing.precedence.PRECEDENCE["Mul"] + 1)
         if exp.is_Integer and int(exp) > 0:
-            return "*".join([b] * int(exp))
+            return "(" + "*".join([b] * int(exp)) + ")"
         if exp.is_Integer and int(exp) < 0:
             return f"1.0/({'*'.join([b] * -int(exp))})"
         if exp == sp.Rational(1, 2):

@@ -144,7 +144,7 @@ def show_value(e: object) -> str:
     if isinstance(e, sp.Basic):
         if e.is_Rational and not e.is_Integer:
             return repr(float(e))
-        if e.atoms(sp.Rational) - e.atoms(sp.Integer):
+        if not e.has(sp.pi) and e.atoms(sp.Rational) - e.atoms(sp.Integer):
             e = e.xreplace({r: sp.Float(float(r), 15) for r in e.atoms(sp.Rational) if not r.is_Integer})
         return sp.sstr(e)
     return str(e)

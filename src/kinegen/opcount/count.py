@@ -52,14 +52,14 @@ def count_expr(e: sp.Expr) -> OpCount:
             total += count_expr(a)
         return total
     if e.is_Mul:
-        coeff, factors = e.as_coeff_mul()
+        coeff = sp.Mul(*[f for f in e.args if f.is_number])  # all constants print as one literal
         num, den = [], []
-        for f in factors:
+        for f in (f for f in e.args if not f.is_number):
             if f.is_Pow and f.exp.is_Number and f.exp < 0:
                 den.append(f.base ** (-f.exp))
             else:
                 num.append(f)
-        terms = len(num) + (1 if abs(coeff) != 1 else 0)
+        terms = len(num) + (0 if coeff in (sp.Integer(1), sp.Integer(-1)) else 1)
         total = OpCount(mul=max(0, terms - 1) + max(0, len(den) - 1), div=1 if den else 0)
         for f in num + den:
             total += count_expr(f)

@@ -1,0 +1,76 @@
+import random
+
+import sympy as sp
+
+from kinegen.ir import Builder, Kernel, Tensor, cse, optimize, propagate_copies, remove_dead, share_trig
+from kinegen.opcount import count_kernel
+
+q1, q2, a = sp.symbols("q1 q2 a", real=True)
+
+
+def evaluate(k: Kernel, values: dict) -> list[float]:
+    env = dict(values)
+    for lhs, rhs in k.assignments:
+        env[lhs] = rhs.xreplace(env)
+    return [float(e.xreplace(env)) for t in k.outputs for e in t.entries]
+
+
+def make(outputs, assignments):
+    return Kernel("k", (Tensor("q", (2,), (q1, q2)), Tensor("params", (1,), (a,))),
+                  (Tensor("out", (len(outputs),), tuple(outputs)),), tuple(assignments))
+
+
+def test_zero_and_one_fold_and_copies_vanish():
+    b = Builder()
+    zero = b.let(sp.Integer(0) * q1)
+    one = b.let(sp.Integer(1))
+    copy = b.let(q2)
+    t = b.let(one * sp.cos(q1) + zero * sp.sin(q2) + copy * a)
+    k = propagate_copies(make([t, copy], b.assignments))
+    assert [rhs for _, rhs in k.assignments] == [sp.cos(q1) + q2 * a]
+    assert k.outputs[0].entries[1] == q2
+
+
+def test_dead_assignments_are_removed():
+    b = Builder()
+    used = b.let(q1 * q2)
+    b.let(sp.sin(q1) * a)  # never used
+    k = remove_dead(make([used + q1], b.assignments))
+    assert len(k.assignments) == 1
+
+
+def test_trig_computed_once_with_field_names():
+    b = Builder()
+    t = b.let(sp.cos(q1) * sp.sin(q1 + q2) + a)
+    u = b.let(sp.cos(q1) * sp.cos(q1 + q2) * a)
+    k = share_trig(make([t, u], b.assignments))
+    trig = [(lhs.name, rhs) for lhs, rhs in k.assignments if rhs.func in (sp.sin, sp.cos)]
+    assert sorted(n for n, _ in trig) == ["_c1", "_c12", "_s12"]
+
+
+def test_cse_reduces_count_and_preserves_values():
+    expr1 = (q1 * q2 + a) * sp.cos(q1)
+    expr2 = (q1 * q2 + a) * sp.sin(q1)
+    raw = make([expr1, expr2, q1 * q2 * a], [])
+    k = cse(raw)
+    assert count_kernel(k).flops < count_kernel(raw).flops
+    values = {q1: 0.3, q2: -1.2, a: 0.7}
+    assert evaluate(k, values) == evaluate(raw, values)
+
+
+def test_optimize_preserves_values_on_random_expressions():
+    rnd = random.Random(4)
+    atoms = [q1, q2, a, sp.cos(q1), sp.sin(q2), sp.Integer(0), sp.Integer(1)]
+    b = Builder()
+    pool = list(atoms)
+    for _ in range(40):
+        x, y = rnd.choice(pool), rnd.choice(pool)
+        pool.append(b.let(x * y if rnd.random() < 0.5 else x + y))
+    raw = make(pool[-5:], b.assignments)
+    k = optimize(raw)
+    values = {q1: 0.37, q2: -0.81, a: 1.3}
+    for got, want in zip(evaluate(k, values), evaluate(raw, values)):
+        assert abs(got - want) <= 1e-12 * max(1.0, abs(want))
+    assert count_kernel(k).flops <= count_kernel(raw).flops
+    names = [lhs.name for lhs, _ in k.assignments]
+    assert len(set(names)) == len(names) and not any(n.startswith("_") for n in names)

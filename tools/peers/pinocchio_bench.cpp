@@ -1,0 +1,63 @@
+// Times Pinocchio's compiled C++ algorithms on a serial arm given as a standard-DH table, for
+// tools/bench.py. Reads from stdin: "n_joints n_samples", then one row "alpha a d offset" per joint.
+// Prints one line per algorithm: "<name> <ns per sample>", then the tool pose at q = 0.1..0.6 as a
+// cross-check "pose <16 numbers>".
+#include <chrono>
+#include <iostream>
+#include <random>
+#include <vector>
+
+#include <pinocchio/algorithm/jacobian.hpp>
+#include <pinocchio/algorithm/kinematics.hpp>
+#include <pinocchio/multibody.hpp>
+
+
+using pinocchio::SE3;
+
+static SE3 dh_constant(double alpha, double a, double d) {
+  // Tz(d) Tx(a) Rx(alpha): the part of a standard DH matrix after the joint rotation
+  Eigen::Matrix3d R = Eigen::AngleAxisd(alpha, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  return SE3(R, Eigen::Vector3d(a, 0.0, d));
+}
+
+int main() {
+  int n = 0, samples = 0;
+  std::cin >> n >> samples;
+  std::vector<double> alpha(n), a(n), d(n), off(n);
+  for (int k = 0; k < n; ++k) std::cin >> alpha[k] >> a[k] >> d[k] >> off[k];
+  pinocchio::Model model;
+  pinocchio::JointIndex parent = 0;
+  SE3 placement = SE3::Identity();
+  for (int k = 0; k < n; ++k) {
+    SE3 offset(Eigen::AngleAxisd(off[k], Eigen::Vector3d::UnitZ()).toRotationMatrix(), Eigen::Vector3d::Zero());
+    parent = model.addJoint(parent, pinocchio::JointModelRZ(), placement * offset, "j" + std::to_string(k + 1));
+    placement = dh_constant(alpha[k], a[k], d[k]);
+  }
+  pinocchio::Data data(model);
+  std::mt19937 gen(1);
+  std::uniform_real_distribution<double> uni(-3.14, 3.14);
+  std::vector<Eigen::VectorXd> qs(samples, Eigen::VectorXd(n));
+  for (auto &q : qs) for (int k = 0; k < n; ++k) q[k] = uni(gen);
+  double sink = 0.0;
+  auto time = [&](const char *name, auto &&f) {
+    double best = 1e300;
+    for (int r = 0; r < 7; ++r) {
+      auto t0 = std::chrono::steady_clock::now();
+      for (const auto &q : qs) { f(q); sink += data.oMi[n].translation()[0]; }
+      auto t1 = std::chrono::steady_clock::now();
+      best = std::min(best, std::chrono::duration<double, std::nano>(t1 - t0).count() / samples);
+    }
+    std::cout << name << " " << best << "\n";
+  };
+  time("forwardKinematics", [&](const Eigen::VectorXd &q) { pinocchio::forwardKinematics(model, data, q); });
+  time("computeJointJacobians", [&](const Eigen::VectorXd &q) { pinocchio::computeJointJacobians(model, data, q); });
+  Eigen::VectorXd q(n);
+  for (int k = 0; k < n; ++k) q[k] = 0.1 + 0.5 * k / std::max(1, n - 1);
+  pinocchio::forwardKinematics(model, data, q);
+  SE3 tool = data.oMi[n] * placement;
+  Eigen::Matrix4d T = tool.toHomogeneousMatrix();
+  std::cout << "pose";
+  for (int i = 0; i < 4; ++i) for (int j = 0; j < 4; ++j) std::cout << " " << T(i, j);
+  std::cout << "\n" << "sink " << sink << "\n";
+  return 0;
+}
