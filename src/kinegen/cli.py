@@ -29,7 +29,8 @@ def _parser() -> argparse.ArgumentParser:
         s.add_argument("--numeric", action="store_true",
                        help="bake parameter values in (default: symbolic, taken at run time in params)")
         if name in ("generate", "demo"):
-            s.add_argument("--out", type=Path, default=None, help="output folder (default generated/<robot>)")
+            s.add_argument("--out", type=Path, default=None,
+                           help="output folder (default generated/<robot>; demo: out/<robot>)")
         if name == "ops":
             s.add_argument("--format", choices=("md", "json"), default="md")
     return p
@@ -85,7 +86,7 @@ def _demo(args) -> int:
     from .build import load
     robot = load_robot(args.robot)
     print(f"== kinegen {__version__}: {robot.name} ({robot.description})\n")
-    args.out = args.out or Path("generated") / robot.name
+    args.out = args.out or Path("out") / robot.name
     _generate(args)
     print()
     k = load(robot, numeric=args.numeric)
