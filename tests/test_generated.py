@@ -1,5 +1,6 @@
 """generated/ is the committed output; generation is byte-for-byte deterministic."""
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -8,7 +9,7 @@ import pytest
 
 import kinegen
 from kinegen.model import builtin_names
-from kinegen.pipeline import generate
+from kinegen.pipeline import generate, quantities
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -46,10 +47,13 @@ def test_headers_name_robot_options_version_and_counts():
     bundle = generate(kinegen.robot("puma560"))
     fk = kinegen.count("puma560", "fk")
     for fname, text in bundle.files.items():
-        head = "\n".join(text.splitlines()[:12])
+        lines = text.splitlines()
+        head = "\n".join(lines[:next(i for i, line in enumerate(lines) if "Shapes:" in line)])
         assert "robot 'puma560'" in head and f"kinegen {kinegen.__version__}" in head
         assert "symbolic parameters" in head
-        assert f"puma560_fk               {fk}" in head, fname
+        assert re.search(rf"puma560_fk +{re.escape(str(fk))}", head), fname
+        for quantity in quantities(kinegen.robot("puma560")):
+            assert f"puma560_{quantity} " in head
     numeric = generate(kinegen.robot("puma560"), numeric=True)
     assert "Options: numeric" in numeric.c_source
 

@@ -4,8 +4,16 @@
  * Options: symbolic parameters, params[4] = a2, d3, a3, d4;
  *   defaults a2 = 24, d3 = 6, a3 = 2, d4 = 24.
  * Operation counts (Mu, Ad, Div, sqrt, calls), as emitted:
- *   handbook6r_fk               40 Mu + 20 Ad, 0 Div, 0 sqrt, 12 calls
- *   handbook6r_link_transforms  54 Mu + 25 Ad, 0 Div, 0 sqrt, 12 calls
+ *   handbook6r_fk                    40 Mu + 20 Ad, 0 Div, 0 sqrt, 12 calls
+ *   handbook6r_link_transforms       54 Mu + 25 Ad, 0 Div, 0 sqrt, 12 calls
+ *   handbook6r_star_matrices         54 Mu + 26 Ad, 0 Div, 0 sqrt, 10 calls
+ *   handbook6r_star_rates            137 Mu + 80 Ad, 0 Div, 0 sqrt, 10 calls
+ *   handbook6r_jacobian              46 Mu + 20 Ad, 0 Div, 0 sqrt, 12 calls
+ *   handbook6r_link_jacobians        50 Mu + 36 Ad, 0 Div, 0 sqrt, 10 calls
+ *   handbook6r_link_velocities       103 Mu + 70 Ad, 0 Div, 0 sqrt, 10 calls
+ *   handbook6r_link_accelerations    266 Mu + 204 Ad, 0 Div, 0 sqrt, 10 calls
+ *   handbook6r_statics               103 Mu + 92 Ad, 0 Div, 0 sqrt, 10 calls
+ *   handbook6r_statics_virtual_work  116 Mu + 103 Ad, 0 Div, 0 sqrt, 10 calls
  * Shapes: q (dof,); transforms (4, 4) row-major; batch forms take n samples contiguous.
  */
 #ifndef KINEGEN_HANDBOOK6R_H
@@ -22,6 +30,38 @@ void handbook6r_fk_batch(size_t n, const double *q, const double *params, double
 /* All link transforms T_k = T_{k-1} A_k, k = 1..N, in the base frame. q[6] params[4] -> T[6, 4, 4]; batch: samples contiguous, params shared. */
 void handbook6r_link_transforms(const double *q, const double *params, double *T);
 void handbook6r_link_transforms_batch(size_t n, const double *q, const double *params, double *T);
+
+/* Star matrices Q*_k = T Q_k T^-1 through their dual vectors (Rosa & Paul eq. 36A, 98). q[6] params[4] -> Qs[6, 4, 4]; batch: samples contiguous, params shared. */
+void handbook6r_star_matrices(const double *q, const double *params, double *Qs);
+void handbook6r_star_matrices_batch(size_t n, const double *q, const double *params, double *Qs);
+
+/* Star-matrix rates Qdot*_k = D_{k-1} Q*_k - Q*_k D_{k-1} (Rosa & Paul eq. 63). q[6] qd[6] params[4] -> Qsd[6, 4, 4]; batch: samples contiguous, params shared. */
+void handbook6r_star_rates(const double *q, const double *qd, const double *params, double *Qsd);
+void handbook6r_star_rates_batch(size_t n, const double *q, const double *qd, const double *params, double *Qsd);
+
+/* Manipulator Jacobian at the tool point, rows [v; omega], base frame (eq. 53). q[6] params[4] -> J[6, 6]; batch: samples contiguous, params shared. */
+void handbook6r_jacobian(const double *q, const double *params, double *J);
+void handbook6r_jacobian_batch(size_t n, const double *q, const double *params, double *J);
+
+/* Member Jacobians [U_m; W_m] of each link frame origin (eqs. 40, 51, 53). q[6] params[4] -> J[6, 6, 6]; batch: samples contiguous, params shared. */
+void handbook6r_link_jacobians(const double *q, const double *params, double *J);
+void handbook6r_link_jacobians_batch(size_t n, const double *q, const double *params, double *J);
+
+/* Link frame velocities [v of the origin; omega] in the base frame, (N, 6) (eq. 39). q[6] qd[6] params[4] -> v[6, 6]; batch: samples contiguous, params shared. */
+void handbook6r_link_velocities(const double *q, const double *qd, const double *params, double *v);
+void handbook6r_link_velocities_batch(size_t n, const double *q, const double *qd, const double *params, double *v);
+
+/* Link frame accelerations [a of the origin; alpha] in the base frame, (N, 6) (eq. 54). q[6] qd[6] qdd[6] params[4] -> va[6, 6]; batch: samples contiguous, params shared. */
+void handbook6r_link_accelerations(const double *q, const double *qd, const double *qdd, const double *params, double *va);
+void handbook6r_link_accelerations_batch(size_t n, const double *q, const double *qd, const double *qdd, const double *params, double *va);
+
+/* Static actuator torques for wrenches [F; M] at each link COM (eqs. 72-78). q[6] w[36] params[4] -> tau[6]; batch: samples contiguous, params shared. */
+void handbook6r_statics(const double *q, const double *w, const double *params, double *tau);
+void handbook6r_statics_batch(size_t n, const double *q, const double *w, const double *params, double *tau);
+
+/* Static actuator torques by virtual work, -sum J_n^T [F_n; M_n] (eq. 89). q[6] w[36] params[4] -> tau[6]; batch: samples contiguous, params shared. */
+void handbook6r_statics_virtual_work(const double *q, const double *w, const double *params, double *tau);
+void handbook6r_statics_virtual_work_batch(size_t n, const double *q, const double *w, const double *params, double *tau);
 
 #ifdef __cplusplus
 }

@@ -4,9 +4,20 @@
  * Options: symbolic parameters, params[6] = l1, l2, m1, m2, I1, I2;
  *   defaults l1 = 1, l2 = 0.8, m1 = 2, m2 = 1.5, I1 = 0.1667, I2 = 0.08.
  * Operation counts (Mu, Ad, Div, sqrt, calls), as emitted:
- *   planar2r_fk               4 Mu + 3 Ad, 0 Div, 0 sqrt, 4 calls
- *   planar2r_link_transforms  4 Mu + 3 Ad, 0 Div, 0 sqrt, 4 calls
- *   planar2r_points           10 Mu + 7 Ad, 0 Div, 0 sqrt, 4 calls
+ *   planar2r_fk                    4 Mu + 3 Ad, 0 Div, 0 sqrt, 4 calls
+ *   planar2r_link_transforms       4 Mu + 3 Ad, 0 Div, 0 sqrt, 4 calls
+ *   planar2r_points                10 Mu + 7 Ad, 0 Div, 0 sqrt, 4 calls
+ *   planar2r_star_matrices         2 Mu + 0 Ad, 0 Div, 0 sqrt, 2 calls
+ *   planar2r_star_rates            4 Mu + 0 Ad, 0 Div, 0 sqrt, 2 calls
+ *   planar2r_jacobian              4 Mu + 5 Ad, 0 Div, 0 sqrt, 4 calls
+ *   planar2r_link_jacobians        4 Mu + 5 Ad, 0 Div, 0 sqrt, 4 calls
+ *   planar2r_point_jacobians       10 Mu + 9 Ad, 0 Div, 0 sqrt, 4 calls
+ *   planar2r_link_velocities       10 Mu + 6 Ad, 0 Div, 0 sqrt, 4 calls
+ *   planar2r_link_accelerations    22 Mu + 15 Ad, 0 Div, 0 sqrt, 4 calls
+ *   planar2r_point_velocities      16 Mu + 10 Ad, 0 Div, 0 sqrt, 4 calls
+ *   planar2r_point_accelerations   30 Mu + 19 Ad, 0 Div, 0 sqrt, 4 calls
+ *   planar2r_statics               16 Mu + 14 Ad, 0 Div, 0 sqrt, 4 calls
+ *   planar2r_statics_virtual_work  16 Mu + 16 Ad, 0 Div, 0 sqrt, 4 calls
  * Shapes: q (dof,); transforms (4, 4) row-major; batch forms take n samples contiguous.
  */
 #include <math.h>
@@ -314,5 +325,1187 @@ void planar2r_points_batch(size_t n, const double *restrict q, const double *res
         for (size_t i = 0; i < m; ++i)
             for (size_t j = 0; j < 6; ++j)
                 p[(i0 + i) * 6 + j] = p_b[j * KINEGEN_BLOCK + i];
+    }
+}
+
+/* Star matrices Q*_k = T Q_k T^-1 through their dual vectors (Rosa & Paul eq. 36A, 98).
+ * 2 Mu + 0 Ad, 0 Div, 0 sqrt, 2 calls
+ * Data inputs and outputs are read and written with stride s (1 for one sample).
+ */
+static inline void planar2r_star_matrices_impl(const double *restrict q, const double *restrict params, double *restrict Qs, size_t s)
+{
+    const double c1 = cos(q[0*s]);
+    const double s1 = sin(q[0*s]);
+    const double t0 = c1*params[0];
+    const double t1 = params[0]*s1;
+    Qs[0*s] = 0.0;
+    Qs[1*s] = -1.0;
+    Qs[2*s] = 0.0;
+    Qs[3*s] = 0.0;
+    Qs[4*s] = 1.0;
+    Qs[5*s] = 0.0;
+    Qs[6*s] = 0.0;
+    Qs[7*s] = 0.0;
+    Qs[8*s] = 0.0;
+    Qs[9*s] = 0.0;
+    Qs[10*s] = 0.0;
+    Qs[11*s] = 0.0;
+    Qs[12*s] = 0.0;
+    Qs[13*s] = 0.0;
+    Qs[14*s] = 0.0;
+    Qs[15*s] = 0.0;
+    Qs[16*s] = 0.0;
+    Qs[17*s] = -1.0;
+    Qs[18*s] = 0.0;
+    Qs[19*s] = t1;
+    Qs[20*s] = 1.0;
+    Qs[21*s] = 0.0;
+    Qs[22*s] = 0.0;
+    Qs[23*s] = -t0;
+    Qs[24*s] = 0.0;
+    Qs[25*s] = 0.0;
+    Qs[26*s] = 0.0;
+    Qs[27*s] = 0.0;
+    Qs[28*s] = 0.0;
+    Qs[29*s] = 0.0;
+    Qs[30*s] = 0.0;
+    Qs[31*s] = 0.0;
+}
+
+void planar2r_star_matrices(const double *restrict q, const double *restrict params, double *restrict Qs)
+{
+#if defined(KINEGEN_LIBMVEC)
+    /* one sample: all sines and cosines as one short vector loop */
+    const size_t s = 1;
+    const double kg_arg[8] = {q[0*s]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < 8; ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    const double s1 = kg_sin[0];
+    const double c1 = kg_cos[0];
+    const double t0 = c1*params[0];
+    const double t1 = params[0]*s1;
+    Qs[0*s] = 0.0;
+    Qs[1*s] = -1.0;
+    Qs[2*s] = 0.0;
+    Qs[3*s] = 0.0;
+    Qs[4*s] = 1.0;
+    Qs[5*s] = 0.0;
+    Qs[6*s] = 0.0;
+    Qs[7*s] = 0.0;
+    Qs[8*s] = 0.0;
+    Qs[9*s] = 0.0;
+    Qs[10*s] = 0.0;
+    Qs[11*s] = 0.0;
+    Qs[12*s] = 0.0;
+    Qs[13*s] = 0.0;
+    Qs[14*s] = 0.0;
+    Qs[15*s] = 0.0;
+    Qs[16*s] = 0.0;
+    Qs[17*s] = -1.0;
+    Qs[18*s] = 0.0;
+    Qs[19*s] = t1;
+    Qs[20*s] = 1.0;
+    Qs[21*s] = 0.0;
+    Qs[22*s] = 0.0;
+    Qs[23*s] = -t0;
+    Qs[24*s] = 0.0;
+    Qs[25*s] = 0.0;
+    Qs[26*s] = 0.0;
+    Qs[27*s] = 0.0;
+    Qs[28*s] = 0.0;
+    Qs[29*s] = 0.0;
+    Qs[30*s] = 0.0;
+    Qs[31*s] = 0.0;
+#else
+    planar2r_star_matrices_impl(q, params, Qs, 1);
+#endif
+}
+
+/* n samples: transposed into blocks so that the loop over samples runs with unit stride. */
+void planar2r_star_matrices_batch(size_t n, const double *restrict q, const double *restrict params, double *restrict Qs)
+{
+    double q_b[2 * KINEGEN_BLOCK];
+    double Qs_b[32 * KINEGEN_BLOCK];
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i)
+            for (size_t j = 0; j < 2; ++j)
+                q_b[j * KINEGEN_BLOCK + i] = q[(i0 + i) * 2 + j];
+        for (size_t i = 0; i < m; ++i)
+            planar2r_star_matrices_impl(q_b + i, params, Qs_b + i, KINEGEN_BLOCK);
+        for (size_t i = 0; i < m; ++i)
+            for (size_t j = 0; j < 32; ++j)
+                Qs[(i0 + i) * 32 + j] = Qs_b[j * KINEGEN_BLOCK + i];
+    }
+}
+
+/* Star-matrix rates Qdot*_k = D_{k-1} Q*_k - Q*_k D_{k-1} (Rosa & Paul eq. 63).
+ * 4 Mu + 0 Ad, 0 Div, 0 sqrt, 2 calls
+ * Data inputs and outputs are read and written with stride s (1 for one sample).
+ */
+static inline void planar2r_star_rates_impl(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict Qsd, size_t s)
+{
+    const double c1 = cos(q[0*s]);
+    const double s1 = sin(q[0*s]);
+    const double t0 = c1*params[0];
+    const double t1 = params[0]*s1;
+    const double t2 = qd[0*s]*t0;
+    const double t3 = qd[0*s]*t1;
+    Qsd[0*s] = 0.0;
+    Qsd[1*s] = 0.0;
+    Qsd[2*s] = 0.0;
+    Qsd[3*s] = 0.0;
+    Qsd[4*s] = 0.0;
+    Qsd[5*s] = 0.0;
+    Qsd[6*s] = 0.0;
+    Qsd[7*s] = 0.0;
+    Qsd[8*s] = 0.0;
+    Qsd[9*s] = 0.0;
+    Qsd[10*s] = 0.0;
+    Qsd[11*s] = 0.0;
+    Qsd[12*s] = 0.0;
+    Qsd[13*s] = 0.0;
+    Qsd[14*s] = 0.0;
+    Qsd[15*s] = 0.0;
+    Qsd[16*s] = 0.0;
+    Qsd[17*s] = 0.0;
+    Qsd[18*s] = 0.0;
+    Qsd[19*s] = t2;
+    Qsd[20*s] = 0.0;
+    Qsd[21*s] = 0.0;
+    Qsd[22*s] = 0.0;
+    Qsd[23*s] = t3;
+    Qsd[24*s] = 0.0;
+    Qsd[25*s] = 0.0;
+    Qsd[26*s] = 0.0;
+    Qsd[27*s] = 0.0;
+    Qsd[28*s] = 0.0;
+    Qsd[29*s] = 0.0;
+    Qsd[30*s] = 0.0;
+    Qsd[31*s] = 0.0;
+}
+
+void planar2r_star_rates(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict Qsd)
+{
+#if defined(KINEGEN_LIBMVEC)
+    /* one sample: all sines and cosines as one short vector loop */
+    const size_t s = 1;
+    const double kg_arg[8] = {q[0*s]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < 8; ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    const double s1 = kg_sin[0];
+    const double c1 = kg_cos[0];
+    const double t0 = c1*params[0];
+    const double t1 = params[0]*s1;
+    const double t2 = qd[0*s]*t0;
+    const double t3 = qd[0*s]*t1;
+    Qsd[0*s] = 0.0;
+    Qsd[1*s] = 0.0;
+    Qsd[2*s] = 0.0;
+    Qsd[3*s] = 0.0;
+    Qsd[4*s] = 0.0;
+    Qsd[5*s] = 0.0;
+    Qsd[6*s] = 0.0;
+    Qsd[7*s] = 0.0;
+    Qsd[8*s] = 0.0;
+    Qsd[9*s] = 0.0;
+    Qsd[10*s] = 0.0;
+    Qsd[11*s] = 0.0;
+    Qsd[12*s] = 0.0;
+    Qsd[13*s] = 0.0;
+    Qsd[14*s] = 0.0;
+    Qsd[15*s] = 0.0;
+    Qsd[16*s] = 0.0;
+    Qsd[17*s] = 0.0;
+    Qsd[18*s] = 0.0;
+    Qsd[19*s] = t2;
+    Qsd[20*s] = 0.0;
+    Qsd[21*s] = 0.0;
+    Qsd[22*s] = 0.0;
+    Qsd[23*s] = t3;
+    Qsd[24*s] = 0.0;
+    Qsd[25*s] = 0.0;
+    Qsd[26*s] = 0.0;
+    Qsd[27*s] = 0.0;
+    Qsd[28*s] = 0.0;
+    Qsd[29*s] = 0.0;
+    Qsd[30*s] = 0.0;
+    Qsd[31*s] = 0.0;
+#else
+    planar2r_star_rates_impl(q, qd, params, Qsd, 1);
+#endif
+}
+
+/* n samples: transposed into blocks so that the loop over samples runs with unit stride. */
+void planar2r_star_rates_batch(size_t n, const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict Qsd)
+{
+    double q_b[2 * KINEGEN_BLOCK];
+    double qd_b[2 * KINEGEN_BLOCK];
+    double Qsd_b[32 * KINEGEN_BLOCK];
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i)
+            for (size_t j = 0; j < 2; ++j)
+                q_b[j * KINEGEN_BLOCK + i] = q[(i0 + i) * 2 + j];
+        for (size_t i = 0; i < m; ++i)
+            for (size_t j = 0; j < 2; ++j)
+                qd_b[j * KINEGEN_BLOCK + i] = qd[(i0 + i) * 2 + j];
+        for (size_t i = 0; i < m; ++i)
+            planar2r_star_rates_impl(q_b + i, qd_b + i, params, Qsd_b + i, KINEGEN_BLOCK);
+        for (size_t i = 0; i < m; ++i)
+            for (size_t j = 0; j < 32; ++j)
+                Qsd[(i0 + i) * 32 + j] = Qsd_b[j * KINEGEN_BLOCK + i];
+    }
+}
+
+/* Manipulator Jacobian at the tool point, rows [v; omega], base frame (eq. 53).
+ * 4 Mu + 5 Ad, 0 Div, 0 sqrt, 4 calls
+ * Data inputs and outputs are read and written with stride s (1 for one sample).
+ */
+static inline void planar2r_jacobian_impl(const double *restrict q, const double *restrict params, double *restrict J, size_t s)
+{
+    const double c1 = cos(q[0*s]);
+    const double s1 = sin(q[0*s]);
+    const double t0 = q[0*s] + q[1*s];
+    const double c12 = cos(t0);
+    const double s12 = sin(t0);
+    const double t1 = c1*params[0];
+    const double t2 = params[0]*s1;
+    const double t3 = c12*params[1] + t1;
+    const double t4 = params[1]*s12 + t2;
+    const double t5 = t2 - t4;
+    const double t6 = -t1 + t3;
+    J[0*s] = -t4;
+    J[1*s] = t5;
+    J[2*s] = t3;
+    J[3*s] = t6;
+    J[4*s] = 0.0;
+    J[5*s] = 0.0;
+    J[6*s] = 0.0;
+    J[7*s] = 0.0;
+    J[8*s] = 0.0;
+    J[9*s] = 0.0;
+    J[10*s] = 1.0;
+    J[11*s] = 1.0;
+}
+
+void planar2r_jacobian(const double *restrict q, const double *restrict params, double *restrict J)
+{
+#if defined(KINEGEN_LIBMVEC)
+    /* one sample: all sines and cosines as one short vector loop */
+    const size_t s = 1;
+    const double t0 = q[0*s] + q[1*s];
+    const double kg_arg[8] = {q[0*s], t0};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < 8; ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    const double s1 = kg_sin[0];
+    const double c1 = kg_cos[0];
+    const double s12 = kg_sin[1];
+    const double c12 = kg_cos[1];
+    const double t1 = c1*params[0];
+    const double t2 = params[0]*s1;
+    const double t3 = c12*params[1] + t1;
+    const double t4 = params[1]*s12 + t2;
+    const double t5 = t2 - t4;
+    const double t6 = -t1 + t3;
+    J[0*s] = -t4;
+    J[1*s] = t5;
+    J[2*s] = t3;
+    J[3*s] = t6;
+    J[4*s] = 0.0;
+    J[5*s] = 0.0;
+    J[6*s] = 0.0;
+    J[7*s] = 0.0;
+    J[8*s] = 0.0;
+    J[9*s] = 0.0;
+    J[10*s] = 1.0;
+    J[11*s] = 1.0;
+#else
+    planar2r_jacobian_impl(q, params, J, 1);
+#endif
+}
+
+/* n samples: transposed into blocks so that the loop over samples runs with unit stride. */
+void planar2r_jacobian_batch(size_t n, const double *restrict q, const double *restrict params, double *restrict J)
+{
+    double q_b[2 * KINEGEN_BLOCK];
+    double J_b[12 * KINEGEN_BLOCK];
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i)
+            for (size_t j = 0; j < 2; ++j)
+                q_b[j * KINEGEN_BLOCK + i] = q[(i0 + i) * 2 + j];
+        for (size_t i = 0; i < m; ++i)
+            planar2r_jacobian_impl(q_b + i, params, J_b + i, KINEGEN_BLOCK);
+        for (size_t i = 0; i < m; ++i)
+            for (size_t j = 0; j < 12; ++j)
+                J[(i0 + i) * 12 + j] = J_b[j * KINEGEN_BLOCK + i];
+    }
+}
+
+/* Member Jacobians [U_m; W_m] of each link frame origin (eqs. 40, 51, 53).
+ * 4 Mu + 5 Ad, 0 Div, 0 sqrt, 4 calls
+ * Data inputs and outputs are read and written with stride s (1 for one sample).
+ */
+static inline void planar2r_link_jacobians_impl(const double *restrict q, const double *restrict params, double *restrict J, size_t s)
+{
+    const double c1 = cos(q[0*s]);
+    const double s1 = sin(q[0*s]);
+    const double t0 = q[0*s] + q[1*s];
+    const double c12 = cos(t0);
+    const double s12 = sin(t0);
+    const double t1 = c1*params[0];
+    const double t2 = params[0]*s1;
+    const double t3 = c12*params[1] + t1;
+    const double t4 = params[1]*s12 + t2;
+    const double t5 = t2 - t4;
+    const double t6 = -t1 + t3;
+    J[0*s] = -t2;
+    J[1*s] = 0.0;
+    J[2*s] = t1;
+    J[3*s] = 0.0;
+    J[4*s] = 0.0;
+    J[5*s] = 0.0;
+    J[6*s] = 0.0;
+    J[7*s] = 0.0;
+    J[8*s] = 0.0;
+    J[9*s] = 0.0;
+    J[10*s] = 1.0;
+    J[11*s] = 0.0;
+    J[12*s] = -t4;
+    J[13*s] = t5;
+    J[14*s] = t3;
+    J[15*s] = t6;
+    J[16*s] = 0.0;
+    J[17*s] = 0.0;
+    J[18*s] = 0.0;
+    J[19*s] = 0.0;
+    J[20*s] = 0.0;
+    J[21*s] = 0.0;
+    J[22*s] = 1.0;
+    J[23*s] = 1.0;
+}
+
+void planar2r_link_jacobians(const double *restrict q, const double *restrict params, double *restrict J)
+{
+#if defined(KINEGEN_LIBMVEC)
+    /* one sample: all sines and cosines as one short vector loop */
+    const size_t s = 1;
+    const double t0 = q[0*s] + q[1*s];
+    const double kg_arg[8] = {q[0*s], t0};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < 8; ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    const double s1 = kg_sin[0];
+    const double c1 = kg_cos[0];
+    const double s12 = kg_sin[1];
+    const double c12 = kg_cos[1];
+    const double t1 = c1*params[0];
+    const double t2 = params[0]*s1;
+    const double t3 = c12*params[1] + t1;
+    const double t4 = params[1]*s12 + t2;
+    const double t5 = t2 - t4;
+    const double t6 = -t1 + t3;
+    J[0*s] = -t2;
+    J[1*s] = 0.0;
+    J[2*s] = t1;
+    J[3*s] = 0.0;
+    J[4*s] = 0.0;
+    J[5*s] = 0.0;
+    J[6*s] = 0.0;
+    J[7*s] = 0.0;
+    J[8*s] = 0.0;
+    J[9*s] = 0.0;
+    J[10*s] = 1.0;
+    J[11*s] = 0.0;
+    J[12*s] = -t4;
+    J[13*s] = t5;
+    J[14*s] = t3;
+    J[15*s] = t6;
+    J[16*s] = 0.0;
+    J[17*s] = 0.0;
+    J[18*s] = 0.0;
+    J[19*s] = 0.0;
+    J[20*s] = 0.0;
+    J[21*s] = 0.0;
+    J[22*s] = 1.0;
+    J[23*s] = 1.0;
+#else
+    planar2r_link_jacobians_impl(q, params, J, 1);
+#endif
+}
+
+/* n samples: transposed into blocks so that the loop over samples runs with unit stride. */
+void planar2r_link_jacobians_batch(size_t n, const double *restrict q, const double *restrict params, double *restrict J)
+{
+    double q_b[2 * KINEGEN_BLOCK];
+    double J_b[24 * KINEGEN_BLOCK];
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i)
+            for (size_t j = 0; j < 2; ++j)
+                q_b[j * KINEGEN_BLOCK + i] = q[(i0 + i) * 2 + j];
+        for (size_t i = 0; i < m; ++i)
+            planar2r_link_jacobians_impl(q_b + i, params, J_b + i, KINEGEN_BLOCK);
+        for (size_t i = 0; i < m; ++i)
+            for (size_t j = 0; j < 24; ++j)
+                J[(i0 + i) * 24 + j] = J_b[j * KINEGEN_BLOCK + i];
+    }
+}
+
+/* Jacobians [U; W] of the points of interest (eqs. 40, 51).
+ * 10 Mu + 9 Ad, 0 Div, 0 sqrt, 4 calls
+ * Data inputs and outputs are read and written with stride s (1 for one sample).
+ */
+static inline void planar2r_point_jacobians_impl(const double *restrict q, const double *restrict params, double *restrict J, size_t s)
+{
+    const double c1 = cos(q[0*s]);
+    const double s1 = sin(q[0*s]);
+    const double t0 = q[0*s] + q[1*s];
+    const double c12 = cos(t0);
+    const double s12 = sin(t0);
+    const double t1 = c1*params[0];
+    const double t2 = params[0]*s1;
+    const double t3 = c12*params[1] + t1;
+    const double t4 = params[1]*s12 + t2;
+    const double t5 = 0.5*params[0];
+    const double t6 = -c1*t5 + t1;
+    const double t7 = -s1*t5 + t2;
+    const double t8 = 0.5*params[1];
+    const double t9 = -c12*t8 + t3;
+    const double t10 = -s12*t8 + t4;
+    const double t11 = -t10 + t2;
+    const double t12 = -t1 + t9;
+    J[0*s] = -t7;
+    J[1*s] = 0.0;
+    J[2*s] = t6;
+    J[3*s] = 0.0;
+    J[4*s] = 0.0;
+    J[5*s] = 0.0;
+    J[6*s] = 0.0;
+    J[7*s] = 0.0;
+    J[8*s] = 0.0;
+    J[9*s] = 0.0;
+    J[10*s] = 1.0;
+    J[11*s] = 0.0;
+    J[12*s] = -t10;
+    J[13*s] = t11;
+    J[14*s] = t9;
+    J[15*s] = t12;
+    J[16*s] = 0.0;
+    J[17*s] = 0.0;
+    J[18*s] = 0.0;
+    J[19*s] = 0.0;
+    J[20*s] = 0.0;
+    J[21*s] = 0.0;
+    J[22*s] = 1.0;
+    J[23*s] = 1.0;
+}
+
+void planar2r_point_jacobians(const double *restrict q, const double *restrict params, double *restrict J)
+{
+#if defined(KINEGEN_LIBMVEC)
+    /* one sample: all sines and cosines as one short vector loop */
+    const size_t s = 1;
+    const double t0 = q[0*s] + q[1*s];
+    const double kg_arg[8] = {q[0*s], t0};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < 8; ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    const double s1 = kg_sin[0];
+    const double c1 = kg_cos[0];
+    const double s12 = kg_sin[1];
+    const double c12 = kg_cos[1];
+    const double t1 = c1*params[0];
+    const double t2 = params[0]*s1;
+    const double t3 = c12*params[1] + t1;
+    const double t4 = params[1]*s12 + t2;
+    const double t5 = 0.5*params[0];
+    const double t6 = -c1*t5 + t1;
+    const double t7 = -s1*t5 + t2;
+    const double t8 = 0.5*params[1];
+    const double t9 = -c12*t8 + t3;
+    const double t10 = -s12*t8 + t4;
+    const double t11 = -t10 + t2;
+    const double t12 = -t1 + t9;
+    J[0*s] = -t7;
+    J[1*s] = 0.0;
+    J[2*s] = t6;
+    J[3*s] = 0.0;
+    J[4*s] = 0.0;
+    J[5*s] = 0.0;
+    J[6*s] = 0.0;
+    J[7*s] = 0.0;
+    J[8*s] = 0.0;
+    J[9*s] = 0.0;
+    J[10*s] = 1.0;
+    J[11*s] = 0.0;
+    J[12*s] = -t10;
+    J[13*s] = t11;
+    J[14*s] = t9;
+    J[15*s] = t12;
+    J[16*s] = 0.0;
+    J[17*s] = 0.0;
+    J[18*s] = 0.0;
+    J[19*s] = 0.0;
+    J[20*s] = 0.0;
+    J[21*s] = 0.0;
+    J[22*s] = 1.0;
+    J[23*s] = 1.0;
+#else
+    planar2r_point_jacobians_impl(q, params, J, 1);
+#endif
+}
+
+/* n samples: transposed into blocks so that the loop over samples runs with unit stride. */
+void planar2r_point_jacobians_batch(size_t n, const double *restrict q, const double *restrict params, double *restrict J)
+{
+    double q_b[2 * KINEGEN_BLOCK];
+    double J_b[24 * KINEGEN_BLOCK];
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i)
+            for (size_t j = 0; j < 2; ++j)
+                q_b[j * KINEGEN_BLOCK + i] = q[(i0 + i) * 2 + j];
+        for (size_t i = 0; i < m; ++i)
+            planar2r_point_jacobians_impl(q_b + i, params, J_b + i, KINEGEN_BLOCK);
+        for (size_t i = 0; i < m; ++i)
+            for (size_t j = 0; j < 24; ++j)
+                J[(i0 + i) * 24 + j] = J_b[j * KINEGEN_BLOCK + i];
+    }
+}
+
+/* Link frame velocities [v of the origin; omega] in the base frame, (N, 6) (eq. 39).
+ * 10 Mu + 6 Ad, 0 Div, 0 sqrt, 4 calls
+ * Data inputs and outputs are read and written with stride s (1 for one sample).
+ */
+static inline void planar2r_link_velocities_impl(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict v, size_t s)
+{
+    const double c1 = cos(q[0*s]);
+    const double s1 = sin(q[0*s]);
+    const double t0 = q[0*s] + q[1*s];
+    const double c12 = cos(t0);
+    const double s12 = sin(t0);
+    const double t1 = c1*params[0];
+    const double t2 = params[0]*s1;
+    const double t3 = c12*params[1] + t1;
+    const double t4 = params[1]*s12 + t2;
+    const double t5 = qd[0*s] + qd[1*s];
+    const double t6 = qd[1*s]*t2;
+    const double t7 = -qd[1*s]*t1;
+    const double t8 = -qd[0*s]*t2;
+    const double t9 = qd[0*s]*t1;
+    const double t10 = -t4*t5 + t6;
+    const double t11 = t3*t5 + t7;
+    v[0*s] = t8;
+    v[1*s] = t9;
+    v[2*s] = 0.0;
+    v[3*s] = 0.0;
+    v[4*s] = 0.0;
+    v[5*s] = qd[0*s];
+    v[6*s] = t10;
+    v[7*s] = t11;
+    v[8*s] = 0.0;
+    v[9*s] = 0.0;
+    v[10*s] = 0.0;
+    v[11*s] = t5;
+}
+
+void planar2r_link_velocities(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict v)
+{
+#if defined(KINEGEN_LIBMVEC)
+    /* one sample: all sines and cosines as one short vector loop */
+    const size_t s = 1;
+    const double t0 = q[0*s] + q[1*s];
+    const double kg_arg[8] = {q[0*s], t0};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < 8; ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    const double s1 = kg_sin[0];
+    const double c1 = kg_cos[0];
+    const double s12 = kg_sin[1];
+    const double c12 = kg_cos[1];
+    const double t1 = c1*params[0];
+    const double t2 = params[0]*s1;
+    const double t3 = c12*params[1] + t1;
+    const double t4 = params[1]*s12 + t2;
+    const double t5 = qd[0*s] + qd[1*s];
+    const double t6 = qd[1*s]*t2;
+    const double t7 = -qd[1*s]*t1;
+    const double t8 = -qd[0*s]*t2;
+    const double t9 = qd[0*s]*t1;
+    const double t10 = -t4*t5 + t6;
+    const double t11 = t3*t5 + t7;
+    v[0*s] = t8;
+    v[1*s] = t9;
+    v[2*s] = 0.0;
+    v[3*s] = 0.0;
+    v[4*s] = 0.0;
+    v[5*s] = qd[0*s];
+    v[6*s] = t10;
+    v[7*s] = t11;
+    v[8*s] = 0.0;
+    v[9*s] = 0.0;
+    v[10*s] = 0.0;
+    v[11*s] = t5;
+#else
+    planar2r_link_velocities_impl(q, qd, params, v, 1);
+#endif
+}
+
+/* n samples: transposed into blocks so that the loop over samples runs with unit stride. */
+void planar2r_link_velocities_batch(size_t n, const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict v)
+{
+    double q_b[2 * KINEGEN_BLOCK];
+    double qd_b[2 * KINEGEN_BLOCK];
+    double v_b[12 * KINEGEN_BLOCK];
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i)
+            for (size_t j = 0; j < 2; ++j)
+                q_b[j * KINEGEN_BLOCK + i] = q[(i0 + i) * 2 + j];
+        for (size_t i = 0; i < m; ++i)
+            for (size_t j = 0; j < 2; ++j)
+                qd_b[j * KINEGEN_BLOCK + i] = qd[(i0 + i) * 2 + j];
+        for (size_t i = 0; i < m; ++i)
+            planar2r_link_velocities_impl(q_b + i, qd_b + i, params, v_b + i, KINEGEN_BLOCK);
+        for (size_t i = 0; i < m; ++i)
+            for (size_t j = 0; j < 12; ++j)
+                v[(i0 + i) * 12 + j] = v_b[j * KINEGEN_BLOCK + i];
+    }
+}
+
+/* Link frame accelerations [a of the origin; alpha] in the base frame, (N, 6) (eq. 54).
+ * 22 Mu + 15 Ad, 0 Div, 0 sqrt, 4 calls
+ * Data inputs and outputs are read and written with stride s (1 for one sample).
+ */
+static inline void planar2r_link_accelerations_impl(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict va, size_t s)
+{
+    const double c1 = cos(q[0*s]);
+    const double s1 = sin(q[0*s]);
+    const double t0 = q[0*s] + q[1*s];
+    const double c12 = cos(t0);
+    const double s12 = sin(t0);
+    const double t1 = c1*params[0];
+    const double t2 = params[0]*s1;
+    const double t3 = c12*params[1] + t1;
+    const double t4 = params[1]*s12 + t2;
+    const double t5 = qd[0*s] + qd[1*s];
+    const double t6 = qd[1*s]*t2;
+    const double t7 = -qd[1*s]*t1;
+    const double t8 = qd[0*s]*t1;
+    const double t9 = qd[0*s]*t2;
+    const double t10 = qdd[0*s] + qdd[1*s];
+    const double t11 = qd[1*s]*t8 + qdd[1*s]*t2;
+    const double t12 = qd[1*s]*t9 - qdd[1*s]*t1;
+    const double t13 = -qd[0*s]*t8 - qdd[0*s]*t2;
+    const double t14 = -qd[0*s]*t9 + qdd[0*s]*t1;
+    const double t15 = -t4*t5 + t6;
+    const double t16 = t3*t5 + t7;
+    const double t17 = -t10*t4 + t11 - t16*t5;
+    const double t18 = t10*t3 + t12 + t15*t5;
+    va[0*s] = t13;
+    va[1*s] = t14;
+    va[2*s] = 0.0;
+    va[3*s] = 0.0;
+    va[4*s] = 0.0;
+    va[5*s] = qdd[0*s];
+    va[6*s] = t17;
+    va[7*s] = t18;
+    va[8*s] = 0.0;
+    va[9*s] = 0.0;
+    va[10*s] = 0.0;
+    va[11*s] = t10;
+}
+
+void planar2r_link_accelerations(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict va)
+{
+#if defined(KINEGEN_LIBMVEC)
+    /* one sample: all sines and cosines as one short vector loop */
+    const size_t s = 1;
+    const double t0 = q[0*s] + q[1*s];
+    const double kg_arg[8] = {q[0*s], t0};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < 8; ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    const double s1 = kg_sin[0];
+    const double c1 = kg_cos[0];
+    const double s12 = kg_sin[1];
+    const double c12 = kg_cos[1];
+    const double t1 = c1*params[0];
+    const double t2 = params[0]*s1;
+    const double t3 = c12*params[1] + t1;
+    const double t4 = params[1]*s12 + t2;
+    const double t5 = qd[0*s] + qd[1*s];
+    const double t6 = qd[1*s]*t2;
+    const double t7 = -qd[1*s]*t1;
+    const double t8 = qd[0*s]*t1;
+    const double t9 = qd[0*s]*t2;
+    const double t10 = qdd[0*s] + qdd[1*s];
+    const double t11 = qd[1*s]*t8 + qdd[1*s]*t2;
+    const double t12 = qd[1*s]*t9 - qdd[1*s]*t1;
+    const double t13 = -qd[0*s]*t8 - qdd[0*s]*t2;
+    const double t14 = -qd[0*s]*t9 + qdd[0*s]*t1;
+    const double t15 = -t4*t5 + t6;
+    const double t16 = t3*t5 + t7;
+    const double t17 = -t10*t4 + t11 - t16*t5;
+    const double t18 = t10*t3 + t12 + t15*t5;
+    va[0*s] = t13;
+    va[1*s] = t14;
+    va[2*s] = 0.0;
+    va[3*s] = 0.0;
+    va[4*s] = 0.0;
+    va[5*s] = qdd[0*s];
+    va[6*s] = t17;
+    va[7*s] = t18;
+    va[8*s] = 0.0;
+    va[9*s] = 0.0;
+    va[10*s] = 0.0;
+    va[11*s] = t10;
+#else
+    planar2r_link_accelerations_impl(q, qd, qdd, params, va, 1);
+#endif
+}
+
+/* n samples: transposed into blocks so that the loop over samples runs with unit stride. */
+void planar2r_link_accelerations_batch(size_t n, const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict va)
+{
+    double q_b[2 * KINEGEN_BLOCK];
+    double qd_b[2 * KINEGEN_BLOCK];
+    double qdd_b[2 * KINEGEN_BLOCK];
+    double va_b[12 * KINEGEN_BLOCK];
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i)
+            for (size_t j = 0; j < 2; ++j)
+                q_b[j * KINEGEN_BLOCK + i] = q[(i0 + i) * 2 + j];
+        for (size_t i = 0; i < m; ++i)
+            for (size_t j = 0; j < 2; ++j)
+                qd_b[j * KINEGEN_BLOCK + i] = qd[(i0 + i) * 2 + j];
+        for (size_t i = 0; i < m; ++i)
+            for (size_t j = 0; j < 2; ++j)
+                qdd_b[j * KINEGEN_BLOCK + i] = qdd[(i0 + i) * 2 + j];
+        for (size_t i = 0; i < m; ++i)
+            planar2r_link_accelerations_impl(q_b + i, qd_b + i, qdd_b + i, params, va_b + i, KINEGEN_BLOCK);
+        for (size_t i = 0; i < m; ++i)
+            for (size_t j = 0; j < 12; ++j)
+                va[(i0 + i) * 12 + j] = va_b[j * KINEGEN_BLOCK + i];
+    }
+}
+
+/* Velocities V = D_m X of the points of interest, (npoints, 3) (eq. 39).
+ * 16 Mu + 10 Ad, 0 Div, 0 sqrt, 4 calls
+ * Data inputs and outputs are read and written with stride s (1 for one sample).
+ */
+static inline void planar2r_point_velocities_impl(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict v, size_t s)
+{
+    const double c1 = cos(q[0*s]);
+    const double s1 = sin(q[0*s]);
+    const double t0 = q[0*s] + q[1*s];
+    const double c12 = cos(t0);
+    const double s12 = sin(t0);
+    const double t1 = c1*params[0];
+    const double t2 = params[0]*s1;
+    const double t3 = c12*params[1] + t1;
+    const double t4 = params[1]*s12 + t2;
+    const double t5 = qd[0*s] + qd[1*s];
+    const double t6 = qd[1*s]*t2;
+    const double t7 = -qd[1*s]*t1;
+    const double t8 = 0.5*params[0];
+    const double t9 = -c1*t8 + t1;
+    const double t10 = -s1*t8 + t2;
+    const double t11 = -qd[0*s]*t10;
+    const double t12 = qd[0*s]*t9;
+    const double t13 = 0.5*params[1];
+    const double t14 = -c12*t13 + t3;
+    const double t15 = -s12*t13 + t4;
+    const double t16 = -t15*t5 + t6;
+    const double t17 = t14*t5 + t7;
+    v[0*s] = t11;
+    v[1*s] = t12;
+    v[2*s] = 0.0;
+    v[3*s] = t16;
+    v[4*s] = t17;
+    v[5*s] = 0.0;
+}
+
+void planar2r_point_velocities(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict v)
+{
+#if defined(KINEGEN_LIBMVEC)
+    /* one sample: all sines and cosines as one short vector loop */
+    const size_t s = 1;
+    const double t0 = q[0*s] + q[1*s];
+    const double kg_arg[8] = {q[0*s], t0};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < 8; ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    const double s1 = kg_sin[0];
+    const double c1 = kg_cos[0];
+    const double s12 = kg_sin[1];
+    const double c12 = kg_cos[1];
+    const double t1 = c1*params[0];
+    const double t2 = params[0]*s1;
+    const double t3 = c12*params[1] + t1;
+    const double t4 = params[1]*s12 + t2;
+    const double t5 = qd[0*s] + qd[1*s];
+    const double t6 = qd[1*s]*t2;
+    const double t7 = -qd[1*s]*t1;
+    const double t8 = 0.5*params[0];
+    const double t9 = -c1*t8 + t1;
+    const double t10 = -s1*t8 + t2;
+    const double t11 = -qd[0*s]*t10;
+    const double t12 = qd[0*s]*t9;
+    const double t13 = 0.5*params[1];
+    const double t14 = -c12*t13 + t3;
+    const double t15 = -s12*t13 + t4;
+    const double t16 = -t15*t5 + t6;
+    const double t17 = t14*t5 + t7;
+    v[0*s] = t11;
+    v[1*s] = t12;
+    v[2*s] = 0.0;
+    v[3*s] = t16;
+    v[4*s] = t17;
+    v[5*s] = 0.0;
+#else
+    planar2r_point_velocities_impl(q, qd, params, v, 1);
+#endif
+}
+
+/* n samples: transposed into blocks so that the loop over samples runs with unit stride. */
+void planar2r_point_velocities_batch(size_t n, const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict v)
+{
+    double q_b[2 * KINEGEN_BLOCK];
+    double qd_b[2 * KINEGEN_BLOCK];
+    double v_b[6 * KINEGEN_BLOCK];
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i)
+            for (size_t j = 0; j < 2; ++j)
+                q_b[j * KINEGEN_BLOCK + i] = q[(i0 + i) * 2 + j];
+        for (size_t i = 0; i < m; ++i)
+            for (size_t j = 0; j < 2; ++j)
+                qd_b[j * KINEGEN_BLOCK + i] = qd[(i0 + i) * 2 + j];
+        for (size_t i = 0; i < m; ++i)
+            planar2r_point_velocities_impl(q_b + i, qd_b + i, params, v_b + i, KINEGEN_BLOCK);
+        for (size_t i = 0; i < m; ++i)
+            for (size_t j = 0; j < 6; ++j)
+                v[(i0 + i) * 6 + j] = v_b[j * KINEGEN_BLOCK + i];
+    }
+}
+
+/* Accelerations A = Ddot_m X + D_m V of the points of interest (eq. 54).
+ * 30 Mu + 19 Ad, 0 Div, 0 sqrt, 4 calls
+ * Data inputs and outputs are read and written with stride s (1 for one sample).
+ */
+static inline void planar2r_point_accelerations_impl(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict a, size_t s)
+{
+    const double c1 = cos(q[0*s]);
+    const double s1 = sin(q[0*s]);
+    const double t0 = q[0*s] + q[1*s];
+    const double c12 = cos(t0);
+    const double s12 = sin(t0);
+    const double t1 = c1*params[0];
+    const double t2 = params[0]*s1;
+    const double t3 = c12*params[1] + t1;
+    const double t4 = params[1]*s12 + t2;
+    const double t5 = qd[0*s] + qd[1*s];
+    const double t6 = qd[1*s]*t2;
+    const double t7 = -qd[1*s]*t1;
+    const double t8 = qd[0*s]*t1;
+    const double t9 = qd[0*s]*t2;
+    const double t10 = qdd[0*s] + qdd[1*s];
+    const double t11 = qd[1*s]*t8 + qdd[1*s]*t2;
+    const double t12 = qd[1*s]*t9 - qdd[1*s]*t1;
+    const double t13 = 0.5*params[0];
+    const double t14 = -c1*t13 + t1;
+    const double t15 = -s1*t13 + t2;
+    const double t16 = -qd[0*s]*t15;
+    const double t17 = qd[0*s]*t14;
+    const double t18 = -qd[0*s]*t17 - qdd[0*s]*t15;
+    const double t19 = qd[0*s]*t16 + qdd[0*s]*t14;
+    const double t20 = 0.5*params[1];
+    const double t21 = -c12*t20 + t3;
+    const double t22 = -s12*t20 + t4;
+    const double t23 = -t22*t5 + t6;
+    const double t24 = t21*t5 + t7;
+    const double t25 = -t10*t22 + t11 - t24*t5;
+    const double t26 = t10*t21 + t12 + t23*t5;
+    a[0*s] = t18;
+    a[1*s] = t19;
+    a[2*s] = 0.0;
+    a[3*s] = t25;
+    a[4*s] = t26;
+    a[5*s] = 0.0;
+}
+
+void planar2r_point_accelerations(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict a)
+{
+#if defined(KINEGEN_LIBMVEC)
+    /* one sample: all sines and cosines as one short vector loop */
+    const size_t s = 1;
+    const double t0 = q[0*s] + q[1*s];
+    const double kg_arg[8] = {q[0*s], t0};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < 8; ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    const double s1 = kg_sin[0];
+    const double c1 = kg_cos[0];
+    const double s12 = kg_sin[1];
+    const double c12 = kg_cos[1];
+    const double t1 = c1*params[0];
+    const double t2 = params[0]*s1;
+    const double t3 = c12*params[1] + t1;
+    const double t4 = params[1]*s12 + t2;
+    const double t5 = qd[0*s] + qd[1*s];
+    const double t6 = qd[1*s]*t2;
+    const double t7 = -qd[1*s]*t1;
+    const double t8 = qd[0*s]*t1;
+    const double t9 = qd[0*s]*t2;
+    const double t10 = qdd[0*s] + qdd[1*s];
+    const double t11 = qd[1*s]*t8 + qdd[1*s]*t2;
+    const double t12 = qd[1*s]*t9 - qdd[1*s]*t1;
+    const double t13 = 0.5*params[0];
+    const double t14 = -c1*t13 + t1;
+    const double t15 = -s1*t13 + t2;
+    const double t16 = -qd[0*s]*t15;
+    const double t17 = qd[0*s]*t14;
+    const double t18 = -qd[0*s]*t17 - qdd[0*s]*t15;
+    const double t19 = qd[0*s]*t16 + qdd[0*s]*t14;
+    const double t20 = 0.5*params[1];
+    const double t21 = -c12*t20 + t3;
+    const double t22 = -s12*t20 + t4;
+    const double t23 = -t22*t5 + t6;
+    const double t24 = t21*t5 + t7;
+    const double t25 = -t10*t22 + t11 - t24*t5;
+    const double t26 = t10*t21 + t12 + t23*t5;
+    a[0*s] = t18;
+    a[1*s] = t19;
+    a[2*s] = 0.0;
+    a[3*s] = t25;
+    a[4*s] = t26;
+    a[5*s] = 0.0;
+#else
+    planar2r_point_accelerations_impl(q, qd, qdd, params, a, 1);
+#endif
+}
+
+/* n samples: transposed into blocks so that the loop over samples runs with unit stride. */
+void planar2r_point_accelerations_batch(size_t n, const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict a)
+{
+    double q_b[2 * KINEGEN_BLOCK];
+    double qd_b[2 * KINEGEN_BLOCK];
+    double qdd_b[2 * KINEGEN_BLOCK];
+    double a_b[6 * KINEGEN_BLOCK];
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i)
+            for (size_t j = 0; j < 2; ++j)
+                q_b[j * KINEGEN_BLOCK + i] = q[(i0 + i) * 2 + j];
+        for (size_t i = 0; i < m; ++i)
+            for (size_t j = 0; j < 2; ++j)
+                qd_b[j * KINEGEN_BLOCK + i] = qd[(i0 + i) * 2 + j];
+        for (size_t i = 0; i < m; ++i)
+            for (size_t j = 0; j < 2; ++j)
+                qdd_b[j * KINEGEN_BLOCK + i] = qdd[(i0 + i) * 2 + j];
+        for (size_t i = 0; i < m; ++i)
+            planar2r_point_accelerations_impl(q_b + i, qd_b + i, qdd_b + i, params, a_b + i, KINEGEN_BLOCK);
+        for (size_t i = 0; i < m; ++i)
+            for (size_t j = 0; j < 6; ++j)
+                a[(i0 + i) * 6 + j] = a_b[j * KINEGEN_BLOCK + i];
+    }
+}
+
+/* Static actuator torques for wrenches [F; M] at each link COM (eqs. 72-78).
+ * 16 Mu + 14 Ad, 0 Div, 0 sqrt, 4 calls
+ * Data inputs and outputs are read and written with stride s (1 for one sample).
+ */
+static inline void planar2r_statics_impl(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau, size_t s)
+{
+    const double c1 = cos(q[0*s]);
+    const double s1 = sin(q[0*s]);
+    const double t0 = q[0*s] + q[1*s];
+    const double c12 = cos(t0);
+    const double s12 = sin(t0);
+    const double t1 = c1*params[0];
+    const double t2 = params[0]*s1;
+    const double t3 = c12*params[1] + t1;
+    const double t4 = params[1]*s12 + t2;
+    const double t5 = 0.5*params[1];
+    const double t6 = -c12*t5 + t3;
+    const double t7 = -s12*t5 + t4;
+    const double t8 = t6*w[7*s] - t7*w[6*s] + w[11*s];
+    const double t9 = t1*w[7*s] - t2*w[6*s] - t8;
+    const double t10 = 0.5*params[0];
+    const double t11 = -c1*t10 + t1;
+    const double t12 = -s1*t10 + t2;
+    const double t13 = t11*w[1*s] - t12*w[0*s] + t8 + w[5*s];
+    tau[0*s] = -t13;
+    tau[1*s] = t9;
+}
+
+void planar2r_statics(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau)
+{
+#if defined(KINEGEN_LIBMVEC)
+    /* one sample: all sines and cosines as one short vector loop */
+    const size_t s = 1;
+    const double t0 = q[0*s] + q[1*s];
+    const double kg_arg[8] = {q[0*s], t0};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < 8; ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    const double s1 = kg_sin[0];
+    const double c1 = kg_cos[0];
+    const double s12 = kg_sin[1];
+    const double c12 = kg_cos[1];
+    const double t1 = c1*params[0];
+    const double t2 = params[0]*s1;
+    const double t3 = c12*params[1] + t1;
+    const double t4 = params[1]*s12 + t2;
+    const double t5 = 0.5*params[1];
+    const double t6 = -c12*t5 + t3;
+    const double t7 = -s12*t5 + t4;
+    const double t8 = t6*w[7*s] - t7*w[6*s] + w[11*s];
+    const double t9 = t1*w[7*s] - t2*w[6*s] - t8;
+    const double t10 = 0.5*params[0];
+    const double t11 = -c1*t10 + t1;
+    const double t12 = -s1*t10 + t2;
+    const double t13 = t11*w[1*s] - t12*w[0*s] + t8 + w[5*s];
+    tau[0*s] = -t13;
+    tau[1*s] = t9;
+#else
+    planar2r_statics_impl(q, w, params, tau, 1);
+#endif
+}
+
+/* n samples: transposed into blocks so that the loop over samples runs with unit stride. */
+void planar2r_statics_batch(size_t n, const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau)
+{
+    double q_b[2 * KINEGEN_BLOCK];
+    double w_b[12 * KINEGEN_BLOCK];
+    double tau_b[2 * KINEGEN_BLOCK];
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i)
+            for (size_t j = 0; j < 2; ++j)
+                q_b[j * KINEGEN_BLOCK + i] = q[(i0 + i) * 2 + j];
+        for (size_t i = 0; i < m; ++i)
+            for (size_t j = 0; j < 12; ++j)
+                w_b[j * KINEGEN_BLOCK + i] = w[(i0 + i) * 12 + j];
+        for (size_t i = 0; i < m; ++i)
+            planar2r_statics_impl(q_b + i, w_b + i, params, tau_b + i, KINEGEN_BLOCK);
+        for (size_t i = 0; i < m; ++i)
+            for (size_t j = 0; j < 2; ++j)
+                tau[(i0 + i) * 2 + j] = tau_b[j * KINEGEN_BLOCK + i];
+    }
+}
+
+/* Static actuator torques by virtual work, -sum J_n^T [F_n; M_n] (eq. 89).
+ * 16 Mu + 16 Ad, 0 Div, 0 sqrt, 4 calls
+ * Data inputs and outputs are read and written with stride s (1 for one sample).
+ */
+static inline void planar2r_statics_virtual_work_impl(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau, size_t s)
+{
+    const double c1 = cos(q[0*s]);
+    const double s1 = sin(q[0*s]);
+    const double t0 = q[0*s] + q[1*s];
+    const double c12 = cos(t0);
+    const double s12 = sin(t0);
+    const double t1 = c1*params[0];
+    const double t2 = params[0]*s1;
+    const double t3 = c12*params[1] + t1;
+    const double t4 = params[1]*s12 + t2;
+    const double t5 = 0.5*params[0];
+    const double t6 = -c1*t5 + t1;
+    const double t7 = -s1*t5 + t2;
+    const double t8 = 0.5*params[1];
+    const double t9 = -c12*t8 + t3;
+    const double t10 = -s12*t8 + t4;
+    const double t11 = -t10 + t2;
+    const double t12 = -t1 + t9;
+    const double t13 = t10*w[6*s] - t6*w[1*s] + t7*w[0*s] - t9*w[7*s] - w[11*s] - w[5*s];
+    const double t14 = -t11*w[6*s] - t12*w[7*s] - w[11*s];
+    tau[0*s] = t13;
+    tau[1*s] = t14;
+}
+
+void planar2r_statics_virtual_work(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau)
+{
+#if defined(KINEGEN_LIBMVEC)
+    /* one sample: all sines and cosines as one short vector loop */
+    const size_t s = 1;
+    const double t0 = q[0*s] + q[1*s];
+    const double kg_arg[8] = {q[0*s], t0};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < 8; ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    const double s1 = kg_sin[0];
+    const double c1 = kg_cos[0];
+    const double s12 = kg_sin[1];
+    const double c12 = kg_cos[1];
+    const double t1 = c1*params[0];
+    const double t2 = params[0]*s1;
+    const double t3 = c12*params[1] + t1;
+    const double t4 = params[1]*s12 + t2;
+    const double t5 = 0.5*params[0];
+    const double t6 = -c1*t5 + t1;
+    const double t7 = -s1*t5 + t2;
+    const double t8 = 0.5*params[1];
+    const double t9 = -c12*t8 + t3;
+    const double t10 = -s12*t8 + t4;
+    const double t11 = -t10 + t2;
+    const double t12 = -t1 + t9;
+    const double t13 = t10*w[6*s] - t6*w[1*s] + t7*w[0*s] - t9*w[7*s] - w[11*s] - w[5*s];
+    const double t14 = -t11*w[6*s] - t12*w[7*s] - w[11*s];
+    tau[0*s] = t13;
+    tau[1*s] = t14;
+#else
+    planar2r_statics_virtual_work_impl(q, w, params, tau, 1);
+#endif
+}
+
+/* n samples: transposed into blocks so that the loop over samples runs with unit stride. */
+void planar2r_statics_virtual_work_batch(size_t n, const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau)
+{
+    double q_b[2 * KINEGEN_BLOCK];
+    double w_b[12 * KINEGEN_BLOCK];
+    double tau_b[2 * KINEGEN_BLOCK];
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i)
+            for (size_t j = 0; j < 2; ++j)
+                q_b[j * KINEGEN_BLOCK + i] = q[(i0 + i) * 2 + j];
+        for (size_t i = 0; i < m; ++i)
+            for (size_t j = 0; j < 12; ++j)
+                w_b[j * KINEGEN_BLOCK + i] = w[(i0 + i) * 12 + j];
+        for (size_t i = 0; i < m; ++i)
+            planar2r_statics_virtual_work_impl(q_b + i, w_b + i, params, tau_b + i, KINEGEN_BLOCK);
+        for (size_t i = 0; i < m; ++i)
+            for (size_t j = 0; j < 2; ++j)
+                tau[(i0 + i) * 2 + j] = tau_b[j * KINEGEN_BLOCK + i];
     }
 }

@@ -4,9 +4,20 @@
  * Options: symbolic parameters, params[6] = l1, l2, m1, m2, I1, I2;
  *   defaults l1 = 1, l2 = 0.8, m1 = 2, m2 = 1.5, I1 = 0.1667, I2 = 0.08.
  * Operation counts (Mu, Ad, Div, sqrt, calls), as emitted:
- *   planar2r_fk               4 Mu + 3 Ad, 0 Div, 0 sqrt, 4 calls
- *   planar2r_link_transforms  4 Mu + 3 Ad, 0 Div, 0 sqrt, 4 calls
- *   planar2r_points           10 Mu + 7 Ad, 0 Div, 0 sqrt, 4 calls
+ *   planar2r_fk                    4 Mu + 3 Ad, 0 Div, 0 sqrt, 4 calls
+ *   planar2r_link_transforms       4 Mu + 3 Ad, 0 Div, 0 sqrt, 4 calls
+ *   planar2r_points                10 Mu + 7 Ad, 0 Div, 0 sqrt, 4 calls
+ *   planar2r_star_matrices         2 Mu + 0 Ad, 0 Div, 0 sqrt, 2 calls
+ *   planar2r_star_rates            4 Mu + 0 Ad, 0 Div, 0 sqrt, 2 calls
+ *   planar2r_jacobian              4 Mu + 5 Ad, 0 Div, 0 sqrt, 4 calls
+ *   planar2r_link_jacobians        4 Mu + 5 Ad, 0 Div, 0 sqrt, 4 calls
+ *   planar2r_point_jacobians       10 Mu + 9 Ad, 0 Div, 0 sqrt, 4 calls
+ *   planar2r_link_velocities       10 Mu + 6 Ad, 0 Div, 0 sqrt, 4 calls
+ *   planar2r_link_accelerations    22 Mu + 15 Ad, 0 Div, 0 sqrt, 4 calls
+ *   planar2r_point_velocities      16 Mu + 10 Ad, 0 Div, 0 sqrt, 4 calls
+ *   planar2r_point_accelerations   30 Mu + 19 Ad, 0 Div, 0 sqrt, 4 calls
+ *   planar2r_statics               16 Mu + 14 Ad, 0 Div, 0 sqrt, 4 calls
+ *   planar2r_statics_virtual_work  16 Mu + 16 Ad, 0 Div, 0 sqrt, 4 calls
  * Shapes: q (dof,); transforms (4, 4) row-major; batch forms take n samples contiguous.
  */
 #ifndef KINEGEN_PLANAR2R_H
@@ -27,6 +38,50 @@ void planar2r_link_transforms_batch(size_t n, const double *q, const double *par
 /* Points of interest X_m in the base frame: T_link X. q[2] params[6] -> p[2, 3]; batch: samples contiguous, params shared. */
 void planar2r_points(const double *q, const double *params, double *p);
 void planar2r_points_batch(size_t n, const double *q, const double *params, double *p);
+
+/* Star matrices Q*_k = T Q_k T^-1 through their dual vectors (Rosa & Paul eq. 36A, 98). q[2] params[6] -> Qs[2, 4, 4]; batch: samples contiguous, params shared. */
+void planar2r_star_matrices(const double *q, const double *params, double *Qs);
+void planar2r_star_matrices_batch(size_t n, const double *q, const double *params, double *Qs);
+
+/* Star-matrix rates Qdot*_k = D_{k-1} Q*_k - Q*_k D_{k-1} (Rosa & Paul eq. 63). q[2] qd[2] params[6] -> Qsd[2, 4, 4]; batch: samples contiguous, params shared. */
+void planar2r_star_rates(const double *q, const double *qd, const double *params, double *Qsd);
+void planar2r_star_rates_batch(size_t n, const double *q, const double *qd, const double *params, double *Qsd);
+
+/* Manipulator Jacobian at the tool point, rows [v; omega], base frame (eq. 53). q[2] params[6] -> J[6, 2]; batch: samples contiguous, params shared. */
+void planar2r_jacobian(const double *q, const double *params, double *J);
+void planar2r_jacobian_batch(size_t n, const double *q, const double *params, double *J);
+
+/* Member Jacobians [U_m; W_m] of each link frame origin (eqs. 40, 51, 53). q[2] params[6] -> J[2, 6, 2]; batch: samples contiguous, params shared. */
+void planar2r_link_jacobians(const double *q, const double *params, double *J);
+void planar2r_link_jacobians_batch(size_t n, const double *q, const double *params, double *J);
+
+/* Jacobians [U; W] of the points of interest (eqs. 40, 51). q[2] params[6] -> J[2, 6, 2]; batch: samples contiguous, params shared. */
+void planar2r_point_jacobians(const double *q, const double *params, double *J);
+void planar2r_point_jacobians_batch(size_t n, const double *q, const double *params, double *J);
+
+/* Link frame velocities [v of the origin; omega] in the base frame, (N, 6) (eq. 39). q[2] qd[2] params[6] -> v[2, 6]; batch: samples contiguous, params shared. */
+void planar2r_link_velocities(const double *q, const double *qd, const double *params, double *v);
+void planar2r_link_velocities_batch(size_t n, const double *q, const double *qd, const double *params, double *v);
+
+/* Link frame accelerations [a of the origin; alpha] in the base frame, (N, 6) (eq. 54). q[2] qd[2] qdd[2] params[6] -> va[2, 6]; batch: samples contiguous, params shared. */
+void planar2r_link_accelerations(const double *q, const double *qd, const double *qdd, const double *params, double *va);
+void planar2r_link_accelerations_batch(size_t n, const double *q, const double *qd, const double *qdd, const double *params, double *va);
+
+/* Velocities V = D_m X of the points of interest, (npoints, 3) (eq. 39). q[2] qd[2] params[6] -> v[2, 3]; batch: samples contiguous, params shared. */
+void planar2r_point_velocities(const double *q, const double *qd, const double *params, double *v);
+void planar2r_point_velocities_batch(size_t n, const double *q, const double *qd, const double *params, double *v);
+
+/* Accelerations A = Ddot_m X + D_m V of the points of interest (eq. 54). q[2] qd[2] qdd[2] params[6] -> a[2, 3]; batch: samples contiguous, params shared. */
+void planar2r_point_accelerations(const double *q, const double *qd, const double *qdd, const double *params, double *a);
+void planar2r_point_accelerations_batch(size_t n, const double *q, const double *qd, const double *qdd, const double *params, double *a);
+
+/* Static actuator torques for wrenches [F; M] at each link COM (eqs. 72-78). q[2] w[12] params[6] -> tau[2]; batch: samples contiguous, params shared. */
+void planar2r_statics(const double *q, const double *w, const double *params, double *tau);
+void planar2r_statics_batch(size_t n, const double *q, const double *w, const double *params, double *tau);
+
+/* Static actuator torques by virtual work, -sum J_n^T [F_n; M_n] (eq. 89). q[2] w[12] params[6] -> tau[2]; batch: samples contiguous, params shared. */
+void planar2r_statics_virtual_work(const double *q, const double *w, const double *params, double *tau);
+void planar2r_statics_virtual_work_batch(size_t n, const double *q, const double *w, const double *params, double *tau);
 
 #ifdef __cplusplus
 }

@@ -4,9 +4,20 @@
 # Options: symbolic parameters, params[6] = l1, l2, m1, m2, I1, I2;
 #   defaults l1 = 1, l2 = 0.8, m1 = 2, m2 = 1.5, I1 = 0.1667, I2 = 0.08.
 # Operation counts (Mu, Ad, Div, sqrt, calls), as emitted:
-#   planar2r_fk               4 Mu + 3 Ad, 0 Div, 0 sqrt, 4 calls
-#   planar2r_link_transforms  4 Mu + 3 Ad, 0 Div, 0 sqrt, 4 calls
-#   planar2r_points           10 Mu + 7 Ad, 0 Div, 0 sqrt, 4 calls
+#   planar2r_fk                    4 Mu + 3 Ad, 0 Div, 0 sqrt, 4 calls
+#   planar2r_link_transforms       4 Mu + 3 Ad, 0 Div, 0 sqrt, 4 calls
+#   planar2r_points                10 Mu + 7 Ad, 0 Div, 0 sqrt, 4 calls
+#   planar2r_star_matrices         2 Mu + 0 Ad, 0 Div, 0 sqrt, 2 calls
+#   planar2r_star_rates            4 Mu + 0 Ad, 0 Div, 0 sqrt, 2 calls
+#   planar2r_jacobian              4 Mu + 5 Ad, 0 Div, 0 sqrt, 4 calls
+#   planar2r_link_jacobians        4 Mu + 5 Ad, 0 Div, 0 sqrt, 4 calls
+#   planar2r_point_jacobians       10 Mu + 9 Ad, 0 Div, 0 sqrt, 4 calls
+#   planar2r_link_velocities       10 Mu + 6 Ad, 0 Div, 0 sqrt, 4 calls
+#   planar2r_link_accelerations    22 Mu + 15 Ad, 0 Div, 0 sqrt, 4 calls
+#   planar2r_point_velocities      16 Mu + 10 Ad, 0 Div, 0 sqrt, 4 calls
+#   planar2r_point_accelerations   30 Mu + 19 Ad, 0 Div, 0 sqrt, 4 calls
+#   planar2r_statics               16 Mu + 14 Ad, 0 Div, 0 sqrt, 4 calls
+#   planar2r_statics_virtual_work  16 Mu + 16 Ad, 0 Div, 0 sqrt, 4 calls
 # Shapes: q (dof,); transforms (4, 4) row-major; batch forms take n samples contiguous.
 """NumPy kernels of planar2r, vectorised over a leading batch axis: q has shape (..., 2)."""
 import numpy as np
@@ -114,3 +125,411 @@ def points(q, params):
     p[..., 1, 1] = t10
     p[..., 1, 2] = 0.0
     return p
+
+
+def star_matrices(q, params):
+    """Star matrices Q*_k = T Q_k T^-1 through their dual vectors (Rosa & Paul eq. 36A, 98). 2 Mu + 0 Ad, 0 Div, 0 sqrt, 2 calls."""
+    c1 = cos(q[..., 0])
+    s1 = sin(q[..., 0])
+    t0 = c1*params[0]
+    t1 = params[0]*s1
+    Qs = np.empty(q.shape[:-1] + (2, 4, 4))
+    Qs[..., 0, 0, 0] = 0.0
+    Qs[..., 0, 0, 1] = -1.0
+    Qs[..., 0, 0, 2] = 0.0
+    Qs[..., 0, 0, 3] = 0.0
+    Qs[..., 0, 1, 0] = 1.0
+    Qs[..., 0, 1, 1] = 0.0
+    Qs[..., 0, 1, 2] = 0.0
+    Qs[..., 0, 1, 3] = 0.0
+    Qs[..., 0, 2, 0] = 0.0
+    Qs[..., 0, 2, 1] = 0.0
+    Qs[..., 0, 2, 2] = 0.0
+    Qs[..., 0, 2, 3] = 0.0
+    Qs[..., 0, 3, 0] = 0.0
+    Qs[..., 0, 3, 1] = 0.0
+    Qs[..., 0, 3, 2] = 0.0
+    Qs[..., 0, 3, 3] = 0.0
+    Qs[..., 1, 0, 0] = 0.0
+    Qs[..., 1, 0, 1] = -1.0
+    Qs[..., 1, 0, 2] = 0.0
+    Qs[..., 1, 0, 3] = t1
+    Qs[..., 1, 1, 0] = 1.0
+    Qs[..., 1, 1, 1] = 0.0
+    Qs[..., 1, 1, 2] = 0.0
+    Qs[..., 1, 1, 3] = -t0
+    Qs[..., 1, 2, 0] = 0.0
+    Qs[..., 1, 2, 1] = 0.0
+    Qs[..., 1, 2, 2] = 0.0
+    Qs[..., 1, 2, 3] = 0.0
+    Qs[..., 1, 3, 0] = 0.0
+    Qs[..., 1, 3, 1] = 0.0
+    Qs[..., 1, 3, 2] = 0.0
+    Qs[..., 1, 3, 3] = 0.0
+    return Qs
+
+
+def star_rates(q, qd, params):
+    """Star-matrix rates Qdot*_k = D_{k-1} Q*_k - Q*_k D_{k-1} (Rosa & Paul eq. 63). 4 Mu + 0 Ad, 0 Div, 0 sqrt, 2 calls."""
+    c1 = cos(q[..., 0])
+    s1 = sin(q[..., 0])
+    t0 = c1*params[0]
+    t1 = params[0]*s1
+    t2 = qd[..., 0]*t0
+    t3 = qd[..., 0]*t1
+    Qsd = np.empty(q.shape[:-1] + (2, 4, 4))
+    Qsd[..., 0, 0, 0] = 0.0
+    Qsd[..., 0, 0, 1] = 0.0
+    Qsd[..., 0, 0, 2] = 0.0
+    Qsd[..., 0, 0, 3] = 0.0
+    Qsd[..., 0, 1, 0] = 0.0
+    Qsd[..., 0, 1, 1] = 0.0
+    Qsd[..., 0, 1, 2] = 0.0
+    Qsd[..., 0, 1, 3] = 0.0
+    Qsd[..., 0, 2, 0] = 0.0
+    Qsd[..., 0, 2, 1] = 0.0
+    Qsd[..., 0, 2, 2] = 0.0
+    Qsd[..., 0, 2, 3] = 0.0
+    Qsd[..., 0, 3, 0] = 0.0
+    Qsd[..., 0, 3, 1] = 0.0
+    Qsd[..., 0, 3, 2] = 0.0
+    Qsd[..., 0, 3, 3] = 0.0
+    Qsd[..., 1, 0, 0] = 0.0
+    Qsd[..., 1, 0, 1] = 0.0
+    Qsd[..., 1, 0, 2] = 0.0
+    Qsd[..., 1, 0, 3] = t2
+    Qsd[..., 1, 1, 0] = 0.0
+    Qsd[..., 1, 1, 1] = 0.0
+    Qsd[..., 1, 1, 2] = 0.0
+    Qsd[..., 1, 1, 3] = t3
+    Qsd[..., 1, 2, 0] = 0.0
+    Qsd[..., 1, 2, 1] = 0.0
+    Qsd[..., 1, 2, 2] = 0.0
+    Qsd[..., 1, 2, 3] = 0.0
+    Qsd[..., 1, 3, 0] = 0.0
+    Qsd[..., 1, 3, 1] = 0.0
+    Qsd[..., 1, 3, 2] = 0.0
+    Qsd[..., 1, 3, 3] = 0.0
+    return Qsd
+
+
+def jacobian(q, params):
+    """Manipulator Jacobian at the tool point, rows [v; omega], base frame (eq. 53). 4 Mu + 5 Ad, 0 Div, 0 sqrt, 4 calls."""
+    c1 = cos(q[..., 0])
+    s1 = sin(q[..., 0])
+    t0 = q[..., 0] + q[..., 1]
+    c12 = cos(t0)
+    s12 = sin(t0)
+    t1 = c1*params[0]
+    t2 = params[0]*s1
+    t3 = c12*params[1] + t1
+    t4 = params[1]*s12 + t2
+    t5 = t2 - t4
+    t6 = -t1 + t3
+    J = np.empty(q.shape[:-1] + (6, 2))
+    J[..., 0, 0] = -t4
+    J[..., 0, 1] = t5
+    J[..., 1, 0] = t3
+    J[..., 1, 1] = t6
+    J[..., 2, 0] = 0.0
+    J[..., 2, 1] = 0.0
+    J[..., 3, 0] = 0.0
+    J[..., 3, 1] = 0.0
+    J[..., 4, 0] = 0.0
+    J[..., 4, 1] = 0.0
+    J[..., 5, 0] = 1.0
+    J[..., 5, 1] = 1.0
+    return J
+
+
+def link_jacobians(q, params):
+    """Member Jacobians [U_m; W_m] of each link frame origin (eqs. 40, 51, 53). 4 Mu + 5 Ad, 0 Div, 0 sqrt, 4 calls."""
+    c1 = cos(q[..., 0])
+    s1 = sin(q[..., 0])
+    t0 = q[..., 0] + q[..., 1]
+    c12 = cos(t0)
+    s12 = sin(t0)
+    t1 = c1*params[0]
+    t2 = params[0]*s1
+    t3 = c12*params[1] + t1
+    t4 = params[1]*s12 + t2
+    t5 = t2 - t4
+    t6 = -t1 + t3
+    J = np.empty(q.shape[:-1] + (2, 6, 2))
+    J[..., 0, 0, 0] = -t2
+    J[..., 0, 0, 1] = 0.0
+    J[..., 0, 1, 0] = t1
+    J[..., 0, 1, 1] = 0.0
+    J[..., 0, 2, 0] = 0.0
+    J[..., 0, 2, 1] = 0.0
+    J[..., 0, 3, 0] = 0.0
+    J[..., 0, 3, 1] = 0.0
+    J[..., 0, 4, 0] = 0.0
+    J[..., 0, 4, 1] = 0.0
+    J[..., 0, 5, 0] = 1.0
+    J[..., 0, 5, 1] = 0.0
+    J[..., 1, 0, 0] = -t4
+    J[..., 1, 0, 1] = t5
+    J[..., 1, 1, 0] = t3
+    J[..., 1, 1, 1] = t6
+    J[..., 1, 2, 0] = 0.0
+    J[..., 1, 2, 1] = 0.0
+    J[..., 1, 3, 0] = 0.0
+    J[..., 1, 3, 1] = 0.0
+    J[..., 1, 4, 0] = 0.0
+    J[..., 1, 4, 1] = 0.0
+    J[..., 1, 5, 0] = 1.0
+    J[..., 1, 5, 1] = 1.0
+    return J
+
+
+def point_jacobians(q, params):
+    """Jacobians [U; W] of the points of interest (eqs. 40, 51). 10 Mu + 9 Ad, 0 Div, 0 sqrt, 4 calls."""
+    c1 = cos(q[..., 0])
+    s1 = sin(q[..., 0])
+    t0 = q[..., 0] + q[..., 1]
+    c12 = cos(t0)
+    s12 = sin(t0)
+    t1 = c1*params[0]
+    t2 = params[0]*s1
+    t3 = c12*params[1] + t1
+    t4 = params[1]*s12 + t2
+    t5 = 0.5*params[0]
+    t6 = -c1*t5 + t1
+    t7 = -s1*t5 + t2
+    t8 = 0.5*params[1]
+    t9 = -c12*t8 + t3
+    t10 = -s12*t8 + t4
+    t11 = -t10 + t2
+    t12 = -t1 + t9
+    J = np.empty(q.shape[:-1] + (2, 6, 2))
+    J[..., 0, 0, 0] = -t7
+    J[..., 0, 0, 1] = 0.0
+    J[..., 0, 1, 0] = t6
+    J[..., 0, 1, 1] = 0.0
+    J[..., 0, 2, 0] = 0.0
+    J[..., 0, 2, 1] = 0.0
+    J[..., 0, 3, 0] = 0.0
+    J[..., 0, 3, 1] = 0.0
+    J[..., 0, 4, 0] = 0.0
+    J[..., 0, 4, 1] = 0.0
+    J[..., 0, 5, 0] = 1.0
+    J[..., 0, 5, 1] = 0.0
+    J[..., 1, 0, 0] = -t10
+    J[..., 1, 0, 1] = t11
+    J[..., 1, 1, 0] = t9
+    J[..., 1, 1, 1] = t12
+    J[..., 1, 2, 0] = 0.0
+    J[..., 1, 2, 1] = 0.0
+    J[..., 1, 3, 0] = 0.0
+    J[..., 1, 3, 1] = 0.0
+    J[..., 1, 4, 0] = 0.0
+    J[..., 1, 4, 1] = 0.0
+    J[..., 1, 5, 0] = 1.0
+    J[..., 1, 5, 1] = 1.0
+    return J
+
+
+def link_velocities(q, qd, params):
+    """Link frame velocities [v of the origin; omega] in the base frame, (N, 6) (eq. 39). 10 Mu + 6 Ad, 0 Div, 0 sqrt, 4 calls."""
+    c1 = cos(q[..., 0])
+    s1 = sin(q[..., 0])
+    t0 = q[..., 0] + q[..., 1]
+    c12 = cos(t0)
+    s12 = sin(t0)
+    t1 = c1*params[0]
+    t2 = params[0]*s1
+    t3 = c12*params[1] + t1
+    t4 = params[1]*s12 + t2
+    t5 = qd[..., 0] + qd[..., 1]
+    t6 = qd[..., 1]*t2
+    t7 = -qd[..., 1]*t1
+    t8 = -qd[..., 0]*t2
+    t9 = qd[..., 0]*t1
+    t10 = -t4*t5 + t6
+    t11 = t3*t5 + t7
+    v = np.empty(q.shape[:-1] + (2, 6))
+    v[..., 0, 0] = t8
+    v[..., 0, 1] = t9
+    v[..., 0, 2] = 0.0
+    v[..., 0, 3] = 0.0
+    v[..., 0, 4] = 0.0
+    v[..., 0, 5] = qd[..., 0]
+    v[..., 1, 0] = t10
+    v[..., 1, 1] = t11
+    v[..., 1, 2] = 0.0
+    v[..., 1, 3] = 0.0
+    v[..., 1, 4] = 0.0
+    v[..., 1, 5] = t5
+    return v
+
+
+def link_accelerations(q, qd, qdd, params):
+    """Link frame accelerations [a of the origin; alpha] in the base frame, (N, 6) (eq. 54). 22 Mu + 15 Ad, 0 Div, 0 sqrt, 4 calls."""
+    c1 = cos(q[..., 0])
+    s1 = sin(q[..., 0])
+    t0 = q[..., 0] + q[..., 1]
+    c12 = cos(t0)
+    s12 = sin(t0)
+    t1 = c1*params[0]
+    t2 = params[0]*s1
+    t3 = c12*params[1] + t1
+    t4 = params[1]*s12 + t2
+    t5 = qd[..., 0] + qd[..., 1]
+    t6 = qd[..., 1]*t2
+    t7 = -qd[..., 1]*t1
+    t8 = qd[..., 0]*t1
+    t9 = qd[..., 0]*t2
+    t10 = qdd[..., 0] + qdd[..., 1]
+    t11 = qd[..., 1]*t8 + qdd[..., 1]*t2
+    t12 = qd[..., 1]*t9 - qdd[..., 1]*t1
+    t13 = -qd[..., 0]*t8 - qdd[..., 0]*t2
+    t14 = -qd[..., 0]*t9 + qdd[..., 0]*t1
+    t15 = -t4*t5 + t6
+    t16 = t3*t5 + t7
+    t17 = -t10*t4 + t11 - t16*t5
+    t18 = t10*t3 + t12 + t15*t5
+    va = np.empty(q.shape[:-1] + (2, 6))
+    va[..., 0, 0] = t13
+    va[..., 0, 1] = t14
+    va[..., 0, 2] = 0.0
+    va[..., 0, 3] = 0.0
+    va[..., 0, 4] = 0.0
+    va[..., 0, 5] = qdd[..., 0]
+    va[..., 1, 0] = t17
+    va[..., 1, 1] = t18
+    va[..., 1, 2] = 0.0
+    va[..., 1, 3] = 0.0
+    va[..., 1, 4] = 0.0
+    va[..., 1, 5] = t10
+    return va
+
+
+def point_velocities(q, qd, params):
+    """Velocities V = D_m X of the points of interest, (npoints, 3) (eq. 39). 16 Mu + 10 Ad, 0 Div, 0 sqrt, 4 calls."""
+    c1 = cos(q[..., 0])
+    s1 = sin(q[..., 0])
+    t0 = q[..., 0] + q[..., 1]
+    c12 = cos(t0)
+    s12 = sin(t0)
+    t1 = c1*params[0]
+    t2 = params[0]*s1
+    t3 = c12*params[1] + t1
+    t4 = params[1]*s12 + t2
+    t5 = qd[..., 0] + qd[..., 1]
+    t6 = qd[..., 1]*t2
+    t7 = -qd[..., 1]*t1
+    t8 = 0.5*params[0]
+    t9 = -c1*t8 + t1
+    t10 = -s1*t8 + t2
+    t11 = -qd[..., 0]*t10
+    t12 = qd[..., 0]*t9
+    t13 = 0.5*params[1]
+    t14 = -c12*t13 + t3
+    t15 = -s12*t13 + t4
+    t16 = -t15*t5 + t6
+    t17 = t14*t5 + t7
+    v = np.empty(q.shape[:-1] + (2, 3))
+    v[..., 0, 0] = t11
+    v[..., 0, 1] = t12
+    v[..., 0, 2] = 0.0
+    v[..., 1, 0] = t16
+    v[..., 1, 1] = t17
+    v[..., 1, 2] = 0.0
+    return v
+
+
+def point_accelerations(q, qd, qdd, params):
+    """Accelerations A = Ddot_m X + D_m V of the points of interest (eq. 54). 30 Mu + 19 Ad, 0 Div, 0 sqrt, 4 calls."""
+    c1 = cos(q[..., 0])
+    s1 = sin(q[..., 0])
+    t0 = q[..., 0] + q[..., 1]
+    c12 = cos(t0)
+    s12 = sin(t0)
+    t1 = c1*params[0]
+    t2 = params[0]*s1
+    t3 = c12*params[1] + t1
+    t4 = params[1]*s12 + t2
+    t5 = qd[..., 0] + qd[..., 1]
+    t6 = qd[..., 1]*t2
+    t7 = -qd[..., 1]*t1
+    t8 = qd[..., 0]*t1
+    t9 = qd[..., 0]*t2
+    t10 = qdd[..., 0] + qdd[..., 1]
+    t11 = qd[..., 1]*t8 + qdd[..., 1]*t2
+    t12 = qd[..., 1]*t9 - qdd[..., 1]*t1
+    t13 = 0.5*params[0]
+    t14 = -c1*t13 + t1
+    t15 = -s1*t13 + t2
+    t16 = -qd[..., 0]*t15
+    t17 = qd[..., 0]*t14
+    t18 = -qd[..., 0]*t17 - qdd[..., 0]*t15
+    t19 = qd[..., 0]*t16 + qdd[..., 0]*t14
+    t20 = 0.5*params[1]
+    t21 = -c12*t20 + t3
+    t22 = -s12*t20 + t4
+    t23 = -t22*t5 + t6
+    t24 = t21*t5 + t7
+    t25 = -t10*t22 + t11 - t24*t5
+    t26 = t10*t21 + t12 + t23*t5
+    a = np.empty(q.shape[:-1] + (2, 3))
+    a[..., 0, 0] = t18
+    a[..., 0, 1] = t19
+    a[..., 0, 2] = 0.0
+    a[..., 1, 0] = t25
+    a[..., 1, 1] = t26
+    a[..., 1, 2] = 0.0
+    return a
+
+
+def statics(q, w, params):
+    """Static actuator torques for wrenches [F; M] at each link COM (eqs. 72-78). 16 Mu + 14 Ad, 0 Div, 0 sqrt, 4 calls."""
+    c1 = cos(q[..., 0])
+    s1 = sin(q[..., 0])
+    t0 = q[..., 0] + q[..., 1]
+    c12 = cos(t0)
+    s12 = sin(t0)
+    t1 = c1*params[0]
+    t2 = params[0]*s1
+    t3 = c12*params[1] + t1
+    t4 = params[1]*s12 + t2
+    t5 = 0.5*params[1]
+    t6 = -c12*t5 + t3
+    t7 = -s12*t5 + t4
+    t8 = t6*w[..., 7] - t7*w[..., 6] + w[..., 11]
+    t9 = t1*w[..., 7] - t2*w[..., 6] - t8
+    t10 = 0.5*params[0]
+    t11 = -c1*t10 + t1
+    t12 = -s1*t10 + t2
+    t13 = t11*w[..., 1] - t12*w[..., 0] + t8 + w[..., 5]
+    tau = np.empty(q.shape[:-1] + (2,))
+    tau[..., 0] = -t13
+    tau[..., 1] = t9
+    return tau
+
+
+def statics_virtual_work(q, w, params):
+    """Static actuator torques by virtual work, -sum J_n^T [F_n; M_n] (eq. 89). 16 Mu + 16 Ad, 0 Div, 0 sqrt, 4 calls."""
+    c1 = cos(q[..., 0])
+    s1 = sin(q[..., 0])
+    t0 = q[..., 0] + q[..., 1]
+    c12 = cos(t0)
+    s12 = sin(t0)
+    t1 = c1*params[0]
+    t2 = params[0]*s1
+    t3 = c12*params[1] + t1
+    t4 = params[1]*s12 + t2
+    t5 = 0.5*params[0]
+    t6 = -c1*t5 + t1
+    t7 = -s1*t5 + t2
+    t8 = 0.5*params[1]
+    t9 = -c12*t8 + t3
+    t10 = -s12*t8 + t4
+    t11 = -t10 + t2
+    t12 = -t1 + t9
+    t13 = t10*w[..., 6] - t6*w[..., 1] + t7*w[..., 0] - t9*w[..., 7] - w[..., 11] - w[..., 5]
+    t14 = -t11*w[..., 6] - t12*w[..., 7] - w[..., 11]
+    tau = np.empty(q.shape[:-1] + (2,))
+    tau[..., 0] = t13
+    tau[..., 1] = t14
+    return tau

@@ -4,9 +4,20 @@
  * Options: symbolic parameters, params[5] = d1, a2, a3, d3, d4;
  *   defaults d1 = 0.67183, a2 = 0.4318, a3 = 0.0203, d3 = 0.15005, d4 = 0.4318.
  * Operation counts (Mu, Ad, Div, sqrt, calls), as emitted:
- *   puma560_fk               40 Mu + 21 Ad, 0 Div, 0 sqrt, 12 calls
- *   puma560_link_transforms  55 Mu + 26 Ad, 0 Div, 0 sqrt, 12 calls
- *   puma560_points           29 Mu + 17 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_fk                    40 Mu + 21 Ad, 0 Div, 0 sqrt, 12 calls
+ *   puma560_link_transforms       55 Mu + 26 Ad, 0 Div, 0 sqrt, 12 calls
+ *   puma560_points                29 Mu + 17 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_star_matrices         57 Mu + 27 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_star_rates            146 Mu + 85 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_jacobian              46 Mu + 19 Ad, 0 Div, 0 sqrt, 12 calls
+ *   puma560_link_jacobians        65 Mu + 50 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_point_jacobians       81 Mu + 39 Ad, 0 Div, 0 sqrt, 12 calls
+ *   puma560_link_velocities       114 Mu + 78 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_link_accelerations    297 Mu + 229 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_point_velocities      99 Mu + 64 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_point_accelerations   246 Mu + 180 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_statics               140 Mu + 125 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_statics_virtual_work  198 Mu + 143 Ad, 0 Div, 0 sqrt, 12 calls
  * Shapes: q (dof,); transforms (4, 4) row-major; batch forms take n samples contiguous.
  */
 #ifndef KINEGEN_PUMA560_H
@@ -27,6 +38,50 @@ void puma560_link_transforms_batch(size_t n, const double *q, const double *para
 /* Points of interest X_m in the base frame: T_link X. q[6] params[5] -> p[2, 3]; batch: samples contiguous, params shared. */
 void puma560_points(const double *q, const double *params, double *p);
 void puma560_points_batch(size_t n, const double *q, const double *params, double *p);
+
+/* Star matrices Q*_k = T Q_k T^-1 through their dual vectors (Rosa & Paul eq. 36A, 98). q[6] params[5] -> Qs[6, 4, 4]; batch: samples contiguous, params shared. */
+void puma560_star_matrices(const double *q, const double *params, double *Qs);
+void puma560_star_matrices_batch(size_t n, const double *q, const double *params, double *Qs);
+
+/* Star-matrix rates Qdot*_k = D_{k-1} Q*_k - Q*_k D_{k-1} (Rosa & Paul eq. 63). q[6] qd[6] params[5] -> Qsd[6, 4, 4]; batch: samples contiguous, params shared. */
+void puma560_star_rates(const double *q, const double *qd, const double *params, double *Qsd);
+void puma560_star_rates_batch(size_t n, const double *q, const double *qd, const double *params, double *Qsd);
+
+/* Manipulator Jacobian at the tool point, rows [v; omega], base frame (eq. 53). q[6] params[5] -> J[6, 6]; batch: samples contiguous, params shared. */
+void puma560_jacobian(const double *q, const double *params, double *J);
+void puma560_jacobian_batch(size_t n, const double *q, const double *params, double *J);
+
+/* Member Jacobians [U_m; W_m] of each link frame origin (eqs. 40, 51, 53). q[6] params[5] -> J[6, 6, 6]; batch: samples contiguous, params shared. */
+void puma560_link_jacobians(const double *q, const double *params, double *J);
+void puma560_link_jacobians_batch(size_t n, const double *q, const double *params, double *J);
+
+/* Jacobians [U; W] of the points of interest (eqs. 40, 51). q[6] params[5] -> J[2, 6, 6]; batch: samples contiguous, params shared. */
+void puma560_point_jacobians(const double *q, const double *params, double *J);
+void puma560_point_jacobians_batch(size_t n, const double *q, const double *params, double *J);
+
+/* Link frame velocities [v of the origin; omega] in the base frame, (N, 6) (eq. 39). q[6] qd[6] params[5] -> v[6, 6]; batch: samples contiguous, params shared. */
+void puma560_link_velocities(const double *q, const double *qd, const double *params, double *v);
+void puma560_link_velocities_batch(size_t n, const double *q, const double *qd, const double *params, double *v);
+
+/* Link frame accelerations [a of the origin; alpha] in the base frame, (N, 6) (eq. 54). q[6] qd[6] qdd[6] params[5] -> va[6, 6]; batch: samples contiguous, params shared. */
+void puma560_link_accelerations(const double *q, const double *qd, const double *qdd, const double *params, double *va);
+void puma560_link_accelerations_batch(size_t n, const double *q, const double *qd, const double *qdd, const double *params, double *va);
+
+/* Velocities V = D_m X of the points of interest, (npoints, 3) (eq. 39). q[6] qd[6] params[5] -> v[2, 3]; batch: samples contiguous, params shared. */
+void puma560_point_velocities(const double *q, const double *qd, const double *params, double *v);
+void puma560_point_velocities_batch(size_t n, const double *q, const double *qd, const double *params, double *v);
+
+/* Accelerations A = Ddot_m X + D_m V of the points of interest (eq. 54). q[6] qd[6] qdd[6] params[5] -> a[2, 3]; batch: samples contiguous, params shared. */
+void puma560_point_accelerations(const double *q, const double *qd, const double *qdd, const double *params, double *a);
+void puma560_point_accelerations_batch(size_t n, const double *q, const double *qd, const double *qdd, const double *params, double *a);
+
+/* Static actuator torques for wrenches [F; M] at each link COM (eqs. 72-78). q[6] w[36] params[5] -> tau[6]; batch: samples contiguous, params shared. */
+void puma560_statics(const double *q, const double *w, const double *params, double *tau);
+void puma560_statics_batch(size_t n, const double *q, const double *w, const double *params, double *tau);
+
+/* Static actuator torques by virtual work, -sum J_n^T [F_n; M_n] (eq. 89). q[6] w[36] params[5] -> tau[6]; batch: samples contiguous, params shared. */
+void puma560_statics_virtual_work(const double *q, const double *w, const double *params, double *tau);
+void puma560_statics_virtual_work_batch(size_t n, const double *q, const double *w, const double *params, double *tau);
 
 #ifdef __cplusplus
 }

@@ -4,8 +4,16 @@
  * Options: symbolic parameters, params[6] = h, l2, b3, l3, l4, dwt;
  *   defaults h = 0.6604, l2 = 0.4318, b3 = 0.0203, l3 = 0.15005, l4 = 0.4318, dwt = 0.05625.
  * Operation counts (Mu, Ad, Div, sqrt, calls), as emitted:
- *   puma560_report_fk               46 Mu + 25 Ad, 0 Div, 0 sqrt, 12 calls
- *   puma560_report_link_transforms  55 Mu + 26 Ad, 0 Div, 0 sqrt, 12 calls
+ *   puma560_report_fk                    46 Mu + 25 Ad, 0 Div, 0 sqrt, 12 calls
+ *   puma560_report_link_transforms       55 Mu + 26 Ad, 0 Div, 0 sqrt, 12 calls
+ *   puma560_report_star_matrices         57 Mu + 27 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_report_star_rates            146 Mu + 85 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_report_jacobian              63 Mu + 28 Ad, 0 Div, 0 sqrt, 12 calls
+ *   puma560_report_link_jacobians        65 Mu + 50 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_report_link_velocities       114 Mu + 78 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_report_link_accelerations    297 Mu + 229 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_report_statics               114 Mu + 103 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_report_statics_virtual_work  157 Mu + 112 Ad, 0 Div, 0 sqrt, 12 calls
  * Shapes: q (dof,); transforms (4, 4) row-major; batch forms take n samples contiguous.
  */
 #ifndef KINEGEN_PUMA560_REPORT_H
@@ -22,6 +30,38 @@ void puma560_report_fk_batch(size_t n, const double *q, const double *params, do
 /* All link transforms T_k = T_{k-1} A_k, k = 1..N, in the base frame. q[6] params[6] -> T[6, 4, 4]; batch: samples contiguous, params shared. */
 void puma560_report_link_transforms(const double *q, const double *params, double *T);
 void puma560_report_link_transforms_batch(size_t n, const double *q, const double *params, double *T);
+
+/* Star matrices Q*_k = T Q_k T^-1 through their dual vectors (Rosa & Paul eq. 36A, 98). q[6] params[6] -> Qs[6, 4, 4]; batch: samples contiguous, params shared. */
+void puma560_report_star_matrices(const double *q, const double *params, double *Qs);
+void puma560_report_star_matrices_batch(size_t n, const double *q, const double *params, double *Qs);
+
+/* Star-matrix rates Qdot*_k = D_{k-1} Q*_k - Q*_k D_{k-1} (Rosa & Paul eq. 63). q[6] qd[6] params[6] -> Qsd[6, 4, 4]; batch: samples contiguous, params shared. */
+void puma560_report_star_rates(const double *q, const double *qd, const double *params, double *Qsd);
+void puma560_report_star_rates_batch(size_t n, const double *q, const double *qd, const double *params, double *Qsd);
+
+/* Manipulator Jacobian at the tool point, rows [v; omega], base frame (eq. 53). q[6] params[6] -> J[6, 6]; batch: samples contiguous, params shared. */
+void puma560_report_jacobian(const double *q, const double *params, double *J);
+void puma560_report_jacobian_batch(size_t n, const double *q, const double *params, double *J);
+
+/* Member Jacobians [U_m; W_m] of each link frame origin (eqs. 40, 51, 53). q[6] params[6] -> J[6, 6, 6]; batch: samples contiguous, params shared. */
+void puma560_report_link_jacobians(const double *q, const double *params, double *J);
+void puma560_report_link_jacobians_batch(size_t n, const double *q, const double *params, double *J);
+
+/* Link frame velocities [v of the origin; omega] in the base frame, (N, 6) (eq. 39). q[6] qd[6] params[6] -> v[6, 6]; batch: samples contiguous, params shared. */
+void puma560_report_link_velocities(const double *q, const double *qd, const double *params, double *v);
+void puma560_report_link_velocities_batch(size_t n, const double *q, const double *qd, const double *params, double *v);
+
+/* Link frame accelerations [a of the origin; alpha] in the base frame, (N, 6) (eq. 54). q[6] qd[6] qdd[6] params[6] -> va[6, 6]; batch: samples contiguous, params shared. */
+void puma560_report_link_accelerations(const double *q, const double *qd, const double *qdd, const double *params, double *va);
+void puma560_report_link_accelerations_batch(size_t n, const double *q, const double *qd, const double *qdd, const double *params, double *va);
+
+/* Static actuator torques for wrenches [F; M] at each link COM (eqs. 72-78). q[6] w[36] params[6] -> tau[6]; batch: samples contiguous, params shared. */
+void puma560_report_statics(const double *q, const double *w, const double *params, double *tau);
+void puma560_report_statics_batch(size_t n, const double *q, const double *w, const double *params, double *tau);
+
+/* Static actuator torques by virtual work, -sum J_n^T [F_n; M_n] (eq. 89). q[6] w[36] params[6] -> tau[6]; batch: samples contiguous, params shared. */
+void puma560_report_statics_virtual_work(const double *q, const double *w, const double *params, double *tau);
+void puma560_report_statics_virtual_work_batch(size_t n, const double *q, const double *w, const double *params, double *tau);
 
 #ifdef __cplusplus
 }

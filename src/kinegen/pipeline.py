@@ -9,7 +9,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from . import __version__
-from .derive import transforms
+from .derive import star, transforms
 from .emit import render, view
 from .emit.render import template_dir
 from .errors import UnknownQuantityError
@@ -23,12 +23,24 @@ DERIVATIONS = {
     "fk": transforms.fk,
     "link_transforms": transforms.link_transforms,
     "points": transforms.points,
+    "star_matrices": star.star_matrices,
+    "star_rates": star.star_rates,
+    "jacobian": star.jacobian,
+    "link_jacobians": star.link_jacobians,
+    "point_jacobians": star.point_jacobians,
+    "link_velocities": star.link_velocities,
+    "link_accelerations": star.link_accelerations,
+    "point_velocities": star.point_velocities,
+    "point_accelerations": star.point_accelerations,
+    "statics": star.statics,
+    "statics_virtual_work": star.statics_virtual_work,
 }
+NEEDS_POINTS = {"points", "point_jacobians", "point_velocities", "point_accelerations"}
 
 
 def quantities(robot: Robot) -> list[str]:
     """The quantities kinegen derives for this robot, in a fixed order."""
-    return [q for q in DERIVATIONS if q != "points" or robot.points]
+    return [q for q in DERIVATIONS if q not in NEEDS_POINTS or robot.points]
 
 
 _KERNELS: dict[tuple, Kernel] = {}

@@ -21,7 +21,7 @@ def test_symbolic_kernels_match_dense_reference(robot, rng):
     chain = numeric_chain(robot)
     params = robot.default_params()
     cases = {"fk": reference.fk, "link_transforms": reference.link_transforms, "points": reference.points}
-    for quantity in quantities(robot):
+    for quantity in [q for q in quantities(robot) if q in cases]:
         f = lambdified(robot, quantity)
         for q in rng.uniform(-np.pi, np.pi, (5, robot.dof)):
             want = cases[quantity](chain, q)

@@ -46,19 +46,37 @@ def joint_matrix(robot: Robot, k: int, subs: dict | None = None) -> sp.Matrix:
     """A_k for joint k (1-based) with q_k free; ``subs`` bakes parameter values in."""
     j = robot.joints[k - 1]
     q = robot.q[k - 1]
+    if robot.convention == "paul-schaffa":
+        motion = sp.eye(4)
+        if j.type == "R":
+            c, s = sp.cos(q + j.offset), sp.sin(q + j.offset)
+            motion[:2, :2] = sp.Matrix([[c, -s], [s, c]])
+        else:
+            motion[2, 3] = q + j.offset
+        m = j.placement.matrix() * motion
+        return m.xreplace(subs) if subs else m
     theta = q + j.offset if j.type == "R" else j.theta
     d = j.d if j.type == "R" else q + j.offset
     m = dh_matrix(robot.convention, theta, d, j.a, j.alpha)
     return m.xreplace(subs) if subs else m
 
 
+def axis_rotation(robot: Robot, k: int, subs: dict | None = None) -> sp.Matrix:
+    """The constant rotation from the axis frame of joint k to that of joint k+1."""
+    if robot.convention == "paul-schaffa":
+        m = robot.joints[k].placement.matrix()[:3, :3]
+    else:
+        twist = robot.joints[k - 1].alpha if robot.convention == "standard" else robot.joints[k].alpha
+        c, s = sp.cos(twist), sp.sin(twist)
+        m = sp.Matrix([[1, 0, 0], [0, c, -s], [0, s, c]])
+    return m.xreplace(subs) if subs else m
+
+
 def parallel_to_next(robot: Robot, k: int, subs: dict | None = None) -> bool:
-    """Whether revolute joints k and k+1 have parallel axes (twist between them 0 or π)."""
+    """Whether revolute joints k and k+1 have parallel (or antiparallel) axes, exactly."""
     if k >= robot.dof or robot.joints[k - 1].type != "R" or robot.joints[k].type != "R":
         return False
-    twist = robot.joints[k - 1].alpha if robot.convention == "standard" else robot.joints[k].alpha
-    twist = twist.xreplace(subs) if subs else twist
-    return sp.sin(twist) == 0
+    return abs(axis_rotation(robot, k, subs)[2, 2]) == 1
 
 
 def runs(robot: Robot, subs: dict | None = None) -> list[list[int]]:

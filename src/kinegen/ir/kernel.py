@@ -15,6 +15,7 @@ class Tensor:
     entries: tuple[sp.Expr, ...]
 
     def __post_init__(self):
+        object.__setattr__(self, "entries", tuple(sp.sympify(e) for e in self.entries))
         if len(self.entries) != prod(self.shape):
             raise ValueError(f"tensor {self.name}: {len(self.entries)} entries for shape {self.shape}")
 

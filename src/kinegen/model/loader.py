@@ -18,6 +18,7 @@ TOP_KEYS = {"name", "description", "convention", "gravity", "parameters", "joint
             "points", "length_unit"}
 JOINT_KEYS = {"type", "name", "alpha", "a", "d", "theta", "offset", "mass", "com", "inertia",
               "motor_inertia", "gear_ratio", "viscous", "coulomb", "limits"}
+PS_KEYS = (JOINT_KEYS - {"alpha", "a", "d", "theta"}) | {"xyz", "rpy"}
 LENGTH_UNITS = ("m", "cm", "mm", "in", "ft")
 MAX_FILE = 1 << 20
 
@@ -118,6 +119,7 @@ class _Reader:
         if not isinstance(joints_raw, list) or not joints_raw:
             raise self.fail("missing or empty", field="joints", value=joints_raw,
                             expected="one [[joints]] table per joint, base to tip")
+        self.convention = convention
         joints = tuple(self.joint(i + 1, raw) for i, raw in enumerate(joints_raw))
         base = self.frame(data["base"], "base") if "base" in data else None
         tool = self.frame(data["tool"], "tool") if "tool" in data else None
@@ -150,13 +152,18 @@ class _Reader:
     def joint(self, index: int, raw: Any) -> Joint:
         if not isinstance(raw, dict):
             raise self.fail("not a table", joint=index, value=raw, expected="a [[joints]] table")
-        self.unknown_keys(raw, JOINT_KEYS, joint=index)
+        paul_schaffa = self.convention == "paul-schaffa"
+        self.unknown_keys(raw, PS_KEYS if paul_schaffa else JOINT_KEYS, joint=index)
         jtype = raw.get("type")
         if jtype is None:
             raise self.fail("missing field", joint=index, field="type", expected="'R' or 'P'")
         if jtype not in JOINT_TYPES:
             raise self.fail("unknown joint type", joint=index, field="type", value=jtype,
                             expected="'R' (revolute) or 'P' (prismatic)")
+        if paul_schaffa:
+            return self.common(index, raw, jtype, sp.Integer(0), sp.Integer(0), sp.Integer(0),
+                               sp.Integer(0), self.frame({k: raw[k] for k in ("xyz", "rpy") if k in raw},
+                                                         "", joint=index))
         for key in ("alpha", "a"):
             if key not in raw:
                 raise self.fail("missing field", joint=index, field=key, expected="a number or expression")
@@ -168,6 +175,13 @@ class _Reader:
         if jtype == "P" and "d" in raw:
             raise self.fail("d is the joint variable of a P joint", joint=index, field="d",
                             value=raw["d"], expected="'offset' for a constant added to q")
+        val = lambda key, default=0: self.value(raw.get(key, default), joint=index, field=key)
+        return self.common(index, raw, jtype, val("alpha"), val("a"),
+                           val("d") if jtype == "R" else sp.Integer(0),
+                           val("theta") if jtype == "P" else sp.Integer(0), None)
+
+    def common(self, index: int, raw: dict, jtype: str, alpha, a, d, theta, placement) -> Joint:
+        """Fields every convention shares: name, offset, inertial and drive data, limits."""
         name = raw.get("name", f"joint{index}")
         if check_identifier(name):
             raise self.fail("joint name is not an identifier", joint=index, field="name", value=name,
@@ -188,10 +202,9 @@ class _Reader:
             if not self.numeric(limits[0]) < self.numeric(limits[1]):
                 raise self.fail("lower limit not below upper limit", joint=index, field="limits",
                                 value=raw["limits"], expected="[lower, upper] with lower < upper")
-        return Joint(index=index, type=jtype, alpha=val("alpha"), a=val("a"),
-                     d=val("d") if jtype == "R" else sp.Integer(0),
-                     theta=val("theta") if jtype == "P" else sp.Integer(0),
-                     offset=val("offset"), name=name, inertia=inertia, drive=drive, limits=limits)
+        return Joint(index=index, type=jtype, alpha=alpha, a=a, d=d, theta=theta,
+                     offset=val("offset"), name=name, inertia=inertia, drive=drive, limits=limits,
+                     placement=placement)
 
     def inertia(self, raw: dict, index: int) -> Inertia:
         mass = self.value(raw.get("mass", 0), joint=index, field="mass")
@@ -217,12 +230,14 @@ class _Reader:
                                                  "(order Ixx, Iyy, Izz, Ixy, Ixz, Iyz about the COM)")
         return Inertia(mass, com, six)
 
-    def frame(self, raw: Any, where: str) -> Frame:
+    def frame(self, raw: Any, where: str, joint: int | None = None) -> Frame:
+        """xyz and rpy of a constant frame; ``where`` prefixes the field names ('' inside a joint)."""
         if not isinstance(raw, dict):
             raise self.fail("not a table", field=where, value=raw, expected="a table with xyz and rpy")
         self.unknown_keys(raw, {"xyz", "rpy"}, where=where)
-        xyz = self.vector(raw.get("xyz", [0, 0, 0]), 3, field=f"{where}.xyz")
-        rpy = self.vector(raw.get("rpy", [0, 0, 0]), 3, field=f"{where}.rpy")
+        prefix = f"{where}." if where else ""
+        xyz = self.vector(raw.get("xyz", [0, 0, 0]), 3, joint=joint, field=f"{prefix}xyz")
+        rpy = self.vector(raw.get("rpy", [0, 0, 0]), 3, joint=joint, field=f"{prefix}rpy")
         return Frame(xyz, rpy)
 
     def points(self, raw: Any, dof: int) -> tuple[Point, ...]:

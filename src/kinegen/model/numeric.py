@@ -24,6 +24,8 @@ class NumericChain:
     base: tuple[np.ndarray, np.ndarray] | None
     tool: tuple[np.ndarray, np.ndarray] | None
     points: tuple[tuple[int, np.ndarray], ...]
+    placements: tuple[tuple[np.ndarray, np.ndarray], ...] = ()  # paul-schaffa (xyz, rpy) per joint
+    coms: np.ndarray | None = None  # (N, 3) centres of mass in the link frames
 
 
 def param_vector(robot: Robot, params: Mapping[str, float] | Sequence[float] | np.ndarray | None) -> np.ndarray:
@@ -56,4 +58,6 @@ def numeric_chain(robot: Robot, params=None) -> NumericChain:
         convention=robot.convention, types=tuple(j.type for j in robot.joints),
         alpha=col("alpha"), a=col("a"), d=col("d"), theta=col("theta"), offset=col("offset"),
         base=frame(robot.base), tool=frame(robot.tool),
-        points=tuple((p.link, np.array([num(v) for v in p.xyz])) for p in robot.points))
+        points=tuple((p.link, np.array([num(v) for v in p.xyz])) for p in robot.points),
+        placements=tuple(frame(j.placement) for j in robot.joints) if robot.convention == "paul-schaffa" else (),
+        coms=np.array([[num(v) for v in j.inertia.com] for j in robot.joints]))

@@ -7,7 +7,7 @@ from functools import cached_property
 
 import sympy as sp
 
-CONVENTIONS = ("standard", "modified")
+CONVENTIONS = ("standard", "modified", "paul-schaffa")
 JOINT_TYPES = ("R", "P")
 
 
@@ -42,7 +42,9 @@ class Drive:
 
 @dataclass(frozen=True)
 class Joint:
-    """One DH row. R: theta = q + offset, d constant. P: d = q + offset, theta constant."""
+    """One joint. DH row: R has theta = q + offset and d constant, P has d = q + offset and theta
+    constant. Paul–Schaffa: ``placement`` is the constant body matrix K of the previous link, then
+    the joint matrix Rz(q + offset) (R) or Tz(q + offset) (P)."""
     index: int  # 1-based
     type: str
     alpha: sp.Expr
@@ -54,6 +56,7 @@ class Joint:
     inertia: Inertia = field(default_factory=Inertia)
     drive: Drive | None = None
     limits: tuple[sp.Expr, sp.Expr] | None = None
+    placement: "Frame | None" = None  # paul-schaffa: body matrix K before the joint (about z)
 
 
 @dataclass(frozen=True)

@@ -51,6 +51,11 @@ def dh(convention: str, theta: float, d: float, a: float, alpha: float) -> np.nd
 def joint_transforms(chain, q) -> list[np.ndarray]:
     """A_1 … A_N for joint values q."""
     out = []
+    if chain.convention == "paul-schaffa":  # body matrix K, then the joint matrix about z
+        for k, kind in enumerate(chain.types):
+            motion = rot_z(q[k] + chain.offset[k]) if kind == "R" else trans(0, 0, q[k] + chain.offset[k])
+            out.append(frame(*chain.placements[k]) @ motion)
+        return out
     for k, kind in enumerate(chain.types):
         theta = q[k] + chain.offset[k] if kind == "R" else chain.theta[k]
         d = chain.d[k] if kind == "R" else q[k] + chain.offset[k]
