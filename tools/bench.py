@@ -113,65 +113,101 @@ def table(rows, n: int) -> str:
     return "\n".join(lines)
 
 
-def bench_fk(robot, n: int, quantity: str) -> None:
+def reference_function(quantity: str, robot, chain):
+    """The oracle for one quantity, one sample at a time."""
+    if quantity in ("fk", "link_transforms"):
+        ref = getattr(reference, quantity)
+        return lambda x: ref(chain, x)
+    from kinegen.reference import differential
+    if quantity == "jacobian":
+        tool = np.zeros(3) if chain.tool is None else chain.tool[0]
+        return lambda x: differential.jacobian(chain, x, robot.dof, tool)
+    return lambda x: np.array([differential.jacobian(chain, x, m, np.zeros(3)) for m in range(1, robot.dof + 1)])
+
+
+def pinocchio_rows(robot, quantity, q, Q, k) -> list:
+    try:
+        import pinocchio as pin
+    except ImportError:
+        print("  (Pinocchio not installed: pip install '.[peers]' adds it)")
+        return []
+    if robot.convention != "standard" or any(j.type != "R" for j in robot.joints) or robot.base or robot.tool:
+        return []
+    model, last = pinocchio_model(robot)
+    data = model.createData()
+    n = robot.dof
+    frame = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+    if quantity in ("fk", "link_transforms"):
+        def call(x):
+            pin.forwardKinematics(model, data, x)
+            return data.oMi[n].homogeneous
+        bare = lambda x: pin.forwardKinematics(model, data, x)
+        label, check = "forwardKinematics", lambda: (data.oMi[n] * last).homogeneous
+    else:
+        def call(x):
+            pin.computeJointJacobians(model, data, x)
+            if quantity == "jacobian":
+                return pin.getJointJacobian(model, data, n, frame)
+            return [pin.getJointJacobian(model, data, j, frame) for j in range(1, n + 1)]
+        bare = lambda x: pin.computeJointJacobians(model, data, x)
+        label, check = "computeJointJacobians", None
+    got = call(q)
+    if quantity == "fk":
+        assert np.allclose(check(), k.fk(q), atol=1e-12)
+    elif quantity == "jacobian":
+        assert np.allclose(got, k.jacobian(q), atol=1e-12)
+    elif quantity == "link_jacobians":  # pinocchio's joint j sits on our frame j-1
+        ours = k.link_jacobians(q)
+        assert all(np.allclose(got[j][3:], ours[j][3:], atol=1e-12) for j in range(n))
+    reads = {"fk": " + oMi[N]", "link_transforms": " + oMi[N]", "jacobian": " + getJointJacobian(N)",
+             "link_jacobians": " + getJointJacobian(1..N)"}[quantity]
+    rows = [(f"Pinocchio from Python: {label}{reads}", best(lambda: call(q), 5000),
+             best(lambda: [call(x) for x in Q[:5000]], 1, 3) / 5000),
+            (f"Pinocchio from Python: {label} only (no result read)", best(lambda: bare(q), 20000), None)]
+    return rows
+
+
+def bench(robot, n: int, quantity: str, cpp: dict | None) -> None:
     rng = np.random.default_rng(0)
     Q = rng.uniform(-np.pi, np.pi, (n, robot.dof))
     q = np.ascontiguousarray(Q[0])
     kc, kn = kinegen.load(robot), kinegen.load(robot, backend="numpy")
     chain = numeric_chain(robot)
     fc, fn = getattr(kc, quantity), getattr(kn, quantity)
-    ref = {"fk": reference.fk, "link_transforms": reference.link_transforms}[quantity]
+    ref = reference_function(quantity, robot, chain)
+    assert np.allclose(fc(q), ref(q), atol=1e-8)
     out = np.empty(fc(q).shape)
+    m_ref = 2000 if quantity in ("fk", "link_transforms") else 100
     rows = [
         (f"kinegen C ({quantity})", best(lambda: fc(q), 20000), best(lambda: fc(Q), 3) / n),
         ("kinegen C, out= reused", best(lambda: fc(q, out=out), 20000), None),
         ("kinegen NumPy kernel", best(lambda: fn(q), 2000), best(lambda: fn(Q), 3) / n),
-        ("reference (dense 4x4, plain NumPy)", best(lambda: ref(chain, q), 500),
-         best(lambda: [ref(chain, x) for x in Q[:2000]], 1, 3) / 2000),
+        ("reference (plain NumPy: dense 4x4, finite differences)", best(lambda: ref(q), 20),
+         best(lambda: [ref(x) for x in Q[:m_ref]], 1, 3) / m_ref),
     ]
-    # naive: lambdify of the expanded product, no intermediates, no CSE
+    # naive: lambdify of the expanded closed form, no intermediates, no CSE
     (matrix,) = derive(robot, quantity).inlined()
-    naive = sp.lambdify([robot.q, robot.param_symbols], [sp.expand(e) for e in matrix], "numpy")
+    entries = [sp.expand(e) for e in matrix]
+    naive = sp.lambdify([robot.q, robot.param_symbols], entries, "numpy")
     p = robot.default_params()
     cols = list(Q.T)
-    rows.append(("sympy.lambdify of the expanded product", best(lambda: naive(q, p), 500),
-                 best(lambda: naive(cols, p), 1, 3) / n))
     assert np.allclose(np.array(naive(q, p), dtype=float).reshape(fc(q).shape), fc(q), atol=1e-12)
-    assert len(naive(cols, p)) == matrix.rows * matrix.cols
-
-    try:
-        import pinocchio as pin
-    except ImportError:
-        pin = None
-        print("  (Pinocchio not installed: pip install '.[peers]' adds it)")
-    if pin is not None and robot.convention == "standard" and all(j.type == "R" for j in robot.joints) \
-            and robot.base is None and robot.tool is None:
-        model, last = pinocchio_model(robot)
-        data = model.createData()
-        pin.forwardKinematics(model, data, q)
-        assert np.allclose((data.oMi[robot.dof] * last).homogeneous, kc.fk(q), atol=1e-12)
-
-        def pin_fk(x):
-            pin.forwardKinematics(model, data, x)
-            return data.oMi[robot.dof].homogeneous
-
-        rows.append(("Pinocchio from Python: forwardKinematics + oMi[N]", best(lambda: pin_fk(q), 20000),
-                     best(lambda: [pin_fk(x) for x in Q[:20000]], 1, 3) / 20000))
-        rows.append(("Pinocchio from Python: forwardKinematics only",
-                     best(lambda: pin.forwardKinematics(model, data, q), 20000), None))
-        cpp = pinocchio_cpp(robot, n)
-        if cpp:
-            pose = np.array(cpp["pose"]).reshape(4, 4)
-            assert np.allclose(pose, kc.fk(np.linspace(0.1, 0.6, robot.dof)), atol=1e-9)
-            rows.append(("Pinocchio compiled C++ forwardKinematics (all joints)", None, cpp["forwardKinematics"]))
+    rows.append(("sympy.lambdify of the expanded closed form", best(lambda: naive(q, p), 200),
+                 best(lambda: naive(cols, p), 1, 3) / n))
+    rows += pinocchio_rows(robot, quantity, q, Q, kc)
+    if cpp:
+        key = "forwardKinematics" if quantity in ("fk", "link_transforms") else "computeJointJacobians"
+        rows.append((f"Pinocchio compiled C++ {key} (all joints)", None, cpp[key]))
     try:
         import roboticstoolbox as rtb
     except ImportError:
         rtb = None
-    if rtb is not None and robot.name == "puma560":
+    if rtb is not None and robot.name == "puma560" and quantity in ("fk", "jacobian"):
         puma = rtb.models.DH.Puma560()
-        rows.append(("Robotics Toolbox Puma560.fkine", best(lambda: puma.fkine(q), 2000),
-                     best(lambda: puma.fkine(Q[:20000]), 1, 3) / 20000))
+        call = puma.fkine if quantity == "fk" else puma.jacob0
+        many = (lambda: call(Q[:5000])) if quantity == "fk" else (lambda: [call(x) for x in Q[:5000]])
+        rows.append((f"Robotics Toolbox Puma560.{call.__name__}", best(lambda: call(q), 2000),
+                     best(many, 1, 3) / 5000))
     print(table(rows, n))
 
 
@@ -179,14 +215,18 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--robot", default="puma560")
     parser.add_argument("--n", type=int, default=100_000)
-    parser.add_argument("--quantity", nargs="*", default=["fk", "link_transforms"])
+    parser.add_argument("--quantity", nargs="*", default=["fk", "link_transforms", "jacobian", "link_jacobians"])
     args = parser.parse_args()
     robot = kinegen.robot(args.robot)
     print(f"machine: {machine()}")
     print(f"kinegen {kinegen.__version__}, robot {robot.name}; C flags: {' '.join(kinegen.build.compile_flags()[0])}\n")
+    cpp = pinocchio_cpp(robot, args.n)
+    if cpp:  # the C++ model is the same robot: its pose at q = 0.1 .. 0.6 must be ours
+        pose = np.array(cpp["pose"]).reshape(4, 4)
+        assert np.allclose(pose, kinegen.load(robot).fk(np.linspace(0.1, 0.6, robot.dof)), atol=1e-9)
     for quantity in args.quantity:
         print(f"## {quantity}  ({kinegen.count(robot, quantity)})\n")
-        bench_fk(robot, args.n, quantity)
+        bench(robot, args.n, quantity, cpp)
         print()
     return 0
 

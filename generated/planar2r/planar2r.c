@@ -24,54 +24,27 @@
 #include <stddef.h>
 
 #if defined(KINEGEN_LIBMVEC)
-/* glibc's libmvec has vector sin and cos; declaring them lets the batch loops vectorize. */
+/* glibc's libmvec has vector sin and cos: declaring them lets GCC vectorize the sin/cos loops. */
 __attribute__((simd("notinbranch"), const, nothrow)) double sin(double);
 __attribute__((simd("notinbranch"), const, nothrow)) double cos(double);
+#define KINEGEN_TRIG(count, padded) (padded)  /* whole vectors */
+#else
+#define KINEGEN_TRIG(count, padded) (count)
 #endif
 #ifndef KINEGEN_BLOCK
-#define KINEGEN_BLOCK 32  /* samples per block in the batch loops */
+#define KINEGEN_BLOCK 32  /* samples whose sines and cosines are computed together in a batch */
 #endif
 
 /* Tool pose T = base A_1 ... A_N tool (4x4 homogeneous).
  * 4 Mu + 3 Ad, 0 Div, 0 sqrt, 4 calls
- * Data inputs and outputs are read and written with stride s (1 for one sample).
  */
-static inline void planar2r_fk_impl(const double *restrict q, const double *restrict params, double *restrict T, size_t s)
-{
-    const double t0 = q[0*s] + q[1*s];
-    const double s12 = sin(t0);
-    const double c1 = cos(q[0*s]);
-    const double c12 = cos(t0);
-    const double s1 = sin(q[0*s]);
-    const double t1 = c1*params[0] + c12*params[1];
-    const double t2 = params[0]*s1 + params[1]*s12;
-    T[0*s] = c12;
-    T[1*s] = -s12;
-    T[2*s] = 0.0;
-    T[3*s] = t1;
-    T[4*s] = s12;
-    T[5*s] = c12;
-    T[6*s] = 0.0;
-    T[7*s] = t2;
-    T[8*s] = 0.0;
-    T[9*s] = 0.0;
-    T[10*s] = 1.0;
-    T[11*s] = 0.0;
-    T[12*s] = 0.0;
-    T[13*s] = 0.0;
-    T[14*s] = 0.0;
-    T[15*s] = 1.0;
-}
-
 void planar2r_fk(const double *restrict q, const double *restrict params, double *restrict T)
 {
-#if defined(KINEGEN_LIBMVEC)
-    /* one sample: all sines and cosines as one short vector loop */
-    const size_t s = 1;
-    const double t0 = q[0*s] + q[1*s];
-    const double kg_arg[8] = {t0, q[0*s]};
+    const double t0 = q[0] + q[1];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {t0, q[0]};
     double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < 8; ++j) {
+    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
@@ -81,103 +54,80 @@ void planar2r_fk(const double *restrict q, const double *restrict params, double
     const double c1 = kg_cos[1];
     const double t1 = c1*params[0] + c12*params[1];
     const double t2 = params[0]*s1 + params[1]*s12;
-    T[0*s] = c12;
-    T[1*s] = -s12;
-    T[2*s] = 0.0;
-    T[3*s] = t1;
-    T[4*s] = s12;
-    T[5*s] = c12;
-    T[6*s] = 0.0;
-    T[7*s] = t2;
-    T[8*s] = 0.0;
-    T[9*s] = 0.0;
-    T[10*s] = 1.0;
-    T[11*s] = 0.0;
-    T[12*s] = 0.0;
-    T[13*s] = 0.0;
-    T[14*s] = 0.0;
-    T[15*s] = 1.0;
-#else
-    planar2r_fk_impl(q, params, T, 1);
-#endif
+    T[0] = c12;
+    T[1] = -s12;
+    T[2] = 0.0;
+    T[3] = t1;
+    T[4] = s12;
+    T[5] = c12;
+    T[6] = 0.0;
+    T[7] = t2;
+    T[8] = 0.0;
+    T[9] = 0.0;
+    T[10] = 1.0;
+    T[11] = 0.0;
+    T[12] = 0.0;
+    T[13] = 0.0;
+    T[14] = 0.0;
+    T[15] = 1.0;
 }
 
-/* n samples: transposed into blocks so that the loop over samples runs with unit stride. */
-void planar2r_fk_batch(size_t n, const double *restrict q, const double *restrict params, double *restrict T)
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void planar2r_fk_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict T_all)
 {
-    double q_b[2 * KINEGEN_BLOCK];
-    double T_b[16 * KINEGEN_BLOCK];
+    double kg_arg[2 * KINEGEN_BLOCK] = {0.0};
+    double kg_sin[2 * KINEGEN_BLOCK], kg_cos[2 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
-        for (size_t i = 0; i < m; ++i)
-            for (size_t j = 0; j < 2; ++j)
-                q_b[j * KINEGEN_BLOCK + i] = q[(i0 + i) * 2 + j];
-        for (size_t i = 0; i < m; ++i)
-            planar2r_fk_impl(q_b + i, params, T_b + i, KINEGEN_BLOCK);
-        for (size_t i = 0; i < m; ++i)
-            for (size_t j = 0; j < 16; ++j)
-                T[(i0 + i) * 16 + j] = T_b[j * KINEGEN_BLOCK + i];
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict q = q_all + 2 * (i0 + i);
+            const double t0 = q[0] + q[1];
+            kg_arg[0 * KINEGEN_BLOCK + i] = t0;
+            kg_arg[1 * KINEGEN_BLOCK + i] = q[0];
+        }
+        for (size_t j = 0; j < 2 * KINEGEN_BLOCK; ++j) {
+            kg_sin[j] = sin(kg_arg[j]);
+            kg_cos[j] = cos(kg_arg[j]);
+        }
+        for (size_t i = 0; i < m; ++i) {
+            double *restrict T = T_all + 16 * (i0 + i);
+            const double s12 = kg_sin[0 * KINEGEN_BLOCK + i];
+            const double c12 = kg_cos[0 * KINEGEN_BLOCK + i];
+            const double s1 = kg_sin[1 * KINEGEN_BLOCK + i];
+            const double c1 = kg_cos[1 * KINEGEN_BLOCK + i];
+            const double t1 = c1*params[0] + c12*params[1];
+            const double t2 = params[0]*s1 + params[1]*s12;
+            T[0] = c12;
+            T[1] = -s12;
+            T[2] = 0.0;
+            T[3] = t1;
+            T[4] = s12;
+            T[5] = c12;
+            T[6] = 0.0;
+            T[7] = t2;
+            T[8] = 0.0;
+            T[9] = 0.0;
+            T[10] = 1.0;
+            T[11] = 0.0;
+            T[12] = 0.0;
+            T[13] = 0.0;
+            T[14] = 0.0;
+            T[15] = 1.0;
+        }
     }
 }
 
 /* All link transforms T_k = T_{k-1} A_k, k = 1..N, in the base frame.
  * 4 Mu + 3 Ad, 0 Div, 0 sqrt, 4 calls
- * Data inputs and outputs are read and written with stride s (1 for one sample).
  */
-static inline void planar2r_link_transforms_impl(const double *restrict q, const double *restrict params, double *restrict T, size_t s)
-{
-    const double s1 = sin(q[0*s]);
-    const double c1 = cos(q[0*s]);
-    const double t0 = q[0*s] + q[1*s];
-    const double s12 = sin(t0);
-    const double c12 = cos(t0);
-    const double t1 = c1*params[0];
-    const double t2 = params[0]*s1;
-    const double t3 = c12*params[1] + t1;
-    const double t4 = params[1]*s12 + t2;
-    T[0*s] = c1;
-    T[1*s] = -s1;
-    T[2*s] = 0.0;
-    T[3*s] = t1;
-    T[4*s] = s1;
-    T[5*s] = c1;
-    T[6*s] = 0.0;
-    T[7*s] = t2;
-    T[8*s] = 0.0;
-    T[9*s] = 0.0;
-    T[10*s] = 1.0;
-    T[11*s] = 0.0;
-    T[12*s] = 0.0;
-    T[13*s] = 0.0;
-    T[14*s] = 0.0;
-    T[15*s] = 1.0;
-    T[16*s] = c12;
-    T[17*s] = -s12;
-    T[18*s] = 0.0;
-    T[19*s] = t3;
-    T[20*s] = s12;
-    T[21*s] = c12;
-    T[22*s] = 0.0;
-    T[23*s] = t4;
-    T[24*s] = 0.0;
-    T[25*s] = 0.0;
-    T[26*s] = 1.0;
-    T[27*s] = 0.0;
-    T[28*s] = 0.0;
-    T[29*s] = 0.0;
-    T[30*s] = 0.0;
-    T[31*s] = 1.0;
-}
-
 void planar2r_link_transforms(const double *restrict q, const double *restrict params, double *restrict T)
 {
-#if defined(KINEGEN_LIBMVEC)
-    /* one sample: all sines and cosines as one short vector loop */
-    const size_t s = 1;
-    const double t0 = q[0*s] + q[1*s];
-    const double kg_arg[8] = {q[0*s], t0};
+    const double t0 = q[0] + q[1];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0};
     double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < 8; ++j) {
+    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
@@ -189,99 +139,114 @@ void planar2r_link_transforms(const double *restrict q, const double *restrict p
     const double t2 = params[0]*s1;
     const double t3 = c12*params[1] + t1;
     const double t4 = params[1]*s12 + t2;
-    T[0*s] = c1;
-    T[1*s] = -s1;
-    T[2*s] = 0.0;
-    T[3*s] = t1;
-    T[4*s] = s1;
-    T[5*s] = c1;
-    T[6*s] = 0.0;
-    T[7*s] = t2;
-    T[8*s] = 0.0;
-    T[9*s] = 0.0;
-    T[10*s] = 1.0;
-    T[11*s] = 0.0;
-    T[12*s] = 0.0;
-    T[13*s] = 0.0;
-    T[14*s] = 0.0;
-    T[15*s] = 1.0;
-    T[16*s] = c12;
-    T[17*s] = -s12;
-    T[18*s] = 0.0;
-    T[19*s] = t3;
-    T[20*s] = s12;
-    T[21*s] = c12;
-    T[22*s] = 0.0;
-    T[23*s] = t4;
-    T[24*s] = 0.0;
-    T[25*s] = 0.0;
-    T[26*s] = 1.0;
-    T[27*s] = 0.0;
-    T[28*s] = 0.0;
-    T[29*s] = 0.0;
-    T[30*s] = 0.0;
-    T[31*s] = 1.0;
-#else
-    planar2r_link_transforms_impl(q, params, T, 1);
-#endif
+    T[0] = c1;
+    T[1] = -s1;
+    T[2] = 0.0;
+    T[3] = t1;
+    T[4] = s1;
+    T[5] = c1;
+    T[6] = 0.0;
+    T[7] = t2;
+    T[8] = 0.0;
+    T[9] = 0.0;
+    T[10] = 1.0;
+    T[11] = 0.0;
+    T[12] = 0.0;
+    T[13] = 0.0;
+    T[14] = 0.0;
+    T[15] = 1.0;
+    T[16] = c12;
+    T[17] = -s12;
+    T[18] = 0.0;
+    T[19] = t3;
+    T[20] = s12;
+    T[21] = c12;
+    T[22] = 0.0;
+    T[23] = t4;
+    T[24] = 0.0;
+    T[25] = 0.0;
+    T[26] = 1.0;
+    T[27] = 0.0;
+    T[28] = 0.0;
+    T[29] = 0.0;
+    T[30] = 0.0;
+    T[31] = 1.0;
 }
 
-/* n samples: transposed into blocks so that the loop over samples runs with unit stride. */
-void planar2r_link_transforms_batch(size_t n, const double *restrict q, const double *restrict params, double *restrict T)
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void planar2r_link_transforms_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict T_all)
 {
-    double q_b[2 * KINEGEN_BLOCK];
-    double T_b[32 * KINEGEN_BLOCK];
+    double kg_arg[2 * KINEGEN_BLOCK] = {0.0};
+    double kg_sin[2 * KINEGEN_BLOCK], kg_cos[2 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
-        for (size_t i = 0; i < m; ++i)
-            for (size_t j = 0; j < 2; ++j)
-                q_b[j * KINEGEN_BLOCK + i] = q[(i0 + i) * 2 + j];
-        for (size_t i = 0; i < m; ++i)
-            planar2r_link_transforms_impl(q_b + i, params, T_b + i, KINEGEN_BLOCK);
-        for (size_t i = 0; i < m; ++i)
-            for (size_t j = 0; j < 32; ++j)
-                T[(i0 + i) * 32 + j] = T_b[j * KINEGEN_BLOCK + i];
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict q = q_all + 2 * (i0 + i);
+            const double t0 = q[0] + q[1];
+            kg_arg[0 * KINEGEN_BLOCK + i] = q[0];
+            kg_arg[1 * KINEGEN_BLOCK + i] = t0;
+        }
+        for (size_t j = 0; j < 2 * KINEGEN_BLOCK; ++j) {
+            kg_sin[j] = sin(kg_arg[j]);
+            kg_cos[j] = cos(kg_arg[j]);
+        }
+        for (size_t i = 0; i < m; ++i) {
+            double *restrict T = T_all + 32 * (i0 + i);
+            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
+            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
+            const double s12 = kg_sin[1 * KINEGEN_BLOCK + i];
+            const double c12 = kg_cos[1 * KINEGEN_BLOCK + i];
+            const double t1 = c1*params[0];
+            const double t2 = params[0]*s1;
+            const double t3 = c12*params[1] + t1;
+            const double t4 = params[1]*s12 + t2;
+            T[0] = c1;
+            T[1] = -s1;
+            T[2] = 0.0;
+            T[3] = t1;
+            T[4] = s1;
+            T[5] = c1;
+            T[6] = 0.0;
+            T[7] = t2;
+            T[8] = 0.0;
+            T[9] = 0.0;
+            T[10] = 1.0;
+            T[11] = 0.0;
+            T[12] = 0.0;
+            T[13] = 0.0;
+            T[14] = 0.0;
+            T[15] = 1.0;
+            T[16] = c12;
+            T[17] = -s12;
+            T[18] = 0.0;
+            T[19] = t3;
+            T[20] = s12;
+            T[21] = c12;
+            T[22] = 0.0;
+            T[23] = t4;
+            T[24] = 0.0;
+            T[25] = 0.0;
+            T[26] = 1.0;
+            T[27] = 0.0;
+            T[28] = 0.0;
+            T[29] = 0.0;
+            T[30] = 0.0;
+            T[31] = 1.0;
+        }
     }
 }
 
 /* Points of interest X_m in the base frame: T_link X.
  * 10 Mu + 7 Ad, 0 Div, 0 sqrt, 4 calls
- * Data inputs and outputs are read and written with stride s (1 for one sample).
  */
-static inline void planar2r_points_impl(const double *restrict q, const double *restrict params, double *restrict p, size_t s)
-{
-    const double c1 = cos(q[0*s]);
-    const double s1 = sin(q[0*s]);
-    const double t0 = q[0*s] + q[1*s];
-    const double c12 = cos(t0);
-    const double s12 = sin(t0);
-    const double t1 = c1*params[0];
-    const double t2 = params[0]*s1;
-    const double t3 = c12*params[1] + t1;
-    const double t4 = params[1]*s12 + t2;
-    const double t5 = 0.5*params[0];
-    const double t6 = -c1*t5 + t1;
-    const double t7 = -s1*t5 + t2;
-    const double t8 = 0.5*params[1];
-    const double t9 = -c12*t8 + t3;
-    const double t10 = -s12*t8 + t4;
-    p[0*s] = t6;
-    p[1*s] = t7;
-    p[2*s] = 0.0;
-    p[3*s] = t9;
-    p[4*s] = t10;
-    p[5*s] = 0.0;
-}
-
 void planar2r_points(const double *restrict q, const double *restrict params, double *restrict p)
 {
-#if defined(KINEGEN_LIBMVEC)
-    /* one sample: all sines and cosines as one short vector loop */
-    const size_t s = 1;
-    const double t0 = q[0*s] + q[1*s];
-    const double kg_arg[8] = {q[0*s], t0};
+    const double t0 = q[0] + q[1];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0};
     double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < 8; ++j) {
+    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
@@ -299,87 +264,67 @@ void planar2r_points(const double *restrict q, const double *restrict params, do
     const double t8 = 0.5*params[1];
     const double t9 = -c12*t8 + t3;
     const double t10 = -s12*t8 + t4;
-    p[0*s] = t6;
-    p[1*s] = t7;
-    p[2*s] = 0.0;
-    p[3*s] = t9;
-    p[4*s] = t10;
-    p[5*s] = 0.0;
-#else
-    planar2r_points_impl(q, params, p, 1);
-#endif
+    p[0] = t6;
+    p[1] = t7;
+    p[2] = 0.0;
+    p[3] = t9;
+    p[4] = t10;
+    p[5] = 0.0;
 }
 
-/* n samples: transposed into blocks so that the loop over samples runs with unit stride. */
-void planar2r_points_batch(size_t n, const double *restrict q, const double *restrict params, double *restrict p)
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void planar2r_points_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict p_all)
 {
-    double q_b[2 * KINEGEN_BLOCK];
-    double p_b[6 * KINEGEN_BLOCK];
+    double kg_arg[2 * KINEGEN_BLOCK] = {0.0};
+    double kg_sin[2 * KINEGEN_BLOCK], kg_cos[2 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
-        for (size_t i = 0; i < m; ++i)
-            for (size_t j = 0; j < 2; ++j)
-                q_b[j * KINEGEN_BLOCK + i] = q[(i0 + i) * 2 + j];
-        for (size_t i = 0; i < m; ++i)
-            planar2r_points_impl(q_b + i, params, p_b + i, KINEGEN_BLOCK);
-        for (size_t i = 0; i < m; ++i)
-            for (size_t j = 0; j < 6; ++j)
-                p[(i0 + i) * 6 + j] = p_b[j * KINEGEN_BLOCK + i];
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict q = q_all + 2 * (i0 + i);
+            const double t0 = q[0] + q[1];
+            kg_arg[0 * KINEGEN_BLOCK + i] = q[0];
+            kg_arg[1 * KINEGEN_BLOCK + i] = t0;
+        }
+        for (size_t j = 0; j < 2 * KINEGEN_BLOCK; ++j) {
+            kg_sin[j] = sin(kg_arg[j]);
+            kg_cos[j] = cos(kg_arg[j]);
+        }
+        for (size_t i = 0; i < m; ++i) {
+            double *restrict p = p_all + 6 * (i0 + i);
+            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
+            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
+            const double s12 = kg_sin[1 * KINEGEN_BLOCK + i];
+            const double c12 = kg_cos[1 * KINEGEN_BLOCK + i];
+            const double t1 = c1*params[0];
+            const double t2 = params[0]*s1;
+            const double t3 = c12*params[1] + t1;
+            const double t4 = params[1]*s12 + t2;
+            const double t5 = 0.5*params[0];
+            const double t6 = -c1*t5 + t1;
+            const double t7 = -s1*t5 + t2;
+            const double t8 = 0.5*params[1];
+            const double t9 = -c12*t8 + t3;
+            const double t10 = -s12*t8 + t4;
+            p[0] = t6;
+            p[1] = t7;
+            p[2] = 0.0;
+            p[3] = t9;
+            p[4] = t10;
+            p[5] = 0.0;
+        }
     }
 }
 
 /* Star matrices Q*_k = T Q_k T^-1 through their dual vectors (Rosa & Paul eq. 36A, 98).
  * 2 Mu + 0 Ad, 0 Div, 0 sqrt, 2 calls
- * Data inputs and outputs are read and written with stride s (1 for one sample).
  */
-static inline void planar2r_star_matrices_impl(const double *restrict q, const double *restrict params, double *restrict Qs, size_t s)
-{
-    const double c1 = cos(q[0*s]);
-    const double s1 = sin(q[0*s]);
-    const double t0 = c1*params[0];
-    const double t1 = params[0]*s1;
-    Qs[0*s] = 0.0;
-    Qs[1*s] = -1.0;
-    Qs[2*s] = 0.0;
-    Qs[3*s] = 0.0;
-    Qs[4*s] = 1.0;
-    Qs[5*s] = 0.0;
-    Qs[6*s] = 0.0;
-    Qs[7*s] = 0.0;
-    Qs[8*s] = 0.0;
-    Qs[9*s] = 0.0;
-    Qs[10*s] = 0.0;
-    Qs[11*s] = 0.0;
-    Qs[12*s] = 0.0;
-    Qs[13*s] = 0.0;
-    Qs[14*s] = 0.0;
-    Qs[15*s] = 0.0;
-    Qs[16*s] = 0.0;
-    Qs[17*s] = -1.0;
-    Qs[18*s] = 0.0;
-    Qs[19*s] = t1;
-    Qs[20*s] = 1.0;
-    Qs[21*s] = 0.0;
-    Qs[22*s] = 0.0;
-    Qs[23*s] = -t0;
-    Qs[24*s] = 0.0;
-    Qs[25*s] = 0.0;
-    Qs[26*s] = 0.0;
-    Qs[27*s] = 0.0;
-    Qs[28*s] = 0.0;
-    Qs[29*s] = 0.0;
-    Qs[30*s] = 0.0;
-    Qs[31*s] = 0.0;
-}
-
 void planar2r_star_matrices(const double *restrict q, const double *restrict params, double *restrict Qs)
 {
-#if defined(KINEGEN_LIBMVEC)
-    /* one sample: all sines and cosines as one short vector loop */
-    const size_t s = 1;
-    const double kg_arg[8] = {q[0*s]};
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0]};
     double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < 8; ++j) {
+    for (int j = 0; j < KINEGEN_TRIG(1, 8); ++j) {
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
@@ -387,115 +332,107 @@ void planar2r_star_matrices(const double *restrict q, const double *restrict par
     const double c1 = kg_cos[0];
     const double t0 = c1*params[0];
     const double t1 = params[0]*s1;
-    Qs[0*s] = 0.0;
-    Qs[1*s] = -1.0;
-    Qs[2*s] = 0.0;
-    Qs[3*s] = 0.0;
-    Qs[4*s] = 1.0;
-    Qs[5*s] = 0.0;
-    Qs[6*s] = 0.0;
-    Qs[7*s] = 0.0;
-    Qs[8*s] = 0.0;
-    Qs[9*s] = 0.0;
-    Qs[10*s] = 0.0;
-    Qs[11*s] = 0.0;
-    Qs[12*s] = 0.0;
-    Qs[13*s] = 0.0;
-    Qs[14*s] = 0.0;
-    Qs[15*s] = 0.0;
-    Qs[16*s] = 0.0;
-    Qs[17*s] = -1.0;
-    Qs[18*s] = 0.0;
-    Qs[19*s] = t1;
-    Qs[20*s] = 1.0;
-    Qs[21*s] = 0.0;
-    Qs[22*s] = 0.0;
-    Qs[23*s] = -t0;
-    Qs[24*s] = 0.0;
-    Qs[25*s] = 0.0;
-    Qs[26*s] = 0.0;
-    Qs[27*s] = 0.0;
-    Qs[28*s] = 0.0;
-    Qs[29*s] = 0.0;
-    Qs[30*s] = 0.0;
-    Qs[31*s] = 0.0;
-#else
-    planar2r_star_matrices_impl(q, params, Qs, 1);
-#endif
+    Qs[0] = 0.0;
+    Qs[1] = -1.0;
+    Qs[2] = 0.0;
+    Qs[3] = 0.0;
+    Qs[4] = 1.0;
+    Qs[5] = 0.0;
+    Qs[6] = 0.0;
+    Qs[7] = 0.0;
+    Qs[8] = 0.0;
+    Qs[9] = 0.0;
+    Qs[10] = 0.0;
+    Qs[11] = 0.0;
+    Qs[12] = 0.0;
+    Qs[13] = 0.0;
+    Qs[14] = 0.0;
+    Qs[15] = 0.0;
+    Qs[16] = 0.0;
+    Qs[17] = -1.0;
+    Qs[18] = 0.0;
+    Qs[19] = t1;
+    Qs[20] = 1.0;
+    Qs[21] = 0.0;
+    Qs[22] = 0.0;
+    Qs[23] = -t0;
+    Qs[24] = 0.0;
+    Qs[25] = 0.0;
+    Qs[26] = 0.0;
+    Qs[27] = 0.0;
+    Qs[28] = 0.0;
+    Qs[29] = 0.0;
+    Qs[30] = 0.0;
+    Qs[31] = 0.0;
 }
 
-/* n samples: transposed into blocks so that the loop over samples runs with unit stride. */
-void planar2r_star_matrices_batch(size_t n, const double *restrict q, const double *restrict params, double *restrict Qs)
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void planar2r_star_matrices_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict Qs_all)
 {
-    double q_b[2 * KINEGEN_BLOCK];
-    double Qs_b[32 * KINEGEN_BLOCK];
+    double kg_arg[1 * KINEGEN_BLOCK] = {0.0};
+    double kg_sin[1 * KINEGEN_BLOCK], kg_cos[1 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
-        for (size_t i = 0; i < m; ++i)
-            for (size_t j = 0; j < 2; ++j)
-                q_b[j * KINEGEN_BLOCK + i] = q[(i0 + i) * 2 + j];
-        for (size_t i = 0; i < m; ++i)
-            planar2r_star_matrices_impl(q_b + i, params, Qs_b + i, KINEGEN_BLOCK);
-        for (size_t i = 0; i < m; ++i)
-            for (size_t j = 0; j < 32; ++j)
-                Qs[(i0 + i) * 32 + j] = Qs_b[j * KINEGEN_BLOCK + i];
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict q = q_all + 2 * (i0 + i);
+            kg_arg[0 * KINEGEN_BLOCK + i] = q[0];
+        }
+        for (size_t j = 0; j < 1 * KINEGEN_BLOCK; ++j) {
+            kg_sin[j] = sin(kg_arg[j]);
+            kg_cos[j] = cos(kg_arg[j]);
+        }
+        for (size_t i = 0; i < m; ++i) {
+            double *restrict Qs = Qs_all + 32 * (i0 + i);
+            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
+            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
+            const double t0 = c1*params[0];
+            const double t1 = params[0]*s1;
+            Qs[0] = 0.0;
+            Qs[1] = -1.0;
+            Qs[2] = 0.0;
+            Qs[3] = 0.0;
+            Qs[4] = 1.0;
+            Qs[5] = 0.0;
+            Qs[6] = 0.0;
+            Qs[7] = 0.0;
+            Qs[8] = 0.0;
+            Qs[9] = 0.0;
+            Qs[10] = 0.0;
+            Qs[11] = 0.0;
+            Qs[12] = 0.0;
+            Qs[13] = 0.0;
+            Qs[14] = 0.0;
+            Qs[15] = 0.0;
+            Qs[16] = 0.0;
+            Qs[17] = -1.0;
+            Qs[18] = 0.0;
+            Qs[19] = t1;
+            Qs[20] = 1.0;
+            Qs[21] = 0.0;
+            Qs[22] = 0.0;
+            Qs[23] = -t0;
+            Qs[24] = 0.0;
+            Qs[25] = 0.0;
+            Qs[26] = 0.0;
+            Qs[27] = 0.0;
+            Qs[28] = 0.0;
+            Qs[29] = 0.0;
+            Qs[30] = 0.0;
+            Qs[31] = 0.0;
+        }
     }
 }
 
 /* Star-matrix rates Qdot*_k = D_{k-1} Q*_k - Q*_k D_{k-1} (Rosa & Paul eq. 63).
  * 4 Mu + 0 Ad, 0 Div, 0 sqrt, 2 calls
- * Data inputs and outputs are read and written with stride s (1 for one sample).
  */
-static inline void planar2r_star_rates_impl(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict Qsd, size_t s)
-{
-    const double c1 = cos(q[0*s]);
-    const double s1 = sin(q[0*s]);
-    const double t0 = c1*params[0];
-    const double t1 = params[0]*s1;
-    const double t2 = qd[0*s]*t0;
-    const double t3 = qd[0*s]*t1;
-    Qsd[0*s] = 0.0;
-    Qsd[1*s] = 0.0;
-    Qsd[2*s] = 0.0;
-    Qsd[3*s] = 0.0;
-    Qsd[4*s] = 0.0;
-    Qsd[5*s] = 0.0;
-    Qsd[6*s] = 0.0;
-    Qsd[7*s] = 0.0;
-    Qsd[8*s] = 0.0;
-    Qsd[9*s] = 0.0;
-    Qsd[10*s] = 0.0;
-    Qsd[11*s] = 0.0;
-    Qsd[12*s] = 0.0;
-    Qsd[13*s] = 0.0;
-    Qsd[14*s] = 0.0;
-    Qsd[15*s] = 0.0;
-    Qsd[16*s] = 0.0;
-    Qsd[17*s] = 0.0;
-    Qsd[18*s] = 0.0;
-    Qsd[19*s] = t2;
-    Qsd[20*s] = 0.0;
-    Qsd[21*s] = 0.0;
-    Qsd[22*s] = 0.0;
-    Qsd[23*s] = t3;
-    Qsd[24*s] = 0.0;
-    Qsd[25*s] = 0.0;
-    Qsd[26*s] = 0.0;
-    Qsd[27*s] = 0.0;
-    Qsd[28*s] = 0.0;
-    Qsd[29*s] = 0.0;
-    Qsd[30*s] = 0.0;
-    Qsd[31*s] = 0.0;
-}
-
 void planar2r_star_rates(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict Qsd)
 {
-#if defined(KINEGEN_LIBMVEC)
-    /* one sample: all sines and cosines as one short vector loop */
-    const size_t s = 1;
-    const double kg_arg[8] = {q[0*s]};
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0]};
     double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < 8; ++j) {
+    for (int j = 0; j < KINEGEN_TRIG(1, 8); ++j) {
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
@@ -503,107 +440,113 @@ void planar2r_star_rates(const double *restrict q, const double *restrict qd, co
     const double c1 = kg_cos[0];
     const double t0 = c1*params[0];
     const double t1 = params[0]*s1;
-    const double t2 = qd[0*s]*t0;
-    const double t3 = qd[0*s]*t1;
-    Qsd[0*s] = 0.0;
-    Qsd[1*s] = 0.0;
-    Qsd[2*s] = 0.0;
-    Qsd[3*s] = 0.0;
-    Qsd[4*s] = 0.0;
-    Qsd[5*s] = 0.0;
-    Qsd[6*s] = 0.0;
-    Qsd[7*s] = 0.0;
-    Qsd[8*s] = 0.0;
-    Qsd[9*s] = 0.0;
-    Qsd[10*s] = 0.0;
-    Qsd[11*s] = 0.0;
-    Qsd[12*s] = 0.0;
-    Qsd[13*s] = 0.0;
-    Qsd[14*s] = 0.0;
-    Qsd[15*s] = 0.0;
-    Qsd[16*s] = 0.0;
-    Qsd[17*s] = 0.0;
-    Qsd[18*s] = 0.0;
-    Qsd[19*s] = t2;
-    Qsd[20*s] = 0.0;
-    Qsd[21*s] = 0.0;
-    Qsd[22*s] = 0.0;
-    Qsd[23*s] = t3;
-    Qsd[24*s] = 0.0;
-    Qsd[25*s] = 0.0;
-    Qsd[26*s] = 0.0;
-    Qsd[27*s] = 0.0;
-    Qsd[28*s] = 0.0;
-    Qsd[29*s] = 0.0;
-    Qsd[30*s] = 0.0;
-    Qsd[31*s] = 0.0;
-#else
-    planar2r_star_rates_impl(q, qd, params, Qsd, 1);
-#endif
+    const double t2 = qd[0]*t0;
+    const double t3 = qd[0]*t1;
+    Qsd[0] = 0.0;
+    Qsd[1] = 0.0;
+    Qsd[2] = 0.0;
+    Qsd[3] = 0.0;
+    Qsd[4] = 0.0;
+    Qsd[5] = 0.0;
+    Qsd[6] = 0.0;
+    Qsd[7] = 0.0;
+    Qsd[8] = 0.0;
+    Qsd[9] = 0.0;
+    Qsd[10] = 0.0;
+    Qsd[11] = 0.0;
+    Qsd[12] = 0.0;
+    Qsd[13] = 0.0;
+    Qsd[14] = 0.0;
+    Qsd[15] = 0.0;
+    Qsd[16] = 0.0;
+    Qsd[17] = 0.0;
+    Qsd[18] = 0.0;
+    Qsd[19] = t2;
+    Qsd[20] = 0.0;
+    Qsd[21] = 0.0;
+    Qsd[22] = 0.0;
+    Qsd[23] = t3;
+    Qsd[24] = 0.0;
+    Qsd[25] = 0.0;
+    Qsd[26] = 0.0;
+    Qsd[27] = 0.0;
+    Qsd[28] = 0.0;
+    Qsd[29] = 0.0;
+    Qsd[30] = 0.0;
+    Qsd[31] = 0.0;
 }
 
-/* n samples: transposed into blocks so that the loop over samples runs with unit stride. */
-void planar2r_star_rates_batch(size_t n, const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict Qsd)
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void planar2r_star_rates_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict Qsd_all)
 {
-    double q_b[2 * KINEGEN_BLOCK];
-    double qd_b[2 * KINEGEN_BLOCK];
-    double Qsd_b[32 * KINEGEN_BLOCK];
+    double kg_arg[1 * KINEGEN_BLOCK] = {0.0};
+    double kg_sin[1 * KINEGEN_BLOCK], kg_cos[1 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
-        for (size_t i = 0; i < m; ++i)
-            for (size_t j = 0; j < 2; ++j)
-                q_b[j * KINEGEN_BLOCK + i] = q[(i0 + i) * 2 + j];
-        for (size_t i = 0; i < m; ++i)
-            for (size_t j = 0; j < 2; ++j)
-                qd_b[j * KINEGEN_BLOCK + i] = qd[(i0 + i) * 2 + j];
-        for (size_t i = 0; i < m; ++i)
-            planar2r_star_rates_impl(q_b + i, qd_b + i, params, Qsd_b + i, KINEGEN_BLOCK);
-        for (size_t i = 0; i < m; ++i)
-            for (size_t j = 0; j < 32; ++j)
-                Qsd[(i0 + i) * 32 + j] = Qsd_b[j * KINEGEN_BLOCK + i];
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict q = q_all + 2 * (i0 + i);
+            kg_arg[0 * KINEGEN_BLOCK + i] = q[0];
+        }
+        for (size_t j = 0; j < 1 * KINEGEN_BLOCK; ++j) {
+            kg_sin[j] = sin(kg_arg[j]);
+            kg_cos[j] = cos(kg_arg[j]);
+        }
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict qd = qd_all + 2 * (i0 + i);
+            double *restrict Qsd = Qsd_all + 32 * (i0 + i);
+            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
+            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
+            const double t0 = c1*params[0];
+            const double t1 = params[0]*s1;
+            const double t2 = qd[0]*t0;
+            const double t3 = qd[0]*t1;
+            Qsd[0] = 0.0;
+            Qsd[1] = 0.0;
+            Qsd[2] = 0.0;
+            Qsd[3] = 0.0;
+            Qsd[4] = 0.0;
+            Qsd[5] = 0.0;
+            Qsd[6] = 0.0;
+            Qsd[7] = 0.0;
+            Qsd[8] = 0.0;
+            Qsd[9] = 0.0;
+            Qsd[10] = 0.0;
+            Qsd[11] = 0.0;
+            Qsd[12] = 0.0;
+            Qsd[13] = 0.0;
+            Qsd[14] = 0.0;
+            Qsd[15] = 0.0;
+            Qsd[16] = 0.0;
+            Qsd[17] = 0.0;
+            Qsd[18] = 0.0;
+            Qsd[19] = t2;
+            Qsd[20] = 0.0;
+            Qsd[21] = 0.0;
+            Qsd[22] = 0.0;
+            Qsd[23] = t3;
+            Qsd[24] = 0.0;
+            Qsd[25] = 0.0;
+            Qsd[26] = 0.0;
+            Qsd[27] = 0.0;
+            Qsd[28] = 0.0;
+            Qsd[29] = 0.0;
+            Qsd[30] = 0.0;
+            Qsd[31] = 0.0;
+        }
     }
 }
 
 /* Manipulator Jacobian at the tool point, rows [v; omega], base frame (eq. 53).
  * 4 Mu + 5 Ad, 0 Div, 0 sqrt, 4 calls
- * Data inputs and outputs are read and written with stride s (1 for one sample).
  */
-static inline void planar2r_jacobian_impl(const double *restrict q, const double *restrict params, double *restrict J, size_t s)
-{
-    const double c1 = cos(q[0*s]);
-    const double s1 = sin(q[0*s]);
-    const double t0 = q[0*s] + q[1*s];
-    const double c12 = cos(t0);
-    const double s12 = sin(t0);
-    const double t1 = c1*params[0];
-    const double t2 = params[0]*s1;
-    const double t3 = c12*params[1] + t1;
-    const double t4 = params[1]*s12 + t2;
-    const double t5 = t2 - t4;
-    const double t6 = -t1 + t3;
-    J[0*s] = -t4;
-    J[1*s] = t5;
-    J[2*s] = t3;
-    J[3*s] = t6;
-    J[4*s] = 0.0;
-    J[5*s] = 0.0;
-    J[6*s] = 0.0;
-    J[7*s] = 0.0;
-    J[8*s] = 0.0;
-    J[9*s] = 0.0;
-    J[10*s] = 1.0;
-    J[11*s] = 1.0;
-}
-
 void planar2r_jacobian(const double *restrict q, const double *restrict params, double *restrict J)
 {
-#if defined(KINEGEN_LIBMVEC)
-    /* one sample: all sines and cosines as one short vector loop */
-    const size_t s = 1;
-    const double t0 = q[0*s] + q[1*s];
-    const double kg_arg[8] = {q[0*s], t0};
+    const double t0 = q[0] + q[1];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0};
     double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < 8; ++j) {
+    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
@@ -617,93 +560,76 @@ void planar2r_jacobian(const double *restrict q, const double *restrict params, 
     const double t4 = params[1]*s12 + t2;
     const double t5 = t2 - t4;
     const double t6 = -t1 + t3;
-    J[0*s] = -t4;
-    J[1*s] = t5;
-    J[2*s] = t3;
-    J[3*s] = t6;
-    J[4*s] = 0.0;
-    J[5*s] = 0.0;
-    J[6*s] = 0.0;
-    J[7*s] = 0.0;
-    J[8*s] = 0.0;
-    J[9*s] = 0.0;
-    J[10*s] = 1.0;
-    J[11*s] = 1.0;
-#else
-    planar2r_jacobian_impl(q, params, J, 1);
-#endif
+    J[0] = -t4;
+    J[1] = t5;
+    J[2] = t3;
+    J[3] = t6;
+    J[4] = 0.0;
+    J[5] = 0.0;
+    J[6] = 0.0;
+    J[7] = 0.0;
+    J[8] = 0.0;
+    J[9] = 0.0;
+    J[10] = 1.0;
+    J[11] = 1.0;
 }
 
-/* n samples: transposed into blocks so that the loop over samples runs with unit stride. */
-void planar2r_jacobian_batch(size_t n, const double *restrict q, const double *restrict params, double *restrict J)
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void planar2r_jacobian_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict J_all)
 {
-    double q_b[2 * KINEGEN_BLOCK];
-    double J_b[12 * KINEGEN_BLOCK];
+    double kg_arg[2 * KINEGEN_BLOCK] = {0.0};
+    double kg_sin[2 * KINEGEN_BLOCK], kg_cos[2 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
-        for (size_t i = 0; i < m; ++i)
-            for (size_t j = 0; j < 2; ++j)
-                q_b[j * KINEGEN_BLOCK + i] = q[(i0 + i) * 2 + j];
-        for (size_t i = 0; i < m; ++i)
-            planar2r_jacobian_impl(q_b + i, params, J_b + i, KINEGEN_BLOCK);
-        for (size_t i = 0; i < m; ++i)
-            for (size_t j = 0; j < 12; ++j)
-                J[(i0 + i) * 12 + j] = J_b[j * KINEGEN_BLOCK + i];
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict q = q_all + 2 * (i0 + i);
+            const double t0 = q[0] + q[1];
+            kg_arg[0 * KINEGEN_BLOCK + i] = q[0];
+            kg_arg[1 * KINEGEN_BLOCK + i] = t0;
+        }
+        for (size_t j = 0; j < 2 * KINEGEN_BLOCK; ++j) {
+            kg_sin[j] = sin(kg_arg[j]);
+            kg_cos[j] = cos(kg_arg[j]);
+        }
+        for (size_t i = 0; i < m; ++i) {
+            double *restrict J = J_all + 12 * (i0 + i);
+            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
+            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
+            const double s12 = kg_sin[1 * KINEGEN_BLOCK + i];
+            const double c12 = kg_cos[1 * KINEGEN_BLOCK + i];
+            const double t1 = c1*params[0];
+            const double t2 = params[0]*s1;
+            const double t3 = c12*params[1] + t1;
+            const double t4 = params[1]*s12 + t2;
+            const double t5 = t2 - t4;
+            const double t6 = -t1 + t3;
+            J[0] = -t4;
+            J[1] = t5;
+            J[2] = t3;
+            J[3] = t6;
+            J[4] = 0.0;
+            J[5] = 0.0;
+            J[6] = 0.0;
+            J[7] = 0.0;
+            J[8] = 0.0;
+            J[9] = 0.0;
+            J[10] = 1.0;
+            J[11] = 1.0;
+        }
     }
 }
 
 /* Member Jacobians [U_m; W_m] of each link frame origin (eqs. 40, 51, 53).
  * 4 Mu + 5 Ad, 0 Div, 0 sqrt, 4 calls
- * Data inputs and outputs are read and written with stride s (1 for one sample).
  */
-static inline void planar2r_link_jacobians_impl(const double *restrict q, const double *restrict params, double *restrict J, size_t s)
-{
-    const double c1 = cos(q[0*s]);
-    const double s1 = sin(q[0*s]);
-    const double t0 = q[0*s] + q[1*s];
-    const double c12 = cos(t0);
-    const double s12 = sin(t0);
-    const double t1 = c1*params[0];
-    const double t2 = params[0]*s1;
-    const double t3 = c12*params[1] + t1;
-    const double t4 = params[1]*s12 + t2;
-    const double t5 = t2 - t4;
-    const double t6 = -t1 + t3;
-    J[0*s] = -t2;
-    J[1*s] = 0.0;
-    J[2*s] = t1;
-    J[3*s] = 0.0;
-    J[4*s] = 0.0;
-    J[5*s] = 0.0;
-    J[6*s] = 0.0;
-    J[7*s] = 0.0;
-    J[8*s] = 0.0;
-    J[9*s] = 0.0;
-    J[10*s] = 1.0;
-    J[11*s] = 0.0;
-    J[12*s] = -t4;
-    J[13*s] = t5;
-    J[14*s] = t3;
-    J[15*s] = t6;
-    J[16*s] = 0.0;
-    J[17*s] = 0.0;
-    J[18*s] = 0.0;
-    J[19*s] = 0.0;
-    J[20*s] = 0.0;
-    J[21*s] = 0.0;
-    J[22*s] = 1.0;
-    J[23*s] = 1.0;
-}
-
 void planar2r_link_jacobians(const double *restrict q, const double *restrict params, double *restrict J)
 {
-#if defined(KINEGEN_LIBMVEC)
-    /* one sample: all sines and cosines as one short vector loop */
-    const size_t s = 1;
-    const double t0 = q[0*s] + q[1*s];
-    const double kg_arg[8] = {q[0*s], t0};
+    const double t0 = q[0] + q[1];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0};
     double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < 8; ++j) {
+    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
@@ -717,111 +643,100 @@ void planar2r_link_jacobians(const double *restrict q, const double *restrict pa
     const double t4 = params[1]*s12 + t2;
     const double t5 = t2 - t4;
     const double t6 = -t1 + t3;
-    J[0*s] = -t2;
-    J[1*s] = 0.0;
-    J[2*s] = t1;
-    J[3*s] = 0.0;
-    J[4*s] = 0.0;
-    J[5*s] = 0.0;
-    J[6*s] = 0.0;
-    J[7*s] = 0.0;
-    J[8*s] = 0.0;
-    J[9*s] = 0.0;
-    J[10*s] = 1.0;
-    J[11*s] = 0.0;
-    J[12*s] = -t4;
-    J[13*s] = t5;
-    J[14*s] = t3;
-    J[15*s] = t6;
-    J[16*s] = 0.0;
-    J[17*s] = 0.0;
-    J[18*s] = 0.0;
-    J[19*s] = 0.0;
-    J[20*s] = 0.0;
-    J[21*s] = 0.0;
-    J[22*s] = 1.0;
-    J[23*s] = 1.0;
-#else
-    planar2r_link_jacobians_impl(q, params, J, 1);
-#endif
+    J[0] = -t2;
+    J[1] = 0.0;
+    J[2] = t1;
+    J[3] = 0.0;
+    J[4] = 0.0;
+    J[5] = 0.0;
+    J[6] = 0.0;
+    J[7] = 0.0;
+    J[8] = 0.0;
+    J[9] = 0.0;
+    J[10] = 1.0;
+    J[11] = 0.0;
+    J[12] = -t4;
+    J[13] = t5;
+    J[14] = t3;
+    J[15] = t6;
+    J[16] = 0.0;
+    J[17] = 0.0;
+    J[18] = 0.0;
+    J[19] = 0.0;
+    J[20] = 0.0;
+    J[21] = 0.0;
+    J[22] = 1.0;
+    J[23] = 1.0;
 }
 
-/* n samples: transposed into blocks so that the loop over samples runs with unit stride. */
-void planar2r_link_jacobians_batch(size_t n, const double *restrict q, const double *restrict params, double *restrict J)
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void planar2r_link_jacobians_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict J_all)
 {
-    double q_b[2 * KINEGEN_BLOCK];
-    double J_b[24 * KINEGEN_BLOCK];
+    double kg_arg[2 * KINEGEN_BLOCK] = {0.0};
+    double kg_sin[2 * KINEGEN_BLOCK], kg_cos[2 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
-        for (size_t i = 0; i < m; ++i)
-            for (size_t j = 0; j < 2; ++j)
-                q_b[j * KINEGEN_BLOCK + i] = q[(i0 + i) * 2 + j];
-        for (size_t i = 0; i < m; ++i)
-            planar2r_link_jacobians_impl(q_b + i, params, J_b + i, KINEGEN_BLOCK);
-        for (size_t i = 0; i < m; ++i)
-            for (size_t j = 0; j < 24; ++j)
-                J[(i0 + i) * 24 + j] = J_b[j * KINEGEN_BLOCK + i];
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict q = q_all + 2 * (i0 + i);
+            const double t0 = q[0] + q[1];
+            kg_arg[0 * KINEGEN_BLOCK + i] = q[0];
+            kg_arg[1 * KINEGEN_BLOCK + i] = t0;
+        }
+        for (size_t j = 0; j < 2 * KINEGEN_BLOCK; ++j) {
+            kg_sin[j] = sin(kg_arg[j]);
+            kg_cos[j] = cos(kg_arg[j]);
+        }
+        for (size_t i = 0; i < m; ++i) {
+            double *restrict J = J_all + 24 * (i0 + i);
+            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
+            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
+            const double s12 = kg_sin[1 * KINEGEN_BLOCK + i];
+            const double c12 = kg_cos[1 * KINEGEN_BLOCK + i];
+            const double t1 = c1*params[0];
+            const double t2 = params[0]*s1;
+            const double t3 = c12*params[1] + t1;
+            const double t4 = params[1]*s12 + t2;
+            const double t5 = t2 - t4;
+            const double t6 = -t1 + t3;
+            J[0] = -t2;
+            J[1] = 0.0;
+            J[2] = t1;
+            J[3] = 0.0;
+            J[4] = 0.0;
+            J[5] = 0.0;
+            J[6] = 0.0;
+            J[7] = 0.0;
+            J[8] = 0.0;
+            J[9] = 0.0;
+            J[10] = 1.0;
+            J[11] = 0.0;
+            J[12] = -t4;
+            J[13] = t5;
+            J[14] = t3;
+            J[15] = t6;
+            J[16] = 0.0;
+            J[17] = 0.0;
+            J[18] = 0.0;
+            J[19] = 0.0;
+            J[20] = 0.0;
+            J[21] = 0.0;
+            J[22] = 1.0;
+            J[23] = 1.0;
+        }
     }
 }
 
 /* Jacobians [U; W] of the points of interest (eqs. 40, 51).
  * 10 Mu + 9 Ad, 0 Div, 0 sqrt, 4 calls
- * Data inputs and outputs are read and written with stride s (1 for one sample).
  */
-static inline void planar2r_point_jacobians_impl(const double *restrict q, const double *restrict params, double *restrict J, size_t s)
-{
-    const double c1 = cos(q[0*s]);
-    const double s1 = sin(q[0*s]);
-    const double t0 = q[0*s] + q[1*s];
-    const double c12 = cos(t0);
-    const double s12 = sin(t0);
-    const double t1 = c1*params[0];
-    const double t2 = params[0]*s1;
-    const double t3 = c12*params[1] + t1;
-    const double t4 = params[1]*s12 + t2;
-    const double t5 = 0.5*params[0];
-    const double t6 = -c1*t5 + t1;
-    const double t7 = -s1*t5 + t2;
-    const double t8 = 0.5*params[1];
-    const double t9 = -c12*t8 + t3;
-    const double t10 = -s12*t8 + t4;
-    const double t11 = -t10 + t2;
-    const double t12 = -t1 + t9;
-    J[0*s] = -t7;
-    J[1*s] = 0.0;
-    J[2*s] = t6;
-    J[3*s] = 0.0;
-    J[4*s] = 0.0;
-    J[5*s] = 0.0;
-    J[6*s] = 0.0;
-    J[7*s] = 0.0;
-    J[8*s] = 0.0;
-    J[9*s] = 0.0;
-    J[10*s] = 1.0;
-    J[11*s] = 0.0;
-    J[12*s] = -t10;
-    J[13*s] = t11;
-    J[14*s] = t9;
-    J[15*s] = t12;
-    J[16*s] = 0.0;
-    J[17*s] = 0.0;
-    J[18*s] = 0.0;
-    J[19*s] = 0.0;
-    J[20*s] = 0.0;
-    J[21*s] = 0.0;
-    J[22*s] = 1.0;
-    J[23*s] = 1.0;
-}
-
 void planar2r_point_jacobians(const double *restrict q, const double *restrict params, double *restrict J)
 {
-#if defined(KINEGEN_LIBMVEC)
-    /* one sample: all sines and cosines as one short vector loop */
-    const size_t s = 1;
-    const double t0 = q[0*s] + q[1*s];
-    const double kg_arg[8] = {q[0*s], t0};
+    const double t0 = q[0] + q[1];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0};
     double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < 8; ++j) {
+    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
@@ -841,98 +756,106 @@ void planar2r_point_jacobians(const double *restrict q, const double *restrict p
     const double t10 = -s12*t8 + t4;
     const double t11 = -t10 + t2;
     const double t12 = -t1 + t9;
-    J[0*s] = -t7;
-    J[1*s] = 0.0;
-    J[2*s] = t6;
-    J[3*s] = 0.0;
-    J[4*s] = 0.0;
-    J[5*s] = 0.0;
-    J[6*s] = 0.0;
-    J[7*s] = 0.0;
-    J[8*s] = 0.0;
-    J[9*s] = 0.0;
-    J[10*s] = 1.0;
-    J[11*s] = 0.0;
-    J[12*s] = -t10;
-    J[13*s] = t11;
-    J[14*s] = t9;
-    J[15*s] = t12;
-    J[16*s] = 0.0;
-    J[17*s] = 0.0;
-    J[18*s] = 0.0;
-    J[19*s] = 0.0;
-    J[20*s] = 0.0;
-    J[21*s] = 0.0;
-    J[22*s] = 1.0;
-    J[23*s] = 1.0;
-#else
-    planar2r_point_jacobians_impl(q, params, J, 1);
-#endif
+    J[0] = -t7;
+    J[1] = 0.0;
+    J[2] = t6;
+    J[3] = 0.0;
+    J[4] = 0.0;
+    J[5] = 0.0;
+    J[6] = 0.0;
+    J[7] = 0.0;
+    J[8] = 0.0;
+    J[9] = 0.0;
+    J[10] = 1.0;
+    J[11] = 0.0;
+    J[12] = -t10;
+    J[13] = t11;
+    J[14] = t9;
+    J[15] = t12;
+    J[16] = 0.0;
+    J[17] = 0.0;
+    J[18] = 0.0;
+    J[19] = 0.0;
+    J[20] = 0.0;
+    J[21] = 0.0;
+    J[22] = 1.0;
+    J[23] = 1.0;
 }
 
-/* n samples: transposed into blocks so that the loop over samples runs with unit stride. */
-void planar2r_point_jacobians_batch(size_t n, const double *restrict q, const double *restrict params, double *restrict J)
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void planar2r_point_jacobians_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict J_all)
 {
-    double q_b[2 * KINEGEN_BLOCK];
-    double J_b[24 * KINEGEN_BLOCK];
+    double kg_arg[2 * KINEGEN_BLOCK] = {0.0};
+    double kg_sin[2 * KINEGEN_BLOCK], kg_cos[2 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
-        for (size_t i = 0; i < m; ++i)
-            for (size_t j = 0; j < 2; ++j)
-                q_b[j * KINEGEN_BLOCK + i] = q[(i0 + i) * 2 + j];
-        for (size_t i = 0; i < m; ++i)
-            planar2r_point_jacobians_impl(q_b + i, params, J_b + i, KINEGEN_BLOCK);
-        for (size_t i = 0; i < m; ++i)
-            for (size_t j = 0; j < 24; ++j)
-                J[(i0 + i) * 24 + j] = J_b[j * KINEGEN_BLOCK + i];
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict q = q_all + 2 * (i0 + i);
+            const double t0 = q[0] + q[1];
+            kg_arg[0 * KINEGEN_BLOCK + i] = q[0];
+            kg_arg[1 * KINEGEN_BLOCK + i] = t0;
+        }
+        for (size_t j = 0; j < 2 * KINEGEN_BLOCK; ++j) {
+            kg_sin[j] = sin(kg_arg[j]);
+            kg_cos[j] = cos(kg_arg[j]);
+        }
+        for (size_t i = 0; i < m; ++i) {
+            double *restrict J = J_all + 24 * (i0 + i);
+            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
+            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
+            const double s12 = kg_sin[1 * KINEGEN_BLOCK + i];
+            const double c12 = kg_cos[1 * KINEGEN_BLOCK + i];
+            const double t1 = c1*params[0];
+            const double t2 = params[0]*s1;
+            const double t3 = c12*params[1] + t1;
+            const double t4 = params[1]*s12 + t2;
+            const double t5 = 0.5*params[0];
+            const double t6 = -c1*t5 + t1;
+            const double t7 = -s1*t5 + t2;
+            const double t8 = 0.5*params[1];
+            const double t9 = -c12*t8 + t3;
+            const double t10 = -s12*t8 + t4;
+            const double t11 = -t10 + t2;
+            const double t12 = -t1 + t9;
+            J[0] = -t7;
+            J[1] = 0.0;
+            J[2] = t6;
+            J[3] = 0.0;
+            J[4] = 0.0;
+            J[5] = 0.0;
+            J[6] = 0.0;
+            J[7] = 0.0;
+            J[8] = 0.0;
+            J[9] = 0.0;
+            J[10] = 1.0;
+            J[11] = 0.0;
+            J[12] = -t10;
+            J[13] = t11;
+            J[14] = t9;
+            J[15] = t12;
+            J[16] = 0.0;
+            J[17] = 0.0;
+            J[18] = 0.0;
+            J[19] = 0.0;
+            J[20] = 0.0;
+            J[21] = 0.0;
+            J[22] = 1.0;
+            J[23] = 1.0;
+        }
     }
 }
 
 /* Link frame velocities [v of the origin; omega] in the base frame, (N, 6) (eq. 39).
  * 10 Mu + 6 Ad, 0 Div, 0 sqrt, 4 calls
- * Data inputs and outputs are read and written with stride s (1 for one sample).
  */
-static inline void planar2r_link_velocities_impl(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict v, size_t s)
-{
-    const double c1 = cos(q[0*s]);
-    const double s1 = sin(q[0*s]);
-    const double t0 = q[0*s] + q[1*s];
-    const double c12 = cos(t0);
-    const double s12 = sin(t0);
-    const double t1 = c1*params[0];
-    const double t2 = params[0]*s1;
-    const double t3 = c12*params[1] + t1;
-    const double t4 = params[1]*s12 + t2;
-    const double t5 = qd[0*s] + qd[1*s];
-    const double t6 = qd[1*s]*t2;
-    const double t7 = -qd[1*s]*t1;
-    const double t8 = -qd[0*s]*t2;
-    const double t9 = qd[0*s]*t1;
-    const double t10 = -t4*t5 + t6;
-    const double t11 = t3*t5 + t7;
-    v[0*s] = t8;
-    v[1*s] = t9;
-    v[2*s] = 0.0;
-    v[3*s] = 0.0;
-    v[4*s] = 0.0;
-    v[5*s] = qd[0*s];
-    v[6*s] = t10;
-    v[7*s] = t11;
-    v[8*s] = 0.0;
-    v[9*s] = 0.0;
-    v[10*s] = 0.0;
-    v[11*s] = t5;
-}
-
 void planar2r_link_velocities(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict v)
 {
-#if defined(KINEGEN_LIBMVEC)
-    /* one sample: all sines and cosines as one short vector loop */
-    const size_t s = 1;
-    const double t0 = q[0*s] + q[1*s];
-    const double kg_arg[8] = {q[0*s], t0};
+    const double t0 = q[0] + q[1];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0};
     double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < 8; ++j) {
+    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
@@ -944,104 +867,89 @@ void planar2r_link_velocities(const double *restrict q, const double *restrict q
     const double t2 = params[0]*s1;
     const double t3 = c12*params[1] + t1;
     const double t4 = params[1]*s12 + t2;
-    const double t5 = qd[0*s] + qd[1*s];
-    const double t6 = qd[1*s]*t2;
-    const double t7 = -qd[1*s]*t1;
-    const double t8 = -qd[0*s]*t2;
-    const double t9 = qd[0*s]*t1;
+    const double t5 = qd[0] + qd[1];
+    const double t6 = qd[1]*t2;
+    const double t7 = -qd[1]*t1;
+    const double t8 = -qd[0]*t2;
+    const double t9 = qd[0]*t1;
     const double t10 = -t4*t5 + t6;
     const double t11 = t3*t5 + t7;
-    v[0*s] = t8;
-    v[1*s] = t9;
-    v[2*s] = 0.0;
-    v[3*s] = 0.0;
-    v[4*s] = 0.0;
-    v[5*s] = qd[0*s];
-    v[6*s] = t10;
-    v[7*s] = t11;
-    v[8*s] = 0.0;
-    v[9*s] = 0.0;
-    v[10*s] = 0.0;
-    v[11*s] = t5;
-#else
-    planar2r_link_velocities_impl(q, qd, params, v, 1);
-#endif
+    v[0] = t8;
+    v[1] = t9;
+    v[2] = 0.0;
+    v[3] = 0.0;
+    v[4] = 0.0;
+    v[5] = qd[0];
+    v[6] = t10;
+    v[7] = t11;
+    v[8] = 0.0;
+    v[9] = 0.0;
+    v[10] = 0.0;
+    v[11] = t5;
 }
 
-/* n samples: transposed into blocks so that the loop over samples runs with unit stride. */
-void planar2r_link_velocities_batch(size_t n, const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict v)
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void planar2r_link_velocities_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict v_all)
 {
-    double q_b[2 * KINEGEN_BLOCK];
-    double qd_b[2 * KINEGEN_BLOCK];
-    double v_b[12 * KINEGEN_BLOCK];
+    double kg_arg[2 * KINEGEN_BLOCK] = {0.0};
+    double kg_sin[2 * KINEGEN_BLOCK], kg_cos[2 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
-        for (size_t i = 0; i < m; ++i)
-            for (size_t j = 0; j < 2; ++j)
-                q_b[j * KINEGEN_BLOCK + i] = q[(i0 + i) * 2 + j];
-        for (size_t i = 0; i < m; ++i)
-            for (size_t j = 0; j < 2; ++j)
-                qd_b[j * KINEGEN_BLOCK + i] = qd[(i0 + i) * 2 + j];
-        for (size_t i = 0; i < m; ++i)
-            planar2r_link_velocities_impl(q_b + i, qd_b + i, params, v_b + i, KINEGEN_BLOCK);
-        for (size_t i = 0; i < m; ++i)
-            for (size_t j = 0; j < 12; ++j)
-                v[(i0 + i) * 12 + j] = v_b[j * KINEGEN_BLOCK + i];
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict q = q_all + 2 * (i0 + i);
+            const double t0 = q[0] + q[1];
+            kg_arg[0 * KINEGEN_BLOCK + i] = q[0];
+            kg_arg[1 * KINEGEN_BLOCK + i] = t0;
+        }
+        for (size_t j = 0; j < 2 * KINEGEN_BLOCK; ++j) {
+            kg_sin[j] = sin(kg_arg[j]);
+            kg_cos[j] = cos(kg_arg[j]);
+        }
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict qd = qd_all + 2 * (i0 + i);
+            double *restrict v = v_all + 12 * (i0 + i);
+            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
+            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
+            const double s12 = kg_sin[1 * KINEGEN_BLOCK + i];
+            const double c12 = kg_cos[1 * KINEGEN_BLOCK + i];
+            const double t1 = c1*params[0];
+            const double t2 = params[0]*s1;
+            const double t3 = c12*params[1] + t1;
+            const double t4 = params[1]*s12 + t2;
+            const double t5 = qd[0] + qd[1];
+            const double t6 = qd[1]*t2;
+            const double t7 = -qd[1]*t1;
+            const double t8 = -qd[0]*t2;
+            const double t9 = qd[0]*t1;
+            const double t10 = -t4*t5 + t6;
+            const double t11 = t3*t5 + t7;
+            v[0] = t8;
+            v[1] = t9;
+            v[2] = 0.0;
+            v[3] = 0.0;
+            v[4] = 0.0;
+            v[5] = qd[0];
+            v[6] = t10;
+            v[7] = t11;
+            v[8] = 0.0;
+            v[9] = 0.0;
+            v[10] = 0.0;
+            v[11] = t5;
+        }
     }
 }
 
 /* Link frame accelerations [a of the origin; alpha] in the base frame, (N, 6) (eq. 54).
  * 22 Mu + 15 Ad, 0 Div, 0 sqrt, 4 calls
- * Data inputs and outputs are read and written with stride s (1 for one sample).
  */
-static inline void planar2r_link_accelerations_impl(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict va, size_t s)
-{
-    const double c1 = cos(q[0*s]);
-    const double s1 = sin(q[0*s]);
-    const double t0 = q[0*s] + q[1*s];
-    const double c12 = cos(t0);
-    const double s12 = sin(t0);
-    const double t1 = c1*params[0];
-    const double t2 = params[0]*s1;
-    const double t3 = c12*params[1] + t1;
-    const double t4 = params[1]*s12 + t2;
-    const double t5 = qd[0*s] + qd[1*s];
-    const double t6 = qd[1*s]*t2;
-    const double t7 = -qd[1*s]*t1;
-    const double t8 = qd[0*s]*t1;
-    const double t9 = qd[0*s]*t2;
-    const double t10 = qdd[0*s] + qdd[1*s];
-    const double t11 = qd[1*s]*t8 + qdd[1*s]*t2;
-    const double t12 = qd[1*s]*t9 - qdd[1*s]*t1;
-    const double t13 = -qd[0*s]*t8 - qdd[0*s]*t2;
-    const double t14 = -qd[0*s]*t9 + qdd[0*s]*t1;
-    const double t15 = -t4*t5 + t6;
-    const double t16 = t3*t5 + t7;
-    const double t17 = -t10*t4 + t11 - t16*t5;
-    const double t18 = t10*t3 + t12 + t15*t5;
-    va[0*s] = t13;
-    va[1*s] = t14;
-    va[2*s] = 0.0;
-    va[3*s] = 0.0;
-    va[4*s] = 0.0;
-    va[5*s] = qdd[0*s];
-    va[6*s] = t17;
-    va[7*s] = t18;
-    va[8*s] = 0.0;
-    va[9*s] = 0.0;
-    va[10*s] = 0.0;
-    va[11*s] = t10;
-}
-
 void planar2r_link_accelerations(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict va)
 {
-#if defined(KINEGEN_LIBMVEC)
-    /* one sample: all sines and cosines as one short vector loop */
-    const size_t s = 1;
-    const double t0 = q[0*s] + q[1*s];
-    const double kg_arg[8] = {q[0*s], t0};
+    const double t0 = q[0] + q[1];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0};
     double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < 8; ++j) {
+    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
@@ -1053,108 +961,104 @@ void planar2r_link_accelerations(const double *restrict q, const double *restric
     const double t2 = params[0]*s1;
     const double t3 = c12*params[1] + t1;
     const double t4 = params[1]*s12 + t2;
-    const double t5 = qd[0*s] + qd[1*s];
-    const double t6 = qd[1*s]*t2;
-    const double t7 = -qd[1*s]*t1;
-    const double t8 = qd[0*s]*t1;
-    const double t9 = qd[0*s]*t2;
-    const double t10 = qdd[0*s] + qdd[1*s];
-    const double t11 = qd[1*s]*t8 + qdd[1*s]*t2;
-    const double t12 = qd[1*s]*t9 - qdd[1*s]*t1;
-    const double t13 = -qd[0*s]*t8 - qdd[0*s]*t2;
-    const double t14 = -qd[0*s]*t9 + qdd[0*s]*t1;
+    const double t5 = qd[0] + qd[1];
+    const double t6 = qd[1]*t2;
+    const double t7 = -qd[1]*t1;
+    const double t8 = qd[0]*t1;
+    const double t9 = qd[0]*t2;
+    const double t10 = qdd[0] + qdd[1];
+    const double t11 = qd[1]*t8 + qdd[1]*t2;
+    const double t12 = qd[1]*t9 - qdd[1]*t1;
+    const double t13 = -qd[0]*t8 - qdd[0]*t2;
+    const double t14 = -qd[0]*t9 + qdd[0]*t1;
     const double t15 = -t4*t5 + t6;
     const double t16 = t3*t5 + t7;
     const double t17 = -t10*t4 + t11 - t16*t5;
     const double t18 = t10*t3 + t12 + t15*t5;
-    va[0*s] = t13;
-    va[1*s] = t14;
-    va[2*s] = 0.0;
-    va[3*s] = 0.0;
-    va[4*s] = 0.0;
-    va[5*s] = qdd[0*s];
-    va[6*s] = t17;
-    va[7*s] = t18;
-    va[8*s] = 0.0;
-    va[9*s] = 0.0;
-    va[10*s] = 0.0;
-    va[11*s] = t10;
-#else
-    planar2r_link_accelerations_impl(q, qd, qdd, params, va, 1);
-#endif
+    va[0] = t13;
+    va[1] = t14;
+    va[2] = 0.0;
+    va[3] = 0.0;
+    va[4] = 0.0;
+    va[5] = qdd[0];
+    va[6] = t17;
+    va[7] = t18;
+    va[8] = 0.0;
+    va[9] = 0.0;
+    va[10] = 0.0;
+    va[11] = t10;
 }
 
-/* n samples: transposed into blocks so that the loop over samples runs with unit stride. */
-void planar2r_link_accelerations_batch(size_t n, const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict va)
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void planar2r_link_accelerations_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict params, double *restrict va_all)
 {
-    double q_b[2 * KINEGEN_BLOCK];
-    double qd_b[2 * KINEGEN_BLOCK];
-    double qdd_b[2 * KINEGEN_BLOCK];
-    double va_b[12 * KINEGEN_BLOCK];
+    double kg_arg[2 * KINEGEN_BLOCK] = {0.0};
+    double kg_sin[2 * KINEGEN_BLOCK], kg_cos[2 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
-        for (size_t i = 0; i < m; ++i)
-            for (size_t j = 0; j < 2; ++j)
-                q_b[j * KINEGEN_BLOCK + i] = q[(i0 + i) * 2 + j];
-        for (size_t i = 0; i < m; ++i)
-            for (size_t j = 0; j < 2; ++j)
-                qd_b[j * KINEGEN_BLOCK + i] = qd[(i0 + i) * 2 + j];
-        for (size_t i = 0; i < m; ++i)
-            for (size_t j = 0; j < 2; ++j)
-                qdd_b[j * KINEGEN_BLOCK + i] = qdd[(i0 + i) * 2 + j];
-        for (size_t i = 0; i < m; ++i)
-            planar2r_link_accelerations_impl(q_b + i, qd_b + i, qdd_b + i, params, va_b + i, KINEGEN_BLOCK);
-        for (size_t i = 0; i < m; ++i)
-            for (size_t j = 0; j < 12; ++j)
-                va[(i0 + i) * 12 + j] = va_b[j * KINEGEN_BLOCK + i];
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict q = q_all + 2 * (i0 + i);
+            const double t0 = q[0] + q[1];
+            kg_arg[0 * KINEGEN_BLOCK + i] = q[0];
+            kg_arg[1 * KINEGEN_BLOCK + i] = t0;
+        }
+        for (size_t j = 0; j < 2 * KINEGEN_BLOCK; ++j) {
+            kg_sin[j] = sin(kg_arg[j]);
+            kg_cos[j] = cos(kg_arg[j]);
+        }
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict qd = qd_all + 2 * (i0 + i);
+            const double *restrict qdd = qdd_all + 2 * (i0 + i);
+            double *restrict va = va_all + 12 * (i0 + i);
+            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
+            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
+            const double s12 = kg_sin[1 * KINEGEN_BLOCK + i];
+            const double c12 = kg_cos[1 * KINEGEN_BLOCK + i];
+            const double t1 = c1*params[0];
+            const double t2 = params[0]*s1;
+            const double t3 = c12*params[1] + t1;
+            const double t4 = params[1]*s12 + t2;
+            const double t5 = qd[0] + qd[1];
+            const double t6 = qd[1]*t2;
+            const double t7 = -qd[1]*t1;
+            const double t8 = qd[0]*t1;
+            const double t9 = qd[0]*t2;
+            const double t10 = qdd[0] + qdd[1];
+            const double t11 = qd[1]*t8 + qdd[1]*t2;
+            const double t12 = qd[1]*t9 - qdd[1]*t1;
+            const double t13 = -qd[0]*t8 - qdd[0]*t2;
+            const double t14 = -qd[0]*t9 + qdd[0]*t1;
+            const double t15 = -t4*t5 + t6;
+            const double t16 = t3*t5 + t7;
+            const double t17 = -t10*t4 + t11 - t16*t5;
+            const double t18 = t10*t3 + t12 + t15*t5;
+            va[0] = t13;
+            va[1] = t14;
+            va[2] = 0.0;
+            va[3] = 0.0;
+            va[4] = 0.0;
+            va[5] = qdd[0];
+            va[6] = t17;
+            va[7] = t18;
+            va[8] = 0.0;
+            va[9] = 0.0;
+            va[10] = 0.0;
+            va[11] = t10;
+        }
     }
 }
 
 /* Velocities V = D_m X of the points of interest, (npoints, 3) (eq. 39).
  * 16 Mu + 10 Ad, 0 Div, 0 sqrt, 4 calls
- * Data inputs and outputs are read and written with stride s (1 for one sample).
  */
-static inline void planar2r_point_velocities_impl(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict v, size_t s)
-{
-    const double c1 = cos(q[0*s]);
-    const double s1 = sin(q[0*s]);
-    const double t0 = q[0*s] + q[1*s];
-    const double c12 = cos(t0);
-    const double s12 = sin(t0);
-    const double t1 = c1*params[0];
-    const double t2 = params[0]*s1;
-    const double t3 = c12*params[1] + t1;
-    const double t4 = params[1]*s12 + t2;
-    const double t5 = qd[0*s] + qd[1*s];
-    const double t6 = qd[1*s]*t2;
-    const double t7 = -qd[1*s]*t1;
-    const double t8 = 0.5*params[0];
-    const double t9 = -c1*t8 + t1;
-    const double t10 = -s1*t8 + t2;
-    const double t11 = -qd[0*s]*t10;
-    const double t12 = qd[0*s]*t9;
-    const double t13 = 0.5*params[1];
-    const double t14 = -c12*t13 + t3;
-    const double t15 = -s12*t13 + t4;
-    const double t16 = -t15*t5 + t6;
-    const double t17 = t14*t5 + t7;
-    v[0*s] = t11;
-    v[1*s] = t12;
-    v[2*s] = 0.0;
-    v[3*s] = t16;
-    v[4*s] = t17;
-    v[5*s] = 0.0;
-}
-
 void planar2r_point_velocities(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict v)
 {
-#if defined(KINEGEN_LIBMVEC)
-    /* one sample: all sines and cosines as one short vector loop */
-    const size_t s = 1;
-    const double t0 = q[0*s] + q[1*s];
-    const double kg_arg[8] = {q[0*s], t0};
+    const double t0 = q[0] + q[1];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0};
     double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < 8; ++j) {
+    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
@@ -1166,106 +1070,89 @@ void planar2r_point_velocities(const double *restrict q, const double *restrict 
     const double t2 = params[0]*s1;
     const double t3 = c12*params[1] + t1;
     const double t4 = params[1]*s12 + t2;
-    const double t5 = qd[0*s] + qd[1*s];
-    const double t6 = qd[1*s]*t2;
-    const double t7 = -qd[1*s]*t1;
+    const double t5 = qd[0] + qd[1];
+    const double t6 = qd[1]*t2;
+    const double t7 = -qd[1]*t1;
     const double t8 = 0.5*params[0];
     const double t9 = -c1*t8 + t1;
     const double t10 = -s1*t8 + t2;
-    const double t11 = -qd[0*s]*t10;
-    const double t12 = qd[0*s]*t9;
+    const double t11 = -qd[0]*t10;
+    const double t12 = qd[0]*t9;
     const double t13 = 0.5*params[1];
     const double t14 = -c12*t13 + t3;
     const double t15 = -s12*t13 + t4;
     const double t16 = -t15*t5 + t6;
     const double t17 = t14*t5 + t7;
-    v[0*s] = t11;
-    v[1*s] = t12;
-    v[2*s] = 0.0;
-    v[3*s] = t16;
-    v[4*s] = t17;
-    v[5*s] = 0.0;
-#else
-    planar2r_point_velocities_impl(q, qd, params, v, 1);
-#endif
+    v[0] = t11;
+    v[1] = t12;
+    v[2] = 0.0;
+    v[3] = t16;
+    v[4] = t17;
+    v[5] = 0.0;
 }
 
-/* n samples: transposed into blocks so that the loop over samples runs with unit stride. */
-void planar2r_point_velocities_batch(size_t n, const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict v)
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void planar2r_point_velocities_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict v_all)
 {
-    double q_b[2 * KINEGEN_BLOCK];
-    double qd_b[2 * KINEGEN_BLOCK];
-    double v_b[6 * KINEGEN_BLOCK];
+    double kg_arg[2 * KINEGEN_BLOCK] = {0.0};
+    double kg_sin[2 * KINEGEN_BLOCK], kg_cos[2 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
-        for (size_t i = 0; i < m; ++i)
-            for (size_t j = 0; j < 2; ++j)
-                q_b[j * KINEGEN_BLOCK + i] = q[(i0 + i) * 2 + j];
-        for (size_t i = 0; i < m; ++i)
-            for (size_t j = 0; j < 2; ++j)
-                qd_b[j * KINEGEN_BLOCK + i] = qd[(i0 + i) * 2 + j];
-        for (size_t i = 0; i < m; ++i)
-            planar2r_point_velocities_impl(q_b + i, qd_b + i, params, v_b + i, KINEGEN_BLOCK);
-        for (size_t i = 0; i < m; ++i)
-            for (size_t j = 0; j < 6; ++j)
-                v[(i0 + i) * 6 + j] = v_b[j * KINEGEN_BLOCK + i];
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict q = q_all + 2 * (i0 + i);
+            const double t0 = q[0] + q[1];
+            kg_arg[0 * KINEGEN_BLOCK + i] = q[0];
+            kg_arg[1 * KINEGEN_BLOCK + i] = t0;
+        }
+        for (size_t j = 0; j < 2 * KINEGEN_BLOCK; ++j) {
+            kg_sin[j] = sin(kg_arg[j]);
+            kg_cos[j] = cos(kg_arg[j]);
+        }
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict qd = qd_all + 2 * (i0 + i);
+            double *restrict v = v_all + 6 * (i0 + i);
+            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
+            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
+            const double s12 = kg_sin[1 * KINEGEN_BLOCK + i];
+            const double c12 = kg_cos[1 * KINEGEN_BLOCK + i];
+            const double t1 = c1*params[0];
+            const double t2 = params[0]*s1;
+            const double t3 = c12*params[1] + t1;
+            const double t4 = params[1]*s12 + t2;
+            const double t5 = qd[0] + qd[1];
+            const double t6 = qd[1]*t2;
+            const double t7 = -qd[1]*t1;
+            const double t8 = 0.5*params[0];
+            const double t9 = -c1*t8 + t1;
+            const double t10 = -s1*t8 + t2;
+            const double t11 = -qd[0]*t10;
+            const double t12 = qd[0]*t9;
+            const double t13 = 0.5*params[1];
+            const double t14 = -c12*t13 + t3;
+            const double t15 = -s12*t13 + t4;
+            const double t16 = -t15*t5 + t6;
+            const double t17 = t14*t5 + t7;
+            v[0] = t11;
+            v[1] = t12;
+            v[2] = 0.0;
+            v[3] = t16;
+            v[4] = t17;
+            v[5] = 0.0;
+        }
     }
 }
 
 /* Accelerations A = Ddot_m X + D_m V of the points of interest (eq. 54).
  * 30 Mu + 19 Ad, 0 Div, 0 sqrt, 4 calls
- * Data inputs and outputs are read and written with stride s (1 for one sample).
  */
-static inline void planar2r_point_accelerations_impl(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict a, size_t s)
-{
-    const double c1 = cos(q[0*s]);
-    const double s1 = sin(q[0*s]);
-    const double t0 = q[0*s] + q[1*s];
-    const double c12 = cos(t0);
-    const double s12 = sin(t0);
-    const double t1 = c1*params[0];
-    const double t2 = params[0]*s1;
-    const double t3 = c12*params[1] + t1;
-    const double t4 = params[1]*s12 + t2;
-    const double t5 = qd[0*s] + qd[1*s];
-    const double t6 = qd[1*s]*t2;
-    const double t7 = -qd[1*s]*t1;
-    const double t8 = qd[0*s]*t1;
-    const double t9 = qd[0*s]*t2;
-    const double t10 = qdd[0*s] + qdd[1*s];
-    const double t11 = qd[1*s]*t8 + qdd[1*s]*t2;
-    const double t12 = qd[1*s]*t9 - qdd[1*s]*t1;
-    const double t13 = 0.5*params[0];
-    const double t14 = -c1*t13 + t1;
-    const double t15 = -s1*t13 + t2;
-    const double t16 = -qd[0*s]*t15;
-    const double t17 = qd[0*s]*t14;
-    const double t18 = -qd[0*s]*t17 - qdd[0*s]*t15;
-    const double t19 = qd[0*s]*t16 + qdd[0*s]*t14;
-    const double t20 = 0.5*params[1];
-    const double t21 = -c12*t20 + t3;
-    const double t22 = -s12*t20 + t4;
-    const double t23 = -t22*t5 + t6;
-    const double t24 = t21*t5 + t7;
-    const double t25 = -t10*t22 + t11 - t24*t5;
-    const double t26 = t10*t21 + t12 + t23*t5;
-    a[0*s] = t18;
-    a[1*s] = t19;
-    a[2*s] = 0.0;
-    a[3*s] = t25;
-    a[4*s] = t26;
-    a[5*s] = 0.0;
-}
-
 void planar2r_point_accelerations(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict a)
 {
-#if defined(KINEGEN_LIBMVEC)
-    /* one sample: all sines and cosines as one short vector loop */
-    const size_t s = 1;
-    const double t0 = q[0*s] + q[1*s];
-    const double kg_arg[8] = {q[0*s], t0};
+    const double t0 = q[0] + q[1];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0};
     double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < 8; ++j) {
+    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
@@ -1277,21 +1164,21 @@ void planar2r_point_accelerations(const double *restrict q, const double *restri
     const double t2 = params[0]*s1;
     const double t3 = c12*params[1] + t1;
     const double t4 = params[1]*s12 + t2;
-    const double t5 = qd[0*s] + qd[1*s];
-    const double t6 = qd[1*s]*t2;
-    const double t7 = -qd[1*s]*t1;
-    const double t8 = qd[0*s]*t1;
-    const double t9 = qd[0*s]*t2;
-    const double t10 = qdd[0*s] + qdd[1*s];
-    const double t11 = qd[1*s]*t8 + qdd[1*s]*t2;
-    const double t12 = qd[1*s]*t9 - qdd[1*s]*t1;
+    const double t5 = qd[0] + qd[1];
+    const double t6 = qd[1]*t2;
+    const double t7 = -qd[1]*t1;
+    const double t8 = qd[0]*t1;
+    const double t9 = qd[0]*t2;
+    const double t10 = qdd[0] + qdd[1];
+    const double t11 = qd[1]*t8 + qdd[1]*t2;
+    const double t12 = qd[1]*t9 - qdd[1]*t1;
     const double t13 = 0.5*params[0];
     const double t14 = -c1*t13 + t1;
     const double t15 = -s1*t13 + t2;
-    const double t16 = -qd[0*s]*t15;
-    const double t17 = qd[0*s]*t14;
-    const double t18 = -qd[0*s]*t17 - qdd[0*s]*t15;
-    const double t19 = qd[0*s]*t16 + qdd[0*s]*t14;
+    const double t16 = -qd[0]*t15;
+    const double t17 = qd[0]*t14;
+    const double t18 = -qd[0]*t17 - qdd[0]*t15;
+    const double t19 = qd[0]*t16 + qdd[0]*t14;
     const double t20 = 0.5*params[1];
     const double t21 = -c12*t20 + t3;
     const double t22 = -s12*t20 + t4;
@@ -1299,80 +1186,86 @@ void planar2r_point_accelerations(const double *restrict q, const double *restri
     const double t24 = t21*t5 + t7;
     const double t25 = -t10*t22 + t11 - t24*t5;
     const double t26 = t10*t21 + t12 + t23*t5;
-    a[0*s] = t18;
-    a[1*s] = t19;
-    a[2*s] = 0.0;
-    a[3*s] = t25;
-    a[4*s] = t26;
-    a[5*s] = 0.0;
-#else
-    planar2r_point_accelerations_impl(q, qd, qdd, params, a, 1);
-#endif
+    a[0] = t18;
+    a[1] = t19;
+    a[2] = 0.0;
+    a[3] = t25;
+    a[4] = t26;
+    a[5] = 0.0;
 }
 
-/* n samples: transposed into blocks so that the loop over samples runs with unit stride. */
-void planar2r_point_accelerations_batch(size_t n, const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict a)
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void planar2r_point_accelerations_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict params, double *restrict a_all)
 {
-    double q_b[2 * KINEGEN_BLOCK];
-    double qd_b[2 * KINEGEN_BLOCK];
-    double qdd_b[2 * KINEGEN_BLOCK];
-    double a_b[6 * KINEGEN_BLOCK];
+    double kg_arg[2 * KINEGEN_BLOCK] = {0.0};
+    double kg_sin[2 * KINEGEN_BLOCK], kg_cos[2 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
-        for (size_t i = 0; i < m; ++i)
-            for (size_t j = 0; j < 2; ++j)
-                q_b[j * KINEGEN_BLOCK + i] = q[(i0 + i) * 2 + j];
-        for (size_t i = 0; i < m; ++i)
-            for (size_t j = 0; j < 2; ++j)
-                qd_b[j * KINEGEN_BLOCK + i] = qd[(i0 + i) * 2 + j];
-        for (size_t i = 0; i < m; ++i)
-            for (size_t j = 0; j < 2; ++j)
-                qdd_b[j * KINEGEN_BLOCK + i] = qdd[(i0 + i) * 2 + j];
-        for (size_t i = 0; i < m; ++i)
-            planar2r_point_accelerations_impl(q_b + i, qd_b + i, qdd_b + i, params, a_b + i, KINEGEN_BLOCK);
-        for (size_t i = 0; i < m; ++i)
-            for (size_t j = 0; j < 6; ++j)
-                a[(i0 + i) * 6 + j] = a_b[j * KINEGEN_BLOCK + i];
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict q = q_all + 2 * (i0 + i);
+            const double t0 = q[0] + q[1];
+            kg_arg[0 * KINEGEN_BLOCK + i] = q[0];
+            kg_arg[1 * KINEGEN_BLOCK + i] = t0;
+        }
+        for (size_t j = 0; j < 2 * KINEGEN_BLOCK; ++j) {
+            kg_sin[j] = sin(kg_arg[j]);
+            kg_cos[j] = cos(kg_arg[j]);
+        }
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict qd = qd_all + 2 * (i0 + i);
+            const double *restrict qdd = qdd_all + 2 * (i0 + i);
+            double *restrict a = a_all + 6 * (i0 + i);
+            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
+            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
+            const double s12 = kg_sin[1 * KINEGEN_BLOCK + i];
+            const double c12 = kg_cos[1 * KINEGEN_BLOCK + i];
+            const double t1 = c1*params[0];
+            const double t2 = params[0]*s1;
+            const double t3 = c12*params[1] + t1;
+            const double t4 = params[1]*s12 + t2;
+            const double t5 = qd[0] + qd[1];
+            const double t6 = qd[1]*t2;
+            const double t7 = -qd[1]*t1;
+            const double t8 = qd[0]*t1;
+            const double t9 = qd[0]*t2;
+            const double t10 = qdd[0] + qdd[1];
+            const double t11 = qd[1]*t8 + qdd[1]*t2;
+            const double t12 = qd[1]*t9 - qdd[1]*t1;
+            const double t13 = 0.5*params[0];
+            const double t14 = -c1*t13 + t1;
+            const double t15 = -s1*t13 + t2;
+            const double t16 = -qd[0]*t15;
+            const double t17 = qd[0]*t14;
+            const double t18 = -qd[0]*t17 - qdd[0]*t15;
+            const double t19 = qd[0]*t16 + qdd[0]*t14;
+            const double t20 = 0.5*params[1];
+            const double t21 = -c12*t20 + t3;
+            const double t22 = -s12*t20 + t4;
+            const double t23 = -t22*t5 + t6;
+            const double t24 = t21*t5 + t7;
+            const double t25 = -t10*t22 + t11 - t24*t5;
+            const double t26 = t10*t21 + t12 + t23*t5;
+            a[0] = t18;
+            a[1] = t19;
+            a[2] = 0.0;
+            a[3] = t25;
+            a[4] = t26;
+            a[5] = 0.0;
+        }
     }
 }
 
 /* Static actuator torques for wrenches [F; M] at each link COM (eqs. 72-78).
  * 16 Mu + 14 Ad, 0 Div, 0 sqrt, 4 calls
- * Data inputs and outputs are read and written with stride s (1 for one sample).
  */
-static inline void planar2r_statics_impl(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau, size_t s)
-{
-    const double c1 = cos(q[0*s]);
-    const double s1 = sin(q[0*s]);
-    const double t0 = q[0*s] + q[1*s];
-    const double c12 = cos(t0);
-    const double s12 = sin(t0);
-    const double t1 = c1*params[0];
-    const double t2 = params[0]*s1;
-    const double t3 = c12*params[1] + t1;
-    const double t4 = params[1]*s12 + t2;
-    const double t5 = 0.5*params[1];
-    const double t6 = -c12*t5 + t3;
-    const double t7 = -s12*t5 + t4;
-    const double t8 = t6*w[7*s] - t7*w[6*s] + w[11*s];
-    const double t9 = t1*w[7*s] - t2*w[6*s] - t8;
-    const double t10 = 0.5*params[0];
-    const double t11 = -c1*t10 + t1;
-    const double t12 = -s1*t10 + t2;
-    const double t13 = t11*w[1*s] - t12*w[0*s] + t8 + w[5*s];
-    tau[0*s] = -t13;
-    tau[1*s] = t9;
-}
-
 void planar2r_statics(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau)
 {
-#if defined(KINEGEN_LIBMVEC)
-    /* one sample: all sines and cosines as one short vector loop */
-    const size_t s = 1;
-    const double t0 = q[0*s] + q[1*s];
-    const double kg_arg[8] = {q[0*s], t0};
+    const double t0 = q[0] + q[1];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0};
     double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < 8; ++j) {
+    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
@@ -1387,79 +1280,70 @@ void planar2r_statics(const double *restrict q, const double *restrict w, const 
     const double t5 = 0.5*params[1];
     const double t6 = -c12*t5 + t3;
     const double t7 = -s12*t5 + t4;
-    const double t8 = t6*w[7*s] - t7*w[6*s] + w[11*s];
-    const double t9 = t1*w[7*s] - t2*w[6*s] - t8;
+    const double t8 = t6*w[7] - t7*w[6] + w[11];
+    const double t9 = t1*w[7] - t2*w[6] - t8;
     const double t10 = 0.5*params[0];
     const double t11 = -c1*t10 + t1;
     const double t12 = -s1*t10 + t2;
-    const double t13 = t11*w[1*s] - t12*w[0*s] + t8 + w[5*s];
-    tau[0*s] = -t13;
-    tau[1*s] = t9;
-#else
-    planar2r_statics_impl(q, w, params, tau, 1);
-#endif
+    const double t13 = t11*w[1] - t12*w[0] + t8 + w[5];
+    tau[0] = -t13;
+    tau[1] = t9;
 }
 
-/* n samples: transposed into blocks so that the loop over samples runs with unit stride. */
-void planar2r_statics_batch(size_t n, const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau)
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void planar2r_statics_batch(size_t n, const double *restrict q_all, const double *restrict w_all, const double *restrict params, double *restrict tau_all)
 {
-    double q_b[2 * KINEGEN_BLOCK];
-    double w_b[12 * KINEGEN_BLOCK];
-    double tau_b[2 * KINEGEN_BLOCK];
+    double kg_arg[2 * KINEGEN_BLOCK] = {0.0};
+    double kg_sin[2 * KINEGEN_BLOCK], kg_cos[2 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
-        for (size_t i = 0; i < m; ++i)
-            for (size_t j = 0; j < 2; ++j)
-                q_b[j * KINEGEN_BLOCK + i] = q[(i0 + i) * 2 + j];
-        for (size_t i = 0; i < m; ++i)
-            for (size_t j = 0; j < 12; ++j)
-                w_b[j * KINEGEN_BLOCK + i] = w[(i0 + i) * 12 + j];
-        for (size_t i = 0; i < m; ++i)
-            planar2r_statics_impl(q_b + i, w_b + i, params, tau_b + i, KINEGEN_BLOCK);
-        for (size_t i = 0; i < m; ++i)
-            for (size_t j = 0; j < 2; ++j)
-                tau[(i0 + i) * 2 + j] = tau_b[j * KINEGEN_BLOCK + i];
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict q = q_all + 2 * (i0 + i);
+            const double t0 = q[0] + q[1];
+            kg_arg[0 * KINEGEN_BLOCK + i] = q[0];
+            kg_arg[1 * KINEGEN_BLOCK + i] = t0;
+        }
+        for (size_t j = 0; j < 2 * KINEGEN_BLOCK; ++j) {
+            kg_sin[j] = sin(kg_arg[j]);
+            kg_cos[j] = cos(kg_arg[j]);
+        }
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict w = w_all + 12 * (i0 + i);
+            double *restrict tau = tau_all + 2 * (i0 + i);
+            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
+            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
+            const double s12 = kg_sin[1 * KINEGEN_BLOCK + i];
+            const double c12 = kg_cos[1 * KINEGEN_BLOCK + i];
+            const double t1 = c1*params[0];
+            const double t2 = params[0]*s1;
+            const double t3 = c12*params[1] + t1;
+            const double t4 = params[1]*s12 + t2;
+            const double t5 = 0.5*params[1];
+            const double t6 = -c12*t5 + t3;
+            const double t7 = -s12*t5 + t4;
+            const double t8 = t6*w[7] - t7*w[6] + w[11];
+            const double t9 = t1*w[7] - t2*w[6] - t8;
+            const double t10 = 0.5*params[0];
+            const double t11 = -c1*t10 + t1;
+            const double t12 = -s1*t10 + t2;
+            const double t13 = t11*w[1] - t12*w[0] + t8 + w[5];
+            tau[0] = -t13;
+            tau[1] = t9;
+        }
     }
 }
 
 /* Static actuator torques by virtual work, -sum J_n^T [F_n; M_n] (eq. 89).
  * 16 Mu + 16 Ad, 0 Div, 0 sqrt, 4 calls
- * Data inputs and outputs are read and written with stride s (1 for one sample).
  */
-static inline void planar2r_statics_virtual_work_impl(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau, size_t s)
-{
-    const double c1 = cos(q[0*s]);
-    const double s1 = sin(q[0*s]);
-    const double t0 = q[0*s] + q[1*s];
-    const double c12 = cos(t0);
-    const double s12 = sin(t0);
-    const double t1 = c1*params[0];
-    const double t2 = params[0]*s1;
-    const double t3 = c12*params[1] + t1;
-    const double t4 = params[1]*s12 + t2;
-    const double t5 = 0.5*params[0];
-    const double t6 = -c1*t5 + t1;
-    const double t7 = -s1*t5 + t2;
-    const double t8 = 0.5*params[1];
-    const double t9 = -c12*t8 + t3;
-    const double t10 = -s12*t8 + t4;
-    const double t11 = -t10 + t2;
-    const double t12 = -t1 + t9;
-    const double t13 = t10*w[6*s] - t6*w[1*s] + t7*w[0*s] - t9*w[7*s] - w[11*s] - w[5*s];
-    const double t14 = -t11*w[6*s] - t12*w[7*s] - w[11*s];
-    tau[0*s] = t13;
-    tau[1*s] = t14;
-}
-
 void planar2r_statics_virtual_work(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau)
 {
-#if defined(KINEGEN_LIBMVEC)
-    /* one sample: all sines and cosines as one short vector loop */
-    const size_t s = 1;
-    const double t0 = q[0*s] + q[1*s];
-    const double kg_arg[8] = {q[0*s], t0};
+    const double t0 = q[0] + q[1];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0};
     double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < 8; ++j) {
+    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
@@ -1479,33 +1363,53 @@ void planar2r_statics_virtual_work(const double *restrict q, const double *restr
     const double t10 = -s12*t8 + t4;
     const double t11 = -t10 + t2;
     const double t12 = -t1 + t9;
-    const double t13 = t10*w[6*s] - t6*w[1*s] + t7*w[0*s] - t9*w[7*s] - w[11*s] - w[5*s];
-    const double t14 = -t11*w[6*s] - t12*w[7*s] - w[11*s];
-    tau[0*s] = t13;
-    tau[1*s] = t14;
-#else
-    planar2r_statics_virtual_work_impl(q, w, params, tau, 1);
-#endif
+    const double t13 = t10*w[6] - t6*w[1] + t7*w[0] - t9*w[7] - w[11] - w[5];
+    const double t14 = -t11*w[6] - t12*w[7] - w[11];
+    tau[0] = t13;
+    tau[1] = t14;
 }
 
-/* n samples: transposed into blocks so that the loop over samples runs with unit stride. */
-void planar2r_statics_virtual_work_batch(size_t n, const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau)
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void planar2r_statics_virtual_work_batch(size_t n, const double *restrict q_all, const double *restrict w_all, const double *restrict params, double *restrict tau_all)
 {
-    double q_b[2 * KINEGEN_BLOCK];
-    double w_b[12 * KINEGEN_BLOCK];
-    double tau_b[2 * KINEGEN_BLOCK];
+    double kg_arg[2 * KINEGEN_BLOCK] = {0.0};
+    double kg_sin[2 * KINEGEN_BLOCK], kg_cos[2 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
-        for (size_t i = 0; i < m; ++i)
-            for (size_t j = 0; j < 2; ++j)
-                q_b[j * KINEGEN_BLOCK + i] = q[(i0 + i) * 2 + j];
-        for (size_t i = 0; i < m; ++i)
-            for (size_t j = 0; j < 12; ++j)
-                w_b[j * KINEGEN_BLOCK + i] = w[(i0 + i) * 12 + j];
-        for (size_t i = 0; i < m; ++i)
-            planar2r_statics_virtual_work_impl(q_b + i, w_b + i, params, tau_b + i, KINEGEN_BLOCK);
-        for (size_t i = 0; i < m; ++i)
-            for (size_t j = 0; j < 2; ++j)
-                tau[(i0 + i) * 2 + j] = tau_b[j * KINEGEN_BLOCK + i];
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict q = q_all + 2 * (i0 + i);
+            const double t0 = q[0] + q[1];
+            kg_arg[0 * KINEGEN_BLOCK + i] = q[0];
+            kg_arg[1 * KINEGEN_BLOCK + i] = t0;
+        }
+        for (size_t j = 0; j < 2 * KINEGEN_BLOCK; ++j) {
+            kg_sin[j] = sin(kg_arg[j]);
+            kg_cos[j] = cos(kg_arg[j]);
+        }
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict w = w_all + 12 * (i0 + i);
+            double *restrict tau = tau_all + 2 * (i0 + i);
+            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
+            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
+            const double s12 = kg_sin[1 * KINEGEN_BLOCK + i];
+            const double c12 = kg_cos[1 * KINEGEN_BLOCK + i];
+            const double t1 = c1*params[0];
+            const double t2 = params[0]*s1;
+            const double t3 = c12*params[1] + t1;
+            const double t4 = params[1]*s12 + t2;
+            const double t5 = 0.5*params[0];
+            const double t6 = -c1*t5 + t1;
+            const double t7 = -s1*t5 + t2;
+            const double t8 = 0.5*params[1];
+            const double t9 = -c12*t8 + t3;
+            const double t10 = -s12*t8 + t4;
+            const double t11 = -t10 + t2;
+            const double t12 = -t1 + t9;
+            const double t13 = t10*w[6] - t6*w[1] + t7*w[0] - t9*w[7] - w[11] - w[5];
+            const double t14 = -t11*w[6] - t12*w[7] - w[11];
+            tau[0] = t13;
+            tau[1] = t14;
+        }
     }
 }

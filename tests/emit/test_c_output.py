@@ -1,0 +1,54 @@
+"""The generated C is plain C99 that users can compile into their own programs."""
+import shutil
+import subprocess
+import textwrap
+
+import numpy as np
+import pytest
+
+import kinegen
+from kinegen.pipeline import generate, write_bundle
+
+CC = shutil.which("cc") or shutil.which("gcc")
+pytestmark = pytest.mark.skipif(CC is None, reason="no C compiler")
+
+
+@pytest.mark.parametrize("numeric", [False, True])
+def test_generated_c_compiles_warning_free_and_runs_standalone(tmp_path, numeric):
+    robot = kinegen.robot("puma560")
+    write_bundle(generate(robot, numeric=numeric), tmp_path)
+    params = "" if numeric else "const double p[5] = {0.67183, 0.4318, 0.0203, 0.15005, 0.4318};"
+    arg = "" if numeric else "p, "
+    (tmp_path / "main.c").write_text(textwrap.dedent(f"""
+        #include <stdio.h>
+        #include "puma560.h"
+        int main(void) {{
+            const double q[12] = {{0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6}};
+            {params}
+            double T[16], Tb[32];
+            puma560_fk(q, {arg}T);
+            puma560_fk_batch(2, q, {arg}Tb);
+            for (int i = 0; i < 16; ++i) printf("%.17g %.17g\\n", T[i], Tb[16 + i]);
+            return 0;
+        }}
+    """))
+    exe = tmp_path / "demo"
+    subprocess.run([CC, "-std=c99", "-O2", "-Wall", "-Wextra", "-pedantic", "-Werror", str(tmp_path / "main.c"),
+                    str(tmp_path / "puma560.c"), "-lm", "-o", str(exe)], check=True, capture_output=True)
+    out = np.loadtxt(subprocess.run([str(exe)], check=True, capture_output=True, text=True).stdout.splitlines())
+    want = kinegen.load(robot).fk(np.linspace(0.1, 0.6, 6)).ravel()
+    assert np.allclose(out[:, 0], want, atol=1e-14) and np.allclose(out[:, 1], want, atol=1e-14)
+
+
+def test_header_is_valid_cplusplus(tmp_path):
+    cxx = shutil.which("c++") or shutil.which("g++")
+    if cxx is None:
+        pytest.skip("no C++ compiler")
+    write_bundle(generate(kinegen.robot("planar2r")), tmp_path)
+    (tmp_path / "use.cpp").write_text('#include "planar2r.h"\nint main() { double T[16]; '
+                                      'const double q[2] = {0, 0}, p[6] = {1, 1, 1, 1, 1, 1}; '
+                                      'planar2r_fk(q, p, T); return T[15] == 1.0 ? 0 : 1; }\n')
+    subprocess.run([CC, "-std=c99", "-c", str(tmp_path / "planar2r.c"), "-o", str(tmp_path / "k.o")], check=True)
+    subprocess.run([cxx, "-Wall", "-Werror", str(tmp_path / "use.cpp"), str(tmp_path / "k.o"), "-lm",
+                    "-o", str(tmp_path / "use")], check=True)
+    assert subprocess.run([str(tmp_path / "use")]).returncode == 0

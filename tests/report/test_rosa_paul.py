@@ -1,0 +1,65 @@
+"""The Rosa & Paul tables are counted, reproduce the paper's stated figures, and fit exactly."""
+import json
+
+import pytest
+
+import kinegen
+from kinegen.cli import main
+from kinegen.derive import rosa_paul as rp
+from kinegen.report import rosa_paul
+
+
+@pytest.fixture(scope="module")
+def puma():
+    return rosa_paul.compute(kinegen.robot("puma560"))
+
+
+def test_dense_method_counts_follow_from_4x4_products():
+    chain = rp.GenericChain(("R",) * 3, (0, 0, 0))
+    assert rp.position_case(chain, "1").astuple()[:2] == (2 * 64, 2 * 48)
+    assert rp.star_matrix_count("I").astuple()[:2] == (128, 96)
+    assert rp.star_matrix_count("II").astuple()[:2] == (6, 3)
+
+
+def test_stated_figures(puma):
+    rows = {r["claim"]: r for r in puma["stated"]}
+    assert len(rows) == len(rosa_paul.STATED)
+    agree = {claim for claim, r in rows.items() if r["agrees"]}
+    assert rosa_paul.STATED["accel_I"][0] in agree and rosa_paul.STATED["accel_II"][0] in agree
+    assert rosa_paul.STATED["star_I"][0] in agree and rosa_paul.STATED["star_rate"][0] in agree
+    assert rosa_paul.STATED["velocity_ratio"][0] in agree and rosa_paul.STATED["renaud"][0] in agree
+    star = rows[rosa_paul.STATED["star_II"][0]]
+    assert not star["agrees"] and "-6 Mu, -3 Ad" in star["why"]
+
+
+def test_formulas_are_exact_on_chains_they_were_not_fitted_on(puma):
+    fresh = rp.sample_chains(seed=7, per_length=3)
+    for method in rp.METHODS:
+        counts = [rp.method_counts(c, method) for c in fresh]
+        for phase in rp.PHASES:
+            for op in ("mul", "add"):
+                coeffs = puma["table2"][f"{op}_{phase}_{method}"]["coefficients"]
+                assert [rp.evaluate(coeffs, c) for c in fresh] == [getattr(x[phase], op) for x in counts]
+
+
+def test_method_ii_beats_method_i_and_customized_beats_both(puma):
+    t3 = puma["table3"]
+    total = lambda k: sum(t3[p][k]["mul"] + t3[p][k]["add"] for p in rp.PHASES)
+    assert total("customized") < total("II") < total("I")
+    assert puma["table1"]["1"]["all"]["mul_formula"] == "64 N − 64"
+    assert puma["table2"]["mul_A_I"]["coefficients"]["N"] == 160
+
+
+def test_fit_refuses_inexact_data():
+    chains = rp.sample_chains(per_length=2)
+    with pytest.raises(ArithmeticError):
+        rp.fit_formula(chains, [c.n ** 2 for c in chains])
+
+
+def test_cli_paper_tables(capsys):
+    assert main(["ops", "planar2r", "--paper", "rosa-paul"]) == 0
+    out = capsys.readouterr().out
+    assert "## Table 1" in out and "## Table 3: 2 joints (RR)" in out and "Figures stated in the text" in out
+    assert main(["ops", "planar2r", "--paper", "rosa-paul", "--format", "json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["robot"] == "planar2r" and set(data["table3"]) == {"P", "V", "A"}
