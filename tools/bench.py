@@ -39,7 +39,8 @@ from kinegen.pipeline import derive
 
 
 def best(fn, number: int, repeat: int = 5) -> float:
-    """Best time of one call of ``fn`` in seconds."""
+    """Best time of one call of ``fn`` in seconds, after a warm-up of the same length."""
+    timeit.timeit(fn, number=number)
     return min(timeit.repeat(fn, number=number, repeat=repeat)) / number
 
 
