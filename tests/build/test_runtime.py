@@ -101,3 +101,15 @@ def test_unknown_backend_and_repr():
         kinegen.load("puma560", backend="fortran")
     k = kinegen.load("planar2r")
     assert "planar2r" in repr(k) and k.fk.__name__ == "fk" and "Mu" in k.fk.__doc__
+
+
+def test_named_points(rng):
+    k = kinegen.load("puma560")
+    assert k.point_names == ["wrist_center", "flange"]
+    q = rng.uniform(-1, 1, 6)
+    J, Jt = k.point_jacobians(q)[k.point_index("wrist_center")], k.jacobian(q)
+    # no tool: the tool point is the wrist centre, but the point is fixed in link 4, not 6
+    assert relative_error(J[:3], Jt[:3]) < 1e-15 and relative_error(J[3:, :4], Jt[3:, :4]) < 1e-15
+    assert not J[:, 4:].any()
+    with pytest.raises(KeyError, match="no point 'elbow'"):
+        k.point_index("elbow")

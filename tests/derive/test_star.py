@@ -95,7 +95,7 @@ def test_statics_of_a_one_link_arm_by_hand():
     assert k.statics(np.array([np.pi / 2]), w) == pytest.approx([0.0], abs=1e-15)
 
 
-@pytest.mark.parametrize("name", ["puma560", "planar2r", "handbook6r"])
+@pytest.mark.parametrize("name", builtin_names())
 def test_star_blocks_are_skew_symbolically(name):
     r = kinegen.robot(name)
     for quantity in ("star_matrices", "star_rates"):

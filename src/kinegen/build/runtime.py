@@ -191,6 +191,18 @@ class Kernels:
     def dof(self) -> int:
         return self.robot.dof
 
+    @property
+    def point_names(self) -> list[str]:
+        """Names of the points of interest, in the order of the ``point_*`` kernels' first axis."""
+        return [p.name for p in self.robot.points]
+
+    def point_index(self, name: str) -> int:
+        """Index of a named point: ``k.point_jacobians(q)[k.point_index("flange")]``."""
+        names = self.point_names
+        if name not in names:
+            raise KeyError(f"robot '{self.robot.name}' has no point '{name}'; points: {', '.join(names) or 'none'}")
+        return names.index(name)
+
     def __repr__(self) -> str:
         return (f"<kinegen kernels of {self.robot.name} ({self.backend}, "
                 f"{'numeric' if self.numeric else 'symbolic'} parameters): {', '.join(self.quantities)}>")
