@@ -14,7 +14,13 @@
  *   handbook6r_link_accelerations    266 Mu + 204 Ad, 0 Div, 0 sqrt, 10 calls
  *   handbook6r_statics               103 Mu + 92 Ad, 0 Div, 0 sqrt, 10 calls
  *   handbook6r_statics_virtual_work  116 Mu + 103 Ad, 0 Div, 0 sqrt, 10 calls
+ *   handbook6r_rnea                  0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ *   handbook6r_gravity               0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ *   handbook6r_coriolis              0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ *   handbook6r_mass_matrix           0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ *   handbook6r_kinetic_energy        0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  * Shapes: q (dof,); transforms (4, 4) row-major; batch forms take n samples contiguous.
+ * forward_dynamics: not generated: robot 'handbook6r', joint 1: the mass matrix is singular for every q (the links moved by joint 1 carry no inertia about it); forward dynamics is undefined
  */
 #ifndef KINEGEN_HANDBOOK6R_H
 #define KINEGEN_HANDBOOK6R_H
@@ -62,6 +68,26 @@ void handbook6r_statics_batch(size_t n, const double *q, const double *w, const 
 /* Static actuator torques by virtual work, -sum J_n^T [F_n; M_n] (eq. 89). q[6] w[36] params[4] -> tau[6]; batch: samples contiguous, params shared. */
 void handbook6r_statics_virtual_work(const double *q, const double *w, const double *params, double *tau);
 void handbook6r_statics_virtual_work_batch(size_t n, const double *q, const double *w, const double *params, double *tau);
+
+/* Inverse dynamics tau = M qdd + C qd + g (recursive Newton-Euler). q[6] qd[6] qdd[6] params[4] -> tau[6]; batch: samples contiguous, params shared. */
+void handbook6r_rnea(const double *q, const double *qd, const double *qdd, const double *params, double *tau);
+void handbook6r_rnea_batch(size_t n, const double *q, const double *qd, const double *qdd, const double *params, double *tau);
+
+/* Gravity torques g(q). q[6] params[4] -> g[6]; batch: samples contiguous, params shared. */
+void handbook6r_gravity(const double *q, const double *params, double *g);
+void handbook6r_gravity_batch(size_t n, const double *q, const double *params, double *g);
+
+/* Coriolis and centrifugal torques C(q, qd) qd. q[6] qd[6] params[4] -> c[6]; batch: samples contiguous, params shared. */
+void handbook6r_coriolis(const double *q, const double *qd, const double *params, double *c);
+void handbook6r_coriolis_batch(size_t n, const double *q, const double *qd, const double *params, double *c);
+
+/* Joint-space inertia matrix M(q) (composite rigid body). q[6] params[4] -> M[6, 6]; batch: samples contiguous, params shared. */
+void handbook6r_mass_matrix(const double *q, const double *params, double *M);
+void handbook6r_mass_matrix_batch(size_t n, const double *q, const double *params, double *M);
+
+/* Kinetic energy 1/2 sum v_k^T I_k v_k. q[6] qd[6] params[4] -> T[1]; batch: samples contiguous, params shared. */
+void handbook6r_kinetic_energy(const double *q, const double *qd, const double *params, double *T);
+void handbook6r_kinetic_energy_batch(size_t n, const double *q, const double *qd, const double *params, double *T);
 
 #ifdef __cplusplus
 }

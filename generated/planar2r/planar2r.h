@@ -18,6 +18,12 @@
  *   planar2r_point_accelerations   30 Mu + 19 Ad, 0 Div, 0 sqrt, 4 calls
  *   planar2r_statics               16 Mu + 14 Ad, 0 Div, 0 sqrt, 4 calls
  *   planar2r_statics_virtual_work  16 Mu + 16 Ad, 0 Div, 0 sqrt, 4 calls
+ *   planar2r_rnea                  58 Mu + 34 Ad, 0 Div, 0 sqrt, 2 calls
+ *   planar2r_gravity               0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ *   planar2r_coriolis              38 Mu + 20 Ad, 0 Div, 0 sqrt, 2 calls
+ *   planar2r_mass_matrix           33 Mu + 19 Ad, 0 Div, 0 sqrt, 2 calls
+ *   planar2r_kinetic_energy        38 Mu + 15 Ad, 0 Div, 0 sqrt, 2 calls
+ *   planar2r_forward_dynamics      74 Mu + 44 Ad, 2 Div, 0 sqrt, 2 calls
  * Shapes: q (dof,); transforms (4, 4) row-major; batch forms take n samples contiguous.
  */
 #ifndef KINEGEN_PLANAR2R_H
@@ -82,6 +88,30 @@ void planar2r_statics_batch(size_t n, const double *q, const double *w, const do
 /* Static actuator torques by virtual work, -sum J_n^T [F_n; M_n] (eq. 89). q[2] w[12] params[6] -> tau[2]; batch: samples contiguous, params shared. */
 void planar2r_statics_virtual_work(const double *q, const double *w, const double *params, double *tau);
 void planar2r_statics_virtual_work_batch(size_t n, const double *q, const double *w, const double *params, double *tau);
+
+/* Inverse dynamics tau = M qdd + C qd + g (recursive Newton-Euler). q[2] qd[2] qdd[2] params[6] -> tau[2]; batch: samples contiguous, params shared. */
+void planar2r_rnea(const double *q, const double *qd, const double *qdd, const double *params, double *tau);
+void planar2r_rnea_batch(size_t n, const double *q, const double *qd, const double *qdd, const double *params, double *tau);
+
+/* Gravity torques g(q). q[2] params[6] -> g[2]; batch: samples contiguous, params shared. */
+void planar2r_gravity(const double *q, const double *params, double *g);
+void planar2r_gravity_batch(size_t n, const double *q, const double *params, double *g);
+
+/* Coriolis and centrifugal torques C(q, qd) qd. q[2] qd[2] params[6] -> c[2]; batch: samples contiguous, params shared. */
+void planar2r_coriolis(const double *q, const double *qd, const double *params, double *c);
+void planar2r_coriolis_batch(size_t n, const double *q, const double *qd, const double *params, double *c);
+
+/* Joint-space inertia matrix M(q) (composite rigid body). q[2] params[6] -> M[2, 2]; batch: samples contiguous, params shared. */
+void planar2r_mass_matrix(const double *q, const double *params, double *M);
+void planar2r_mass_matrix_batch(size_t n, const double *q, const double *params, double *M);
+
+/* Kinetic energy 1/2 sum v_k^T I_k v_k. q[2] qd[2] params[6] -> T[1]; batch: samples contiguous, params shared. */
+void planar2r_kinetic_energy(const double *q, const double *qd, const double *params, double *T);
+void planar2r_kinetic_energy_batch(size_t n, const double *q, const double *qd, const double *params, double *T);
+
+/* Forward dynamics qdd = M^-1 (tau - C qd - g) by L D L^T (no inverse). q[2] qd[2] tau[2] params[6] -> qdd[2]; batch: samples contiguous, params shared. */
+void planar2r_forward_dynamics(const double *q, const double *qd, const double *tau, const double *params, double *qdd);
+void planar2r_forward_dynamics_batch(size_t n, const double *q, const double *qd, const double *tau, const double *params, double *qdd);
 
 #ifdef __cplusplus
 }

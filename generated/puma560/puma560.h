@@ -18,6 +18,12 @@
  *   puma560_point_accelerations   246 Mu + 180 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_statics               140 Mu + 125 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_statics_virtual_work  198 Mu + 143 Ad, 0 Div, 0 sqrt, 12 calls
+ *   puma560_rnea                  393 Mu + 302 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_gravity               86 Mu + 51 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_coriolis              368 Mu + 273 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_mass_matrix           182 Mu + 125 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_kinetic_energy        166 Mu + 97 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_forward_dynamics      663 Mu + 472 Ad, 6 Div, 0 sqrt, 10 calls
  * Shapes: q (dof,); transforms (4, 4) row-major; batch forms take n samples contiguous.
  */
 #ifndef KINEGEN_PUMA560_H
@@ -82,6 +88,30 @@ void puma560_statics_batch(size_t n, const double *q, const double *w, const dou
 /* Static actuator torques by virtual work, -sum J_n^T [F_n; M_n] (eq. 89). q[6] w[36] params[5] -> tau[6]; batch: samples contiguous, params shared. */
 void puma560_statics_virtual_work(const double *q, const double *w, const double *params, double *tau);
 void puma560_statics_virtual_work_batch(size_t n, const double *q, const double *w, const double *params, double *tau);
+
+/* Inverse dynamics tau = M qdd + C qd + g (recursive Newton-Euler). q[6] qd[6] qdd[6] params[5] -> tau[6]; batch: samples contiguous, params shared. */
+void puma560_rnea(const double *q, const double *qd, const double *qdd, const double *params, double *tau);
+void puma560_rnea_batch(size_t n, const double *q, const double *qd, const double *qdd, const double *params, double *tau);
+
+/* Gravity torques g(q). q[6] params[5] -> g[6]; batch: samples contiguous, params shared. */
+void puma560_gravity(const double *q, const double *params, double *g);
+void puma560_gravity_batch(size_t n, const double *q, const double *params, double *g);
+
+/* Coriolis and centrifugal torques C(q, qd) qd. q[6] qd[6] params[5] -> c[6]; batch: samples contiguous, params shared. */
+void puma560_coriolis(const double *q, const double *qd, const double *params, double *c);
+void puma560_coriolis_batch(size_t n, const double *q, const double *qd, const double *params, double *c);
+
+/* Joint-space inertia matrix M(q) (composite rigid body). q[6] params[5] -> M[6, 6]; batch: samples contiguous, params shared. */
+void puma560_mass_matrix(const double *q, const double *params, double *M);
+void puma560_mass_matrix_batch(size_t n, const double *q, const double *params, double *M);
+
+/* Kinetic energy 1/2 sum v_k^T I_k v_k. q[6] qd[6] params[5] -> T[1]; batch: samples contiguous, params shared. */
+void puma560_kinetic_energy(const double *q, const double *qd, const double *params, double *T);
+void puma560_kinetic_energy_batch(size_t n, const double *q, const double *qd, const double *params, double *T);
+
+/* Forward dynamics qdd = M^-1 (tau - C qd - g) by L D L^T (no inverse). q[6] qd[6] tau[6] params[5] -> qdd[6]; batch: samples contiguous, params shared. */
+void puma560_forward_dynamics(const double *q, const double *qd, const double *tau, const double *params, double *qdd);
+void puma560_forward_dynamics_batch(size_t n, const double *q, const double *qd, const double *tau, const double *params, double *qdd);
 
 #ifdef __cplusplus
 }

@@ -14,7 +14,13 @@
  *   puma560_report_link_accelerations    297 Mu + 229 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_report_statics               114 Mu + 103 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_report_statics_virtual_work  157 Mu + 112 Ad, 0 Div, 0 sqrt, 12 calls
+ *   puma560_report_rnea                  0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ *   puma560_report_gravity               0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ *   puma560_report_coriolis              0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ *   puma560_report_mass_matrix           0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ *   puma560_report_kinetic_energy        0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  * Shapes: q (dof,); transforms (4, 4) row-major; batch forms take n samples contiguous.
+ * forward_dynamics: not generated: robot 'puma560_report', joint 1: the mass matrix is singular for every q (the links moved by joint 1 carry no inertia about it); forward dynamics is undefined
  */
 #include <math.h>
 #include <stddef.h>
@@ -3321,6 +3327,211 @@ void puma560_report_statics_virtual_work_batch(size_t n, const double *restrict 
             tau[3] = t70;
             tau[4] = t71;
             tau[5] = t72;
+        }
+    }
+}
+
+/* Inverse dynamics tau = M qdd + C qd + g (recursive Newton-Euler).
+ * 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ */
+void puma560_report_rnea(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
+{
+    tau[0] = 0.0;
+    tau[1] = 0.0;
+    tau[2] = 0.0;
+    tau[3] = 0.0;
+    tau[4] = 0.0;
+    tau[5] = 0.0;
+}
+
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void puma560_report_rnea_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict params, double *restrict tau_all)
+{
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i) {
+            double *restrict tau = tau_all + 6 * (i0 + i);
+            tau[0] = 0.0;
+            tau[1] = 0.0;
+            tau[2] = 0.0;
+            tau[3] = 0.0;
+            tau[4] = 0.0;
+            tau[5] = 0.0;
+        }
+    }
+}
+
+/* Gravity torques g(q).
+ * 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ */
+void puma560_report_gravity(const double *restrict q, const double *restrict params, double *restrict g)
+{
+    g[0] = 0.0;
+    g[1] = 0.0;
+    g[2] = 0.0;
+    g[3] = 0.0;
+    g[4] = 0.0;
+    g[5] = 0.0;
+}
+
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void puma560_report_gravity_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict g_all)
+{
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i) {
+            double *restrict g = g_all + 6 * (i0 + i);
+            g[0] = 0.0;
+            g[1] = 0.0;
+            g[2] = 0.0;
+            g[3] = 0.0;
+            g[4] = 0.0;
+            g[5] = 0.0;
+        }
+    }
+}
+
+/* Coriolis and centrifugal torques C(q, qd) qd.
+ * 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ */
+void puma560_report_coriolis(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict c)
+{
+    c[0] = 0.0;
+    c[1] = 0.0;
+    c[2] = 0.0;
+    c[3] = 0.0;
+    c[4] = 0.0;
+    c[5] = 0.0;
+}
+
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void puma560_report_coriolis_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict c_all)
+{
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i) {
+            double *restrict c = c_all + 6 * (i0 + i);
+            c[0] = 0.0;
+            c[1] = 0.0;
+            c[2] = 0.0;
+            c[3] = 0.0;
+            c[4] = 0.0;
+            c[5] = 0.0;
+        }
+    }
+}
+
+/* Joint-space inertia matrix M(q) (composite rigid body).
+ * 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ */
+void puma560_report_mass_matrix(const double *restrict q, const double *restrict params, double *restrict M)
+{
+    M[0] = 0.0;
+    M[1] = 0.0;
+    M[2] = 0.0;
+    M[3] = 0.0;
+    M[4] = 0.0;
+    M[5] = 0.0;
+    M[6] = 0.0;
+    M[7] = 0.0;
+    M[8] = 0.0;
+    M[9] = 0.0;
+    M[10] = 0.0;
+    M[11] = 0.0;
+    M[12] = 0.0;
+    M[13] = 0.0;
+    M[14] = 0.0;
+    M[15] = 0.0;
+    M[16] = 0.0;
+    M[17] = 0.0;
+    M[18] = 0.0;
+    M[19] = 0.0;
+    M[20] = 0.0;
+    M[21] = 0.0;
+    M[22] = 0.0;
+    M[23] = 0.0;
+    M[24] = 0.0;
+    M[25] = 0.0;
+    M[26] = 0.0;
+    M[27] = 0.0;
+    M[28] = 0.0;
+    M[29] = 0.0;
+    M[30] = 0.0;
+    M[31] = 0.0;
+    M[32] = 0.0;
+    M[33] = 0.0;
+    M[34] = 0.0;
+    M[35] = 0.0;
+}
+
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void puma560_report_mass_matrix_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict M_all)
+{
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i) {
+            double *restrict M = M_all + 36 * (i0 + i);
+            M[0] = 0.0;
+            M[1] = 0.0;
+            M[2] = 0.0;
+            M[3] = 0.0;
+            M[4] = 0.0;
+            M[5] = 0.0;
+            M[6] = 0.0;
+            M[7] = 0.0;
+            M[8] = 0.0;
+            M[9] = 0.0;
+            M[10] = 0.0;
+            M[11] = 0.0;
+            M[12] = 0.0;
+            M[13] = 0.0;
+            M[14] = 0.0;
+            M[15] = 0.0;
+            M[16] = 0.0;
+            M[17] = 0.0;
+            M[18] = 0.0;
+            M[19] = 0.0;
+            M[20] = 0.0;
+            M[21] = 0.0;
+            M[22] = 0.0;
+            M[23] = 0.0;
+            M[24] = 0.0;
+            M[25] = 0.0;
+            M[26] = 0.0;
+            M[27] = 0.0;
+            M[28] = 0.0;
+            M[29] = 0.0;
+            M[30] = 0.0;
+            M[31] = 0.0;
+            M[32] = 0.0;
+            M[33] = 0.0;
+            M[34] = 0.0;
+            M[35] = 0.0;
+        }
+    }
+}
+
+/* Kinetic energy 1/2 sum v_k^T I_k v_k.
+ * 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ */
+void puma560_report_kinetic_energy(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict T)
+{
+    T[0] = 0.0;
+}
+
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void puma560_report_kinetic_energy_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict T_all)
+{
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i) {
+            double *restrict T = T_all + 1 * (i0 + i);
+            T[0] = 0.0;
         }
     }
 }

@@ -14,7 +14,13 @@
  *   puma560_report_link_accelerations    297 Mu + 229 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_report_statics               114 Mu + 103 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_report_statics_virtual_work  157 Mu + 112 Ad, 0 Div, 0 sqrt, 12 calls
+ *   puma560_report_rnea                  0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ *   puma560_report_gravity               0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ *   puma560_report_coriolis              0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ *   puma560_report_mass_matrix           0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ *   puma560_report_kinetic_energy        0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  * Shapes: q (dof,); transforms (4, 4) row-major; batch forms take n samples contiguous.
+ * forward_dynamics: not generated: robot 'puma560_report', joint 1: the mass matrix is singular for every q (the links moved by joint 1 carry no inertia about it); forward dynamics is undefined
  */
 #ifndef KINEGEN_PUMA560_REPORT_H
 #define KINEGEN_PUMA560_REPORT_H
@@ -62,6 +68,26 @@ void puma560_report_statics_batch(size_t n, const double *q, const double *w, co
 /* Static actuator torques by virtual work, -sum J_n^T [F_n; M_n] (eq. 89). q[6] w[36] params[6] -> tau[6]; batch: samples contiguous, params shared. */
 void puma560_report_statics_virtual_work(const double *q, const double *w, const double *params, double *tau);
 void puma560_report_statics_virtual_work_batch(size_t n, const double *q, const double *w, const double *params, double *tau);
+
+/* Inverse dynamics tau = M qdd + C qd + g (recursive Newton-Euler). q[6] qd[6] qdd[6] params[6] -> tau[6]; batch: samples contiguous, params shared. */
+void puma560_report_rnea(const double *q, const double *qd, const double *qdd, const double *params, double *tau);
+void puma560_report_rnea_batch(size_t n, const double *q, const double *qd, const double *qdd, const double *params, double *tau);
+
+/* Gravity torques g(q). q[6] params[6] -> g[6]; batch: samples contiguous, params shared. */
+void puma560_report_gravity(const double *q, const double *params, double *g);
+void puma560_report_gravity_batch(size_t n, const double *q, const double *params, double *g);
+
+/* Coriolis and centrifugal torques C(q, qd) qd. q[6] qd[6] params[6] -> c[6]; batch: samples contiguous, params shared. */
+void puma560_report_coriolis(const double *q, const double *qd, const double *params, double *c);
+void puma560_report_coriolis_batch(size_t n, const double *q, const double *qd, const double *params, double *c);
+
+/* Joint-space inertia matrix M(q) (composite rigid body). q[6] params[6] -> M[6, 6]; batch: samples contiguous, params shared. */
+void puma560_report_mass_matrix(const double *q, const double *params, double *M);
+void puma560_report_mass_matrix_batch(size_t n, const double *q, const double *params, double *M);
+
+/* Kinetic energy 1/2 sum v_k^T I_k v_k. q[6] qd[6] params[6] -> T[1]; batch: samples contiguous, params shared. */
+void puma560_report_kinetic_energy(const double *q, const double *qd, const double *params, double *T);
+void puma560_report_kinetic_energy_batch(size_t n, const double *q, const double *qd, const double *params, double *T);
 
 #ifdef __cplusplus
 }

@@ -14,7 +14,13 @@
 #   puma560_report_link_accelerations    297 Mu + 229 Ad, 0 Div, 0 sqrt, 10 calls
 #   puma560_report_statics               114 Mu + 103 Ad, 0 Div, 0 sqrt, 10 calls
 #   puma560_report_statics_virtual_work  157 Mu + 112 Ad, 0 Div, 0 sqrt, 12 calls
+#   puma560_report_rnea                  0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+#   puma560_report_gravity               0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+#   puma560_report_coriolis              0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+#   puma560_report_mass_matrix           0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+#   puma560_report_kinetic_energy        0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
 # Shapes: q (dof,); transforms (4, 4) row-major; batch forms take n samples contiguous.
+# forward_dynamics: not generated: robot 'puma560_report', joint 1: the mass matrix is singular for every q (the links moved by joint 1 carry no inertia about it); forward dynamics is undefined
 """NumPy kernels of puma560_report, vectorised over a leading batch axis: q has shape (..., 6)."""
 import numpy as np
 from numpy import arctan2, cos, power, sin, sqrt  # noqa: F401
@@ -1520,3 +1526,88 @@ def statics_virtual_work(q, w, params):
     tau[..., 4] = t71
     tau[..., 5] = t72
     return tau
+
+
+def rnea(q, qd, qdd, params):
+    """Inverse dynamics tau = M qdd + C qd + g (recursive Newton-Euler). 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls."""
+    tau = np.empty(q.shape[:-1] + (6,))
+    tau[..., 0] = 0.0
+    tau[..., 1] = 0.0
+    tau[..., 2] = 0.0
+    tau[..., 3] = 0.0
+    tau[..., 4] = 0.0
+    tau[..., 5] = 0.0
+    return tau
+
+
+def gravity(q, params):
+    """Gravity torques g(q). 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls."""
+    g = np.empty(q.shape[:-1] + (6,))
+    g[..., 0] = 0.0
+    g[..., 1] = 0.0
+    g[..., 2] = 0.0
+    g[..., 3] = 0.0
+    g[..., 4] = 0.0
+    g[..., 5] = 0.0
+    return g
+
+
+def coriolis(q, qd, params):
+    """Coriolis and centrifugal torques C(q, qd) qd. 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls."""
+    c = np.empty(q.shape[:-1] + (6,))
+    c[..., 0] = 0.0
+    c[..., 1] = 0.0
+    c[..., 2] = 0.0
+    c[..., 3] = 0.0
+    c[..., 4] = 0.0
+    c[..., 5] = 0.0
+    return c
+
+
+def mass_matrix(q, params):
+    """Joint-space inertia matrix M(q) (composite rigid body). 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls."""
+    M = np.empty(q.shape[:-1] + (6, 6))
+    M[..., 0, 0] = 0.0
+    M[..., 0, 1] = 0.0
+    M[..., 0, 2] = 0.0
+    M[..., 0, 3] = 0.0
+    M[..., 0, 4] = 0.0
+    M[..., 0, 5] = 0.0
+    M[..., 1, 0] = 0.0
+    M[..., 1, 1] = 0.0
+    M[..., 1, 2] = 0.0
+    M[..., 1, 3] = 0.0
+    M[..., 1, 4] = 0.0
+    M[..., 1, 5] = 0.0
+    M[..., 2, 0] = 0.0
+    M[..., 2, 1] = 0.0
+    M[..., 2, 2] = 0.0
+    M[..., 2, 3] = 0.0
+    M[..., 2, 4] = 0.0
+    M[..., 2, 5] = 0.0
+    M[..., 3, 0] = 0.0
+    M[..., 3, 1] = 0.0
+    M[..., 3, 2] = 0.0
+    M[..., 3, 3] = 0.0
+    M[..., 3, 4] = 0.0
+    M[..., 3, 5] = 0.0
+    M[..., 4, 0] = 0.0
+    M[..., 4, 1] = 0.0
+    M[..., 4, 2] = 0.0
+    M[..., 4, 3] = 0.0
+    M[..., 4, 4] = 0.0
+    M[..., 4, 5] = 0.0
+    M[..., 5, 0] = 0.0
+    M[..., 5, 1] = 0.0
+    M[..., 5, 2] = 0.0
+    M[..., 5, 3] = 0.0
+    M[..., 5, 4] = 0.0
+    M[..., 5, 5] = 0.0
+    return M
+
+
+def kinetic_energy(q, qd, params):
+    """Kinetic energy 1/2 sum v_k^T I_k v_k. 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls."""
+    T = np.empty(q.shape[:-1] + (1,))
+    T[..., 0] = 0.0
+    return T

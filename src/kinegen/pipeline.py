@@ -9,10 +9,10 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from . import __version__
-from .derive import star, transforms
+from .derive import dynamics, star, transforms
 from .emit import render, view
 from .emit.render import template_dir
-from .errors import UnknownQuantityError
+from .errors import SingularError, UnknownQuantityError
 from .ir import Kernel
 from .model import Robot
 from .model.expr import show_value
@@ -34,6 +34,12 @@ DERIVATIONS = {
     "point_accelerations": star.point_accelerations,
     "statics": star.statics,
     "statics_virtual_work": star.statics_virtual_work,
+    "rnea": dynamics.rnea,
+    "gravity": dynamics.gravity,
+    "coriolis": dynamics.coriolis,
+    "mass_matrix": dynamics.mass_matrix,
+    "kinetic_energy": dynamics.kinetic_energy,
+    "forward_dynamics": dynamics.forward_dynamics,
 }
 NEEDS_POINTS = {"points", "point_jacobians", "point_velocities", "point_accelerations"}
 
@@ -108,8 +114,13 @@ def header(robot: Robot, numeric: bool, kernels: list[Kernel]) -> list[str]:
 
 def generate(robot: Robot, numeric: bool = False) -> Bundle:
     """Derive, optimize, count and render every quantity of ``robot``; byte-for-byte deterministic."""
-    kernels = [derive(robot, q, numeric) for q in quantities(robot)]
-    head = header(robot, numeric, kernels)
+    kernels, skipped = [], []
+    for q in quantities(robot):
+        try:
+            kernels.append(derive(robot, q, numeric))
+        except SingularError as exc:  # e.g. forward dynamics of massless links
+            skipped.append(f"{q}: not generated: {exc}")
+    head = header(robot, numeric, kernels) + skipped
     cviews = [view(k, robot.name, "c") for k in kernels]
     pviews = [view(k, robot.name, "numpy") for k in kernels]
     guard = f"KINEGEN_{robot.name.upper()}_H"

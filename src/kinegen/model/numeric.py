@@ -26,6 +26,9 @@ class NumericChain:
     points: tuple[tuple[int, np.ndarray], ...]
     placements: tuple[tuple[np.ndarray, np.ndarray], ...] = ()  # paul-schaffa (xyz, rpy) per joint
     coms: np.ndarray | None = None  # (N, 3) centres of mass in the link frames
+    masses: np.ndarray | None = None  # (N,)
+    inertias: np.ndarray | None = None  # (N, 6) about the COM: Ixx Iyy Izz Ixy Ixz Iyz
+    gravity: np.ndarray | None = None  # (3,) in the world (base) frame
 
 
 def param_vector(robot: Robot, params: Mapping[str, float] | Sequence[float] | np.ndarray | None) -> np.ndarray:
@@ -60,4 +63,7 @@ def numeric_chain(robot: Robot, params=None) -> NumericChain:
         base=frame(robot.base), tool=frame(robot.tool),
         points=tuple((p.link, np.array([num(v) for v in p.xyz])) for p in robot.points),
         placements=tuple(frame(j.placement) for j in robot.joints) if robot.convention == "paul-schaffa" else (),
-        coms=np.array([[num(v) for v in j.inertia.com] for j in robot.joints]))
+        coms=np.array([[num(v) for v in j.inertia.com] for j in robot.joints]),
+        masses=np.array([num(j.inertia.mass) for j in robot.joints]),
+        inertias=np.array([[num(v) for v in j.inertia.inertia] for j in robot.joints]),
+        gravity=np.array([num(v) for v in robot.gravity]))

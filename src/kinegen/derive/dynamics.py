@@ -1,0 +1,235 @@
+"""Serial-arm dynamics as customized symbolic recursions (Newton–Euler, composite rigid body).
+
+Spatial vectors are kept as pairs of 3-vectors in each link's own frame (Featherstone's notation):
+motion [omega; v] at the frame origin, force [n; f]. Joint k's motion subspace S_k is constant in
+frame k: modified DH and Paul–Schaffa [e_z; 0] (R) or [0; e_z] (P); standard DH, whose joint axis is
+z_(k-1) through the origin of frame k-1, u = (0, sin a, cos a) and S = [u; r x u] with
+r = -(a, d sin a, d cos a) (R) or [0; u] (P), as in Luh, Walker and Paul. Zeros and ones of the
+table and of the inertial data vanish in the passes, which is what makes the model customized.
+
+* ``rnea``: tau = M(q) qdd + C(q, qd) qd + g(q) by the recursive Newton–Euler algorithm (gravity as
+  a base acceleration -g);
+* ``gravity`` g(q), ``coriolis`` C(q, qd) qd: the same recursion with qd = qdd = 0, resp. qdd = 0
+  and no gravity;
+* ``mass_matrix`` M(q) by the composite-rigid-body algorithm (symmetric by construction);
+* ``kinetic_energy``: 1/2 sum v_k^T I_k v_k;
+* ``forward_dynamics``: qdd = M^-1 (tau - C qd - g) by an LDL^T factorization, no inverse.
+"""
+from __future__ import annotations
+
+import sympy as sp
+
+from ..errors import SingularError
+from ..ir import Builder, Kernel, Tensor, optimize
+from ..model import Robot
+from ..model.types import joint_symbols
+from .transforms import constant_frames, inputs, joint_matrix, param_subs
+
+Vec = sp.Matrix
+ZERO3 = lambda: sp.zeros(3, 1)
+
+
+class Body:
+    """Link k: transform from frame k-1 (E = R^T, p), motion subspace, spatial inertia at the origin."""
+
+    def __init__(self, b: Builder, robot: Robot, k: int, subs):
+        j = robot.joints[k - 1]
+        a = joint_matrix(robot, k, subs).applyfunc(b.let)
+        self.E = a[:3, :3].T
+        self.p = a[:3, 3]
+        val = (lambda e: sp.sympify(e).xreplace(subs)) if subs else sp.sympify
+        if robot.convention == "standard":
+            al, aa, dd = val(j.alpha), val(j.a), val(j.d)
+            u = Vec([0, sp.sin(al), sp.cos(al)])
+            if j.type == "R":
+                r = -Vec([aa, dd * sp.sin(al), dd * sp.cos(al)])
+                self.s_w, self.s_v = u, r.cross(u)
+            else:
+                self.s_w, self.s_v = ZERO3(), u
+        else:
+            ez = Vec([0, 0, 1])
+            self.s_w, self.s_v = (ez, ZERO3()) if j.type == "R" else (ZERO3(), ez)
+        m = val(j.inertia.mass)
+        c = Vec([val(x) for x in j.inertia.com])
+        ic = j.inertia.matrix().applyfunc(val)
+        self.m = m
+        self.h = (m * c).applyfunc(b.let)
+        self.I = (ic + m * (c.dot(c) * sp.eye(3) - c * c.T)).applyfunc(sp.expand).applyfunc(b.let)
+
+    def motion_in(self, b: Builder, w: Vec, v: Vec) -> tuple[Vec, Vec]:
+        """^kX_(k-1) [w; v]: from frame k-1 to frame k."""
+        return (self.E * w).applyfunc(b.let), (self.E * (v + w.cross(self.p))).applyfunc(b.let)
+
+    def force_out(self, b: Builder, n: Vec, f: Vec) -> tuple[Vec, Vec]:
+        """^(k-1)X_k^* [n; f]: from frame k to frame k-1."""
+        f1 = (self.E.T * f).applyfunc(b.let)
+        return (self.E.T * n + self.p.cross(f1)).applyfunc(b.let), f1
+
+    def inertia_times(self, w: Vec, v: Vec) -> tuple[Vec, Vec]:
+        """I_k [w; v] = [I_o w + h x v; m v - h x w]."""
+        return self.I * w + self.h.cross(v), self.m * v - self.h.cross(w)
+
+    def torque(self, n: Vec, f: Vec) -> sp.Expr:
+        return self.s_w.dot(n) + self.s_v.dot(f)
+
+
+def bodies(b: Builder, robot: Robot, subs) -> list[Body]:
+    return [Body(b, robot, k, subs) for k in range(1, robot.dof + 1)]
+
+
+def gravity_in_base(robot: Robot, subs) -> Vec:
+    g = Vec([sp.sympify(x) for x in robot.gravity])
+    base, _ = constant_frames(robot, subs)
+    g = base[:3, :3].T * g if base is not None else g
+    return g.xreplace(subs) if subs else g
+
+
+def rnea_torques(b: Builder, robot: Robot, subs, qd, qdd, with_gravity: bool = True) -> list[sp.Expr]:
+    """The recursive Newton–Euler algorithm in link frames (Featherstone, RNEA)."""
+    let = lambda v: v.applyfunc(b.let)
+    links = bodies(b, robot, subs)
+    w, v = ZERO3(), ZERO3()
+    aw, av = ZERO3(), (-gravity_in_base(robot, subs) if with_gravity else ZERO3())
+    forces = []
+    for k, body in enumerate(links):
+        w, v = body.motion_in(b, w, v)
+        aw, av = body.motion_in(b, aw, av)
+        sw, sv = body.s_w * qd[k], body.s_v * qd[k]
+        w, v = let(w + sw), let(v + sv)
+        # a_k = X a_(k-1) + S qdd + v_k x_m (S qd), with [w; v] x_m [a; b] = [w x a; w x b + v x a]
+        aw = let(aw + body.s_w * qdd[k] + w.cross(sw))
+        av = let(av + body.s_v * qdd[k] + w.cross(sv) + v.cross(sw))
+        iw, iv = body.inertia_times(aw, av)
+        hw, hv = body.inertia_times(w, v)
+        hw, hv = let(hw), let(hv)
+        # f = I a + v x_f (I v), with [w; v] x_f [n; f] = [w x n + v x f; w x f]
+        forces.append((let(iw + w.cross(hw) + v.cross(hv)), let(iv + w.cross(hv))))
+    tau = [None] * robot.dof
+    n_child, f_child = ZERO3(), ZERO3()
+    for k in range(robot.dof - 1, -1, -1):
+        n, f = forces[k]
+        n, f = let(n + n_child), let(f + f_child)
+        tau[k] = b.let(links[k].torque(n, f))
+        if k:
+            n_child, f_child = links[k].force_out(b, n, f)
+    return tau
+
+
+def _zeros(n: int) -> tuple[sp.Integer, ...]:
+    return (sp.Integer(0),) * n
+
+
+def _ins(robot: Robot, numeric: bool, *names: str) -> tuple[Tensor, ...]:
+    base = inputs(robot, numeric)
+    extra = tuple(Tensor(n, (robot.dof,), joint_symbols(n, robot.dof)) for n in names)
+    return base[:1] + extra + base[1:]
+
+
+def rnea(robot: Robot, numeric: bool = False) -> Kernel:
+    b = Builder()
+    subs = param_subs(robot, numeric)
+    tau = rnea_torques(b, robot, subs, joint_symbols("qd", robot.dof), joint_symbols("qdd", robot.dof))
+    return optimize(Kernel("rnea", _ins(robot, numeric, "qd", "qdd"), (Tensor("tau", (robot.dof,), tuple(tau)),),
+                           tuple(b.assignments), doc="Inverse dynamics tau = M qdd + C qd + g (recursive Newton-Euler)."))
+
+
+def gravity(robot: Robot, numeric: bool = False) -> Kernel:
+    b = Builder()
+    tau = rnea_torques(b, robot, param_subs(robot, numeric), _zeros(robot.dof), _zeros(robot.dof))
+    return optimize(Kernel("gravity", inputs(robot, numeric), (Tensor("g", (robot.dof,), tuple(tau)),),
+                           tuple(b.assignments), doc="Gravity torques g(q)."))
+
+
+def coriolis(robot: Robot, numeric: bool = False) -> Kernel:
+    b = Builder()
+    tau = rnea_torques(b, robot, param_subs(robot, numeric), joint_symbols("qd", robot.dof), _zeros(robot.dof),
+                       with_gravity=False)
+    return optimize(Kernel("coriolis", _ins(robot, numeric, "qd"), (Tensor("c", (robot.dof,), tuple(tau)),),
+                           tuple(b.assignments), doc="Coriolis and centrifugal torques C(q, qd) qd."))
+
+
+def mass_matrix_entries(b: Builder, robot: Robot, subs) -> sp.Matrix:
+    """Composite-rigid-body algorithm: M_ij = S_i^T (composite force of link j's subtree)."""
+    let = lambda v: v.applyfunc(b.let)
+    links = bodies(b, robot, subs)
+    n = robot.dof
+    comp = [(body.m, body.h, body.I) for body in links]  # composite inertia (m, h, I_o), frame k
+    for k in range(n - 1, 0, -1):
+        m, h, inert = comp[k]
+        body = links[k]
+        et = body.E.T
+        hr = let(et * h)
+        p = body.p
+        sp_, sh = _skew(p), _skew(hr)
+        moved = (et * inert * body.E - m * sp_ * sp_ - sp_ * sh - sh * sp_).applyfunc(sp.expand)
+        pm, ph, pi = comp[k - 1]
+        comp[k - 1] = (pm + m, let(ph + hr + m * p), let(pi + moved))
+    M = sp.zeros(n, n)
+    for i in range(n - 1, -1, -1):
+        m, h, inert = comp[i]
+        body = links[i]
+        fn = let(inert * body.s_w + h.cross(body.s_v))
+        ff = let(m * body.s_v - h.cross(body.s_w))
+        M[i, i] = b.let(body.torque(fn, ff))
+        for j in range(i - 1, -1, -1):
+            fn, ff = links[j + 1].force_out(b, fn, ff)
+            M[i, j] = M[j, i] = b.let(links[j].torque(fn, ff))
+    return M
+
+
+def _skew(v: Vec) -> sp.Matrix:
+    return sp.Matrix([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
+
+
+def mass_matrix(robot: Robot, numeric: bool = False) -> Kernel:
+    b = Builder()
+    M = mass_matrix_entries(b, robot, param_subs(robot, numeric))
+    return optimize(Kernel("mass_matrix", inputs(robot, numeric), (Tensor("M", (robot.dof, robot.dof), tuple(M)),),
+                           tuple(b.assignments), doc="Joint-space inertia matrix M(q) (composite rigid body)."))
+
+
+def kinetic_energy(robot: Robot, numeric: bool = False) -> Kernel:
+    """T = 1/2 sum_k v_k^T I_k v_k over the links' spatial velocities."""
+    b = Builder()
+    subs = param_subs(robot, numeric)
+    qd = joint_symbols("qd", robot.dof)
+    w, v = ZERO3(), ZERO3()
+    total = sp.Integer(0)
+    for k, body in enumerate(bodies(b, robot, subs)):
+        w, v = body.motion_in(b, w, v)
+        w, v = (w + body.s_w * qd[k]).applyfunc(b.let), (v + body.s_v * qd[k]).applyfunc(b.let)
+        iw, iv = body.inertia_times(w, v)
+        total = b.let(total + (w.dot(iw) + v.dot(iv)) / 2)
+    return optimize(Kernel("kinetic_energy", _ins(robot, numeric, "qd"), (Tensor("T", (1,), (total,)),),
+                           tuple(b.assignments), doc="Kinetic energy 1/2 sum v_k^T I_k v_k."))
+
+
+def forward_dynamics(robot: Robot, numeric: bool = False) -> Kernel:
+    """qdd = M^-1 (tau - C qd - g): M = L D L^T, forward and back substitution (no inverse)."""
+    b = Builder()
+    subs = param_subs(robot, numeric)
+    n = robot.dof
+    qd, tau = joint_symbols("qd", n), joint_symbols("tau", n)
+    bias = rnea_torques(b, robot, subs, qd, _zeros(n))
+    M = mass_matrix_entries(b, robot, subs)
+    L = sp.eye(n)
+    D, inv = [None] * n, [None] * n
+    for j in range(n):
+        D[j] = b.let(M[j, j] - sum((L[j, k] ** 2 * D[k] for k in range(j)), sp.Integer(0)))
+        if D[j] == 0:
+            raise SingularError(f"robot '{robot.name}', joint {j + 1}: the mass matrix is singular for every "
+                                f"q (the links moved by joint {j + 1} carry no inertia about it); forward "
+                                "dynamics is undefined")
+        inv[j] = b.let(1 / D[j])
+        for i in range(j + 1, n):
+            L[i, j] = b.let((M[i, j] - sum((L[i, k] * L[j, k] * D[k] for k in range(j)), sp.Integer(0))) * inv[j])
+    y = [None] * n
+    for i in range(n):
+        y[i] = b.let(tau[i] - bias[i] - sum((L[i, k] * y[k] for k in range(i)), sp.Integer(0)))
+    x = [None] * n
+    for i in range(n - 1, -1, -1):
+        x[i] = b.let(y[i] * inv[i] - sum((L[k, i] * x[k] for k in range(i + 1, n)), sp.Integer(0)))
+    ins = inputs(robot, numeric)
+    tensors = ins[:1] + (Tensor("qd", (n,), qd), Tensor("tau", (n,), tau)) + ins[1:]
+    return optimize(Kernel("forward_dynamics", tensors, (Tensor("qdd", (n,), tuple(x)),), tuple(b.assignments),
+                           doc="Forward dynamics qdd = M^-1 (tau - C qd - g) by L D L^T (no inverse)."))
