@@ -18,12 +18,12 @@
  *   planar2r_point_accelerations   30 Mu + 19 Ad, 0 Div, 0 sqrt, 4 calls
  *   planar2r_statics               16 Mu + 14 Ad, 0 Div, 0 sqrt, 4 calls
  *   planar2r_statics_virtual_work  16 Mu + 16 Ad, 0 Div, 0 sqrt, 4 calls
- *   planar2r_rnea                  58 Mu + 34 Ad, 0 Div, 0 sqrt, 2 calls
+ *   planar2r_rnea                  32 Mu + 16 Ad, 0 Div, 0 sqrt, 2 calls
  *   planar2r_gravity               0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
- *   planar2r_coriolis              38 Mu + 20 Ad, 0 Div, 0 sqrt, 2 calls
- *   planar2r_mass_matrix           33 Mu + 19 Ad, 0 Div, 0 sqrt, 2 calls
- *   planar2r_kinetic_energy        38 Mu + 15 Ad, 0 Div, 0 sqrt, 2 calls
- *   planar2r_forward_dynamics      74 Mu + 44 Ad, 2 Div, 0 sqrt, 2 calls
+ *   planar2r_coriolis              20 Mu + 8 Ad, 0 Div, 0 sqrt, 2 calls
+ *   planar2r_mass_matrix           13 Mu + 6 Ad, 0 Div, 0 sqrt, 1 calls
+ *   planar2r_kinetic_energy        24 Mu + 8 Ad, 0 Div, 0 sqrt, 2 calls
+ *   planar2r_forward_dynamics      38 Mu + 19 Ad, 2 Div, 0 sqrt, 2 calls
  * Shapes: q (dof,); transforms (4, 4) row-major; batch forms take n samples contiguous.
  */
 #include <math.h>
@@ -1421,7 +1421,7 @@ void planar2r_statics_virtual_work_batch(size_t n, const double *restrict q_all,
 }
 
 /* Inverse dynamics tau = M qdd + C qd + g (recursive Newton-Euler).
- * 58 Mu + 34 Ad, 0 Div, 0 sqrt, 2 calls
+ * 32 Mu + 16 Ad, 0 Div, 0 sqrt, 2 calls
  */
 void planar2r_rnea(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
 {
@@ -1434,45 +1434,30 @@ void planar2r_rnea(const double *restrict q, const double *restrict qd, const do
     }
     const double s2 = kg_sin[0];
     const double c2 = kg_cos[0];
-    const double t0 = -0.5*params[0]*params[2];
-    const double t1 = 0.25*(params[0]*params[0])*params[2] + params[4];
-    const double t2 = c2*params[1];
-    const double t3 = params[1]*s2;
-    const double t4 = -0.5*params[1]*params[3];
-    const double t5 = 0.25*(params[1]*params[1])*params[3] + params[5];
-    const double t6 = params[0]*qd[0];
-    const double t7 = -params[0]*(qd[0]*qd[0]) + qd[0]*t6;
-    const double t8 = params[0]*qdd[0];
-    const double t9 = qdd[0]*t1 + t0*t8;
-    const double t10 = params[2]*t8 + qdd[0]*t0;
-    const double t11 = qd[0]*t3;
-    const double t12 = qd[0]*t2 + t6;
-    const double t13 = -c2*t11 + s2*t12;
-    const double t14 = c2*t12 + s2*t11;
-    const double t15 = qdd[0]*t2 + t8;
-    const double t16 = -qdd[0]*t3 + t7;
-    const double t17 = c2*t16 + s2*t15;
-    const double t18 = c2*t15 - s2*t16;
-    const double t19 = qd[0] + qd[1];
-    const double t20 = params[1]*qd[1];
-    const double t21 = t14 + t20;
-    const double t22 = qdd[0] + qdd[1];
-    const double t23 = qd[1]*t21 + t17 - t19*t20;
-    const double t24 = params[1]*qdd[1] - qd[1]*t13 + t18;
-    const double t25 = params[3]*t21 + t19*t4;
-    const double t26 = params[3]*t13;
-    const double t27 = t13*t25 - t21*t26 + t22*t5 + t24*t4;
-    const double t28 = params[3]*t23 - t19*t25;
-    const double t29 = params[3]*t24 + t19*t26 + t22*t4;
-    const double t30 = params[1]*t29 + t27;
-    const double t31 = c2*t28 - s2*t29;
-    const double t32 = c2*t29 + s2*t28;
-    const double t33 = t2*t32 + t27 - t3*t31;
-    const double t34 = t33 + t9;
-    const double t35 = t10 + t32;
-    const double t36 = params[0]*t35 + t34;
-    tau[0] = t36;
-    tau[1] = t30;
+    const double t0 = 0.25*(params[0]*params[0])*params[2] + params[4];
+    const double t1 = 0.5*params[1]*params[3];
+    const double t2 = 0.25*(params[1]*params[1])*params[3] + params[5];
+    const double t3 = qdd[0]*t0;
+    const double t4 = params[0]*qd[0];
+    const double t5 = s2*t4;
+    const double t6 = c2*t4;
+    const double t7 = params[0]*qdd[0];
+    const double t8 = s2*t7;
+    const double t9 = c2*t7;
+    const double t10 = qd[0] + qd[1];
+    const double t11 = qdd[0] + qdd[1];
+    const double t12 = qd[1]*t6 + t8;
+    const double t13 = -qd[1]*t5 + t9;
+    const double t14 = params[3]*t6 + t1*t10;
+    const double t15 = params[3]*t5;
+    const double t16 = t1*t13 + t11*t2 + t14*t5 - t15*t6;
+    const double t17 = params[3]*t12 - t10*t14;
+    const double t18 = params[3]*t13 + t1*t11 + t10*t15;
+    const double t19 = c2*t18 + s2*t17;
+    const double t20 = params[0]*t19 + t16;
+    const double t21 = t20 + t3;
+    tau[0] = t21;
+    tau[1] = t16;
 }
 
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
@@ -1497,45 +1482,30 @@ void planar2r_rnea_batch(size_t n, const double *restrict q_all, const double *r
             double *restrict tau = tau_all + 2 * (i0 + i);
             const double s2 = kg_sin[0 * KINEGEN_BLOCK + i];
             const double c2 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double t0 = -0.5*params[0]*params[2];
-            const double t1 = 0.25*(params[0]*params[0])*params[2] + params[4];
-            const double t2 = c2*params[1];
-            const double t3 = params[1]*s2;
-            const double t4 = -0.5*params[1]*params[3];
-            const double t5 = 0.25*(params[1]*params[1])*params[3] + params[5];
-            const double t6 = params[0]*qd[0];
-            const double t7 = -params[0]*(qd[0]*qd[0]) + qd[0]*t6;
-            const double t8 = params[0]*qdd[0];
-            const double t9 = qdd[0]*t1 + t0*t8;
-            const double t10 = params[2]*t8 + qdd[0]*t0;
-            const double t11 = qd[0]*t3;
-            const double t12 = qd[0]*t2 + t6;
-            const double t13 = -c2*t11 + s2*t12;
-            const double t14 = c2*t12 + s2*t11;
-            const double t15 = qdd[0]*t2 + t8;
-            const double t16 = -qdd[0]*t3 + t7;
-            const double t17 = c2*t16 + s2*t15;
-            const double t18 = c2*t15 - s2*t16;
-            const double t19 = qd[0] + qd[1];
-            const double t20 = params[1]*qd[1];
-            const double t21 = t14 + t20;
-            const double t22 = qdd[0] + qdd[1];
-            const double t23 = qd[1]*t21 + t17 - t19*t20;
-            const double t24 = params[1]*qdd[1] - qd[1]*t13 + t18;
-            const double t25 = params[3]*t21 + t19*t4;
-            const double t26 = params[3]*t13;
-            const double t27 = t13*t25 - t21*t26 + t22*t5 + t24*t4;
-            const double t28 = params[3]*t23 - t19*t25;
-            const double t29 = params[3]*t24 + t19*t26 + t22*t4;
-            const double t30 = params[1]*t29 + t27;
-            const double t31 = c2*t28 - s2*t29;
-            const double t32 = c2*t29 + s2*t28;
-            const double t33 = t2*t32 + t27 - t3*t31;
-            const double t34 = t33 + t9;
-            const double t35 = t10 + t32;
-            const double t36 = params[0]*t35 + t34;
-            tau[0] = t36;
-            tau[1] = t30;
+            const double t0 = 0.25*(params[0]*params[0])*params[2] + params[4];
+            const double t1 = 0.5*params[1]*params[3];
+            const double t2 = 0.25*(params[1]*params[1])*params[3] + params[5];
+            const double t3 = qdd[0]*t0;
+            const double t4 = params[0]*qd[0];
+            const double t5 = s2*t4;
+            const double t6 = c2*t4;
+            const double t7 = params[0]*qdd[0];
+            const double t8 = s2*t7;
+            const double t9 = c2*t7;
+            const double t10 = qd[0] + qd[1];
+            const double t11 = qdd[0] + qdd[1];
+            const double t12 = qd[1]*t6 + t8;
+            const double t13 = -qd[1]*t5 + t9;
+            const double t14 = params[3]*t6 + t1*t10;
+            const double t15 = params[3]*t5;
+            const double t16 = t1*t13 + t11*t2 + t14*t5 - t15*t6;
+            const double t17 = params[3]*t12 - t10*t14;
+            const double t18 = params[3]*t13 + t1*t11 + t10*t15;
+            const double t19 = c2*t18 + s2*t17;
+            const double t20 = params[0]*t19 + t16;
+            const double t21 = t20 + t3;
+            tau[0] = t21;
+            tau[1] = t16;
         }
     }
 }
@@ -1564,7 +1534,7 @@ void planar2r_gravity_batch(size_t n, const double *restrict q_all, const double
 }
 
 /* Coriolis and centrifugal torques C(q, qd) qd.
- * 38 Mu + 20 Ad, 0 Div, 0 sqrt, 2 calls
+ * 20 Mu + 8 Ad, 0 Div, 0 sqrt, 2 calls
  */
 void planar2r_coriolis(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict c)
 {
@@ -1577,34 +1547,22 @@ void planar2r_coriolis(const double *restrict q, const double *restrict qd, cons
     }
     const double s2 = kg_sin[0];
     const double c2 = kg_cos[0];
-    const double t0 = c2*params[1];
-    const double t1 = params[1]*s2;
-    const double t2 = -0.5*params[1]*params[3];
-    const double t3 = params[0]*qd[0];
-    const double t4 = -params[0]*(qd[0]*qd[0]) + qd[0]*t3;
-    const double t5 = qd[0]*t1;
-    const double t6 = qd[0]*t0 + t3;
-    const double t7 = -c2*t5 + s2*t6;
-    const double t8 = c2*t6 + s2*t5;
-    const double t9 = c2*t4;
-    const double t10 = -s2*t4;
-    const double t11 = qd[0] + qd[1];
-    const double t12 = params[1]*qd[1];
-    const double t13 = t12 + t8;
-    const double t14 = qd[1]*t13 - t11*t12 + t9;
-    const double t15 = -qd[1]*t7 + t10;
-    const double t16 = params[3]*t13 + t11*t2;
-    const double t17 = params[3]*t7;
-    const double t18 = -t13*t17 + t15*t2 + t16*t7;
-    const double t19 = params[3]*t14 - t11*t16;
-    const double t20 = params[3]*t15 + t11*t17;
-    const double t21 = params[1]*t20 + t18;
-    const double t22 = c2*t19 - s2*t20;
-    const double t23 = c2*t20 + s2*t19;
-    const double t24 = t0*t23 - t1*t22 + t18;
-    const double t25 = params[0]*t23 + t24;
-    c[0] = t25;
-    c[1] = t21;
+    const double t0 = 0.5*params[1]*params[3];
+    const double t1 = params[0]*qd[0];
+    const double t2 = s2*t1;
+    const double t3 = c2*t1;
+    const double t4 = qd[0] + qd[1];
+    const double t5 = qd[1]*t3;
+    const double t6 = -qd[1]*t2;
+    const double t7 = params[3]*t3 + t0*t4;
+    const double t8 = params[3]*t2;
+    const double t9 = t0*t6 + t2*t7 - t3*t8;
+    const double t10 = params[3]*t5 - t4*t7;
+    const double t11 = params[3]*t6 + t4*t8;
+    const double t12 = c2*t11 + s2*t10;
+    const double t13 = params[0]*t12 + t9;
+    c[0] = t13;
+    c[1] = t9;
 }
 
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
@@ -1628,40 +1586,28 @@ void planar2r_coriolis_batch(size_t n, const double *restrict q_all, const doubl
             double *restrict c = c_all + 2 * (i0 + i);
             const double s2 = kg_sin[0 * KINEGEN_BLOCK + i];
             const double c2 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double t0 = c2*params[1];
-            const double t1 = params[1]*s2;
-            const double t2 = -0.5*params[1]*params[3];
-            const double t3 = params[0]*qd[0];
-            const double t4 = -params[0]*(qd[0]*qd[0]) + qd[0]*t3;
-            const double t5 = qd[0]*t1;
-            const double t6 = qd[0]*t0 + t3;
-            const double t7 = -c2*t5 + s2*t6;
-            const double t8 = c2*t6 + s2*t5;
-            const double t9 = c2*t4;
-            const double t10 = -s2*t4;
-            const double t11 = qd[0] + qd[1];
-            const double t12 = params[1]*qd[1];
-            const double t13 = t12 + t8;
-            const double t14 = qd[1]*t13 - t11*t12 + t9;
-            const double t15 = -qd[1]*t7 + t10;
-            const double t16 = params[3]*t13 + t11*t2;
-            const double t17 = params[3]*t7;
-            const double t18 = -t13*t17 + t15*t2 + t16*t7;
-            const double t19 = params[3]*t14 - t11*t16;
-            const double t20 = params[3]*t15 + t11*t17;
-            const double t21 = params[1]*t20 + t18;
-            const double t22 = c2*t19 - s2*t20;
-            const double t23 = c2*t20 + s2*t19;
-            const double t24 = t0*t23 - t1*t22 + t18;
-            const double t25 = params[0]*t23 + t24;
-            c[0] = t25;
-            c[1] = t21;
+            const double t0 = 0.5*params[1]*params[3];
+            const double t1 = params[0]*qd[0];
+            const double t2 = s2*t1;
+            const double t3 = c2*t1;
+            const double t4 = qd[0] + qd[1];
+            const double t5 = qd[1]*t3;
+            const double t6 = -qd[1]*t2;
+            const double t7 = params[3]*t3 + t0*t4;
+            const double t8 = params[3]*t2;
+            const double t9 = t0*t6 + t2*t7 - t3*t8;
+            const double t10 = params[3]*t5 - t4*t7;
+            const double t11 = params[3]*t6 + t4*t8;
+            const double t12 = c2*t11 + s2*t10;
+            const double t13 = params[0]*t12 + t9;
+            c[0] = t13;
+            c[1] = t9;
         }
     }
 }
 
 /* Joint-space inertia matrix M(q) (composite rigid body).
- * 33 Mu + 19 Ad, 0 Div, 0 sqrt, 2 calls
+ * 13 Mu + 6 Ad, 0 Div, 0 sqrt, 1 calls
  */
 void planar2r_mass_matrix(const double *restrict q, const double *restrict params, double *restrict M)
 {
@@ -1672,33 +1618,18 @@ void planar2r_mass_matrix(const double *restrict q, const double *restrict param
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
-    const double s2 = kg_sin[0];
     const double c2 = kg_cos[0];
-    const double t0 = -0.5*params[0]*params[2];
-    const double t1 = 0.25*(params[0]*params[0])*params[2] + params[4];
-    const double t2 = c2*params[1];
-    const double t3 = params[1]*s2;
-    const double t4 = params[1]*params[3];
-    const double t5 = -0.5*t4;
-    const double t6 = 0.25*(params[1]*params[1])*params[3] + params[5];
-    const double t7 = c2*t5;
-    const double t8 = s2*t5;
-    const double t9 = params[3]*t2 + t0 + t7;
-    const double t10 = params[3]*(t2*t2) + params[3]*(t3*t3) + t1 + 2.0*t2*t7 + 2.0*t3*t8 + t6;
-    const double t11 = params[1]*t5 + t6;
-    const double t12 = t4 + t5;
-    const double t13 = params[1]*t12 + t11;
-    const double t14 = -s2*t12;
-    const double t15 = c2*t12;
-    const double t16 = t11 - t14*t3 + t15*t2;
-    const double t17 = params[0]*t15 + t16;
-    const double t18 = params[0]*t9 + t10;
-    const double t19 = params[0]*(params[2] + params[3]) + t9;
-    const double t20 = params[0]*t19 + t18;
-    M[0] = t20;
-    M[1] = t17;
-    M[2] = t17;
-    M[3] = t13;
+    const double t0 = (params[0]*params[0]);
+    const double t1 = 0.25*params[2]*t0 + params[4];
+    const double t2 = 0.5*params[1]*params[3];
+    const double t3 = 0.25*(params[1]*params[1])*params[3] + params[5];
+    const double t4 = c2*t2;
+    const double t5 = 2.0*params[0]*t4 + params[3]*t0 + t1 + t3;
+    const double t6 = params[0]*t4 + t3;
+    M[0] = t5;
+    M[1] = t6;
+    M[2] = t6;
+    M[3] = t3;
 }
 
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
@@ -1719,39 +1650,24 @@ void planar2r_mass_matrix_batch(size_t n, const double *restrict q_all, const do
         }
         for (size_t i = 0; i < m; ++i) {
             double *restrict M = M_all + 4 * (i0 + i);
-            const double s2 = kg_sin[0 * KINEGEN_BLOCK + i];
             const double c2 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double t0 = -0.5*params[0]*params[2];
-            const double t1 = 0.25*(params[0]*params[0])*params[2] + params[4];
-            const double t2 = c2*params[1];
-            const double t3 = params[1]*s2;
-            const double t4 = params[1]*params[3];
-            const double t5 = -0.5*t4;
-            const double t6 = 0.25*(params[1]*params[1])*params[3] + params[5];
-            const double t7 = c2*t5;
-            const double t8 = s2*t5;
-            const double t9 = params[3]*t2 + t0 + t7;
-            const double t10 = params[3]*(t2*t2) + params[3]*(t3*t3) + t1 + 2.0*t2*t7 + 2.0*t3*t8 + t6;
-            const double t11 = params[1]*t5 + t6;
-            const double t12 = t4 + t5;
-            const double t13 = params[1]*t12 + t11;
-            const double t14 = -s2*t12;
-            const double t15 = c2*t12;
-            const double t16 = t11 - t14*t3 + t15*t2;
-            const double t17 = params[0]*t15 + t16;
-            const double t18 = params[0]*t9 + t10;
-            const double t19 = params[0]*(params[2] + params[3]) + t9;
-            const double t20 = params[0]*t19 + t18;
-            M[0] = t20;
-            M[1] = t17;
-            M[2] = t17;
-            M[3] = t13;
+            const double t0 = (params[0]*params[0]);
+            const double t1 = 0.25*params[2]*t0 + params[4];
+            const double t2 = 0.5*params[1]*params[3];
+            const double t3 = 0.25*(params[1]*params[1])*params[3] + params[5];
+            const double t4 = c2*t2;
+            const double t5 = 2.0*params[0]*t4 + params[3]*t0 + t1 + t3;
+            const double t6 = params[0]*t4 + t3;
+            M[0] = t5;
+            M[1] = t6;
+            M[2] = t6;
+            M[3] = t3;
         }
     }
 }
 
 /* Kinetic energy 1/2 sum v_k^T I_k v_k.
- * 38 Mu + 15 Ad, 0 Div, 0 sqrt, 2 calls
+ * 24 Mu + 8 Ad, 0 Div, 0 sqrt, 2 calls
  */
 void planar2r_kinetic_energy(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict T)
 {
@@ -1764,23 +1680,17 @@ void planar2r_kinetic_energy(const double *restrict q, const double *restrict qd
     }
     const double s2 = kg_sin[0];
     const double c2 = kg_cos[0];
-    const double t0 = -0.5*params[0]*params[2];
-    const double t1 = 0.25*(params[0]*params[0])*params[2] + params[4];
-    const double t2 = c2*params[1];
-    const double t3 = params[1]*s2;
-    const double t4 = 0.5*params[3];
-    const double t5 = -params[1]*t4;
-    const double t6 = 0.25*(params[1]*params[1])*params[3] + params[5];
-    const double t7 = params[0]*qd[0];
-    const double t8 = 0.5*qd[0]*(qd[0]*t1 + t0*t7) + 0.5*t7*(params[2]*t7 + qd[0]*t0);
-    const double t9 = qd[0]*t3;
-    const double t10 = qd[0]*t2 + t7;
-    const double t11 = -c2*t9 + s2*t10;
-    const double t12 = c2*t10 + s2*t9;
-    const double t13 = qd[0] + qd[1];
-    const double t14 = params[1]*qd[1] + t12;
-    const double t15 = (t11*t11)*t4 + 0.5*t13*(t13*t6 + t14*t5) + 0.5*t14*(params[3]*t14 + t13*t5) + t8;
-    T[0] = t15;
+    const double t0 = 0.25*(params[0]*params[0])*params[2] + params[4];
+    const double t1 = 0.5*params[3];
+    const double t2 = params[1]*t1;
+    const double t3 = 0.25*(params[1]*params[1])*params[3] + params[5];
+    const double t4 = 0.5*(qd[0]*qd[0])*t0;
+    const double t5 = params[0]*qd[0];
+    const double t6 = s2*t5;
+    const double t7 = c2*t5;
+    const double t8 = qd[0] + qd[1];
+    const double t9 = t1*(t6*t6) + t4 + 0.5*t7*(params[3]*t7 + t2*t8) + 0.5*t8*(t2*t7 + t3*t8);
+    T[0] = t9;
 }
 
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
@@ -1804,29 +1714,23 @@ void planar2r_kinetic_energy_batch(size_t n, const double *restrict q_all, const
             double *restrict T = T_all + 1 * (i0 + i);
             const double s2 = kg_sin[0 * KINEGEN_BLOCK + i];
             const double c2 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double t0 = -0.5*params[0]*params[2];
-            const double t1 = 0.25*(params[0]*params[0])*params[2] + params[4];
-            const double t2 = c2*params[1];
-            const double t3 = params[1]*s2;
-            const double t4 = 0.5*params[3];
-            const double t5 = -params[1]*t4;
-            const double t6 = 0.25*(params[1]*params[1])*params[3] + params[5];
-            const double t7 = params[0]*qd[0];
-            const double t8 = 0.5*qd[0]*(qd[0]*t1 + t0*t7) + 0.5*t7*(params[2]*t7 + qd[0]*t0);
-            const double t9 = qd[0]*t3;
-            const double t10 = qd[0]*t2 + t7;
-            const double t11 = -c2*t9 + s2*t10;
-            const double t12 = c2*t10 + s2*t9;
-            const double t13 = qd[0] + qd[1];
-            const double t14 = params[1]*qd[1] + t12;
-            const double t15 = (t11*t11)*t4 + 0.5*t13*(t13*t6 + t14*t5) + 0.5*t14*(params[3]*t14 + t13*t5) + t8;
-            T[0] = t15;
+            const double t0 = 0.25*(params[0]*params[0])*params[2] + params[4];
+            const double t1 = 0.5*params[3];
+            const double t2 = params[1]*t1;
+            const double t3 = 0.25*(params[1]*params[1])*params[3] + params[5];
+            const double t4 = 0.5*(qd[0]*qd[0])*t0;
+            const double t5 = params[0]*qd[0];
+            const double t6 = s2*t5;
+            const double t7 = c2*t5;
+            const double t8 = qd[0] + qd[1];
+            const double t9 = t1*(t6*t6) + t4 + 0.5*t7*(params[3]*t7 + t2*t8) + 0.5*t8*(t2*t7 + t3*t8);
+            T[0] = t9;
         }
     }
 }
 
 /* Forward dynamics qdd = M^-1 (tau - C qd - g) by L D L^T (no inverse).
- * 74 Mu + 44 Ad, 2 Div, 0 sqrt, 2 calls
+ * 38 Mu + 19 Ad, 2 Div, 0 sqrt, 2 calls
  */
 void planar2r_forward_dynamics(const double *restrict q, const double *restrict qd, const double *restrict tau, const double *restrict params, double *restrict qdd)
 {
@@ -1839,60 +1743,36 @@ void planar2r_forward_dynamics(const double *restrict q, const double *restrict 
     }
     const double s2 = kg_sin[0];
     const double c2 = kg_cos[0];
-    const double t0 = c2*params[1];
-    const double t1 = params[1]*s2;
-    const double t2 = params[1]*params[3];
-    const double t3 = -0.5*t2;
-    const double t4 = params[0]*qd[0];
-    const double t5 = -params[0]*(qd[0]*qd[0]) + qd[0]*t4;
-    const double t6 = qd[0]*t1;
-    const double t7 = qd[0]*t0 + t4;
-    const double t8 = -c2*t6 + s2*t7;
-    const double t9 = c2*t7 + s2*t6;
-    const double t10 = c2*t5;
-    const double t11 = -s2*t5;
-    const double t12 = qd[0] + qd[1];
-    const double t13 = params[1]*qd[1];
-    const double t14 = t13 + t9;
-    const double t15 = qd[1]*t14 + t10 - t12*t13;
-    const double t16 = -qd[1]*t8 + t11;
-    const double t17 = params[3]*t14 + t12*t3;
-    const double t18 = params[3]*t8;
-    const double t19 = -t14*t18 + t16*t3 + t17*t8;
-    const double t20 = params[3]*t15 - t12*t17;
-    const double t21 = params[3]*t16 + t12*t18;
-    const double t22 = params[1]*t21 + t19;
-    const double t23 = c2*t20 - s2*t21;
-    const double t24 = c2*t21 + s2*t20;
-    const double t25 = t0*t24 - t1*t23 + t19;
-    const double t26 = params[0]*t24 + t25;
-    const double t27 = -0.5*params[0]*params[2];
-    const double t28 = 0.25*(params[0]*params[0])*params[2] + params[4];
-    const double t29 = 0.25*(params[1]*params[1])*params[3] + params[5];
-    const double t30 = c2*t3;
-    const double t31 = s2*t3;
-    const double t32 = params[3]*t0 + t27 + t30;
-    const double t33 = params[3]*(t0*t0) + params[3]*(t1*t1) + 2.0*t0*t30 + 2.0*t1*t31 + t28 + t29;
-    const double t34 = params[1]*t3 + t29;
-    const double t35 = t2 + t3;
-    const double t36 = params[1]*t35 + t34;
-    const double t37 = -s2*t35;
-    const double t38 = c2*t35;
-    const double t39 = t0*t38 - t1*t37 + t34;
-    const double t40 = params[0]*t38 + t39;
-    const double t41 = params[0]*t32 + t33;
-    const double t42 = params[0]*(params[2] + params[3]) + t32;
-    const double t43 = params[0]*t42 + t41;
-    const double t44 = 1.0/(t43);
-    const double t45 = t40*t44;
-    const double t46 = t36 - t43*(t45*t45);
-    const double t47 = 1.0/(t46);
-    const double t48 = -t26 + tau[0];
-    const double t49 = -t22 - t45*t48 + tau[1];
-    const double t50 = t47*t49;
-    const double t51 = t44*t48 - t45*t50;
-    qdd[0] = t51;
-    qdd[1] = t50;
+    const double t0 = 0.5*params[1]*params[3];
+    const double t1 = params[0]*qd[0];
+    const double t2 = s2*t1;
+    const double t3 = c2*t1;
+    const double t4 = qd[0] + qd[1];
+    const double t5 = qd[1]*t3;
+    const double t6 = -qd[1]*t2;
+    const double t7 = params[3]*t3 + t0*t4;
+    const double t8 = params[3]*t2;
+    const double t9 = t0*t6 + t2*t7 - t3*t8;
+    const double t10 = params[3]*t5 - t4*t7;
+    const double t11 = params[3]*t6 + t4*t8;
+    const double t12 = c2*t11 + s2*t10;
+    const double t13 = params[0]*t12 + t9;
+    const double t14 = (params[0]*params[0]);
+    const double t15 = 0.25*params[2]*t14 + params[4];
+    const double t16 = 0.25*(params[1]*params[1])*params[3] + params[5];
+    const double t17 = c2*t0;
+    const double t18 = 2.0*params[0]*t17 + params[3]*t14 + t15 + t16;
+    const double t19 = params[0]*t17 + t16;
+    const double t20 = 1.0/(t18);
+    const double t21 = t19*t20;
+    const double t22 = t16 - t18*(t21*t21);
+    const double t23 = 1.0/(t22);
+    const double t24 = -t13 + tau[0];
+    const double t25 = -t21*t24 - t9 + tau[1];
+    const double t26 = t23*t25;
+    const double t27 = t20*t24 - t21*t26;
+    qdd[0] = t27;
+    qdd[1] = t26;
 }
 
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
@@ -1917,60 +1797,36 @@ void planar2r_forward_dynamics_batch(size_t n, const double *restrict q_all, con
             double *restrict qdd = qdd_all + 2 * (i0 + i);
             const double s2 = kg_sin[0 * KINEGEN_BLOCK + i];
             const double c2 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double t0 = c2*params[1];
-            const double t1 = params[1]*s2;
-            const double t2 = params[1]*params[3];
-            const double t3 = -0.5*t2;
-            const double t4 = params[0]*qd[0];
-            const double t5 = -params[0]*(qd[0]*qd[0]) + qd[0]*t4;
-            const double t6 = qd[0]*t1;
-            const double t7 = qd[0]*t0 + t4;
-            const double t8 = -c2*t6 + s2*t7;
-            const double t9 = c2*t7 + s2*t6;
-            const double t10 = c2*t5;
-            const double t11 = -s2*t5;
-            const double t12 = qd[0] + qd[1];
-            const double t13 = params[1]*qd[1];
-            const double t14 = t13 + t9;
-            const double t15 = qd[1]*t14 + t10 - t12*t13;
-            const double t16 = -qd[1]*t8 + t11;
-            const double t17 = params[3]*t14 + t12*t3;
-            const double t18 = params[3]*t8;
-            const double t19 = -t14*t18 + t16*t3 + t17*t8;
-            const double t20 = params[3]*t15 - t12*t17;
-            const double t21 = params[3]*t16 + t12*t18;
-            const double t22 = params[1]*t21 + t19;
-            const double t23 = c2*t20 - s2*t21;
-            const double t24 = c2*t21 + s2*t20;
-            const double t25 = t0*t24 - t1*t23 + t19;
-            const double t26 = params[0]*t24 + t25;
-            const double t27 = -0.5*params[0]*params[2];
-            const double t28 = 0.25*(params[0]*params[0])*params[2] + params[4];
-            const double t29 = 0.25*(params[1]*params[1])*params[3] + params[5];
-            const double t30 = c2*t3;
-            const double t31 = s2*t3;
-            const double t32 = params[3]*t0 + t27 + t30;
-            const double t33 = params[3]*(t0*t0) + params[3]*(t1*t1) + 2.0*t0*t30 + 2.0*t1*t31 + t28 + t29;
-            const double t34 = params[1]*t3 + t29;
-            const double t35 = t2 + t3;
-            const double t36 = params[1]*t35 + t34;
-            const double t37 = -s2*t35;
-            const double t38 = c2*t35;
-            const double t39 = t0*t38 - t1*t37 + t34;
-            const double t40 = params[0]*t38 + t39;
-            const double t41 = params[0]*t32 + t33;
-            const double t42 = params[0]*(params[2] + params[3]) + t32;
-            const double t43 = params[0]*t42 + t41;
-            const double t44 = 1.0/(t43);
-            const double t45 = t40*t44;
-            const double t46 = t36 - t43*(t45*t45);
-            const double t47 = 1.0/(t46);
-            const double t48 = -t26 + tau[0];
-            const double t49 = -t22 - t45*t48 + tau[1];
-            const double t50 = t47*t49;
-            const double t51 = t44*t48 - t45*t50;
-            qdd[0] = t51;
-            qdd[1] = t50;
+            const double t0 = 0.5*params[1]*params[3];
+            const double t1 = params[0]*qd[0];
+            const double t2 = s2*t1;
+            const double t3 = c2*t1;
+            const double t4 = qd[0] + qd[1];
+            const double t5 = qd[1]*t3;
+            const double t6 = -qd[1]*t2;
+            const double t7 = params[3]*t3 + t0*t4;
+            const double t8 = params[3]*t2;
+            const double t9 = t0*t6 + t2*t7 - t3*t8;
+            const double t10 = params[3]*t5 - t4*t7;
+            const double t11 = params[3]*t6 + t4*t8;
+            const double t12 = c2*t11 + s2*t10;
+            const double t13 = params[0]*t12 + t9;
+            const double t14 = (params[0]*params[0]);
+            const double t15 = 0.25*params[2]*t14 + params[4];
+            const double t16 = 0.25*(params[1]*params[1])*params[3] + params[5];
+            const double t17 = c2*t0;
+            const double t18 = 2.0*params[0]*t17 + params[3]*t14 + t15 + t16;
+            const double t19 = params[0]*t17 + t16;
+            const double t20 = 1.0/(t18);
+            const double t21 = t19*t20;
+            const double t22 = t16 - t18*(t21*t21);
+            const double t23 = 1.0/(t22);
+            const double t24 = -t13 + tau[0];
+            const double t25 = -t21*t24 - t9 + tau[1];
+            const double t26 = t23*t25;
+            const double t27 = t20*t24 - t21*t26;
+            qdd[0] = t27;
+            qdd[1] = t26;
         }
     }
 }

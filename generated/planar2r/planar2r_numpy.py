@@ -18,12 +18,12 @@
 #   planar2r_point_accelerations   30 Mu + 19 Ad, 0 Div, 0 sqrt, 4 calls
 #   planar2r_statics               16 Mu + 14 Ad, 0 Div, 0 sqrt, 4 calls
 #   planar2r_statics_virtual_work  16 Mu + 16 Ad, 0 Div, 0 sqrt, 4 calls
-#   planar2r_rnea                  58 Mu + 34 Ad, 0 Div, 0 sqrt, 2 calls
+#   planar2r_rnea                  32 Mu + 16 Ad, 0 Div, 0 sqrt, 2 calls
 #   planar2r_gravity               0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
-#   planar2r_coriolis              38 Mu + 20 Ad, 0 Div, 0 sqrt, 2 calls
-#   planar2r_mass_matrix           33 Mu + 19 Ad, 0 Div, 0 sqrt, 2 calls
-#   planar2r_kinetic_energy        38 Mu + 15 Ad, 0 Div, 0 sqrt, 2 calls
-#   planar2r_forward_dynamics      74 Mu + 44 Ad, 2 Div, 0 sqrt, 2 calls
+#   planar2r_coriolis              20 Mu + 8 Ad, 0 Div, 0 sqrt, 2 calls
+#   planar2r_mass_matrix           13 Mu + 6 Ad, 0 Div, 0 sqrt, 1 calls
+#   planar2r_kinetic_energy        24 Mu + 8 Ad, 0 Div, 0 sqrt, 2 calls
+#   planar2r_forward_dynamics      38 Mu + 19 Ad, 2 Div, 0 sqrt, 2 calls
 # Shapes: q (dof,); transforms (4, 4) row-major; batch forms take n samples contiguous.
 """NumPy kernels of planar2r, vectorised over a leading batch axis: q has shape (..., 2)."""
 import numpy as np
@@ -542,49 +542,34 @@ def statics_virtual_work(q, w, params):
 
 
 def rnea(q, qd, qdd, params):
-    """Inverse dynamics tau = M qdd + C qd + g (recursive Newton-Euler). 58 Mu + 34 Ad, 0 Div, 0 sqrt, 2 calls."""
-    s2 = sin(q[..., 1])
+    """Inverse dynamics tau = M qdd + C qd + g (recursive Newton-Euler). 32 Mu + 16 Ad, 0 Div, 0 sqrt, 2 calls."""
     c2 = cos(q[..., 1])
-    t0 = -0.5*params[0]*params[2]
-    t1 = 0.25*(params[0]*params[0])*params[2] + params[4]
-    t2 = c2*params[1]
-    t3 = params[1]*s2
-    t4 = -0.5*params[1]*params[3]
-    t5 = 0.25*(params[1]*params[1])*params[3] + params[5]
-    t6 = params[0]*qd[..., 0]
-    t7 = -params[0]*(qd[..., 0]*qd[..., 0]) + qd[..., 0]*t6
-    t8 = params[0]*qdd[..., 0]
-    t9 = qdd[..., 0]*t1 + t0*t8
-    t10 = params[2]*t8 + qdd[..., 0]*t0
-    t11 = qd[..., 0]*t3
-    t12 = qd[..., 0]*t2 + t6
-    t13 = -c2*t11 + s2*t12
-    t14 = c2*t12 + s2*t11
-    t15 = qdd[..., 0]*t2 + t8
-    t16 = -qdd[..., 0]*t3 + t7
-    t17 = c2*t16 + s2*t15
-    t18 = c2*t15 - s2*t16
-    t19 = qd[..., 0] + qd[..., 1]
-    t20 = params[1]*qd[..., 1]
-    t21 = t14 + t20
-    t22 = qdd[..., 0] + qdd[..., 1]
-    t23 = qd[..., 1]*t21 + t17 - t19*t20
-    t24 = params[1]*qdd[..., 1] - qd[..., 1]*t13 + t18
-    t25 = params[3]*t21 + t19*t4
-    t26 = params[3]*t13
-    t27 = t13*t25 - t21*t26 + t22*t5 + t24*t4
-    t28 = params[3]*t23 - t19*t25
-    t29 = params[3]*t24 + t19*t26 + t22*t4
-    t30 = params[1]*t29 + t27
-    t31 = c2*t28 - s2*t29
-    t32 = c2*t29 + s2*t28
-    t33 = t2*t32 + t27 - t3*t31
-    t34 = t33 + t9
-    t35 = t10 + t32
-    t36 = params[0]*t35 + t34
+    s2 = sin(q[..., 1])
+    t0 = 0.25*(params[0]*params[0])*params[2] + params[4]
+    t1 = 0.5*params[1]*params[3]
+    t2 = 0.25*(params[1]*params[1])*params[3] + params[5]
+    t3 = qdd[..., 0]*t0
+    t4 = params[0]*qd[..., 0]
+    t5 = s2*t4
+    t6 = c2*t4
+    t7 = params[0]*qdd[..., 0]
+    t8 = s2*t7
+    t9 = c2*t7
+    t10 = qd[..., 0] + qd[..., 1]
+    t11 = qdd[..., 0] + qdd[..., 1]
+    t12 = qd[..., 1]*t6 + t8
+    t13 = -qd[..., 1]*t5 + t9
+    t14 = params[3]*t6 + t1*t10
+    t15 = params[3]*t5
+    t16 = t1*t13 + t11*t2 + t14*t5 - t15*t6
+    t17 = params[3]*t12 - t10*t14
+    t18 = params[3]*t13 + t1*t11 + t10*t15
+    t19 = c2*t18 + s2*t17
+    t20 = params[0]*t19 + t16
+    t21 = t20 + t3
     tau = np.empty(q.shape[:-1] + (2,))
-    tau[..., 0] = t36
-    tau[..., 1] = t30
+    tau[..., 0] = t21
+    tau[..., 1] = t16
     return tau
 
 
@@ -597,156 +582,99 @@ def gravity(q, params):
 
 
 def coriolis(q, qd, params):
-    """Coriolis and centrifugal torques C(q, qd) qd. 38 Mu + 20 Ad, 0 Div, 0 sqrt, 2 calls."""
-    s2 = sin(q[..., 1])
+    """Coriolis and centrifugal torques C(q, qd) qd. 20 Mu + 8 Ad, 0 Div, 0 sqrt, 2 calls."""
     c2 = cos(q[..., 1])
-    t0 = c2*params[1]
-    t1 = params[1]*s2
-    t2 = -0.5*params[1]*params[3]
-    t3 = params[0]*qd[..., 0]
-    t4 = -params[0]*(qd[..., 0]*qd[..., 0]) + qd[..., 0]*t3
-    t5 = qd[..., 0]*t1
-    t6 = qd[..., 0]*t0 + t3
-    t7 = -c2*t5 + s2*t6
-    t8 = c2*t6 + s2*t5
-    t9 = c2*t4
-    t10 = -s2*t4
-    t11 = qd[..., 0] + qd[..., 1]
-    t12 = params[1]*qd[..., 1]
-    t13 = t12 + t8
-    t14 = qd[..., 1]*t13 - t11*t12 + t9
-    t15 = -qd[..., 1]*t7 + t10
-    t16 = params[3]*t13 + t11*t2
-    t17 = params[3]*t7
-    t18 = -t13*t17 + t15*t2 + t16*t7
-    t19 = params[3]*t14 - t11*t16
-    t20 = params[3]*t15 + t11*t17
-    t21 = params[1]*t20 + t18
-    t22 = c2*t19 - s2*t20
-    t23 = c2*t20 + s2*t19
-    t24 = t0*t23 - t1*t22 + t18
-    t25 = params[0]*t23 + t24
+    s2 = sin(q[..., 1])
+    t0 = 0.5*params[1]*params[3]
+    t1 = params[0]*qd[..., 0]
+    t2 = s2*t1
+    t3 = c2*t1
+    t4 = qd[..., 0] + qd[..., 1]
+    t5 = qd[..., 1]*t3
+    t6 = -qd[..., 1]*t2
+    t7 = params[3]*t3 + t0*t4
+    t8 = params[3]*t2
+    t9 = t0*t6 + t2*t7 - t3*t8
+    t10 = params[3]*t5 - t4*t7
+    t11 = params[3]*t6 + t4*t8
+    t12 = c2*t11 + s2*t10
+    t13 = params[0]*t12 + t9
     c = np.empty(q.shape[:-1] + (2,))
-    c[..., 0] = t25
-    c[..., 1] = t21
+    c[..., 0] = t13
+    c[..., 1] = t9
     return c
 
 
 def mass_matrix(q, params):
-    """Joint-space inertia matrix M(q) (composite rigid body). 33 Mu + 19 Ad, 0 Div, 0 sqrt, 2 calls."""
-    s2 = sin(q[..., 1])
+    """Joint-space inertia matrix M(q) (composite rigid body). 13 Mu + 6 Ad, 0 Div, 0 sqrt, 1 calls."""
     c2 = cos(q[..., 1])
-    t0 = -0.5*params[0]*params[2]
-    t1 = 0.25*(params[0]*params[0])*params[2] + params[4]
-    t2 = c2*params[1]
-    t3 = params[1]*s2
-    t4 = params[1]*params[3]
-    t5 = -0.5*t4
-    t6 = 0.25*(params[1]*params[1])*params[3] + params[5]
-    t7 = c2*t5
-    t8 = s2*t5
-    t9 = params[3]*t2 + t0 + t7
-    t10 = params[3]*(t2*t2) + params[3]*(t3*t3) + t1 + 2.0*t2*t7 + 2.0*t3*t8 + t6
-    t11 = params[1]*t5 + t6
-    t12 = t4 + t5
-    t13 = params[1]*t12 + t11
-    t14 = -s2*t12
-    t15 = c2*t12
-    t16 = t11 - t14*t3 + t15*t2
-    t17 = params[0]*t15 + t16
-    t18 = params[0]*t9 + t10
-    t19 = params[0]*(params[2] + params[3]) + t9
-    t20 = params[0]*t19 + t18
+    t0 = (params[0]*params[0])
+    t1 = 0.25*params[2]*t0 + params[4]
+    t2 = 0.5*params[1]*params[3]
+    t3 = 0.25*(params[1]*params[1])*params[3] + params[5]
+    t4 = c2*t2
+    t5 = 2.0*params[0]*t4 + params[3]*t0 + t1 + t3
+    t6 = params[0]*t4 + t3
     M = np.empty(q.shape[:-1] + (2, 2))
-    M[..., 0, 0] = t20
-    M[..., 0, 1] = t17
-    M[..., 1, 0] = t17
-    M[..., 1, 1] = t13
+    M[..., 0, 0] = t5
+    M[..., 0, 1] = t6
+    M[..., 1, 0] = t6
+    M[..., 1, 1] = t3
     return M
 
 
 def kinetic_energy(q, qd, params):
-    """Kinetic energy 1/2 sum v_k^T I_k v_k. 38 Mu + 15 Ad, 0 Div, 0 sqrt, 2 calls."""
-    s2 = sin(q[..., 1])
+    """Kinetic energy 1/2 sum v_k^T I_k v_k. 24 Mu + 8 Ad, 0 Div, 0 sqrt, 2 calls."""
     c2 = cos(q[..., 1])
-    t0 = -0.5*params[0]*params[2]
-    t1 = 0.25*(params[0]*params[0])*params[2] + params[4]
-    t2 = c2*params[1]
-    t3 = params[1]*s2
-    t4 = 0.5*params[3]
-    t5 = -params[1]*t4
-    t6 = 0.25*(params[1]*params[1])*params[3] + params[5]
-    t7 = params[0]*qd[..., 0]
-    t8 = 0.5*qd[..., 0]*(qd[..., 0]*t1 + t0*t7) + 0.5*t7*(params[2]*t7 + qd[..., 0]*t0)
-    t9 = qd[..., 0]*t3
-    t10 = qd[..., 0]*t2 + t7
-    t11 = -c2*t9 + s2*t10
-    t12 = c2*t10 + s2*t9
-    t13 = qd[..., 0] + qd[..., 1]
-    t14 = params[1]*qd[..., 1] + t12
-    t15 = (t11*t11)*t4 + 0.5*t13*(t13*t6 + t14*t5) + 0.5*t14*(params[3]*t14 + t13*t5) + t8
+    s2 = sin(q[..., 1])
+    t0 = 0.25*(params[0]*params[0])*params[2] + params[4]
+    t1 = 0.5*params[3]
+    t2 = params[1]*t1
+    t3 = 0.25*(params[1]*params[1])*params[3] + params[5]
+    t4 = 0.5*(qd[..., 0]*qd[..., 0])*t0
+    t5 = params[0]*qd[..., 0]
+    t6 = s2*t5
+    t7 = c2*t5
+    t8 = qd[..., 0] + qd[..., 1]
+    t9 = t1*(t6*t6) + t4 + 0.5*t7*(params[3]*t7 + t2*t8) + 0.5*t8*(t2*t7 + t3*t8)
     T = np.empty(q.shape[:-1] + (1,))
-    T[..., 0] = t15
+    T[..., 0] = t9
     return T
 
 
 def forward_dynamics(q, qd, tau, params):
-    """Forward dynamics qdd = M^-1 (tau - C qd - g) by L D L^T (no inverse). 74 Mu + 44 Ad, 2 Div, 0 sqrt, 2 calls."""
-    s2 = sin(q[..., 1])
+    """Forward dynamics qdd = M^-1 (tau - C qd - g) by L D L^T (no inverse). 38 Mu + 19 Ad, 2 Div, 0 sqrt, 2 calls."""
     c2 = cos(q[..., 1])
-    t0 = c2*params[1]
-    t1 = params[1]*s2
-    t2 = params[1]*params[3]
-    t3 = -0.5*t2
-    t4 = params[0]*qd[..., 0]
-    t5 = -params[0]*(qd[..., 0]*qd[..., 0]) + qd[..., 0]*t4
-    t6 = qd[..., 0]*t1
-    t7 = qd[..., 0]*t0 + t4
-    t8 = -c2*t6 + s2*t7
-    t9 = c2*t7 + s2*t6
-    t10 = c2*t5
-    t11 = -s2*t5
-    t12 = qd[..., 0] + qd[..., 1]
-    t13 = params[1]*qd[..., 1]
-    t14 = t13 + t9
-    t15 = qd[..., 1]*t14 + t10 - t12*t13
-    t16 = -qd[..., 1]*t8 + t11
-    t17 = params[3]*t14 + t12*t3
-    t18 = params[3]*t8
-    t19 = -t14*t18 + t16*t3 + t17*t8
-    t20 = params[3]*t15 - t12*t17
-    t21 = params[3]*t16 + t12*t18
-    t22 = params[1]*t21 + t19
-    t23 = c2*t20 - s2*t21
-    t24 = c2*t21 + s2*t20
-    t25 = t0*t24 - t1*t23 + t19
-    t26 = params[0]*t24 + t25
-    t27 = -0.5*params[0]*params[2]
-    t28 = 0.25*(params[0]*params[0])*params[2] + params[4]
-    t29 = 0.25*(params[1]*params[1])*params[3] + params[5]
-    t30 = c2*t3
-    t31 = s2*t3
-    t32 = params[3]*t0 + t27 + t30
-    t33 = params[3]*(t0*t0) + params[3]*(t1*t1) + 2.0*t0*t30 + 2.0*t1*t31 + t28 + t29
-    t34 = params[1]*t3 + t29
-    t35 = t2 + t3
-    t36 = params[1]*t35 + t34
-    t37 = -s2*t35
-    t38 = c2*t35
-    t39 = t0*t38 - t1*t37 + t34
-    t40 = params[0]*t38 + t39
-    t41 = params[0]*t32 + t33
-    t42 = params[0]*(params[2] + params[3]) + t32
-    t43 = params[0]*t42 + t41
-    t44 = 1.0/(t43)
-    t45 = t40*t44
-    t46 = t36 - t43*(t45*t45)
-    t47 = 1.0/(t46)
-    t48 = -t26 + tau[..., 0]
-    t49 = -t22 - t45*t48 + tau[..., 1]
-    t50 = t47*t49
-    t51 = t44*t48 - t45*t50
+    s2 = sin(q[..., 1])
+    t0 = 0.5*params[1]*params[3]
+    t1 = params[0]*qd[..., 0]
+    t2 = s2*t1
+    t3 = c2*t1
+    t4 = qd[..., 0] + qd[..., 1]
+    t5 = qd[..., 1]*t3
+    t6 = -qd[..., 1]*t2
+    t7 = params[3]*t3 + t0*t4
+    t8 = params[3]*t2
+    t9 = t0*t6 + t2*t7 - t3*t8
+    t10 = params[3]*t5 - t4*t7
+    t11 = params[3]*t6 + t4*t8
+    t12 = c2*t11 + s2*t10
+    t13 = params[0]*t12 + t9
+    t14 = (params[0]*params[0])
+    t15 = 0.25*params[2]*t14 + params[4]
+    t16 = 0.25*(params[1]*params[1])*params[3] + params[5]
+    t17 = c2*t0
+    t18 = 2.0*params[0]*t17 + params[3]*t14 + t15 + t16
+    t19 = params[0]*t17 + t16
+    t20 = 1.0/(t18)
+    t21 = t19*t20
+    t22 = t16 - t18*(t21*t21)
+    t23 = 1.0/(t22)
+    t24 = -t13 + tau[..., 0]
+    t25 = -t21*t24 - t9 + tau[..., 1]
+    t26 = t23*t25
+    t27 = t20*t24 - t21*t26
     qdd = np.empty(q.shape[:-1] + (2,))
-    qdd[..., 0] = t51
-    qdd[..., 1] = t50
+    qdd[..., 0] = t27
+    qdd[..., 1] = t26
     return qdd

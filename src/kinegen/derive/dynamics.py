@@ -30,31 +30,20 @@ ZERO3 = lambda: sp.zeros(3, 1)
 
 
 class Body:
-    """Link k: transform from frame k-1 (E = R^T, p), motion subspace, spatial inertia at the origin."""
+    """Link k in its proximal frame F_k (z along joint k's axis, origin on it): the transform from
+    F_(k-1) (E = R^T, p), the motion subspace [e_z; 0] (R) or [0; e_z] (P), and the spatial inertia
+    at the origin (m, h = m c, I_o = I_c + m (c.c 1 - c c^T))."""
 
-    def __init__(self, b: Builder, robot: Robot, k: int, subs):
-        j = robot.joints[k - 1]
-        a = joint_matrix(robot, k, subs).applyfunc(b.let)
+    def __init__(self, b: Builder, transform: sp.Matrix, jtype: str, m, com: Vec, inertia: sp.Matrix):
+        a = transform.applyfunc(b.let)
         self.E = a[:3, :3].T
         self.p = a[:3, 3]
-        val = (lambda e: sp.sympify(e).xreplace(subs)) if subs else sp.sympify
-        if robot.convention == "standard":
-            al, aa, dd = val(j.alpha), val(j.a), val(j.d)
-            u = Vec([0, sp.sin(al), sp.cos(al)])
-            if j.type == "R":
-                r = -Vec([aa, dd * sp.sin(al), dd * sp.cos(al)])
-                self.s_w, self.s_v = u, r.cross(u)
-            else:
-                self.s_w, self.s_v = ZERO3(), u
-        else:
-            ez = Vec([0, 0, 1])
-            self.s_w, self.s_v = (ez, ZERO3()) if j.type == "R" else (ZERO3(), ez)
-        m = val(j.inertia.mass)
-        c = Vec([val(x) for x in j.inertia.com])
-        ic = j.inertia.matrix().applyfunc(val)
+        ez = Vec([0, 0, 1])
+        self.s_w, self.s_v = (ez, ZERO3()) if jtype == "R" else (ZERO3(), ez)
         self.m = m
-        self.h = (m * c).applyfunc(b.let)
-        self.I = (ic + m * (c.dot(c) * sp.eye(3) - c * c.T)).applyfunc(sp.expand).applyfunc(b.let)
+        self.h = (m * com).applyfunc(sp.expand).applyfunc(b.let)
+        i_o = inertia + m * (com.dot(com) * sp.eye(3) - com * com.T)
+        self.I = i_o.applyfunc(sp.expand).applyfunc(b.let)
 
     def motion_in(self, b: Builder, w: Vec, v: Vec) -> tuple[Vec, Vec]:
         """^kX_(k-1) [w; v]: from frame k-1 to frame k."""
@@ -73,8 +62,55 @@ class Body:
         return self.s_w.dot(n) + self.s_v.dot(f)
 
 
+def _rz(theta) -> sp.Matrix:
+    m = sp.eye(4)
+    m[:2, :2] = sp.Matrix([[sp.cos(theta), -sp.sin(theta)], [sp.sin(theta), sp.cos(theta)]])
+    return m
+
+
+def _tz(d) -> sp.Matrix:
+    m = sp.eye(4)
+    m[2, 3] = d
+    return m
+
+
+def _distal_constant(j) -> sp.Matrix:
+    """The part of a standard DH matrix after the joint motion: Tz(d) Tx(a) Rx(alpha) for a revolute,
+    Tx(a) Rx(alpha) for a prismatic joint (whose d is the motion)."""
+    m = sp.eye(4)
+    ca, sa = sp.cos(j.alpha), sp.sin(j.alpha)
+    m[:3, :3] = sp.Matrix([[1, 0, 0], [0, ca, -sa], [0, sa, ca]])
+    m[0, 3] = j.a
+    if j.type == "R":
+        m[2, 3] = j.d
+    return m
+
+
 def bodies(b: Builder, robot: Robot, subs) -> list[Body]:
-    return [Body(b, robot, k, subs) for k in range(1, robot.dof + 1)]
+    """The links in proximal frames. Modified DH and Paul–Schaffa frames already are; a standard DH
+    link k is re-expressed in F_k = T_(k-1) J_k (J the joint motion), so that F_(k-1) -> F_k is the
+    constant Tz(d)Tx(a)Rx(alpha) of row k-1 followed by J_k, and link k's inertial data (given in
+    frame k = F_k K_k) are moved by the constant K_k, exactly, once, at derivation time."""
+    val = (lambda e: sp.sympify(e).xreplace(subs)) if subs else sp.sympify
+    out = []
+    previous = sp.eye(4)
+    for k, j in enumerate(robot.joints, start=1):
+        m = val(j.inertia.mass)
+        com = Vec([val(x) for x in j.inertia.com])
+        inertia = j.inertia.matrix().applyfunc(val)
+        if robot.convention == "standard":
+            q = robot.q[k - 1]
+            motion = _rz(q + j.offset) if j.type == "R" else _rz(j.theta) * _tz(q + j.offset)
+            transform = (previous * motion).applyfunc(val)
+            previous = _distal_constant(j)
+            kk = previous.applyfunc(val)
+            rot = kk[:3, :3]
+            com = rot * com + kk[:3, 3]
+            inertia = (rot * inertia * rot.T).applyfunc(sp.expand)
+        else:
+            transform = joint_matrix(robot, k, subs)
+        out.append(Body(b, transform, j.type, m, com, inertia))
+    return out
 
 
 def gravity_in_base(robot: Robot, subs) -> Vec:
