@@ -61,15 +61,32 @@ def dh_rows(robot, params) -> list[tuple[float, float, float, float]]:
     return [(chain.alpha[k], chain.a[k], chain.d[k], chain.offset[k]) for k in range(robot.dof)]
 
 
+def joint_frame_inertias(robot) -> list[tuple[float, np.ndarray, np.ndarray]]:
+    """(m, COM, inertia about the COM) of each link in the frame of its joint (standard DH: frame k
+    is the joint frame moved by Tz(d) Tx(a) Rx(alpha))."""
+    chain = numeric_chain(robot)
+    out = []
+    for k in range(robot.dof):
+        ca, sa = np.cos(chain.alpha[k]), np.sin(chain.alpha[k])
+        rot = np.array([[1, 0, 0], [0, ca, -sa], [0, sa, ca]])
+        shift = np.array([chain.a[k], 0.0, chain.d[k]])
+        ixx, iyy, izz, ixy, ixz, iyz = chain.inertias[k]
+        inertia = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
+        out.append((chain.masses[k], rot @ chain.coms[k] + shift, rot @ inertia @ rot.T))
+    return out
+
+
 def pinocchio_model(robot):
     """Pinocchio model of a standard-DH revolute chain: joint k after Tz(d)Tx(a)Rx(α) of link k-1."""
     import pinocchio as pin
     model = pin.Model()
     parent, placement = 0, pin.SE3.Identity()
-    for k, (alpha, a, d, off) in enumerate(dh_rows(robot, None)):
+    for k, ((alpha, a, d, off), (m, com, inertia)) in enumerate(zip(dh_rows(robot, None), joint_frame_inertias(robot))):
         rz = pin.SE3(pin.utils.rotate("z", off), np.zeros(3))
         parent = model.addJoint(parent, pin.JointModelRZ(), placement * rz, f"j{k + 1}")
+        model.appendBodyToJoint(parent, pin.Inertia(m, com, inertia), pin.SE3.Identity())
         placement = pin.SE3(pin.utils.rotate("x", alpha), np.array([a, 0.0, d]))
+    model.gravity.linear = numeric_chain(robot).gravity
     return model, placement
 
 
@@ -93,12 +110,16 @@ def pinocchio_cpp(robot, n: int) -> dict[str, float] | None:
         print("  (Pinocchio C++ skipped: compiling the benchmark failed)")
         return None
     rows = "\n".join(" ".join(repr(float(v)) for v in row) for row in dh_rows(robot, None))
-    out = subprocess.run([str(exe)], input=f"{robot.dof} {n}\n{rows}\n", capture_output=True, text=True).stdout
+    links = "\n".join(" ".join(repr(float(x)) for x in [m, *c, i[0, 0], i[1, 1], i[2, 2], i[0, 1], i[0, 2], i[1, 2]])
+                      for m, c, i in joint_frame_inertias(robot))
+    gravity = " ".join(repr(float(g)) for g in numeric_chain(robot).gravity)
+    out = subprocess.run([str(exe)], input=f"{robot.dof} {n}\n{rows}\n{links}\n{gravity}\n", capture_output=True,
+                         text=True).stdout
     shutil.rmtree(exe.parent, ignore_errors=True)
     result = {}
     for line in out.splitlines():
         name, *vals = line.split()
-        result[name] = [float(v) for v in vals] if name == "pose" else float(vals[0]) * 1e-9
+        result[name] = [float(v) for v in vals] if name in ("pose", "rnea_check") else float(vals[0]) * 1e-9
     return result
 
 
@@ -114,19 +135,45 @@ def table(rows, n: int) -> str:
     return "\n".join(lines)
 
 
+KINEMATICS = ("fk", "link_transforms", "jacobian", "link_jacobians")
+DYNAMICS = ("rnea", "mass_matrix", "forward_dynamics")
+CPP_NAME = {"fk": "forwardKinematics", "link_transforms": "forwardKinematics", "jacobian": "computeJointJacobians",
+            "link_jacobians": "computeJointJacobians", "rnea": "rnea", "mass_matrix": "crba",
+            "forward_dynamics": "aba"}
+
+
 def reference_function(quantity: str, robot, chain):
-    """The oracle for one quantity, one sample at a time."""
+    """The oracle for one quantity, one sample at a time (arguments as the kernel takes them)."""
+    from kinegen.reference import differential, dynamics
     if quantity in ("fk", "link_transforms"):
         ref = getattr(reference, quantity)
         return lambda x: ref(chain, x)
-    from kinegen.reference import differential
     if quantity == "jacobian":
         tool = np.zeros(3) if chain.tool is None else chain.tool[0]
         return lambda x: differential.jacobian(chain, x, robot.dof, tool)
-    return lambda x: np.array([differential.jacobian(chain, x, m, np.zeros(3)) for m in range(1, robot.dof + 1)])
+    if quantity == "link_jacobians":
+        return lambda x: np.array([differential.jacobian(chain, x, m, np.zeros(3)) for m in range(1, robot.dof + 1)])
+    m, i, g = chain.masses, chain.inertias, chain.gravity
+    if quantity == "rnea":
+        return lambda x, v, a: dynamics.rnea(chain, m, i, x, v, a, g)
+    if quantity == "mass_matrix":
+        return lambda x: dynamics.mass_matrix(chain, m, i, x)
+    zero = np.zeros(robot.dof)
+    return lambda x, v, t: np.linalg.solve(dynamics.mass_matrix(chain, m, i, x), t - dynamics.rnea(chain, m, i, x, v, zero, g))
 
 
-def pinocchio_rows(robot, quantity, q, Q, k) -> list:
+def sample_inputs(robot, quantity: str, n: int, k) -> list[np.ndarray]:
+    rng = np.random.default_rng(0)
+    q = rng.uniform(-np.pi, np.pi, (n, robot.dof))
+    if quantity in ("rnea",):
+        return [q, rng.uniform(-1, 1, (n, robot.dof)), rng.uniform(-1, 1, (n, robot.dof))]
+    if quantity == "forward_dynamics":
+        qd = rng.uniform(-1, 1, (n, robot.dof))
+        return [q, qd, k.rnea(q, qd, rng.uniform(-1, 1, (n, robot.dof)))]
+    return [q]
+
+
+def pinocchio_rows(robot, quantity, one, many, k) -> list:
     try:
         import pinocchio as pin
     except ImportError:
@@ -142,73 +189,87 @@ def pinocchio_rows(robot, quantity, q, Q, k) -> list:
         def call(x):
             pin.forwardKinematics(model, data, x)
             return data.oMi[n].homogeneous
-        bare = lambda x: pin.forwardKinematics(model, data, x)
-        label, check = "forwardKinematics", lambda: (data.oMi[n] * last).homogeneous
-    else:
+        bare, reads = (lambda x: pin.forwardKinematics(model, data, x)), " + oMi[N]"
+    elif quantity in ("jacobian", "link_jacobians"):
         def call(x):
             pin.computeJointJacobians(model, data, x)
             if quantity == "jacobian":
                 return pin.getJointJacobian(model, data, n, frame)
             return [pin.getJointJacobian(model, data, j, frame) for j in range(1, n + 1)]
         bare = lambda x: pin.computeJointJacobians(model, data, x)
-        label, check = "computeJointJacobians", None
-    got = call(q)
+        reads = " + getJointJacobian(N)" if quantity == "jacobian" else " + getJointJacobian(1..N)"
+    elif quantity == "rnea":
+        call = bare = lambda x, v, a: pin.rnea(model, data, x, v, a)
+        reads = ""
+    elif quantity == "mass_matrix":
+        call = bare = lambda x: pin.crba(model, data, x)
+        reads = " (upper triangle)"
+    else:
+        call = bare = lambda x, v, t: pin.aba(model, data, x, v, t)
+        reads = ""
+    got = call(*one)
     if quantity == "fk":
-        assert np.allclose(check(), k.fk(q), atol=1e-12)
+        assert np.allclose((data.oMi[n] * last).homogeneous, k.fk(*one), atol=1e-12)
     elif quantity == "jacobian":
-        assert np.allclose(got, k.jacobian(q), atol=1e-12)
-    elif quantity == "link_jacobians":  # pinocchio's joint j sits on our frame j-1
-        ours = k.link_jacobians(q)
+        assert np.allclose(got, k.jacobian(*one), atol=1e-12)
+    elif quantity == "link_jacobians":  # pinocchio's joint j sits on our frame j-1: compare the angular rows
+        ours = k.link_jacobians(*one)
         assert all(np.allclose(got[j][3:], ours[j][3:], atol=1e-12) for j in range(n))
-    reads = {"fk": " + oMi[N]", "link_transforms": " + oMi[N]", "jacobian": " + getJointJacobian(N)",
-             "link_jacobians": " + getJointJacobian(1..N)"}[quantity]
-    rows = [(f"Pinocchio from Python: {label}{reads}", best(lambda: call(q), 5000),
-             best(lambda: [call(x) for x in Q[:5000]], 1, 3) / 5000),
-            (f"Pinocchio from Python: {label} only (no result read)", best(lambda: bare(q), 20000), None)]
+    elif quantity == "mass_matrix":
+        assert np.allclose(np.triu(got), np.triu(k.mass_matrix(*one)), atol=1e-10)
+    else:
+        assert np.allclose(got, getattr(k, quantity)(*one), atol=1e-9)
+    label = {"fk": "forwardKinematics", "link_transforms": "forwardKinematics"}.get(quantity, CPP_NAME[quantity])
+    m = min(5000, len(many[0]))
+    rows = [(f"Pinocchio from Python: {label}{reads}", best(lambda: call(*one), 5000),
+             best(lambda: [call(*xs) for xs in zip(*(a[:m] for a in many))], 1, 3) / m)]
+    if bare is not call:
+        rows.append((f"Pinocchio from Python: {label} only (no result read)", best(lambda: bare(*one), 20000), None))
     return rows
 
 
 def bench(robot, n: int, quantity: str, cpp: dict | None) -> None:
-    rng = np.random.default_rng(0)
-    Q = rng.uniform(-np.pi, np.pi, (n, robot.dof))
-    q = np.ascontiguousarray(Q[0])
     kc, kn = kinegen.load(robot), kinegen.load(robot, backend="numpy")
     chain = numeric_chain(robot)
     fc, fn = getattr(kc, quantity), getattr(kn, quantity)
+    many = sample_inputs(robot, quantity, n, kc)
+    one = [np.ascontiguousarray(a[0]) for a in many]
     ref = reference_function(quantity, robot, chain)
-    assert np.allclose(fc(q), ref(q), atol=1e-8)
-    out = np.empty(fc(q).shape)
+    assert np.allclose(fc(*one), ref(*one), atol=1e-8)
+    out = np.empty(fc(*one).shape)
     m_ref = 2000 if quantity in ("fk", "link_transforms") else 100
     rows = [
-        (f"kinegen C ({quantity})", best(lambda: fc(q), 20000), best(lambda: fc(Q), 3) / n),
-        ("kinegen C, out= reused", best(lambda: fc(q, out=out), 20000), None),
-        ("kinegen NumPy kernel", best(lambda: fn(q), 2000), best(lambda: fn(Q), 3) / n),
-        ("reference (plain NumPy: dense 4x4, finite differences)", best(lambda: ref(q), 20),
-         best(lambda: [ref(x) for x in Q[:m_ref]], 1, 3) / m_ref),
+        (f"kinegen C ({quantity})", best(lambda: fc(*one), 20000), best(lambda: fc(*many), 3) / n),
+        ("kinegen C, out= reused", best(lambda: fc(*one, out=out), 20000), None),
+        ("kinegen NumPy kernel", best(lambda: fn(*one), 2000), best(lambda: fn(*many), 3) / n),
+        ("reference (plain NumPy: dense 4x4, finite differences, textbook Newton-Euler)", best(lambda: ref(*one), 20),
+         best(lambda: [ref(*xs) for xs in zip(*(a[:m_ref] for a in many))], 1, 3) / m_ref),
     ]
-    # naive: lambdify of the expanded closed form, no intermediates, no CSE
-    (matrix,) = derive(robot, quantity).inlined()
-    entries = [sp.expand(e) for e in matrix]
-    naive = sp.lambdify([robot.q, robot.param_symbols], entries, "numpy")
-    p = robot.default_params()
-    cols = list(Q.T)
-    assert np.allclose(np.array(naive(q, p), dtype=float).reshape(fc(q).shape), fc(q), atol=1e-12)
-    rows.append(("sympy.lambdify of the expanded closed form", best(lambda: naive(q, p), 200),
-                 best(lambda: naive(cols, p), 1, 3) / n))
-    rows += pinocchio_rows(robot, quantity, q, Q, kc)
+    if quantity in KINEMATICS:  # naive: lambdify of the expanded closed form, no intermediates, no CSE
+        (matrix,) = derive(robot, quantity).inlined()
+        entries = [sp.expand(e) for e in matrix]
+        naive = sp.lambdify([robot.q, robot.param_symbols], entries, "numpy")
+        p = robot.default_params()
+        cols = list(many[0].T)
+        assert np.allclose(np.array(naive(one[0], p), dtype=float).reshape(out.shape), fc(*one), atol=1e-12)
+        rows.append(("sympy.lambdify of the expanded closed form", best(lambda: naive(one[0], p), 200),
+                     best(lambda: naive(cols, p), 1, 3) / n))
+    rows += pinocchio_rows(robot, quantity, one, many, kc)
     if cpp:
-        key = "forwardKinematics" if quantity in ("fk", "link_transforms") else "computeJointJacobians"
-        rows.append((f"Pinocchio compiled C++ {key} (all joints)", None, cpp[key]))
+        rows.append((f"Pinocchio compiled C++ {CPP_NAME[quantity]}" + (" (all joints)" if quantity in KINEMATICS else ""),
+                     None, cpp[CPP_NAME[quantity]]))
     try:
         import roboticstoolbox as rtb
     except ImportError:
         rtb = None
-    if rtb is not None and robot.name == "puma560" and quantity in ("fk", "jacobian"):
+    if rtb is not None and robot.name == "puma560" and quantity in ("fk", "jacobian", "rnea"):
         puma = rtb.models.DH.Puma560()
-        call = puma.fkine if quantity == "fk" else puma.jacob0
-        many = (lambda: call(Q[:5000])) if quantity == "fk" else (lambda: [call(x) for x in Q[:5000]])
-        rows.append((f"Robotics Toolbox Puma560.{call.__name__}", best(lambda: call(q), 2000),
-                     best(many, 1, 3) / 5000))
+        call = {"fk": puma.fkine, "jacobian": puma.jacob0, "rnea": puma.rne}[quantity]
+        m = 5000 if quantity != "rnea" else 1000
+        many_call = (lambda: call(many[0][:m])) if quantity == "fk" else \
+            (lambda: call(*(a[:m] for a in many))) if quantity == "rnea" else (lambda: [call(x) for x in many[0][:m]])
+        rows.append((f"Robotics Toolbox Puma560.{call.__name__} (its own PUMA model)", best(lambda: call(*one), 200),
+                     best(many_call, 1, 3) / m))
     print(table(rows, n))
 
 
@@ -216,15 +277,17 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--robot", default="puma560")
     parser.add_argument("--n", type=int, default=100_000)
-    parser.add_argument("--quantity", nargs="*", default=["fk", "link_transforms", "jacobian", "link_jacobians"])
+    parser.add_argument("--quantity", nargs="*", default=list(KINEMATICS + DYNAMICS))
     args = parser.parse_args()
     robot = kinegen.robot(args.robot)
     print(f"machine: {machine()}")
     print(f"kinegen {kinegen.__version__}, robot {robot.name}; C flags: {' '.join(kinegen.build.compile_flags()[0])}\n")
     cpp = pinocchio_cpp(robot, args.n)
-    if cpp:  # the C++ model is the same robot: its pose at q = 0.1 .. 0.6 must be ours
-        pose = np.array(cpp["pose"]).reshape(4, 4)
-        assert np.allclose(pose, kinegen.load(robot).fk(np.linspace(0.1, 0.6, robot.dof)), atol=1e-9)
+    if cpp:  # the C++ model is the same robot: its pose and torques at q = 0.1 .. 0.6 must be ours
+        k = kinegen.load(robot)
+        q = np.linspace(0.1, 0.6, robot.dof)
+        assert np.allclose(np.array(cpp["pose"]).reshape(4, 4), k.fk(q), atol=1e-9)
+        assert np.allclose(cpp["rnea_check"], k.rnea(q, np.full(robot.dof, 0.2), np.full(robot.dof, 0.3)), atol=1e-9)
     for quantity in args.quantity:
         print(f"## {quantity}  ({kinegen.count(robot, quantity)})\n")
         bench(robot, args.n, quantity, cpp)

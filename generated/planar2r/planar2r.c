@@ -18,12 +18,12 @@
  *   planar2r_point_accelerations   30 Mu + 19 Ad, 0 Div, 0 sqrt, 4 calls
  *   planar2r_statics               16 Mu + 14 Ad, 0 Div, 0 sqrt, 4 calls
  *   planar2r_statics_virtual_work  16 Mu + 16 Ad, 0 Div, 0 sqrt, 4 calls
- *   planar2r_rnea                  32 Mu + 16 Ad, 0 Div, 0 sqrt, 2 calls
+ *   planar2r_rnea                  27 Mu + 12 Ad, 0 Div, 0 sqrt, 2 calls
  *   planar2r_gravity               0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
- *   planar2r_coriolis              20 Mu + 8 Ad, 0 Div, 0 sqrt, 2 calls
+ *   planar2r_coriolis              14 Mu + 4 Ad, 0 Div, 0 sqrt, 2 calls
  *   planar2r_mass_matrix           13 Mu + 6 Ad, 0 Div, 0 sqrt, 1 calls
  *   planar2r_kinetic_energy        24 Mu + 8 Ad, 0 Div, 0 sqrt, 2 calls
- *   planar2r_forward_dynamics      38 Mu + 19 Ad, 2 Div, 0 sqrt, 2 calls
+ *   planar2r_forward_dynamics      32 Mu + 15 Ad, 2 Div, 0 sqrt, 2 calls
  * Shapes: q (dof,); transforms (4, 4) row-major; batch forms take n samples contiguous.
  */
 #include <math.h>
@@ -1421,7 +1421,7 @@ void planar2r_statics_virtual_work_batch(size_t n, const double *restrict q_all,
 }
 
 /* Inverse dynamics tau = M qdd + C qd + g (recursive Newton-Euler).
- * 32 Mu + 16 Ad, 0 Div, 0 sqrt, 2 calls
+ * 27 Mu + 12 Ad, 0 Div, 0 sqrt, 2 calls
  */
 void planar2r_rnea(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
 {
@@ -1437,27 +1437,22 @@ void planar2r_rnea(const double *restrict q, const double *restrict qd, const do
     const double t0 = 0.25*(params[0]*params[0])*params[2] + params[4];
     const double t1 = 0.5*params[1]*params[3];
     const double t2 = 0.25*(params[1]*params[1])*params[3] + params[5];
-    const double t3 = qdd[0]*t0;
-    const double t4 = params[0]*qd[0];
-    const double t5 = s2*t4;
-    const double t6 = c2*t4;
-    const double t7 = params[0]*qdd[0];
-    const double t8 = s2*t7;
-    const double t9 = c2*t7;
-    const double t10 = qd[0] + qd[1];
-    const double t11 = qdd[0] + qdd[1];
-    const double t12 = qd[1]*t6 + t8;
-    const double t13 = -qd[1]*t5 + t9;
-    const double t14 = params[3]*t6 + t1*t10;
-    const double t15 = params[3]*t5;
-    const double t16 = t1*t13 + t11*t2 + t14*t5 - t15*t6;
-    const double t17 = params[3]*t12 - t10*t14;
-    const double t18 = params[3]*t13 + t1*t11 + t10*t15;
-    const double t19 = c2*t18 + s2*t17;
-    const double t20 = params[0]*t19 + t16;
-    const double t21 = t20 + t3;
-    tau[0] = t21;
-    tau[1] = t16;
+    const double t3 = (qd[0]*qd[0]);
+    const double t4 = qdd[0]*t0;
+    const double t5 = params[0]*t3;
+    const double t6 = -c2*t5 + params[0]*qdd[0]*s2;
+    const double t7 = c2*params[0]*qdd[0] + s2*t5;
+    const double t8 = qd[0] + qd[1];
+    const double t9 = qdd[0] + qdd[1];
+    const double t10 = (t8*t8);
+    const double t11 = params[3]*t6 - t1*t10;
+    const double t12 = params[3]*t7 + t1*t9;
+    const double t13 = t1*t7 + t2*t9;
+    const double t14 = c2*t12 + s2*t11;
+    const double t15 = params[0]*t14 + t13;
+    const double t16 = t15 + t4;
+    tau[0] = t16;
+    tau[1] = t13;
 }
 
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
@@ -1485,27 +1480,22 @@ void planar2r_rnea_batch(size_t n, const double *restrict q_all, const double *r
             const double t0 = 0.25*(params[0]*params[0])*params[2] + params[4];
             const double t1 = 0.5*params[1]*params[3];
             const double t2 = 0.25*(params[1]*params[1])*params[3] + params[5];
-            const double t3 = qdd[0]*t0;
-            const double t4 = params[0]*qd[0];
-            const double t5 = s2*t4;
-            const double t6 = c2*t4;
-            const double t7 = params[0]*qdd[0];
-            const double t8 = s2*t7;
-            const double t9 = c2*t7;
-            const double t10 = qd[0] + qd[1];
-            const double t11 = qdd[0] + qdd[1];
-            const double t12 = qd[1]*t6 + t8;
-            const double t13 = -qd[1]*t5 + t9;
-            const double t14 = params[3]*t6 + t1*t10;
-            const double t15 = params[3]*t5;
-            const double t16 = t1*t13 + t11*t2 + t14*t5 - t15*t6;
-            const double t17 = params[3]*t12 - t10*t14;
-            const double t18 = params[3]*t13 + t1*t11 + t10*t15;
-            const double t19 = c2*t18 + s2*t17;
-            const double t20 = params[0]*t19 + t16;
-            const double t21 = t20 + t3;
-            tau[0] = t21;
-            tau[1] = t16;
+            const double t3 = (qd[0]*qd[0]);
+            const double t4 = qdd[0]*t0;
+            const double t5 = params[0]*t3;
+            const double t6 = -c2*t5 + params[0]*qdd[0]*s2;
+            const double t7 = c2*params[0]*qdd[0] + s2*t5;
+            const double t8 = qd[0] + qd[1];
+            const double t9 = qdd[0] + qdd[1];
+            const double t10 = (t8*t8);
+            const double t11 = params[3]*t6 - t1*t10;
+            const double t12 = params[3]*t7 + t1*t9;
+            const double t13 = t1*t7 + t2*t9;
+            const double t14 = c2*t12 + s2*t11;
+            const double t15 = params[0]*t14 + t13;
+            const double t16 = t15 + t4;
+            tau[0] = t16;
+            tau[1] = t13;
         }
     }
 }
@@ -1534,7 +1524,7 @@ void planar2r_gravity_batch(size_t n, const double *restrict q_all, const double
 }
 
 /* Coriolis and centrifugal torques C(q, qd) qd.
- * 20 Mu + 8 Ad, 0 Div, 0 sqrt, 2 calls
+ * 14 Mu + 4 Ad, 0 Div, 0 sqrt, 2 calls
  */
 void planar2r_coriolis(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict c)
 {
@@ -1548,20 +1538,18 @@ void planar2r_coriolis(const double *restrict q, const double *restrict qd, cons
     const double s2 = kg_sin[0];
     const double c2 = kg_cos[0];
     const double t0 = 0.5*params[1]*params[3];
-    const double t1 = params[0]*qd[0];
-    const double t2 = s2*t1;
-    const double t3 = c2*t1;
-    const double t4 = qd[0] + qd[1];
-    const double t5 = qd[1]*t3;
-    const double t6 = -qd[1]*t2;
-    const double t7 = params[3]*t3 + t0*t4;
-    const double t8 = params[3]*t2;
-    const double t9 = t0*t6 + t2*t7 - t3*t8;
-    const double t10 = params[3]*t5 - t4*t7;
-    const double t11 = params[3]*t6 + t4*t8;
-    const double t12 = c2*t11 + s2*t10;
-    const double t13 = params[0]*t12 + t9;
-    c[0] = t13;
+    const double t1 = (qd[0]*qd[0]);
+    const double t2 = params[0]*t1;
+    const double t3 = -c2*t2;
+    const double t4 = s2*t2;
+    const double t5 = qd[0] + qd[1];
+    const double t6 = (t5*t5);
+    const double t7 = params[3]*t3 - t0*t6;
+    const double t8 = params[3]*t4;
+    const double t9 = t0*t4;
+    const double t10 = c2*t8 + s2*t7;
+    const double t11 = params[0]*t10 + t9;
+    c[0] = t11;
     c[1] = t9;
 }
 
@@ -1587,20 +1575,18 @@ void planar2r_coriolis_batch(size_t n, const double *restrict q_all, const doubl
             const double s2 = kg_sin[0 * KINEGEN_BLOCK + i];
             const double c2 = kg_cos[0 * KINEGEN_BLOCK + i];
             const double t0 = 0.5*params[1]*params[3];
-            const double t1 = params[0]*qd[0];
-            const double t2 = s2*t1;
-            const double t3 = c2*t1;
-            const double t4 = qd[0] + qd[1];
-            const double t5 = qd[1]*t3;
-            const double t6 = -qd[1]*t2;
-            const double t7 = params[3]*t3 + t0*t4;
-            const double t8 = params[3]*t2;
-            const double t9 = t0*t6 + t2*t7 - t3*t8;
-            const double t10 = params[3]*t5 - t4*t7;
-            const double t11 = params[3]*t6 + t4*t8;
-            const double t12 = c2*t11 + s2*t10;
-            const double t13 = params[0]*t12 + t9;
-            c[0] = t13;
+            const double t1 = (qd[0]*qd[0]);
+            const double t2 = params[0]*t1;
+            const double t3 = -c2*t2;
+            const double t4 = s2*t2;
+            const double t5 = qd[0] + qd[1];
+            const double t6 = (t5*t5);
+            const double t7 = params[3]*t3 - t0*t6;
+            const double t8 = params[3]*t4;
+            const double t9 = t0*t4;
+            const double t10 = c2*t8 + s2*t7;
+            const double t11 = params[0]*t10 + t9;
+            c[0] = t11;
             c[1] = t9;
         }
     }
@@ -1730,7 +1716,7 @@ void planar2r_kinetic_energy_batch(size_t n, const double *restrict q_all, const
 }
 
 /* Forward dynamics qdd = M^-1 (tau - C qd - g) by L D L^T (no inverse).
- * 38 Mu + 19 Ad, 2 Div, 0 sqrt, 2 calls
+ * 32 Mu + 15 Ad, 2 Div, 0 sqrt, 2 calls
  */
 void planar2r_forward_dynamics(const double *restrict q, const double *restrict qd, const double *restrict tau, const double *restrict params, double *restrict qdd)
 {
@@ -1744,35 +1730,33 @@ void planar2r_forward_dynamics(const double *restrict q, const double *restrict 
     const double s2 = kg_sin[0];
     const double c2 = kg_cos[0];
     const double t0 = 0.5*params[1]*params[3];
-    const double t1 = params[0]*qd[0];
-    const double t2 = s2*t1;
-    const double t3 = c2*t1;
-    const double t4 = qd[0] + qd[1];
-    const double t5 = qd[1]*t3;
-    const double t6 = -qd[1]*t2;
-    const double t7 = params[3]*t3 + t0*t4;
-    const double t8 = params[3]*t2;
-    const double t9 = t0*t6 + t2*t7 - t3*t8;
-    const double t10 = params[3]*t5 - t4*t7;
-    const double t11 = params[3]*t6 + t4*t8;
-    const double t12 = c2*t11 + s2*t10;
-    const double t13 = params[0]*t12 + t9;
-    const double t14 = (params[0]*params[0]);
-    const double t15 = 0.25*params[2]*t14 + params[4];
-    const double t16 = 0.25*(params[1]*params[1])*params[3] + params[5];
-    const double t17 = c2*t0;
-    const double t18 = 2.0*params[0]*t17 + params[3]*t14 + t15 + t16;
-    const double t19 = params[0]*t17 + t16;
-    const double t20 = 1.0/(t18);
-    const double t21 = t19*t20;
-    const double t22 = t16 - t18*(t21*t21);
-    const double t23 = 1.0/(t22);
-    const double t24 = -t13 + tau[0];
-    const double t25 = -t21*t24 - t9 + tau[1];
-    const double t26 = t23*t25;
-    const double t27 = t20*t24 - t21*t26;
-    qdd[0] = t27;
-    qdd[1] = t26;
+    const double t1 = (qd[0]*qd[0]);
+    const double t2 = params[0]*t1;
+    const double t3 = -c2*t2;
+    const double t4 = s2*t2;
+    const double t5 = qd[0] + qd[1];
+    const double t6 = (t5*t5);
+    const double t7 = params[3]*t3 - t0*t6;
+    const double t8 = params[3]*t4;
+    const double t9 = t0*t4;
+    const double t10 = c2*t8 + s2*t7;
+    const double t11 = params[0]*t10 + t9;
+    const double t12 = (params[0]*params[0]);
+    const double t13 = 0.25*params[2]*t12 + params[4];
+    const double t14 = 0.25*(params[1]*params[1])*params[3] + params[5];
+    const double t15 = c2*t0;
+    const double t16 = 2.0*params[0]*t15 + params[3]*t12 + t13 + t14;
+    const double t17 = params[0]*t15 + t14;
+    const double t18 = 1.0/(t16);
+    const double t19 = t17*t18;
+    const double t20 = t14 - t16*(t19*t19);
+    const double t21 = 1.0/(t20);
+    const double t22 = -t11 + tau[0];
+    const double t23 = -t19*t22 - t9 + tau[1];
+    const double t24 = t21*t23;
+    const double t25 = t18*t22 - t19*t24;
+    qdd[0] = t25;
+    qdd[1] = t24;
 }
 
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
@@ -1798,35 +1782,33 @@ void planar2r_forward_dynamics_batch(size_t n, const double *restrict q_all, con
             const double s2 = kg_sin[0 * KINEGEN_BLOCK + i];
             const double c2 = kg_cos[0 * KINEGEN_BLOCK + i];
             const double t0 = 0.5*params[1]*params[3];
-            const double t1 = params[0]*qd[0];
-            const double t2 = s2*t1;
-            const double t3 = c2*t1;
-            const double t4 = qd[0] + qd[1];
-            const double t5 = qd[1]*t3;
-            const double t6 = -qd[1]*t2;
-            const double t7 = params[3]*t3 + t0*t4;
-            const double t8 = params[3]*t2;
-            const double t9 = t0*t6 + t2*t7 - t3*t8;
-            const double t10 = params[3]*t5 - t4*t7;
-            const double t11 = params[3]*t6 + t4*t8;
-            const double t12 = c2*t11 + s2*t10;
-            const double t13 = params[0]*t12 + t9;
-            const double t14 = (params[0]*params[0]);
-            const double t15 = 0.25*params[2]*t14 + params[4];
-            const double t16 = 0.25*(params[1]*params[1])*params[3] + params[5];
-            const double t17 = c2*t0;
-            const double t18 = 2.0*params[0]*t17 + params[3]*t14 + t15 + t16;
-            const double t19 = params[0]*t17 + t16;
-            const double t20 = 1.0/(t18);
-            const double t21 = t19*t20;
-            const double t22 = t16 - t18*(t21*t21);
-            const double t23 = 1.0/(t22);
-            const double t24 = -t13 + tau[0];
-            const double t25 = -t21*t24 - t9 + tau[1];
-            const double t26 = t23*t25;
-            const double t27 = t20*t24 - t21*t26;
-            qdd[0] = t27;
-            qdd[1] = t26;
+            const double t1 = (qd[0]*qd[0]);
+            const double t2 = params[0]*t1;
+            const double t3 = -c2*t2;
+            const double t4 = s2*t2;
+            const double t5 = qd[0] + qd[1];
+            const double t6 = (t5*t5);
+            const double t7 = params[3]*t3 - t0*t6;
+            const double t8 = params[3]*t4;
+            const double t9 = t0*t4;
+            const double t10 = c2*t8 + s2*t7;
+            const double t11 = params[0]*t10 + t9;
+            const double t12 = (params[0]*params[0]);
+            const double t13 = 0.25*params[2]*t12 + params[4];
+            const double t14 = 0.25*(params[1]*params[1])*params[3] + params[5];
+            const double t15 = c2*t0;
+            const double t16 = 2.0*params[0]*t15 + params[3]*t12 + t13 + t14;
+            const double t17 = params[0]*t15 + t14;
+            const double t18 = 1.0/(t16);
+            const double t19 = t17*t18;
+            const double t20 = t14 - t16*(t19*t19);
+            const double t21 = 1.0/(t20);
+            const double t22 = -t11 + tau[0];
+            const double t23 = -t19*t22 - t9 + tau[1];
+            const double t24 = t21*t23;
+            const double t25 = t18*t22 - t19*t24;
+            qdd[0] = t25;
+            qdd[1] = t24;
         }
     }
 }

@@ -18,12 +18,12 @@
  *   planar2r_point_accelerations   30 Mu + 19 Ad, 0 Div, 0 sqrt, 4 calls
  *   planar2r_statics               16 Mu + 14 Ad, 0 Div, 0 sqrt, 4 calls
  *   planar2r_statics_virtual_work  16 Mu + 16 Ad, 0 Div, 0 sqrt, 4 calls
- *   planar2r_rnea                  32 Mu + 16 Ad, 0 Div, 0 sqrt, 2 calls
+ *   planar2r_rnea                  27 Mu + 12 Ad, 0 Div, 0 sqrt, 2 calls
  *   planar2r_gravity               0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
- *   planar2r_coriolis              20 Mu + 8 Ad, 0 Div, 0 sqrt, 2 calls
+ *   planar2r_coriolis              14 Mu + 4 Ad, 0 Div, 0 sqrt, 2 calls
  *   planar2r_mass_matrix           13 Mu + 6 Ad, 0 Div, 0 sqrt, 1 calls
  *   planar2r_kinetic_energy        24 Mu + 8 Ad, 0 Div, 0 sqrt, 2 calls
- *   planar2r_forward_dynamics      38 Mu + 19 Ad, 2 Div, 0 sqrt, 2 calls
+ *   planar2r_forward_dynamics      32 Mu + 15 Ad, 2 Div, 0 sqrt, 2 calls
  * Shapes: q (dof,); transforms (4, 4) row-major; batch forms take n samples contiguous.
  */
 #ifndef KINEGEN_PLANAR2R_H

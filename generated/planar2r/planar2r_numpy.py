@@ -18,12 +18,12 @@
 #   planar2r_point_accelerations   30 Mu + 19 Ad, 0 Div, 0 sqrt, 4 calls
 #   planar2r_statics               16 Mu + 14 Ad, 0 Div, 0 sqrt, 4 calls
 #   planar2r_statics_virtual_work  16 Mu + 16 Ad, 0 Div, 0 sqrt, 4 calls
-#   planar2r_rnea                  32 Mu + 16 Ad, 0 Div, 0 sqrt, 2 calls
+#   planar2r_rnea                  27 Mu + 12 Ad, 0 Div, 0 sqrt, 2 calls
 #   planar2r_gravity               0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
-#   planar2r_coriolis              20 Mu + 8 Ad, 0 Div, 0 sqrt, 2 calls
+#   planar2r_coriolis              14 Mu + 4 Ad, 0 Div, 0 sqrt, 2 calls
 #   planar2r_mass_matrix           13 Mu + 6 Ad, 0 Div, 0 sqrt, 1 calls
 #   planar2r_kinetic_energy        24 Mu + 8 Ad, 0 Div, 0 sqrt, 2 calls
-#   planar2r_forward_dynamics      38 Mu + 19 Ad, 2 Div, 0 sqrt, 2 calls
+#   planar2r_forward_dynamics      32 Mu + 15 Ad, 2 Div, 0 sqrt, 2 calls
 # Shapes: q (dof,); transforms (4, 4) row-major; batch forms take n samples contiguous.
 """NumPy kernels of planar2r, vectorised over a leading batch axis: q has shape (..., 2)."""
 import numpy as np
@@ -542,34 +542,29 @@ def statics_virtual_work(q, w, params):
 
 
 def rnea(q, qd, qdd, params):
-    """Inverse dynamics tau = M qdd + C qd + g (recursive Newton-Euler). 32 Mu + 16 Ad, 0 Div, 0 sqrt, 2 calls."""
-    c2 = cos(q[..., 1])
+    """Inverse dynamics tau = M qdd + C qd + g (recursive Newton-Euler). 27 Mu + 12 Ad, 0 Div, 0 sqrt, 2 calls."""
     s2 = sin(q[..., 1])
+    c2 = cos(q[..., 1])
     t0 = 0.25*(params[0]*params[0])*params[2] + params[4]
     t1 = 0.5*params[1]*params[3]
     t2 = 0.25*(params[1]*params[1])*params[3] + params[5]
-    t3 = qdd[..., 0]*t0
-    t4 = params[0]*qd[..., 0]
-    t5 = s2*t4
-    t6 = c2*t4
-    t7 = params[0]*qdd[..., 0]
-    t8 = s2*t7
-    t9 = c2*t7
-    t10 = qd[..., 0] + qd[..., 1]
-    t11 = qdd[..., 0] + qdd[..., 1]
-    t12 = qd[..., 1]*t6 + t8
-    t13 = -qd[..., 1]*t5 + t9
-    t14 = params[3]*t6 + t1*t10
-    t15 = params[3]*t5
-    t16 = t1*t13 + t11*t2 + t14*t5 - t15*t6
-    t17 = params[3]*t12 - t10*t14
-    t18 = params[3]*t13 + t1*t11 + t10*t15
-    t19 = c2*t18 + s2*t17
-    t20 = params[0]*t19 + t16
-    t21 = t20 + t3
+    t3 = (qd[..., 0]*qd[..., 0])
+    t4 = qdd[..., 0]*t0
+    t5 = params[0]*t3
+    t6 = -c2*t5 + params[0]*qdd[..., 0]*s2
+    t7 = c2*params[0]*qdd[..., 0] + s2*t5
+    t8 = qd[..., 0] + qd[..., 1]
+    t9 = qdd[..., 0] + qdd[..., 1]
+    t10 = (t8*t8)
+    t11 = params[3]*t6 - t1*t10
+    t12 = params[3]*t7 + t1*t9
+    t13 = t1*t7 + t2*t9
+    t14 = c2*t12 + s2*t11
+    t15 = params[0]*t14 + t13
+    t16 = t15 + t4
     tau = np.empty(q.shape[:-1] + (2,))
-    tau[..., 0] = t21
-    tau[..., 1] = t16
+    tau[..., 0] = t16
+    tau[..., 1] = t13
     return tau
 
 
@@ -582,25 +577,23 @@ def gravity(q, params):
 
 
 def coriolis(q, qd, params):
-    """Coriolis and centrifugal torques C(q, qd) qd. 20 Mu + 8 Ad, 0 Div, 0 sqrt, 2 calls."""
-    c2 = cos(q[..., 1])
+    """Coriolis and centrifugal torques C(q, qd) qd. 14 Mu + 4 Ad, 0 Div, 0 sqrt, 2 calls."""
     s2 = sin(q[..., 1])
+    c2 = cos(q[..., 1])
     t0 = 0.5*params[1]*params[3]
-    t1 = params[0]*qd[..., 0]
-    t2 = s2*t1
-    t3 = c2*t1
-    t4 = qd[..., 0] + qd[..., 1]
-    t5 = qd[..., 1]*t3
-    t6 = -qd[..., 1]*t2
-    t7 = params[3]*t3 + t0*t4
-    t8 = params[3]*t2
-    t9 = t0*t6 + t2*t7 - t3*t8
-    t10 = params[3]*t5 - t4*t7
-    t11 = params[3]*t6 + t4*t8
-    t12 = c2*t11 + s2*t10
-    t13 = params[0]*t12 + t9
+    t1 = (qd[..., 0]*qd[..., 0])
+    t2 = params[0]*t1
+    t3 = -c2*t2
+    t4 = s2*t2
+    t5 = qd[..., 0] + qd[..., 1]
+    t6 = (t5*t5)
+    t7 = params[3]*t3 - t0*t6
+    t8 = params[3]*t4
+    t9 = t0*t4
+    t10 = c2*t8 + s2*t7
+    t11 = params[0]*t10 + t9
     c = np.empty(q.shape[:-1] + (2,))
-    c[..., 0] = t13
+    c[..., 0] = t11
     c[..., 1] = t9
     return c
 
@@ -643,38 +636,36 @@ def kinetic_energy(q, qd, params):
 
 
 def forward_dynamics(q, qd, tau, params):
-    """Forward dynamics qdd = M^-1 (tau - C qd - g) by L D L^T (no inverse). 38 Mu + 19 Ad, 2 Div, 0 sqrt, 2 calls."""
-    c2 = cos(q[..., 1])
+    """Forward dynamics qdd = M^-1 (tau - C qd - g) by L D L^T (no inverse). 32 Mu + 15 Ad, 2 Div, 0 sqrt, 2 calls."""
     s2 = sin(q[..., 1])
+    c2 = cos(q[..., 1])
     t0 = 0.5*params[1]*params[3]
-    t1 = params[0]*qd[..., 0]
-    t2 = s2*t1
-    t3 = c2*t1
-    t4 = qd[..., 0] + qd[..., 1]
-    t5 = qd[..., 1]*t3
-    t6 = -qd[..., 1]*t2
-    t7 = params[3]*t3 + t0*t4
-    t8 = params[3]*t2
-    t9 = t0*t6 + t2*t7 - t3*t8
-    t10 = params[3]*t5 - t4*t7
-    t11 = params[3]*t6 + t4*t8
-    t12 = c2*t11 + s2*t10
-    t13 = params[0]*t12 + t9
-    t14 = (params[0]*params[0])
-    t15 = 0.25*params[2]*t14 + params[4]
-    t16 = 0.25*(params[1]*params[1])*params[3] + params[5]
-    t17 = c2*t0
-    t18 = 2.0*params[0]*t17 + params[3]*t14 + t15 + t16
-    t19 = params[0]*t17 + t16
-    t20 = 1.0/(t18)
-    t21 = t19*t20
-    t22 = t16 - t18*(t21*t21)
-    t23 = 1.0/(t22)
-    t24 = -t13 + tau[..., 0]
-    t25 = -t21*t24 - t9 + tau[..., 1]
-    t26 = t23*t25
-    t27 = t20*t24 - t21*t26
+    t1 = (qd[..., 0]*qd[..., 0])
+    t2 = params[0]*t1
+    t3 = -c2*t2
+    t4 = s2*t2
+    t5 = qd[..., 0] + qd[..., 1]
+    t6 = (t5*t5)
+    t7 = params[3]*t3 - t0*t6
+    t8 = params[3]*t4
+    t9 = t0*t4
+    t10 = c2*t8 + s2*t7
+    t11 = params[0]*t10 + t9
+    t12 = (params[0]*params[0])
+    t13 = 0.25*params[2]*t12 + params[4]
+    t14 = 0.25*(params[1]*params[1])*params[3] + params[5]
+    t15 = c2*t0
+    t16 = 2.0*params[0]*t15 + params[3]*t12 + t13 + t14
+    t17 = params[0]*t15 + t14
+    t18 = 1.0/(t16)
+    t19 = t17*t18
+    t20 = t14 - t16*(t19*t19)
+    t21 = 1.0/(t20)
+    t22 = -t11 + tau[..., 0]
+    t23 = -t19*t22 - t9 + tau[..., 1]
+    t24 = t21*t23
+    t25 = t18*t22 - t19*t24
     qdd = np.empty(q.shape[:-1] + (2,))
-    qdd[..., 0] = t27
-    qdd[..., 1] = t26
+    qdd[..., 0] = t25
+    qdd[..., 1] = t24
     return qdd

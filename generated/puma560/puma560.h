@@ -18,12 +18,12 @@
  *   puma560_point_accelerations   246 Mu + 180 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_statics               140 Mu + 125 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_statics_virtual_work  198 Mu + 143 Ad, 0 Div, 0 sqrt, 12 calls
- *   puma560_rnea                  366 Mu + 283 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_rnea                  282 Mu + 222 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_gravity               81 Mu + 50 Ad, 0 Div, 0 sqrt, 10 calls
- *   puma560_coriolis              340 Mu + 255 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_coriolis              265 Mu + 196 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_mass_matrix           160 Mu + 110 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_kinetic_energy        166 Mu + 104 Ad, 0 Div, 0 sqrt, 10 calls
- *   puma560_forward_dynamics      600 Mu + 422 Ad, 6 Div, 0 sqrt, 10 calls
+ *   puma560_forward_dynamics      521 Mu + 361 Ad, 6 Div, 0 sqrt, 10 calls
  * Shapes: q (dof,); transforms (4, 4) row-major; batch forms take n samples contiguous.
  */
 #ifndef KINEGEN_PUMA560_H

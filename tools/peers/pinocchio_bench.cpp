@@ -1,13 +1,18 @@
 // Times Pinocchio's compiled C++ algorithms on a serial arm given as a standard-DH table, for
-// tools/bench.py. Reads from stdin: "n_joints n_samples", then one row "alpha a d offset" per joint.
-// Prints one line per algorithm: "<name> <ns per sample>", then the tool pose at q = 0.1..0.6 as a
-// cross-check "pose <16 numbers>".
+// tools/bench.py. Reads from stdin: "n_joints n_samples", one row "alpha a d offset" per joint, one
+// row "m cx cy cz Ixx Iyy Izz Ixy Ixz Iyz" per link (in the joint frame, inertia about the COM) and
+// the gravity vector. Prints "<name> <ns per sample>" per algorithm, then cross-checks at
+// q = 0.1..0.6: "pose <16 numbers>" and "rnea_check <n numbers>" (qd = 0.2, qdd = 0.3, gravity on).
 #include <chrono>
+#include <iomanip>
 #include <iostream>
 #include <random>
 #include <vector>
 
+#include <pinocchio/algorithm/aba.hpp>
+#include <pinocchio/algorithm/crba.hpp>
 #include <pinocchio/algorithm/jacobian.hpp>
+#include <pinocchio/algorithm/rnea.hpp>
 #include <pinocchio/algorithm/kinematics.hpp>
 #include <pinocchio/multibody.hpp>
 
@@ -25,14 +30,26 @@ int main() {
   std::cin >> n >> samples;
   std::vector<double> alpha(n), a(n), d(n), off(n);
   for (int k = 0; k < n; ++k) std::cin >> alpha[k] >> a[k] >> d[k] >> off[k];
+  std::vector<pinocchio::Inertia> inertia;
+  for (int k = 0; k < n; ++k) {
+    double m, cx, cy, cz, ixx, iyy, izz, ixy, ixz, iyz;
+    std::cin >> m >> cx >> cy >> cz >> ixx >> iyy >> izz >> ixy >> ixz >> iyz;
+    Eigen::Matrix3d I;
+    I << ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz;
+    inertia.emplace_back(m, Eigen::Vector3d(cx, cy, cz), I);
+  }
+  double gx, gy, gz;
+  std::cin >> gx >> gy >> gz;
   pinocchio::Model model;
   pinocchio::JointIndex parent = 0;
   SE3 placement = SE3::Identity();
   for (int k = 0; k < n; ++k) {
     SE3 offset(Eigen::AngleAxisd(off[k], Eigen::Vector3d::UnitZ()).toRotationMatrix(), Eigen::Vector3d::Zero());
     parent = model.addJoint(parent, pinocchio::JointModelRZ(), placement * offset, "j" + std::to_string(k + 1));
+    model.appendBodyToJoint(parent, inertia[k], SE3::Identity());
     placement = dh_constant(alpha[k], a[k], d[k]);
   }
+  model.gravity.linear(Eigen::Vector3d(gx, gy, gz));
   pinocchio::Data data(model);
   std::mt19937 gen(1);
   std::uniform_real_distribution<double> uni(-3.14, 3.14);
@@ -51,13 +68,20 @@ int main() {
   };
   time("forwardKinematics", [&](const Eigen::VectorXd &q) { pinocchio::forwardKinematics(model, data, q); });
   time("computeJointJacobians", [&](const Eigen::VectorXd &q) { pinocchio::computeJointJacobians(model, data, q); });
+  Eigen::VectorXd v = Eigen::VectorXd::Constant(n, 0.2), acc = Eigen::VectorXd::Constant(n, 0.3);
+  time("rnea", [&](const Eigen::VectorXd &q) { pinocchio::rnea(model, data, q, v, acc); });
+  time("crba", [&](const Eigen::VectorXd &q) { pinocchio::crba(model, data, q); });
+  time("aba", [&](const Eigen::VectorXd &q) { pinocchio::aba(model, data, q, v, acc); });
   Eigen::VectorXd q(n);
   for (int k = 0; k < n; ++k) q[k] = 0.1 + 0.5 * k / std::max(1, n - 1);
   pinocchio::forwardKinematics(model, data, q);
   SE3 tool = data.oMi[n] * placement;
   Eigen::Matrix4d T = tool.toHomogeneousMatrix();
-  std::cout << "pose";
+  std::cout << std::setprecision(17) << "pose";
   for (int i = 0; i < 4; ++i) for (int j = 0; j < 4; ++j) std::cout << " " << T(i, j);
+  std::cout << "\nrnea_check";
+  Eigen::VectorXd tau = pinocchio::rnea(model, data, q, v, acc);
+  for (int k = 0; k < n; ++k) std::cout << " " << tau[k];
   std::cout << "\n" << "sink " << sink << "\n";
   return 0;
 }

@@ -27,7 +27,7 @@ class KernelFunction:
         self._shape0 = self.data_inputs[0][1] if self.data_inputs else ()
         self._buf = ffi.from_buffer if ffi is not None else None
         self._extra: tuple = ()
-        self._call = self._fast_call() if one is not None and len(self.data_inputs) == 1 else None
+        self._call = self._fast_call() if one is not None else None
         self.__doc__ = (f"{info.name}({', '.join(n for n, _ in self.data_inputs)}) -> array of shape "
                         f"{self.output_shape} (or (n, ...) for a batch); {info.ops['mul']} Mu, "
                         f"{info.ops['add']} Ad")
@@ -101,40 +101,79 @@ class KernelFunction:
         return res
 
     def _fast_call(self):
-        """A closure for the common case: one float64 C-contiguous sample of a one-input kernel.
+        """A closure for the common case: one float64 C-contiguous sample of every input.
 
-        It keeps the cdata pointers of the last ``q`` and ``out`` it saw, so a control loop that
-        refills the same arrays pays for argument checks and the C call only (the arrays are held,
-        so their memory cannot move while cached).
+        It keeps the cdata pointers of the last input arrays and ``out`` it saw, so a control loop
+        that refills the same arrays pays for argument checks and the C call only (the arrays are
+        held, so their memory cannot move while cached).
         """
         general, buf, one, empty = self._general, self._buf, self._one, np.empty
-        shape0, out_shape, f64, ndarray = self._shape0, self.output_shape, _F64, np.ndarray
-        last = [None, None, None, None]  # q, its pointer, out, its pointer
+        shapes = tuple(shape for _, shape in self.data_inputs)
+        count, out_shape, f64, ndarray = len(shapes), self.output_shape, _F64, np.ndarray
+        seen: list = [None] * count  # last arrays
+        ptrs: list = [None] * count  # and their pointers
+        last_out = [None, None]
+
+        def pointers(args):
+            """cdata pointers of the arguments, or None when one is not a plain float64 sample."""
+            out = []
+            for i, a in enumerate(args):
+                if a is seen[i]:
+                    out.append(ptrs[i])
+                    continue
+                if type(a) is not ndarray or a.dtype is not f64 or a.shape != shapes[i]:
+                    return None
+                try:
+                    p = buf(a)  # raises for a non-contiguous view
+                except (BufferError, ValueError, TypeError):
+                    return None
+                seen[i], ptrs[i] = a, p
+                out.append(p)
+            return out
 
         def call(*args, out=None):
+            if len(args) != count:
+                return general(args, out)
+            pa = pointers(args)
+            if pa is None:
+                return general(args, out)
+            if out is None:
+                res = empty(out_shape)
+                one(*pa, *self._extra, buf(res))
+                return res
+            if out is not last_out[0]:
+                last_out[0], last_out[1] = self._out(out, None), buf(out)
+            one(*pa, *self._extra, last_out[1])
+            return out
+
+        if count != 1:
+            return call
+        shape0 = shapes[0]
+
+        def call1(*args, out=None):  # the one-input kernels (fk, jacobian, ...): no loop at all
             if len(args) != 1:
                 return general(args, out)
             q = args[0]
-            if type(q) is not ndarray or q.dtype is not f64 or q.shape != shape0:
-                return general(args, out)
-            if q is last[0]:
-                pq = last[1]
+            if q is seen[0]:
+                pq = ptrs[0]
             else:
+                if type(q) is not ndarray or q.dtype is not f64 or q.shape != shape0:
+                    return general(args, out)
                 try:
-                    pq = buf(q)  # raises for a non-contiguous view
+                    pq = buf(q)
                 except (BufferError, ValueError, TypeError):
                     return general(args, out)
-                last[0], last[1] = q, pq
+                seen[0], ptrs[0] = q, pq
             if out is None:
                 res = empty(out_shape)
                 one(pq, *self._extra, buf(res))
                 return res
-            if out is not last[2]:
-                last[2], last[3] = self._out(out, None), buf(out)
-            one(pq, *self._extra, last[3])
+            if out is not last_out[0]:
+                last_out[0], last_out[1] = self._out(out, None), buf(out)
+            one(pq, *self._extra, last_out[1])
             return out
 
-        return call
+        return call1
 
 
 _F64 = np.dtype(np.float64)

@@ -121,34 +121,59 @@ def gravity_in_base(robot: Robot, subs) -> Vec:
 
 
 def rnea_torques(b: Builder, robot: Robot, subs, qd, qdd, with_gravity: bool = True) -> list[sp.Expr]:
-    """The recursive Newton–Euler algorithm in link frames (Featherstone, RNEA)."""
+    """Newton–Euler in proximal link frames with the first moments h = m c and the inertia I_o
+    about each frame origin (Luh, Walker & Paul; Khalil & Kleinfinger's customized form):
+
+        omega_k = E omega_(k-1) + e_z qd_k                       (revolute)
+        omegad_k = E omegad_(k-1) + e_z qdd_k + (E omega_(k-1)) x e_z qd_k
+        U_k = [omegad_k]x + [omega_k]x [omega_k]x
+        a_k = E (a_(k-1) + U_(k-1) p_k) (+ e_z qdd_k + 2 omega_k x e_z qd_k for a prismatic joint)
+        F_k = m a_k + U_k h,   N_k = I_o omegad_k + omega_k x (I_o omega_k) + h x a_k
+        f_k = F_k + E^T f_(k+1),   n_k = N_k + E^T n_(k+1) + p_(k+1) x (E^T f_(k+1))
+        tau_k = n_k . e_z (revolute) or f_k . e_z (prismatic)
+
+    Gravity enters as an acceleration -g of the base."""
     let = lambda v: v.applyfunc(b.let)
     links = bodies(b, robot, subs)
-    w, v = ZERO3(), ZERO3()
-    aw, av = ZERO3(), (-gravity_in_base(robot, subs) if with_gravity else ZERO3())
+    ez = Vec([0, 0, 1])
+    w, dw = ZERO3(), ZERO3()
+    a = -gravity_in_base(robot, subs) if with_gravity else ZERO3()
+    u_prev = sp.zeros(3, 3)
     forces = []
     for k, body in enumerate(links):
-        w, v = body.motion_in(b, w, v)
-        aw, av = body.motion_in(b, aw, av)
-        sw, sv = body.s_w * qd[k], body.s_v * qd[k]
-        w, v = let(w + sw), let(v + sv)
-        # a_k = X a_(k-1) + S qdd + v_k x_m (S qd), with [w; v] x_m [a; b] = [w x a; w x b + v x a]
-        aw = let(aw + body.s_w * qdd[k] + w.cross(sw))
-        av = let(av + body.s_v * qdd[k] + w.cross(sv) + v.cross(sw))
-        iw, iv = body.inertia_times(aw, av)
-        hw, hv = body.inertia_times(w, v)
-        hw, hv = let(hw), let(hv)
-        # f = I a + v x_f (I v), with [w; v] x_f [n; f] = [w x n + v x f; w x f]
-        forces.append((let(iw + w.cross(hw) + v.cross(hv)), let(iv + w.cross(hv))))
+        a = let(body.E * (a + u_prev * body.p))
+        ew, edw = let(body.E * w), let(body.E * dw)
+        if robot.joints[k].type == "R":
+            w = let(ew + ez * qd[k])
+            dw = let(edw + ez * qdd[k] + ew.cross(ez) * qd[k])
+        else:
+            w, dw = ew, edw
+            a = let(a + ez * qdd[k] + 2 * w.cross(ez) * qd[k])
+        u = _u_matrix(b, w, dw)
+        force = let(body.m * a + u * body.h)
+        iw = let(body.I * w)
+        moment = let(body.I * dw + w.cross(iw) + body.h.cross(a))
+        forces.append((moment, force))
+        u_prev = u
     tau = [None] * robot.dof
     n_child, f_child = ZERO3(), ZERO3()
     for k in range(robot.dof - 1, -1, -1):
         n, f = forces[k]
         n, f = let(n + n_child), let(f + f_child)
-        tau[k] = b.let(links[k].torque(n, f))
+        tau[k] = b.let(n[2] if robot.joints[k].type == "R" else f[2])
         if k:
             n_child, f_child = links[k].force_out(b, n, f)
     return tau
+
+
+def _u_matrix(b: Builder, w: Vec, dw: Vec) -> sp.Matrix:
+    """U = [dw]x + [w]x [w]x (Khalil): its nine entries from six products of w."""
+    xx, yy, zz = b.let(w[0] * w[0]), b.let(w[1] * w[1]), b.let(w[2] * w[2])
+    xy, xz, yz = b.let(w[0] * w[1]), b.let(w[0] * w[2]), b.let(w[1] * w[2])
+    u = sp.Matrix([[-(yy + zz), xy - dw[2], xz + dw[1]],
+                   [xy + dw[2], -(xx + zz), yz - dw[0]],
+                   [xz - dw[1], yz + dw[0], -(xx + yy)]])
+    return u.applyfunc(b.let)
 
 
 def _zeros(n: int) -> tuple[sp.Integer, ...]:
