@@ -33,8 +33,9 @@ def _parser() -> argparse.ArgumentParser:
                            help="output folder (default generated/<robot>; demo: out/<robot>)")
         if name == "ops":
             s.add_argument("--format", choices=("md", "json"), default="md")
-            s.add_argument("--paper", choices=("rosa-paul",), default=None,
-                           help="the paper's operation-count tables, counted for this robot")
+            s.add_argument("--paper", choices=("rosa-paul", "dynamics"), default=None,
+                           help="rosa-paul: the paper's operation-count tables counted for this robot; "
+                                "dynamics: inverse-dynamics counts beside the published figures")
     return p
 
 
@@ -79,10 +80,12 @@ def _build(args) -> int:
 
 def _ops(args) -> int:
     robot = load_robot(args.robot)
-    if getattr(args, "paper", None) == "rosa-paul":
-        from .report import rosa_paul
-        data = rosa_paul.compute(robot, args.numeric)
-        print(rosa_paul.to_json(data) if args.format == "json" else rosa_paul.markdown(data), end="")
+    paper = getattr(args, "paper", None)
+    if paper:
+        from .report import dynamics, rosa_paul
+        module = rosa_paul if paper == "rosa-paul" else dynamics
+        data = rosa_paul.compute(robot, args.numeric) if paper == "rosa-paul" else dynamics.compute(robot)
+        print(module.to_json(data) if args.format == "json" else module.markdown(data), end="")
         return 0
     counts = {q: count_kernel(derive(robot, q, args.numeric)) for q in quantities(robot)}
     print(ops_json(robot, counts, args.numeric) if args.format == "json" else ops_markdown(robot, counts, args.numeric))

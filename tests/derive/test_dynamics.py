@@ -176,3 +176,38 @@ def test_massless_links_give_a_singular_error_naming_the_joint():
 def test_puma560_rnea_counts_are_reported():
     c = kinegen.count("puma560", "rnea", numeric=True)
     assert c.div == 0 and c.flops > 0
+
+
+def quintic(q0, qf, T):
+    """Rest-to-rest fifth-order polynomial: position, velocity, acceleration at time t."""
+    d = qf - q0
+
+    def at(t):
+        s = t / T
+        return (q0 + d * (10 * s ** 3 - 15 * s ** 4 + 6 * s ** 5),
+                d * (30 * s ** 2 - 60 * s ** 3 + 30 * s ** 4) / T,
+                d * (60 * s - 180 * s ** 2 + 120 * s ** 3) / T ** 2)
+    return at
+
+
+@pytest.mark.parametrize("name", ["puma560", str(DATA / "mixed_modified.toml")])
+def test_simulation_round_trip_of_a_quintic(name):
+    """Torques from rnea along a quintic fed to kinegen.simulate give the trajectory back."""
+    robot = kinegen.robot(name)
+    k = kinegen.load(robot)
+    q0, qf, T = np.zeros(robot.dof), np.linspace(0.3, -0.4, robot.dof), 1.5
+    path = quintic(q0, qf, T)
+    tau = lambda t, q, qd: k.rnea(*path(t))
+    sim = kinegen.simulate(robot, tau, q0, np.zeros(robot.dof), (0.0, T), t_eval=np.linspace(0, T, 31))
+    assert sim.success
+    want = np.array([path(t)[0] for t in sim.t])
+    err = np.abs(sim.q - want).max()
+    assert err < 1e-7, err
+    assert np.abs(sim.qd[-1]).max() < 1e-6
+
+
+def test_simulation_rejects_massless_robots_and_bad_states():
+    with pytest.raises(SingularError):
+        kinegen.simulate("puma560_report", np.zeros(6), np.zeros(6), np.zeros(6), (0, 1))
+    with pytest.raises(ValueError, match="shape"):
+        kinegen.simulate("puma560", np.zeros(6), np.zeros(5), np.zeros(6), (0, 1))

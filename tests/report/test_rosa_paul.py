@@ -63,3 +63,17 @@ def test_cli_paper_tables(capsys):
     assert main(["ops", "planar2r", "--paper", "rosa-paul", "--format", "json"]) == 0
     data = json.loads(capsys.readouterr().out)
     assert data["robot"] == "planar2r" and set(data["table3"]) == {"P", "V", "A"}
+
+
+def test_dynamics_counts_beside_the_literature(capsys):
+    from kinegen.report import dynamics
+    data = dynamics.compute(kinegen.robot("puma560"))
+    rnea = data["kernels"]["rnea"]
+    assert rnea["numeric"]["flops"] <= rnea["symbolic"]["flops"]
+    assert rnea["numeric"]["mul"] < 499 and rnea["numeric"]["add"] < 401  # below SymPyBotics' PUMA tau
+    assert data["kernels"]["mass_matrix"]["numeric"]["mul"] < 407
+    assert main(["ops", "puma560", "--paper", "dynamics"]) == 0
+    out = capsys.readouterr().out
+    assert "ARM, symbolically simplified PUMA RNE" in out and "| rnea " in out
+    assert main(["ops", "puma560_report", "--paper", "dynamics"]) == 0  # massless: forward dynamics absent
+    assert "singular" in capsys.readouterr().out

@@ -1,0 +1,61 @@
+"""Inverse-dynamics operation counts beside the published figures for the PUMA 560."""
+from __future__ import annotations
+
+import json
+
+from ..errors import SingularError
+from ..model import Robot
+from ..opcount import count_kernel
+from .tables import markdown_table
+
+# Published counts (Mu, Ad) for a 6-dof arm / the PUMA 560, as quoted in the issue tracker from
+# Corke's Robotics Toolbox manual (general RNE, Kane, ARM) and from measuring SymPyBotics' output.
+LITERATURE = [
+    ("general recursive Newton-Euler, 6 dof (Corke's manual)", "rnea", (852, 738)),
+    ("Kane's equations, 6 dof (Corke's manual)", "rnea", (646, 394)),
+    ("ARM, symbolically simplified PUMA RNE (Corke's manual)", "rnea", (224, 174)),
+    ("SymPyBotics, PUMA tau (measured)", "rnea", (499, 401)),
+    ("SymPyBotics, PUMA M (measured)", "mass_matrix", (407, 323)),
+    ("Khalil, customized NE with grouped parameters (to be confirmed)", "rnea", (160, 113)),
+]
+KERNELS = ("rnea", "gravity", "coriolis", "mass_matrix", "kinetic_energy", "forward_dynamics")
+
+
+def compute(robot: Robot) -> dict:
+    from ..pipeline import derive
+    out = {}
+    for name in KERNELS:
+        row = {}
+        for mode, numeric in (("symbolic", False), ("numeric", True)):
+            try:
+                row[mode] = count_kernel(derive(robot, name, numeric)).asdict()
+            except SingularError as exc:  # forward dynamics of massless links
+                row[mode] = {"error": str(exc)}
+        out[name] = row
+    return {"robot": robot.name, "dof": robot.dof, "kernels": out,
+            "literature": [{"what": w, "kernel": k, "mul": m, "add": a} for w, k, (m, a) in LITERATURE]}
+
+
+def markdown(data: dict) -> str:
+    cell = lambda c: "not derived: singular M" if "error" in c else f"{c['mul']} / {c['add']}"
+    rows = [[k, cell(v["symbolic"]), cell(v["numeric"])] for k, v in data["kernels"].items()]
+    out = [f"# Dynamics operation counts for {data['robot']} (Mu / Ad)", "",
+           "Symbolic: geometric parameters taken at run time (inertial data as in the robot file); "
+           "numeric: every parameter baked in.", "",
+           markdown_table(("kernel", "symbolic", "numeric"), rows), "", "## Published figures", ""]
+    ours = data["kernels"]
+    lit = []
+    for entry in data["literature"]:
+        mine = ours[entry["kernel"]]["numeric"]
+        comparable = "error" not in mine and mine["flops"] > 0 and data["dof"] == 6
+        verdict = "—" if not comparable else (
+            "kinegen lower" if mine["flops"] < entry["mul"] + entry["add"] else "kinegen higher")
+        lit.append([entry["what"], entry["kernel"], f"{entry['mul']} / {entry['add']}", cell(mine), verdict])
+    out.append(markdown_table(("published", "kernel", "Mu / Ad", "kinegen numeric", "Mu+Ad"), lit))
+    errors = sorted({c["error"] for v in ours.values() for c in v.values() if "error" in c})
+    out += ["", *errors] if errors else []
+    return "\n".join(out) + "\n"
+
+
+def to_json(data: dict) -> str:
+    return json.dumps(data, indent=2, sort_keys=True)
