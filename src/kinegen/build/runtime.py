@@ -146,6 +146,8 @@ class KernelFunction:
             one(*pa, *self._extra, last_out[1])
             return out
 
+        if count == 3:
+            return self._fast_call3(general, seen, ptrs, last_out)
         if count != 1:
             return call
         shape0 = shapes[0]
@@ -174,6 +176,42 @@ class KernelFunction:
             return out
 
         return call1
+
+    def _fast_call3(self, general, seen, ptrs, last_out):
+        """``_fast_call`` unrolled for the three-input kernels (rnea, forward dynamics, ...)."""
+        buf, one, empty, f64, ndarray = self._buf, self._one, np.empty, _F64, np.ndarray
+        (_, s0), (_, s1), (_, s2) = self.data_inputs
+        out_shape = self.output_shape
+
+        def ptr(i, a, shape):
+            if type(a) is not ndarray or a.dtype is not f64 or a.shape != shape:
+                return None
+            try:
+                p = buf(a)
+            except (BufferError, ValueError, TypeError):
+                return None
+            seen[i], ptrs[i] = a, p
+            return p
+
+        def call3(*args, out=None):
+            if len(args) != 3:
+                return general(args, out)
+            a, b, c = args
+            pa = ptrs[0] if a is seen[0] else ptr(0, a, s0)
+            pb = ptrs[1] if b is seen[1] else ptr(1, b, s1)
+            pc = ptrs[2] if c is seen[2] else ptr(2, c, s2)
+            if pa is None or pb is None or pc is None:
+                return general(args, out)
+            if out is None:
+                res = empty(out_shape)
+                one(pa, pb, pc, *self._extra, buf(res))
+                return res
+            if out is not last_out[0]:
+                last_out[0], last_out[1] = self._out(out, None), buf(out)
+            one(pa, pb, pc, *self._extra, last_out[1])
+            return out
+
+        return call3
 
 
 _F64 = np.dtype(np.float64)
