@@ -3074,7 +3074,7 @@ void handbook6r_statics_virtual_work_batch(size_t n, const double *restrict q_al
     }
 }
 
-/* Inverse dynamics tau = M qdd + C qd + g (recursive Newton-Euler).
+/* Inverse dynamics tau = M qdd + C qd + g (Newton-Euler).
  * 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  */
 void handbook6r_rnea(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)

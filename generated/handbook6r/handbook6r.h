@@ -69,7 +69,7 @@ void handbook6r_statics_batch(size_t n, const double *q, const double *w, const 
 void handbook6r_statics_virtual_work(const double *q, const double *w, const double *params, double *tau);
 void handbook6r_statics_virtual_work_batch(size_t n, const double *q, const double *w, const double *params, double *tau);
 
-/* Inverse dynamics tau = M qdd + C qd + g (recursive Newton-Euler). q[6] qd[6] qdd[6] params[4] -> tau[6]; batch: samples contiguous, params shared. */
+/* Inverse dynamics tau = M qdd + C qd + g (Newton-Euler). q[6] qd[6] qdd[6] params[4] -> tau[6]; batch: samples contiguous, params shared. */
 void handbook6r_rnea(const double *q, const double *qd, const double *qdd, const double *params, double *tau);
 void handbook6r_rnea_batch(size_t n, const double *q, const double *qd, const double *qdd, const double *params, double *tau);
 

@@ -18,9 +18,9 @@
  *   planar2r_point_accelerations   30 Mu + 19 Ad, 0 Div, 0 sqrt, 4 calls
  *   planar2r_statics               16 Mu + 14 Ad, 0 Div, 0 sqrt, 4 calls
  *   planar2r_statics_virtual_work  16 Mu + 16 Ad, 0 Div, 0 sqrt, 4 calls
- *   planar2r_rnea                  27 Mu + 12 Ad, 0 Div, 0 sqrt, 2 calls
+ *   planar2r_rnea                  24 Mu + 11 Ad, 0 Div, 0 sqrt, 2 calls
  *   planar2r_gravity               0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
- *   planar2r_coriolis              14 Mu + 4 Ad, 0 Div, 0 sqrt, 2 calls
+ *   planar2r_coriolis              13 Mu + 4 Ad, 0 Div, 0 sqrt, 2 calls
  *   planar2r_mass_matrix           13 Mu + 6 Ad, 0 Div, 0 sqrt, 1 calls
  *   planar2r_kinetic_energy        24 Mu + 8 Ad, 0 Div, 0 sqrt, 2 calls
  *   planar2r_forward_dynamics      32 Mu + 15 Ad, 2 Div, 0 sqrt, 2 calls
@@ -1420,8 +1420,8 @@ void planar2r_statics_virtual_work_batch(size_t n, const double *restrict q_all,
     }
 }
 
-/* Inverse dynamics tau = M qdd + C qd + g (recursive Newton-Euler).
- * 27 Mu + 12 Ad, 0 Div, 0 sqrt, 2 calls
+/* Inverse dynamics tau = M qdd + C qd + g (Newton-Euler).
+ * 24 Mu + 11 Ad, 0 Div, 0 sqrt, 2 calls
  */
 void planar2r_rnea(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
 {
@@ -1434,23 +1434,23 @@ void planar2r_rnea(const double *restrict q, const double *restrict qd, const do
     }
     const double s2 = kg_sin[0];
     const double c2 = kg_cos[0];
-    const double t0 = 0.25*(params[0]*params[0])*params[2] + params[4];
-    const double t1 = 0.5*params[1]*params[3];
-    const double t2 = 0.25*(params[1]*params[1])*params[3] + params[5];
-    const double t3 = (qd[0]*qd[0]);
-    const double t4 = qdd[0]*t0;
-    const double t5 = params[0]*t3;
-    const double t6 = -c2*t5 + params[0]*qdd[0]*s2;
-    const double t7 = c2*params[0]*qdd[0] + s2*t5;
-    const double t8 = qd[0] + qd[1];
-    const double t9 = qdd[0] + qdd[1];
-    const double t10 = (t8*t8);
-    const double t11 = params[3]*t6 - t1*t10;
-    const double t12 = params[3]*t7 + t1*t9;
-    const double t13 = t1*t7 + t2*t9;
+    const double t0 = (qd[0]*qd[0]);
+    const double t1 = 0.5*params[0];
+    const double t2 = params[2]*qdd[0]*t1;
+    const double t3 = params[4]*qdd[0] + t1*t2;
+    const double t4 = params[0]*t0;
+    const double t5 = -c2*t4 + params[0]*qdd[0]*s2;
+    const double t6 = c2*params[0]*qdd[0] + s2*t4;
+    const double t7 = qd[0] + qd[1];
+    const double t8 = qdd[0] + qdd[1];
+    const double t9 = (t7*t7);
+    const double t10 = 0.5*params[1];
+    const double t11 = params[3]*(-t10*t9 + t5);
+    const double t12 = params[3]*(t10*t8 + t6);
+    const double t13 = params[5]*t8 + t10*t12;
     const double t14 = c2*t12 + s2*t11;
     const double t15 = params[0]*t14 + t13;
-    const double t16 = t15 + t4;
+    const double t16 = t15 + t3;
     tau[0] = t16;
     tau[1] = t13;
 }
@@ -1477,23 +1477,23 @@ void planar2r_rnea_batch(size_t n, const double *restrict q_all, const double *r
             double *restrict tau = tau_all + 2 * (i0 + i);
             const double s2 = kg_sin[0 * KINEGEN_BLOCK + i];
             const double c2 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double t0 = 0.25*(params[0]*params[0])*params[2] + params[4];
-            const double t1 = 0.5*params[1]*params[3];
-            const double t2 = 0.25*(params[1]*params[1])*params[3] + params[5];
-            const double t3 = (qd[0]*qd[0]);
-            const double t4 = qdd[0]*t0;
-            const double t5 = params[0]*t3;
-            const double t6 = -c2*t5 + params[0]*qdd[0]*s2;
-            const double t7 = c2*params[0]*qdd[0] + s2*t5;
-            const double t8 = qd[0] + qd[1];
-            const double t9 = qdd[0] + qdd[1];
-            const double t10 = (t8*t8);
-            const double t11 = params[3]*t6 - t1*t10;
-            const double t12 = params[3]*t7 + t1*t9;
-            const double t13 = t1*t7 + t2*t9;
+            const double t0 = (qd[0]*qd[0]);
+            const double t1 = 0.5*params[0];
+            const double t2 = params[2]*qdd[0]*t1;
+            const double t3 = params[4]*qdd[0] + t1*t2;
+            const double t4 = params[0]*t0;
+            const double t5 = -c2*t4 + params[0]*qdd[0]*s2;
+            const double t6 = c2*params[0]*qdd[0] + s2*t4;
+            const double t7 = qd[0] + qd[1];
+            const double t8 = qdd[0] + qdd[1];
+            const double t9 = (t7*t7);
+            const double t10 = 0.5*params[1];
+            const double t11 = params[3]*(-t10*t9 + t5);
+            const double t12 = params[3]*(t10*t8 + t6);
+            const double t13 = params[5]*t8 + t10*t12;
             const double t14 = c2*t12 + s2*t11;
             const double t15 = params[0]*t14 + t13;
-            const double t16 = t15 + t4;
+            const double t16 = t15 + t3;
             tau[0] = t16;
             tau[1] = t13;
         }
@@ -1524,7 +1524,7 @@ void planar2r_gravity_batch(size_t n, const double *restrict q_all, const double
 }
 
 /* Coriolis and centrifugal torques C(q, qd) qd.
- * 14 Mu + 4 Ad, 0 Div, 0 sqrt, 2 calls
+ * 13 Mu + 4 Ad, 0 Div, 0 sqrt, 2 calls
  */
 void planar2r_coriolis(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict c)
 {
@@ -1537,16 +1537,16 @@ void planar2r_coriolis(const double *restrict q, const double *restrict qd, cons
     }
     const double s2 = kg_sin[0];
     const double c2 = kg_cos[0];
-    const double t0 = 0.5*params[1]*params[3];
-    const double t1 = (qd[0]*qd[0]);
-    const double t2 = params[0]*t1;
-    const double t3 = -c2*t2;
-    const double t4 = s2*t2;
-    const double t5 = qd[0] + qd[1];
-    const double t6 = (t5*t5);
-    const double t7 = params[3]*t3 - t0*t6;
-    const double t8 = params[3]*t4;
-    const double t9 = t0*t4;
+    const double t0 = (qd[0]*qd[0]);
+    const double t1 = params[0]*t0;
+    const double t2 = -c2*t1;
+    const double t3 = s2*t1;
+    const double t4 = qd[0] + qd[1];
+    const double t5 = (t4*t4);
+    const double t6 = 0.5*params[1];
+    const double t7 = params[3]*(t2 - t5*t6);
+    const double t8 = params[3]*t3;
+    const double t9 = t6*t8;
     const double t10 = c2*t8 + s2*t7;
     const double t11 = params[0]*t10 + t9;
     c[0] = t11;
@@ -1574,16 +1574,16 @@ void planar2r_coriolis_batch(size_t n, const double *restrict q_all, const doubl
             double *restrict c = c_all + 2 * (i0 + i);
             const double s2 = kg_sin[0 * KINEGEN_BLOCK + i];
             const double c2 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double t0 = 0.5*params[1]*params[3];
-            const double t1 = (qd[0]*qd[0]);
-            const double t2 = params[0]*t1;
-            const double t3 = -c2*t2;
-            const double t4 = s2*t2;
-            const double t5 = qd[0] + qd[1];
-            const double t6 = (t5*t5);
-            const double t7 = params[3]*t3 - t0*t6;
-            const double t8 = params[3]*t4;
-            const double t9 = t0*t4;
+            const double t0 = (qd[0]*qd[0]);
+            const double t1 = params[0]*t0;
+            const double t2 = -c2*t1;
+            const double t3 = s2*t1;
+            const double t4 = qd[0] + qd[1];
+            const double t5 = (t4*t4);
+            const double t6 = 0.5*params[1];
+            const double t7 = params[3]*(t2 - t5*t6);
+            const double t8 = params[3]*t3;
+            const double t9 = t6*t8;
             const double t10 = c2*t8 + s2*t7;
             const double t11 = params[0]*t10 + t9;
             c[0] = t11;

@@ -18,9 +18,9 @@
  *   planar2r_point_accelerations   30 Mu + 19 Ad, 0 Div, 0 sqrt, 4 calls
  *   planar2r_statics               16 Mu + 14 Ad, 0 Div, 0 sqrt, 4 calls
  *   planar2r_statics_virtual_work  16 Mu + 16 Ad, 0 Div, 0 sqrt, 4 calls
- *   planar2r_rnea                  27 Mu + 12 Ad, 0 Div, 0 sqrt, 2 calls
+ *   planar2r_rnea                  24 Mu + 11 Ad, 0 Div, 0 sqrt, 2 calls
  *   planar2r_gravity               0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
- *   planar2r_coriolis              14 Mu + 4 Ad, 0 Div, 0 sqrt, 2 calls
+ *   planar2r_coriolis              13 Mu + 4 Ad, 0 Div, 0 sqrt, 2 calls
  *   planar2r_mass_matrix           13 Mu + 6 Ad, 0 Div, 0 sqrt, 1 calls
  *   planar2r_kinetic_energy        24 Mu + 8 Ad, 0 Div, 0 sqrt, 2 calls
  *   planar2r_forward_dynamics      32 Mu + 15 Ad, 2 Div, 0 sqrt, 2 calls
@@ -89,7 +89,7 @@ void planar2r_statics_batch(size_t n, const double *q, const double *w, const do
 void planar2r_statics_virtual_work(const double *q, const double *w, const double *params, double *tau);
 void planar2r_statics_virtual_work_batch(size_t n, const double *q, const double *w, const double *params, double *tau);
 
-/* Inverse dynamics tau = M qdd + C qd + g (recursive Newton-Euler). q[2] qd[2] qdd[2] params[6] -> tau[2]; batch: samples contiguous, params shared. */
+/* Inverse dynamics tau = M qdd + C qd + g (Newton-Euler). q[2] qd[2] qdd[2] params[6] -> tau[2]; batch: samples contiguous, params shared. */
 void planar2r_rnea(const double *q, const double *qd, const double *qdd, const double *params, double *tau);
 void planar2r_rnea_batch(size_t n, const double *q, const double *qd, const double *qdd, const double *params, double *tau);
 

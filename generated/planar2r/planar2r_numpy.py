@@ -18,9 +18,9 @@
 #   planar2r_point_accelerations   30 Mu + 19 Ad, 0 Div, 0 sqrt, 4 calls
 #   planar2r_statics               16 Mu + 14 Ad, 0 Div, 0 sqrt, 4 calls
 #   planar2r_statics_virtual_work  16 Mu + 16 Ad, 0 Div, 0 sqrt, 4 calls
-#   planar2r_rnea                  27 Mu + 12 Ad, 0 Div, 0 sqrt, 2 calls
+#   planar2r_rnea                  24 Mu + 11 Ad, 0 Div, 0 sqrt, 2 calls
 #   planar2r_gravity               0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
-#   planar2r_coriolis              14 Mu + 4 Ad, 0 Div, 0 sqrt, 2 calls
+#   planar2r_coriolis              13 Mu + 4 Ad, 0 Div, 0 sqrt, 2 calls
 #   planar2r_mass_matrix           13 Mu + 6 Ad, 0 Div, 0 sqrt, 1 calls
 #   planar2r_kinetic_energy        24 Mu + 8 Ad, 0 Div, 0 sqrt, 2 calls
 #   planar2r_forward_dynamics      32 Mu + 15 Ad, 2 Div, 0 sqrt, 2 calls
@@ -542,26 +542,26 @@ def statics_virtual_work(q, w, params):
 
 
 def rnea(q, qd, qdd, params):
-    """Inverse dynamics tau = M qdd + C qd + g (recursive Newton-Euler). 27 Mu + 12 Ad, 0 Div, 0 sqrt, 2 calls."""
+    """Inverse dynamics tau = M qdd + C qd + g (Newton-Euler). 24 Mu + 11 Ad, 0 Div, 0 sqrt, 2 calls."""
     s2 = sin(q[..., 1])
     c2 = cos(q[..., 1])
-    t0 = 0.25*(params[0]*params[0])*params[2] + params[4]
-    t1 = 0.5*params[1]*params[3]
-    t2 = 0.25*(params[1]*params[1])*params[3] + params[5]
-    t3 = (qd[..., 0]*qd[..., 0])
-    t4 = qdd[..., 0]*t0
-    t5 = params[0]*t3
-    t6 = -c2*t5 + params[0]*qdd[..., 0]*s2
-    t7 = c2*params[0]*qdd[..., 0] + s2*t5
-    t8 = qd[..., 0] + qd[..., 1]
-    t9 = qdd[..., 0] + qdd[..., 1]
-    t10 = (t8*t8)
-    t11 = params[3]*t6 - t1*t10
-    t12 = params[3]*t7 + t1*t9
-    t13 = t1*t7 + t2*t9
+    t0 = (qd[..., 0]*qd[..., 0])
+    t1 = 0.5*params[0]
+    t2 = params[2]*qdd[..., 0]*t1
+    t3 = params[4]*qdd[..., 0] + t1*t2
+    t4 = params[0]*t0
+    t5 = -c2*t4 + params[0]*qdd[..., 0]*s2
+    t6 = c2*params[0]*qdd[..., 0] + s2*t4
+    t7 = qd[..., 0] + qd[..., 1]
+    t8 = qdd[..., 0] + qdd[..., 1]
+    t9 = (t7*t7)
+    t10 = 0.5*params[1]
+    t11 = params[3]*(-t10*t9 + t5)
+    t12 = params[3]*(t10*t8 + t6)
+    t13 = params[5]*t8 + t10*t12
     t14 = c2*t12 + s2*t11
     t15 = params[0]*t14 + t13
-    t16 = t15 + t4
+    t16 = t15 + t3
     tau = np.empty(q.shape[:-1] + (2,))
     tau[..., 0] = t16
     tau[..., 1] = t13
@@ -577,19 +577,19 @@ def gravity(q, params):
 
 
 def coriolis(q, qd, params):
-    """Coriolis and centrifugal torques C(q, qd) qd. 14 Mu + 4 Ad, 0 Div, 0 sqrt, 2 calls."""
+    """Coriolis and centrifugal torques C(q, qd) qd. 13 Mu + 4 Ad, 0 Div, 0 sqrt, 2 calls."""
     s2 = sin(q[..., 1])
     c2 = cos(q[..., 1])
-    t0 = 0.5*params[1]*params[3]
-    t1 = (qd[..., 0]*qd[..., 0])
-    t2 = params[0]*t1
-    t3 = -c2*t2
-    t4 = s2*t2
-    t5 = qd[..., 0] + qd[..., 1]
-    t6 = (t5*t5)
-    t7 = params[3]*t3 - t0*t6
-    t8 = params[3]*t4
-    t9 = t0*t4
+    t0 = (qd[..., 0]*qd[..., 0])
+    t1 = params[0]*t0
+    t2 = -c2*t1
+    t3 = s2*t1
+    t4 = qd[..., 0] + qd[..., 1]
+    t5 = (t4*t4)
+    t6 = 0.5*params[1]
+    t7 = params[3]*(t2 - t5*t6)
+    t8 = params[3]*t3
+    t9 = t6*t8
     t10 = c2*t8 + s2*t7
     t11 = params[0]*t10 + t9
     c = np.empty(q.shape[:-1] + (2,))

@@ -18,12 +18,14 @@
  *   puma560_point_accelerations   246 Mu + 180 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_statics               140 Mu + 125 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_statics_virtual_work  198 Mu + 143 Ad, 0 Div, 0 sqrt, 12 calls
- *   puma560_rnea                  282 Mu + 222 Ad, 0 Div, 0 sqrt, 10 calls
- *   puma560_gravity               81 Mu + 50 Ad, 0 Div, 0 sqrt, 10 calls
- *   puma560_coriolis              265 Mu + 196 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_rnea                  253 Mu + 196 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_gravity               79 Mu + 50 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_coriolis              242 Mu + 171 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_mass_matrix           160 Mu + 110 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_kinetic_energy        166 Mu + 104 Ad, 0 Div, 0 sqrt, 10 calls
- *   puma560_forward_dynamics      521 Mu + 361 Ad, 6 Div, 0 sqrt, 10 calls
+ *   puma560_forward_dynamics      517 Mu + 354 Ad, 6 Div, 0 sqrt, 10 calls
+ *   puma560_drive_torques         30 Mu + 18 Ad, 0 Div, 0 sqrt, 6 calls
+ *   puma560_actuator_torques      283 Mu + 220 Ad, 0 Div, 0 sqrt, 16 calls
  * Shapes: q (dof,); transforms (4, 4) row-major; batch forms take n samples contiguous.
  */
 #ifndef KINEGEN_PUMA560_H
@@ -89,7 +91,7 @@ void puma560_statics_batch(size_t n, const double *q, const double *w, const dou
 void puma560_statics_virtual_work(const double *q, const double *w, const double *params, double *tau);
 void puma560_statics_virtual_work_batch(size_t n, const double *q, const double *w, const double *params, double *tau);
 
-/* Inverse dynamics tau = M qdd + C qd + g (recursive Newton-Euler). q[6] qd[6] qdd[6] params[5] -> tau[6]; batch: samples contiguous, params shared. */
+/* Inverse dynamics tau = M qdd + C qd + g (Newton-Euler). q[6] qd[6] qdd[6] params[5] -> tau[6]; batch: samples contiguous, params shared. */
 void puma560_rnea(const double *q, const double *qd, const double *qdd, const double *params, double *tau);
 void puma560_rnea_batch(size_t n, const double *q, const double *qd, const double *qdd, const double *params, double *tau);
 
@@ -112,6 +114,14 @@ void puma560_kinetic_energy_batch(size_t n, const double *q, const double *qd, c
 /* Forward dynamics qdd = M^-1 (tau - C qd - g) by L D L^T (no inverse). q[6] qd[6] tau[6] params[5] -> qdd[6]; batch: samples contiguous, params shared. */
 void puma560_forward_dynamics(const double *q, const double *qd, const double *tau, const double *params, double *qdd);
 void puma560_forward_dynamics_batch(size_t n, const double *q, const double *qd, const double *tau, const double *params, double *qdd);
+
+/* Drive torques G^2 Jm qdd + G^2 B qd + G Tc(sign(G qd)). qd[6] qdd[6] params[5] -> tau[6]; batch: samples contiguous, params shared. */
+void puma560_drive_torques(const double *qd, const double *qdd, const double *params, double *tau);
+void puma560_drive_torques_batch(size_t n, const double *qd, const double *qdd, const double *params, double *tau);
+
+/* Inverse dynamics with drive terms: rnea + rotor inertia + friction. q[6] qd[6] qdd[6] params[5] -> tau[6]; batch: samples contiguous, params shared. */
+void puma560_actuator_torques(const double *q, const double *qd, const double *qdd, const double *params, double *tau);
+void puma560_actuator_torques_batch(size_t n, const double *q, const double *qd, const double *qdd, const double *params, double *tau);
 
 #ifdef __cplusplus
 }

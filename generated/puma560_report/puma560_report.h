@@ -69,7 +69,7 @@ void puma560_report_statics_batch(size_t n, const double *q, const double *w, co
 void puma560_report_statics_virtual_work(const double *q, const double *w, const double *params, double *tau);
 void puma560_report_statics_virtual_work_batch(size_t n, const double *q, const double *w, const double *params, double *tau);
 
-/* Inverse dynamics tau = M qdd + C qd + g (recursive Newton-Euler). q[6] qd[6] qdd[6] params[6] -> tau[6]; batch: samples contiguous, params shared. */
+/* Inverse dynamics tau = M qdd + C qd + g (Newton-Euler). q[6] qd[6] qdd[6] params[6] -> tau[6]; batch: samples contiguous, params shared. */
 void puma560_report_rnea(const double *q, const double *qd, const double *qdd, const double *params, double *tau);
 void puma560_report_rnea_batch(size_t n, const double *q, const double *qd, const double *qdd, const double *params, double *tau);
 

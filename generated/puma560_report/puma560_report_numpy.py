@@ -1529,7 +1529,7 @@ def statics_virtual_work(q, w, params):
 
 
 def rnea(q, qd, qdd, params):
-    """Inverse dynamics tau = M qdd + C qd + g (recursive Newton-Euler). 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls."""
+    """Inverse dynamics tau = M qdd + C qd + g (Newton-Euler). 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls."""
     tau = np.empty(q.shape[:-1] + (6,))
     tau[..., 0] = 0.0
     tau[..., 1] = 0.0

@@ -40,13 +40,17 @@ DERIVATIONS = {
     "mass_matrix": dynamics.mass_matrix,
     "kinetic_energy": dynamics.kinetic_energy,
     "forward_dynamics": dynamics.forward_dynamics,
+    "drive_torques": dynamics.drive_torques,
+    "actuator_torques": dynamics.actuator_torques,
 }
 NEEDS_POINTS = {"points", "point_jacobians", "point_velocities", "point_accelerations"}
+NEEDS_DRIVES = {"drive_torques", "actuator_torques"}
 
 
 def quantities(robot: Robot) -> list[str]:
     """The quantities kinegen derives for this robot, in a fixed order."""
-    return [q for q in DERIVATIONS if q not in NEEDS_POINTS or robot.points]
+    return [q for q in DERIVATIONS if (q not in NEEDS_POINTS or robot.points)
+            and (q not in NEEDS_DRIVES or dynamics.has_drives(robot))]
 
 
 _KERNELS: dict[tuple, Kernel] = {}

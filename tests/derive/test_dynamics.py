@@ -211,3 +211,26 @@ def test_simulation_rejects_massless_robots_and_bad_states():
         kinegen.simulate("puma560_report", np.zeros(6), np.zeros(6), np.zeros(6), (0, 1))
     with pytest.raises(ValueError, match="shape"):
         kinegen.simulate("puma560", np.zeros(6), np.zeros(5), np.zeros(6), (0, 1))
+
+
+@pytest.mark.parametrize("backend", ["c", "numpy"])
+def test_drive_terms_match_the_reference(backend, rng):
+    robot = kinegen.robot("puma560")
+    k = kinegen.load(robot, backend=backend)
+    ch = numeric_chain(robot)
+    for q, qd, qdd in rng.uniform(-1, 1, (5, 3, 6)):
+        qd[rng.integers(6)] = 0.0  # at rest: no Coulomb torque
+        want = rd.drive_torques(ch, qd, qdd)
+        assert relative_error(k.drive_torques(qd, qdd), want) < 1e-12
+        assert relative_error(k.actuator_torques(q, qd, qdd), k.rnea(q, qd, qdd) + want) < 1e-12
+    assert "drive_torques" not in kinegen.load("planar2r").quantities  # no drive data, no drive kernels
+
+
+@pytest.mark.parametrize("backend", ["c", "numpy"])
+def test_nan_in_nan_out_for_dynamics(backend):
+    k = kinegen.load("puma560", backend=backend)
+    q, qd, qdd = np.zeros((3, 3, 6))
+    qd[1, 2] = np.nan
+    for name in ("rnea", "actuator_torques", "forward_dynamics"):
+        out = getattr(k, name)(q, qd, qdd)
+        assert np.isnan(out[1]).any() and np.isfinite(out[[0, 2]]).all(), name

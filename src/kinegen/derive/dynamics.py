@@ -23,6 +23,7 @@ from ..errors import SingularError
 from ..ir import Builder, Kernel, Tensor, optimize
 from ..model import Robot
 from ..model.types import joint_symbols
+from ..opcount import count_kernel
 from .transforms import constant_frames, inputs, joint_matrix, param_subs
 
 Vec = sp.Matrix
@@ -41,6 +42,8 @@ class Body:
         ez = Vec([0, 0, 1])
         self.s_w, self.s_v = (ez, ZERO3()) if jtype == "R" else (ZERO3(), ez)
         self.m = m
+        self.c = com
+        self.Ic = inertia
         self.h = (m * com).applyfunc(sp.expand).applyfunc(b.let)
         i_o = inertia + m * (com.dot(com) * sp.eye(3) - com * com.T)
         self.I = i_o.applyfunc(sp.expand).applyfunc(b.let)
@@ -120,7 +123,8 @@ def gravity_in_base(robot: Robot, subs) -> Vec:
     return g.xreplace(subs) if subs else g
 
 
-def rnea_torques(b: Builder, robot: Robot, subs, qd, qdd, with_gravity: bool = True) -> list[sp.Expr]:
+def rnea_torques(b: Builder, robot: Robot, subs, qd, qdd, with_gravity: bool = True,
+                 form: str = "origin") -> list[sp.Expr]:
     """Newton–Euler in proximal link frames with the first moments h = m c and the inertia I_o
     about each frame origin (Luh, Walker & Paul; Khalil & Kleinfinger's customized form):
 
@@ -132,7 +136,9 @@ def rnea_torques(b: Builder, robot: Robot, subs, qd, qdd, with_gravity: bool = T
         f_k = F_k + E^T f_(k+1),   n_k = N_k + E^T n_(k+1) + p_(k+1) x (E^T f_(k+1))
         tau_k = n_k . e_z (revolute) or f_k . e_z (prismatic)
 
-    Gravity enters as an acceleration -g of the base."""
+    Gravity enters as an acceleration -g of the base. ``form='com'`` writes the link's force and
+    moment at its centre of mass instead (F = m (a + U c), N = I_c omegad + omega x I_c omega + c x F),
+    which is cheaper when the inertia about the COM is diagonal; derivations try both."""
     let = lambda v: v.applyfunc(b.let)
     links = bodies(b, robot, subs)
     ez = Vec([0, 0, 1])
@@ -150,9 +156,14 @@ def rnea_torques(b: Builder, robot: Robot, subs, qd, qdd, with_gravity: bool = T
             w, dw = ew, edw
             a = let(a + ez * qdd[k] + 2 * w.cross(ez) * qd[k])
         u = _u_matrix(b, w, dw)
-        force = let(body.m * a + u * body.h)
-        iw = let(body.I * w)
-        moment = let(body.I * dw + w.cross(iw) + body.h.cross(a))
+        if form == "origin":  # first moments and inertia about the frame origin
+            force = let(body.m * a + u * body.h)
+            iw = let(body.I * w)
+            moment = let(body.I * dw + w.cross(iw) + body.h.cross(a))
+        else:  # at the centre of mass (cheaper when I_c is diagonal and c sparse), moved to the origin
+            force = let(body.m * (a + u * body.c))
+            iw = let(body.Ic * w)
+            moment = let(body.Ic * dw + w.cross(iw) + body.c.cross(force))
         forces.append((moment, force))
         u_prev = u
     tau = [None] * robot.dof
@@ -186,27 +197,49 @@ def _ins(robot: Robot, numeric: bool, *names: str) -> tuple[Tensor, ...]:
     return base[:1] + extra + base[1:]
 
 
+FORMS = ("origin", "com")
+
+
+def cheapest(build) -> Kernel:
+    """The kernel with the fewest Mu + Ad among ``build(form)`` for every Newton–Euler form."""
+    best = None
+    for form in FORMS:
+        k = build(form)
+        key = (count_kernel(k).flops, count_kernel(k).astuple())
+        if best is None or key < best[0]:
+            best = (key, k)
+    return best[1]
+
+
 def rnea(robot: Robot, numeric: bool = False) -> Kernel:
-    b = Builder()
-    subs = param_subs(robot, numeric)
-    tau = rnea_torques(b, robot, subs, joint_symbols("qd", robot.dof), joint_symbols("qdd", robot.dof))
-    return optimize(Kernel("rnea", _ins(robot, numeric, "qd", "qdd"), (Tensor("tau", (robot.dof,), tuple(tau)),),
-                           tuple(b.assignments), doc="Inverse dynamics tau = M qdd + C qd + g (recursive Newton-Euler)."))
+    def build(form):
+        b = Builder()
+        tau = rnea_torques(b, robot, param_subs(robot, numeric), joint_symbols("qd", robot.dof),
+                           joint_symbols("qdd", robot.dof), form=form)
+        return optimize(Kernel("rnea", _ins(robot, numeric, "qd", "qdd"), (Tensor("tau", (robot.dof,), tuple(tau)),),
+                               tuple(b.assignments), doc="Inverse dynamics tau = M qdd + C qd + g (Newton-Euler).",
+                               meta={"form": form}))
+    return cheapest(build)
 
 
 def gravity(robot: Robot, numeric: bool = False) -> Kernel:
-    b = Builder()
-    tau = rnea_torques(b, robot, param_subs(robot, numeric), _zeros(robot.dof), _zeros(robot.dof))
-    return optimize(Kernel("gravity", inputs(robot, numeric), (Tensor("g", (robot.dof,), tuple(tau)),),
-                           tuple(b.assignments), doc="Gravity torques g(q)."))
+    def build(form):
+        b = Builder()
+        tau = rnea_torques(b, robot, param_subs(robot, numeric), _zeros(robot.dof), _zeros(robot.dof), form=form)
+        return optimize(Kernel("gravity", inputs(robot, numeric), (Tensor("g", (robot.dof,), tuple(tau)),),
+                               tuple(b.assignments), doc="Gravity torques g(q).", meta={"form": form}))
+    return cheapest(build)
 
 
 def coriolis(robot: Robot, numeric: bool = False) -> Kernel:
-    b = Builder()
-    tau = rnea_torques(b, robot, param_subs(robot, numeric), joint_symbols("qd", robot.dof), _zeros(robot.dof),
-                       with_gravity=False)
-    return optimize(Kernel("coriolis", _ins(robot, numeric, "qd"), (Tensor("c", (robot.dof,), tuple(tau)),),
-                           tuple(b.assignments), doc="Coriolis and centrifugal torques C(q, qd) qd."))
+    def build(form):
+        b = Builder()
+        tau = rnea_torques(b, robot, param_subs(robot, numeric), joint_symbols("qd", robot.dof), _zeros(robot.dof),
+                           with_gravity=False, form=form)
+        return optimize(Kernel("coriolis", _ins(robot, numeric, "qd"), (Tensor("c", (robot.dof,), tuple(tau)),),
+                               tuple(b.assignments), doc="Coriolis and centrifugal torques C(q, qd) qd.",
+                               meta={"form": form}))
+    return cheapest(build)
 
 
 def mass_matrix_entries(b: Builder, robot: Robot, subs) -> sp.Matrix:
@@ -267,11 +300,15 @@ def kinetic_energy(robot: Robot, numeric: bool = False) -> Kernel:
 
 def forward_dynamics(robot: Robot, numeric: bool = False) -> Kernel:
     """qdd = M^-1 (tau - C qd - g): M = L D L^T, forward and back substitution (no inverse)."""
+    return cheapest(lambda form: _forward_dynamics(robot, numeric, form))
+
+
+def _forward_dynamics(robot: Robot, numeric: bool, form: str) -> Kernel:
     b = Builder()
     subs = param_subs(robot, numeric)
     n = robot.dof
     qd, tau = joint_symbols("qd", n), joint_symbols("tau", n)
-    bias = rnea_torques(b, robot, subs, qd, _zeros(n))
+    bias = rnea_torques(b, robot, subs, qd, _zeros(n), form=form)
     M = mass_matrix_entries(b, robot, subs)
     L = sp.eye(n)
     D, inv = [None] * n, [None] * n
@@ -293,4 +330,53 @@ def forward_dynamics(robot: Robot, numeric: bool = False) -> Kernel:
     ins = inputs(robot, numeric)
     tensors = ins[:1] + (Tensor("qd", (n,), qd), Tensor("tau", (n,), tau)) + ins[1:]
     return optimize(Kernel("forward_dynamics", tensors, (Tensor("qdd", (n,), tuple(x)),), tuple(b.assignments),
-                           doc="Forward dynamics qdd = M^-1 (tau - C qd - g) by L D L^T (no inverse)."))
+                           doc="Forward dynamics qdd = M^-1 (tau - C qd - g) by L D L^T (no inverse).",
+                           meta={"form": form}))
+
+
+def drive_terms(robot: Robot, subs, qd, qdd) -> list[sp.Expr]:
+    """Actuator-side torques of each joint with drive data, referred to the joint through the gear
+    ratio G: rotor inertia G^2 Jm qdd, viscous friction G^2 B qd and Coulomb friction G Tc, with
+    Tc = Tc+ when the motor turns forwards (G qd > 0), Tc- backwards, 0 at rest:
+    G Tc = G ((Tc+ - Tc-)/2 s + (Tc+ + Tc-)/2 s^2), s = sign(G qd)."""
+    val = (lambda e: sp.sympify(e).xreplace(subs)) if subs else sp.sympify
+    out = []
+    for k, j in enumerate(robot.joints):
+        if j.drive is None:
+            out.append(sp.Integer(0))
+            continue
+        g, jm, bv = val(j.drive.gear_ratio), val(j.drive.motor_inertia), val(j.drive.viscous)
+        pos, neg = (val(x) for x in j.drive.coulomb)
+        s = sp.sign(g * qd[k])
+        out.append(g * g * jm * qdd[k] + g * g * bv * qd[k] + g * ((pos - neg) / 2 * s + (pos + neg) / 2 * s * s))
+    return out
+
+
+def has_drives(robot: Robot) -> bool:
+    return any(j.drive is not None for j in robot.joints)
+
+
+def drive_torques(robot: Robot, numeric: bool = False) -> Kernel:
+    """Drive torques alone: rotor inertia, viscous and Coulomb friction (robot file drive data)."""
+    n = robot.dof
+    qd, qdd = joint_symbols("qd", n), joint_symbols("qdd", n)
+    b = Builder()
+    tau = [b.let(t) for t in drive_terms(robot, param_subs(robot, numeric), qd, qdd)]
+    ins = tuple(t for t in _ins(robot, numeric, "qd", "qdd") if t.name != "q")
+    return optimize(Kernel("drive_torques", ins, (Tensor("tau", (n,), tuple(tau)),), tuple(b.assignments),
+                           doc="Drive torques G^2 Jm qdd + G^2 B qd + G Tc(sign(G qd))."))
+
+
+def actuator_torques(robot: Robot, numeric: bool = False) -> Kernel:
+    """rnea plus the drive terms: what the actuators must deliver, referred to the joints."""
+    def build(form):
+        b = Builder()
+        subs = param_subs(robot, numeric)
+        qd, qdd = joint_symbols("qd", robot.dof), joint_symbols("qdd", robot.dof)
+        rigid = rnea_torques(b, robot, subs, qd, qdd, form=form)
+        tau = [b.let(r + d) for r, d in zip(rigid, drive_terms(robot, subs, qd, qdd))]
+        return optimize(Kernel("actuator_torques", _ins(robot, numeric, "qd", "qdd"),
+                               (Tensor("tau", (robot.dof,), tuple(tau)),), tuple(b.assignments),
+                               doc="Inverse dynamics with drive terms: rnea + rotor inertia + friction.",
+                               meta={"form": form}))
+    return cheapest(build)

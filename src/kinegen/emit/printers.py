@@ -64,6 +64,10 @@ class CPrinter(_PowMixin, C99CodePrinter):
     def __init__(self):
         super().__init__({"math_macros": {}})
 
+    def _print_sign(self, e):
+        x = self._print(e.args[0])
+        return f"((double)(({x}) > 0.0) - (double)(({x}) < 0.0))"  # 0 for 0 and NaN
+
 
 class NumpyPrinter(_PowMixin, NumPyPrinter):
     """NumPy source with short names (``from numpy import sin, cos, ...`` in the module)."""
@@ -81,3 +85,6 @@ class NumpyPrinter(_PowMixin, NumPyPrinter):
 
     def _print_atan2(self, e):
         return f"arctan2({self._print(e.args[0])}, {self._print(e.args[1])})"
+
+    def _print_sign(self, e):
+        return f"np.nan_to_num(np.sign({self._print(e.args[0])}))"  # 0 for 0 and NaN, as in C

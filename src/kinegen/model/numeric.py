@@ -29,6 +29,7 @@ class NumericChain:
     masses: np.ndarray | None = None  # (N,)
     inertias: np.ndarray | None = None  # (N, 6) about the COM: Ixx Iyy Izz Ixy Ixz Iyz
     gravity: np.ndarray | None = None  # (3,) in the world (base) frame
+    drives: np.ndarray | None = None  # (N, 5): gear ratio, motor inertia, viscous, Coulomb +, Coulomb -
 
 
 def param_vector(robot: Robot, params: Mapping[str, float] | Sequence[float] | np.ndarray | None) -> np.ndarray:
@@ -66,4 +67,7 @@ def numeric_chain(robot: Robot, params=None) -> NumericChain:
         coms=np.array([[num(v) for v in j.inertia.com] for j in robot.joints]),
         masses=np.array([num(j.inertia.mass) for j in robot.joints]),
         inertias=np.array([[num(v) for v in j.inertia.inertia] for j in robot.joints]),
-        gravity=np.array([num(v) for v in robot.gravity]))
+        gravity=np.array([num(v) for v in robot.gravity]),
+        drives=np.array([[1.0, 0.0, 0.0, 0.0, 0.0] if j.drive is None else
+                         [num(j.drive.gear_ratio), num(j.drive.motor_inertia), num(j.drive.viscous),
+                          num(j.drive.coulomb[0]), num(j.drive.coulomb[1])] for j in robot.joints]))

@@ -87,3 +87,13 @@ def kinetic_energy(chain, masses, inertias, q, qd) -> float:
         total += 0.5 * masses[k] * v_c @ v_c + 0.5 * w @ _inertia_world(inertias[k], rot[k]) @ w
         v_prev, c_prev = v_c, c[k]
     return total
+
+
+def drive_torques(chain, qd, qdd) -> np.ndarray:
+    """Rotor inertia, viscous and Coulomb friction referred to the joints, joint by joint."""
+    tau = np.zeros(len(qd))
+    for k, (g, jm, b, pos, neg) in enumerate(chain.drives):
+        motor_rate = g * qd[k]
+        coulomb = pos if motor_rate > 0 else (neg if motor_rate < 0 else 0.0)
+        tau[k] = g * g * jm * qdd[k] + g * g * b * qd[k] + g * coulomb
+    return tau
