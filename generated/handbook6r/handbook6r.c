@@ -42,6 +42,8 @@ __attribute__((simd("notinbranch"), const, nothrow)) double cos(double);
  */
 void handbook6r_fk(const double *restrict q, const double *restrict params, double *restrict T)
 {
+    (void)q;
+    (void)params;
     const double t0 = q[1] + q[2];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], t0, q[1], q[3], q[4], q[5]};
@@ -107,6 +109,8 @@ void handbook6r_fk(const double *restrict q, const double *restrict params, doub
  * each sample's arithmetic straight into its place in the output. */
 void handbook6r_fk_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict T_all)
 {
+    (void)q_all;
+    (void)params;
     double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -187,6 +191,8 @@ void handbook6r_fk_batch(size_t n, const double *restrict q_all, const double *r
  */
 void handbook6r_link_transforms(const double *restrict q, const double *restrict params, double *restrict T)
 {
+    (void)q;
+    (void)params;
     const double t0 = q[1] + q[2];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4], q[5]};
@@ -342,6 +348,8 @@ void handbook6r_link_transforms(const double *restrict q, const double *restrict
  * each sample's arithmetic straight into its place in the output. */
 void handbook6r_link_transforms_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict T_all)
 {
+    (void)q_all;
+    (void)params;
     double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -512,6 +520,8 @@ void handbook6r_link_transforms_batch(size_t n, const double *restrict q_all, co
  */
 void handbook6r_star_matrices(const double *restrict q, const double *restrict params, double *restrict Qs)
 {
+    (void)q;
+    (void)params;
     const double t0 = q[1] + q[2];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], t0, q[1], q[3], q[4]};
@@ -664,6 +674,8 @@ void handbook6r_star_matrices(const double *restrict q, const double *restrict p
  * each sample's arithmetic straight into its place in the output. */
 void handbook6r_star_matrices_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict Qs_all)
 {
+    (void)q_all;
+    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -830,6 +842,9 @@ void handbook6r_star_matrices_batch(size_t n, const double *restrict q_all, cons
  */
 void handbook6r_star_rates(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict Qsd)
 {
+    (void)q;
+    (void)qd;
+    (void)params;
     const double t0 = q[1] + q[2];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], t0, q[1], q[3], q[4]};
@@ -1025,6 +1040,9 @@ void handbook6r_star_rates(const double *restrict q, const double *restrict qd, 
  * each sample's arithmetic straight into its place in the output. */
 void handbook6r_star_rates_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict Qsd_all)
 {
+    (void)q_all;
+    (void)qd_all;
+    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -1235,6 +1253,8 @@ void handbook6r_star_rates_batch(size_t n, const double *restrict q_all, const d
  */
 void handbook6r_jacobian(const double *restrict q, const double *restrict params, double *restrict J)
 {
+    (void)q;
+    (void)params;
     const double t0 = q[1] + q[2];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4], q[2]};
@@ -1325,6 +1345,8 @@ void handbook6r_jacobian(const double *restrict q, const double *restrict params
  * each sample's arithmetic straight into its place in the output. */
 void handbook6r_jacobian_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict J_all)
 {
+    (void)q_all;
+    (void)params;
     double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -1430,6 +1452,8 @@ void handbook6r_jacobian_batch(size_t n, const double *restrict q_all, const dou
  */
 void handbook6r_link_jacobians(const double *restrict q, const double *restrict params, double *restrict J)
 {
+    (void)q;
+    (void)params;
     const double t0 = q[1] + q[2];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], t0, q[1], q[3], q[4]};
@@ -1719,6 +1743,8 @@ void handbook6r_link_jacobians(const double *restrict q, const double *restrict 
  * each sample's arithmetic straight into its place in the output. */
 void handbook6r_link_jacobians_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict J_all)
 {
+    (void)q_all;
+    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -2022,6 +2048,9 @@ void handbook6r_link_jacobians_batch(size_t n, const double *restrict q_all, con
  */
 void handbook6r_link_velocities(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict v)
 {
+    (void)q;
+    (void)qd;
+    (void)params;
     const double t0 = q[1] + q[2];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], t0, q[1], q[3], q[4]};
@@ -2151,6 +2180,9 @@ void handbook6r_link_velocities(const double *restrict q, const double *restrict
  * each sample's arithmetic straight into its place in the output. */
 void handbook6r_link_velocities_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict v_all)
 {
+    (void)q_all;
+    (void)qd_all;
+    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -2295,6 +2327,10 @@ void handbook6r_link_velocities_batch(size_t n, const double *restrict q_all, co
  */
 void handbook6r_link_accelerations(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict va)
 {
+    (void)q;
+    (void)qd;
+    (void)qdd;
+    (void)params;
     const double t0 = q[1] + q[2];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], t0, q[1], q[3], q[4]};
@@ -2486,6 +2522,10 @@ void handbook6r_link_accelerations(const double *restrict q, const double *restr
  * each sample's arithmetic straight into its place in the output. */
 void handbook6r_link_accelerations_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict params, double *restrict va_all)
 {
+    (void)q_all;
+    (void)qd_all;
+    (void)qdd_all;
+    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -2693,6 +2733,9 @@ void handbook6r_link_accelerations_batch(size_t n, const double *restrict q_all,
  */
 void handbook6r_statics(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau)
 {
+    (void)q;
+    (void)w;
+    (void)params;
     const double t0 = q[1] + q[2];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], t0, q[1], q[3], q[4]};
@@ -2785,6 +2828,9 @@ void handbook6r_statics(const double *restrict q, const double *restrict w, cons
  * each sample's arithmetic straight into its place in the output. */
 void handbook6r_statics_batch(size_t n, const double *restrict q_all, const double *restrict w_all, const double *restrict params, double *restrict tau_all)
 {
+    (void)q_all;
+    (void)w_all;
+    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -2892,6 +2938,9 @@ void handbook6r_statics_batch(size_t n, const double *restrict q_all, const doub
  */
 void handbook6r_statics_virtual_work(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau)
 {
+    (void)q;
+    (void)w;
+    (void)params;
     const double t0 = q[1] + q[2];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], t0, q[1], q[3], q[4]};
@@ -2978,6 +3027,9 @@ void handbook6r_statics_virtual_work(const double *restrict q, const double *res
  * each sample's arithmetic straight into its place in the output. */
 void handbook6r_statics_virtual_work_batch(size_t n, const double *restrict q_all, const double *restrict w_all, const double *restrict params, double *restrict tau_all)
 {
+    (void)q_all;
+    (void)w_all;
+    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -3079,6 +3131,10 @@ void handbook6r_statics_virtual_work_batch(size_t n, const double *restrict q_al
  */
 void handbook6r_rnea(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
 {
+    (void)q;
+    (void)qd;
+    (void)qdd;
+    (void)params;
     tau[0] = 0.0;
     tau[1] = 0.0;
     tau[2] = 0.0;
@@ -3091,6 +3147,10 @@ void handbook6r_rnea(const double *restrict q, const double *restrict qd, const 
  * each sample's arithmetic straight into its place in the output. */
 void handbook6r_rnea_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict params, double *restrict tau_all)
 {
+    (void)q_all;
+    (void)qd_all;
+    (void)qdd_all;
+    (void)params;
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
         for (size_t i = 0; i < m; ++i) {
@@ -3110,6 +3170,8 @@ void handbook6r_rnea_batch(size_t n, const double *restrict q_all, const double 
  */
 void handbook6r_gravity(const double *restrict q, const double *restrict params, double *restrict g)
 {
+    (void)q;
+    (void)params;
     g[0] = 0.0;
     g[1] = 0.0;
     g[2] = 0.0;
@@ -3122,6 +3184,8 @@ void handbook6r_gravity(const double *restrict q, const double *restrict params,
  * each sample's arithmetic straight into its place in the output. */
 void handbook6r_gravity_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict g_all)
 {
+    (void)q_all;
+    (void)params;
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
         for (size_t i = 0; i < m; ++i) {
@@ -3141,6 +3205,9 @@ void handbook6r_gravity_batch(size_t n, const double *restrict q_all, const doub
  */
 void handbook6r_coriolis(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict c)
 {
+    (void)q;
+    (void)qd;
+    (void)params;
     c[0] = 0.0;
     c[1] = 0.0;
     c[2] = 0.0;
@@ -3153,6 +3220,9 @@ void handbook6r_coriolis(const double *restrict q, const double *restrict qd, co
  * each sample's arithmetic straight into its place in the output. */
 void handbook6r_coriolis_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict c_all)
 {
+    (void)q_all;
+    (void)qd_all;
+    (void)params;
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
         for (size_t i = 0; i < m; ++i) {
@@ -3172,6 +3242,8 @@ void handbook6r_coriolis_batch(size_t n, const double *restrict q_all, const dou
  */
 void handbook6r_mass_matrix(const double *restrict q, const double *restrict params, double *restrict M)
 {
+    (void)q;
+    (void)params;
     M[0] = 0.0;
     M[1] = 0.0;
     M[2] = 0.0;
@@ -3214,6 +3286,8 @@ void handbook6r_mass_matrix(const double *restrict q, const double *restrict par
  * each sample's arithmetic straight into its place in the output. */
 void handbook6r_mass_matrix_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict M_all)
 {
+    (void)q_all;
+    (void)params;
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
         for (size_t i = 0; i < m; ++i) {
@@ -3263,6 +3337,9 @@ void handbook6r_mass_matrix_batch(size_t n, const double *restrict q_all, const 
  */
 void handbook6r_kinetic_energy(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict T)
 {
+    (void)q;
+    (void)qd;
+    (void)params;
     T[0] = 0.0;
 }
 
@@ -3270,6 +3347,9 @@ void handbook6r_kinetic_energy(const double *restrict q, const double *restrict 
  * each sample's arithmetic straight into its place in the output. */
 void handbook6r_kinetic_energy_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict T_all)
 {
+    (void)q_all;
+    (void)qd_all;
+    (void)params;
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
         for (size_t i = 0; i < m; ++i) {

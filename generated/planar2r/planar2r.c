@@ -46,6 +46,8 @@ __attribute__((simd("notinbranch"), const, nothrow)) double cos(double);
  */
 void planar2r_fk(const double *restrict q, const double *restrict params, double *restrict T)
 {
+    (void)q;
+    (void)params;
     const double t0 = q[0] + q[1];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {t0, q[0]};
@@ -82,6 +84,8 @@ void planar2r_fk(const double *restrict q, const double *restrict params, double
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_fk_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict T_all)
 {
+    (void)q_all;
+    (void)params;
     double kg_arg[2 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[2 * KINEGEN_BLOCK], kg_cos[2 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -129,6 +133,8 @@ void planar2r_fk_batch(size_t n, const double *restrict q_all, const double *res
  */
 void planar2r_link_transforms(const double *restrict q, const double *restrict params, double *restrict T)
 {
+    (void)q;
+    (void)params;
     const double t0 = q[0] + q[1];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], t0};
@@ -183,6 +189,8 @@ void planar2r_link_transforms(const double *restrict q, const double *restrict p
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_link_transforms_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict T_all)
 {
+    (void)q_all;
+    (void)params;
     double kg_arg[2 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[2 * KINEGEN_BLOCK], kg_cos[2 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -248,6 +256,8 @@ void planar2r_link_transforms_batch(size_t n, const double *restrict q_all, cons
  */
 void planar2r_points(const double *restrict q, const double *restrict params, double *restrict p)
 {
+    (void)q;
+    (void)params;
     const double t0 = q[0] + q[1];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], t0};
@@ -282,6 +292,8 @@ void planar2r_points(const double *restrict q, const double *restrict params, do
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_points_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict p_all)
 {
+    (void)q_all;
+    (void)params;
     double kg_arg[2 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[2 * KINEGEN_BLOCK], kg_cos[2 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -327,6 +339,8 @@ void planar2r_points_batch(size_t n, const double *restrict q_all, const double 
  */
 void planar2r_star_matrices(const double *restrict q, const double *restrict params, double *restrict Qs)
 {
+    (void)q;
+    (void)params;
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0]};
     double kg_sin[8], kg_cos[8];
@@ -376,6 +390,8 @@ void planar2r_star_matrices(const double *restrict q, const double *restrict par
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_star_matrices_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict Qs_all)
 {
+    (void)q_all;
+    (void)params;
     double kg_arg[1 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[1 * KINEGEN_BLOCK], kg_cos[1 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -435,6 +451,9 @@ void planar2r_star_matrices_batch(size_t n, const double *restrict q_all, const 
  */
 void planar2r_star_rates(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict Qsd)
 {
+    (void)q;
+    (void)qd;
+    (void)params;
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0]};
     double kg_sin[8], kg_cos[8];
@@ -486,6 +505,9 @@ void planar2r_star_rates(const double *restrict q, const double *restrict qd, co
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_star_rates_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict Qsd_all)
 {
+    (void)q_all;
+    (void)qd_all;
+    (void)params;
     double kg_arg[1 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[1 * KINEGEN_BLOCK], kg_cos[1 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -548,6 +570,8 @@ void planar2r_star_rates_batch(size_t n, const double *restrict q_all, const dou
  */
 void planar2r_jacobian(const double *restrict q, const double *restrict params, double *restrict J)
 {
+    (void)q;
+    (void)params;
     const double t0 = q[0] + q[1];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], t0};
@@ -584,6 +608,8 @@ void planar2r_jacobian(const double *restrict q, const double *restrict params, 
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_jacobian_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict J_all)
 {
+    (void)q_all;
+    (void)params;
     double kg_arg[2 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[2 * KINEGEN_BLOCK], kg_cos[2 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -631,6 +657,8 @@ void planar2r_jacobian_batch(size_t n, const double *restrict q_all, const doubl
  */
 void planar2r_link_jacobians(const double *restrict q, const double *restrict params, double *restrict J)
 {
+    (void)q;
+    (void)params;
     const double t0 = q[0] + q[1];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], t0};
@@ -679,6 +707,8 @@ void planar2r_link_jacobians(const double *restrict q, const double *restrict pa
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_link_jacobians_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict J_all)
 {
+    (void)q_all;
+    (void)params;
     double kg_arg[2 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[2 * KINEGEN_BLOCK], kg_cos[2 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -738,6 +768,8 @@ void planar2r_link_jacobians_batch(size_t n, const double *restrict q_all, const
  */
 void planar2r_point_jacobians(const double *restrict q, const double *restrict params, double *restrict J)
 {
+    (void)q;
+    (void)params;
     const double t0 = q[0] + q[1];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], t0};
@@ -792,6 +824,8 @@ void planar2r_point_jacobians(const double *restrict q, const double *restrict p
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_point_jacobians_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict J_all)
 {
+    (void)q_all;
+    (void)params;
     double kg_arg[2 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[2 * KINEGEN_BLOCK], kg_cos[2 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -857,6 +891,9 @@ void planar2r_point_jacobians_batch(size_t n, const double *restrict q_all, cons
  */
 void planar2r_link_velocities(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict v)
 {
+    (void)q;
+    (void)qd;
+    (void)params;
     const double t0 = q[0] + q[1];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], t0};
@@ -898,6 +935,9 @@ void planar2r_link_velocities(const double *restrict q, const double *restrict q
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_link_velocities_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict v_all)
 {
+    (void)q_all;
+    (void)qd_all;
+    (void)params;
     double kg_arg[2 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[2 * KINEGEN_BLOCK], kg_cos[2 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -951,6 +991,10 @@ void planar2r_link_velocities_batch(size_t n, const double *restrict q_all, cons
  */
 void planar2r_link_accelerations(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict va)
 {
+    (void)q;
+    (void)qd;
+    (void)qdd;
+    (void)params;
     const double t0 = q[0] + q[1];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], t0};
@@ -999,6 +1043,10 @@ void planar2r_link_accelerations(const double *restrict q, const double *restric
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_link_accelerations_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict params, double *restrict va_all)
 {
+    (void)q_all;
+    (void)qd_all;
+    (void)qdd_all;
+    (void)params;
     double kg_arg[2 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[2 * KINEGEN_BLOCK], kg_cos[2 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -1060,6 +1108,9 @@ void planar2r_link_accelerations_batch(size_t n, const double *restrict q_all, c
  */
 void planar2r_point_velocities(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict v)
 {
+    (void)q;
+    (void)qd;
+    (void)params;
     const double t0 = q[0] + q[1];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], t0};
@@ -1101,6 +1152,9 @@ void planar2r_point_velocities(const double *restrict q, const double *restrict 
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_point_velocities_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict v_all)
 {
+    (void)q_all;
+    (void)qd_all;
+    (void)params;
     double kg_arg[2 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[2 * KINEGEN_BLOCK], kg_cos[2 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -1154,6 +1208,10 @@ void planar2r_point_velocities_batch(size_t n, const double *restrict q_all, con
  */
 void planar2r_point_accelerations(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict a)
 {
+    (void)q;
+    (void)qd;
+    (void)qdd;
+    (void)params;
     const double t0 = q[0] + q[1];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], t0};
@@ -1204,6 +1262,10 @@ void planar2r_point_accelerations(const double *restrict q, const double *restri
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_point_accelerations_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict params, double *restrict a_all)
 {
+    (void)q_all;
+    (void)qd_all;
+    (void)qdd_all;
+    (void)params;
     double kg_arg[2 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[2 * KINEGEN_BLOCK], kg_cos[2 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -1267,6 +1329,9 @@ void planar2r_point_accelerations_batch(size_t n, const double *restrict q_all, 
  */
 void planar2r_statics(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau)
 {
+    (void)q;
+    (void)w;
+    (void)params;
     const double t0 = q[0] + q[1];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], t0};
@@ -1300,6 +1365,9 @@ void planar2r_statics(const double *restrict q, const double *restrict w, const 
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_statics_batch(size_t n, const double *restrict q_all, const double *restrict w_all, const double *restrict params, double *restrict tau_all)
 {
+    (void)q_all;
+    (void)w_all;
+    (void)params;
     double kg_arg[2 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[2 * KINEGEN_BLOCK], kg_cos[2 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -1345,6 +1413,9 @@ void planar2r_statics_batch(size_t n, const double *restrict q_all, const double
  */
 void planar2r_statics_virtual_work(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau)
 {
+    (void)q;
+    (void)w;
+    (void)params;
     const double t0 = q[0] + q[1];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], t0};
@@ -1379,6 +1450,9 @@ void planar2r_statics_virtual_work(const double *restrict q, const double *restr
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_statics_virtual_work_batch(size_t n, const double *restrict q_all, const double *restrict w_all, const double *restrict params, double *restrict tau_all)
 {
+    (void)q_all;
+    (void)w_all;
+    (void)params;
     double kg_arg[2 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[2 * KINEGEN_BLOCK], kg_cos[2 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -1425,6 +1499,10 @@ void planar2r_statics_virtual_work_batch(size_t n, const double *restrict q_all,
  */
 void planar2r_rnea(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
 {
+    (void)q;
+    (void)qd;
+    (void)qdd;
+    (void)params;
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[1]};
     double kg_sin[8], kg_cos[8];
@@ -1459,6 +1537,10 @@ void planar2r_rnea(const double *restrict q, const double *restrict qd, const do
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_rnea_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict params, double *restrict tau_all)
 {
+    (void)q_all;
+    (void)qd_all;
+    (void)qdd_all;
+    (void)params;
     double kg_arg[1 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[1 * KINEGEN_BLOCK], kg_cos[1 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -1505,6 +1587,8 @@ void planar2r_rnea_batch(size_t n, const double *restrict q_all, const double *r
  */
 void planar2r_gravity(const double *restrict q, const double *restrict params, double *restrict g)
 {
+    (void)q;
+    (void)params;
     g[0] = 0.0;
     g[1] = 0.0;
 }
@@ -1513,6 +1597,8 @@ void planar2r_gravity(const double *restrict q, const double *restrict params, d
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_gravity_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict g_all)
 {
+    (void)q_all;
+    (void)params;
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
         for (size_t i = 0; i < m; ++i) {
@@ -1528,6 +1614,9 @@ void planar2r_gravity_batch(size_t n, const double *restrict q_all, const double
  */
 void planar2r_coriolis(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict c)
 {
+    (void)q;
+    (void)qd;
+    (void)params;
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[1]};
     double kg_sin[8], kg_cos[8];
@@ -1557,6 +1646,9 @@ void planar2r_coriolis(const double *restrict q, const double *restrict qd, cons
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_coriolis_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict c_all)
 {
+    (void)q_all;
+    (void)qd_all;
+    (void)params;
     double kg_arg[1 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[1 * KINEGEN_BLOCK], kg_cos[1 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -1597,6 +1689,8 @@ void planar2r_coriolis_batch(size_t n, const double *restrict q_all, const doubl
  */
 void planar2r_mass_matrix(const double *restrict q, const double *restrict params, double *restrict M)
 {
+    (void)q;
+    (void)params;
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[1]};
     double kg_sin[8], kg_cos[8];
@@ -1622,6 +1716,8 @@ void planar2r_mass_matrix(const double *restrict q, const double *restrict param
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_mass_matrix_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict M_all)
 {
+    (void)q_all;
+    (void)params;
     double kg_arg[1 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[1 * KINEGEN_BLOCK], kg_cos[1 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -1657,6 +1753,9 @@ void planar2r_mass_matrix_batch(size_t n, const double *restrict q_all, const do
  */
 void planar2r_kinetic_energy(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict T)
 {
+    (void)q;
+    (void)qd;
+    (void)params;
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[1]};
     double kg_sin[8], kg_cos[8];
@@ -1683,6 +1782,9 @@ void planar2r_kinetic_energy(const double *restrict q, const double *restrict qd
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_kinetic_energy_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict T_all)
 {
+    (void)q_all;
+    (void)qd_all;
+    (void)params;
     double kg_arg[1 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[1 * KINEGEN_BLOCK], kg_cos[1 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -1720,6 +1822,10 @@ void planar2r_kinetic_energy_batch(size_t n, const double *restrict q_all, const
  */
 void planar2r_forward_dynamics(const double *restrict q, const double *restrict qd, const double *restrict tau, const double *restrict params, double *restrict qdd)
 {
+    (void)q;
+    (void)qd;
+    (void)tau;
+    (void)params;
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[1]};
     double kg_sin[8], kg_cos[8];
@@ -1763,6 +1869,10 @@ void planar2r_forward_dynamics(const double *restrict q, const double *restrict 
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_forward_dynamics_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict tau_all, const double *restrict params, double *restrict qdd_all)
 {
+    (void)q_all;
+    (void)qd_all;
+    (void)tau_all;
+    (void)params;
     double kg_arg[1 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[1 * KINEGEN_BLOCK], kg_cos[1 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {

@@ -48,6 +48,8 @@ __attribute__((simd("notinbranch"), const, nothrow)) double cos(double);
  */
 void puma560_fk(const double *restrict q, const double *restrict params, double *restrict T)
 {
+    (void)q;
+    (void)params;
     const double t0 = q[1] + q[2];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], t0, q[1], q[3], q[4], q[5]};
@@ -114,6 +116,8 @@ void puma560_fk(const double *restrict q, const double *restrict params, double 
  * each sample's arithmetic straight into its place in the output. */
 void puma560_fk_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict T_all)
 {
+    (void)q_all;
+    (void)params;
     double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -195,6 +199,8 @@ void puma560_fk_batch(size_t n, const double *restrict q_all, const double *rest
  */
 void puma560_link_transforms(const double *restrict q, const double *restrict params, double *restrict T)
 {
+    (void)q;
+    (void)params;
     const double t0 = q[1] + q[2];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4], q[5]};
@@ -356,6 +362,8 @@ void puma560_link_transforms(const double *restrict q, const double *restrict pa
  * each sample's arithmetic straight into its place in the output. */
 void puma560_link_transforms_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict T_all)
 {
+    (void)q_all;
+    (void)params;
     double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -532,6 +540,8 @@ void puma560_link_transforms_batch(size_t n, const double *restrict q_all, const
  */
 void puma560_points(const double *restrict q, const double *restrict params, double *restrict p)
 {
+    (void)q;
+    (void)params;
     const double t0 = q[1] + q[2];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], t0, q[1], q[3], q[4]};
@@ -583,6 +593,8 @@ void puma560_points(const double *restrict q, const double *restrict params, dou
  * each sample's arithmetic straight into its place in the output. */
 void puma560_points_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict p_all)
 {
+    (void)q_all;
+    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -648,6 +660,8 @@ void puma560_points_batch(size_t n, const double *restrict q_all, const double *
  */
 void puma560_star_matrices(const double *restrict q, const double *restrict params, double *restrict Qs)
 {
+    (void)q;
+    (void)params;
     const double t0 = q[1] + q[2];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
@@ -808,6 +822,8 @@ void puma560_star_matrices(const double *restrict q, const double *restrict para
  * each sample's arithmetic straight into its place in the output. */
 void puma560_star_matrices_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict Qs_all)
 {
+    (void)q_all;
+    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -982,6 +998,9 @@ void puma560_star_matrices_batch(size_t n, const double *restrict q_all, const d
  */
 void puma560_star_rates(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict Qsd)
 {
+    (void)q;
+    (void)qd;
+    (void)params;
     const double t0 = q[1] + q[2];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
@@ -1189,6 +1208,9 @@ void puma560_star_rates(const double *restrict q, const double *restrict qd, con
  * each sample's arithmetic straight into its place in the output. */
 void puma560_star_rates_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict Qsd_all)
 {
+    (void)q_all;
+    (void)qd_all;
+    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -1411,6 +1433,8 @@ void puma560_star_rates_batch(size_t n, const double *restrict q_all, const doub
  */
 void puma560_jacobian(const double *restrict q, const double *restrict params, double *restrict J)
 {
+    (void)q;
+    (void)params;
     const double t0 = q[1] + q[2];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4], q[2]};
@@ -1505,6 +1529,8 @@ void puma560_jacobian(const double *restrict q, const double *restrict params, d
  * each sample's arithmetic straight into its place in the output. */
 void puma560_jacobian_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict J_all)
 {
+    (void)q_all;
+    (void)params;
     double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -1614,6 +1640,8 @@ void puma560_jacobian_batch(size_t n, const double *restrict q_all, const double
  */
 void puma560_link_jacobians(const double *restrict q, const double *restrict params, double *restrict J)
 {
+    (void)q;
+    (void)params;
     const double t0 = q[1] + q[2];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
@@ -1921,6 +1949,8 @@ void puma560_link_jacobians(const double *restrict q, const double *restrict par
  * each sample's arithmetic straight into its place in the output. */
 void puma560_link_jacobians_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict J_all)
 {
+    (void)q_all;
+    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -2242,6 +2272,8 @@ void puma560_link_jacobians_batch(size_t n, const double *restrict q_all, const 
  */
 void puma560_point_jacobians(const double *restrict q, const double *restrict params, double *restrict J)
 {
+    (void)q;
+    (void)params;
     const double t0 = q[1] + q[2];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4], q[2]};
@@ -2395,6 +2427,8 @@ void puma560_point_jacobians(const double *restrict q, const double *restrict pa
  * each sample's arithmetic straight into its place in the output. */
 void puma560_point_jacobians_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict J_all)
 {
+    (void)q_all;
+    (void)params;
     double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -2563,6 +2597,9 @@ void puma560_point_jacobians_batch(size_t n, const double *restrict q_all, const
  */
 void puma560_link_velocities(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict v)
 {
+    (void)q;
+    (void)qd;
+    (void)params;
     const double t0 = q[1] + q[2];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
@@ -2705,6 +2742,9 @@ void puma560_link_velocities(const double *restrict q, const double *restrict qd
  * each sample's arithmetic straight into its place in the output. */
 void puma560_link_velocities_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict v_all)
 {
+    (void)q_all;
+    (void)qd_all;
+    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -2862,6 +2902,10 @@ void puma560_link_velocities_batch(size_t n, const double *restrict q_all, const
  */
 void puma560_link_accelerations(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict va)
 {
+    (void)q;
+    (void)qd;
+    (void)qdd;
+    (void)params;
     const double t0 = q[1] + q[2];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
@@ -3073,6 +3117,10 @@ void puma560_link_accelerations(const double *restrict q, const double *restrict
  * each sample's arithmetic straight into its place in the output. */
 void puma560_link_accelerations_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict params, double *restrict va_all)
 {
+    (void)q_all;
+    (void)qd_all;
+    (void)qdd_all;
+    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -3300,6 +3348,9 @@ void puma560_link_accelerations_batch(size_t n, const double *restrict q_all, co
  */
 void puma560_point_velocities(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict v)
 {
+    (void)q;
+    (void)qd;
+    (void)params;
     const double t0 = q[1] + q[2];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
@@ -3406,6 +3457,9 @@ void puma560_point_velocities(const double *restrict q, const double *restrict q
  * each sample's arithmetic straight into its place in the output. */
 void puma560_point_velocities_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict v_all)
 {
+    (void)q_all;
+    (void)qd_all;
+    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -3527,6 +3581,10 @@ void puma560_point_velocities_batch(size_t n, const double *restrict q_all, cons
  */
 void puma560_point_accelerations(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict a)
 {
+    (void)q;
+    (void)qd;
+    (void)qdd;
+    (void)params;
     const double t0 = q[1] + q[2];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
@@ -3693,6 +3751,10 @@ void puma560_point_accelerations(const double *restrict q, const double *restric
  * each sample's arithmetic straight into its place in the output. */
 void puma560_point_accelerations_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict params, double *restrict a_all)
 {
+    (void)q_all;
+    (void)qd_all;
+    (void)qdd_all;
+    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -3875,6 +3937,9 @@ void puma560_point_accelerations_batch(size_t n, const double *restrict q_all, c
  */
 void puma560_statics(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau)
 {
+    (void)q;
+    (void)w;
+    (void)params;
     const double t0 = q[1] + q[2];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
@@ -3993,6 +4058,9 @@ void puma560_statics(const double *restrict q, const double *restrict w, const d
  * each sample's arithmetic straight into its place in the output. */
 void puma560_statics_batch(size_t n, const double *restrict q_all, const double *restrict w_all, const double *restrict params, double *restrict tau_all)
 {
+    (void)q_all;
+    (void)w_all;
+    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -4126,6 +4194,9 @@ void puma560_statics_batch(size_t n, const double *restrict q_all, const double 
  */
 void puma560_statics_virtual_work(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau)
 {
+    (void)q;
+    (void)w;
+    (void)params;
     const double t0 = q[1] + q[2];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4], q[2]};
@@ -4252,6 +4323,9 @@ void puma560_statics_virtual_work(const double *restrict q, const double *restri
  * each sample's arithmetic straight into its place in the output. */
 void puma560_statics_virtual_work_batch(size_t n, const double *restrict q_all, const double *restrict w_all, const double *restrict params, double *restrict tau_all)
 {
+    (void)q_all;
+    (void)w_all;
+    (void)params;
     double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -4394,6 +4468,10 @@ void puma560_statics_virtual_work_batch(size_t n, const double *restrict q_all, 
  */
 void puma560_rnea(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
 {
+    (void)q;
+    (void)qd;
+    (void)qdd;
+    (void)params;
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[1], q[2], q[3], q[4], q[5]};
     double kg_sin[8], kg_cos[8];
@@ -4619,6 +4697,10 @@ void puma560_rnea(const double *restrict q, const double *restrict qd, const dou
  * each sample's arithmetic straight into its place in the output. */
 void puma560_rnea_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict params, double *restrict tau_all)
 {
+    (void)q_all;
+    (void)qd_all;
+    (void)qdd_all;
+    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -4860,6 +4942,8 @@ void puma560_rnea_batch(size_t n, const double *restrict q_all, const double *re
  */
 void puma560_gravity(const double *restrict q, const double *restrict params, double *restrict g)
 {
+    (void)q;
+    (void)params;
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[1], q[2], q[3], q[4], q[5]};
     double kg_sin[8], kg_cos[8];
@@ -4959,6 +5043,8 @@ void puma560_gravity(const double *restrict q, const double *restrict params, do
  * each sample's arithmetic straight into its place in the output. */
 void puma560_gravity_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict g_all)
 {
+    (void)q_all;
+    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -5072,6 +5158,9 @@ void puma560_gravity_batch(size_t n, const double *restrict q_all, const double 
  */
 void puma560_coriolis(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict c)
 {
+    (void)q;
+    (void)qd;
+    (void)params;
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[1], q[2], q[3], q[4], q[5]};
     double kg_sin[8], kg_cos[8];
@@ -5279,6 +5368,9 @@ void puma560_coriolis(const double *restrict q, const double *restrict qd, const
  * each sample's arithmetic straight into its place in the output. */
 void puma560_coriolis_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict c_all)
 {
+    (void)q_all;
+    (void)qd_all;
+    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -5501,6 +5593,8 @@ void puma560_coriolis_batch(size_t n, const double *restrict q_all, const double
  */
 void puma560_mass_matrix(const double *restrict q, const double *restrict params, double *restrict M)
 {
+    (void)q;
+    (void)params;
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[1], q[2], q[3], q[4], q[5]};
     double kg_sin[8], kg_cos[8];
@@ -5658,6 +5752,8 @@ void puma560_mass_matrix(const double *restrict q, const double *restrict params
  * each sample's arithmetic straight into its place in the output. */
 void puma560_mass_matrix_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict M_all)
 {
+    (void)q_all;
+    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -5829,6 +5925,9 @@ void puma560_mass_matrix_batch(size_t n, const double *restrict q_all, const dou
  */
 void puma560_kinetic_energy(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict T)
 {
+    (void)q;
+    (void)qd;
+    (void)params;
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[1], q[2], q[3], q[4], q[5]};
     double kg_sin[8], kg_cos[8];
@@ -5907,6 +6006,9 @@ void puma560_kinetic_energy(const double *restrict q, const double *restrict qd,
  * each sample's arithmetic straight into its place in the output. */
 void puma560_kinetic_energy_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict T_all)
 {
+    (void)q_all;
+    (void)qd_all;
+    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -6000,6 +6102,10 @@ void puma560_kinetic_energy_batch(size_t n, const double *restrict q_all, const 
  */
 void puma560_forward_dynamics(const double *restrict q, const double *restrict qd, const double *restrict tau, const double *restrict params, double *restrict qdd)
 {
+    (void)q;
+    (void)qd;
+    (void)tau;
+    (void)params;
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[1], q[2], q[3], q[4], q[5]};
     double kg_sin[8], kg_cos[8];
@@ -6351,6 +6457,10 @@ void puma560_forward_dynamics(const double *restrict q, const double *restrict q
  * each sample's arithmetic straight into its place in the output. */
 void puma560_forward_dynamics_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict tau_all, const double *restrict params, double *restrict qdd_all)
 {
+    (void)q_all;
+    (void)qd_all;
+    (void)tau_all;
+    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -6718,6 +6828,9 @@ void puma560_forward_dynamics_batch(size_t n, const double *restrict q_all, cons
  */
 void puma560_drive_torques(const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
 {
+    (void)qd;
+    (void)qdd;
+    (void)params;
     const double t0 = ((double)((qd[0]) > 0.0) - (double)((qd[0]) < 0.0));
     const double t1 = 5.8018217679508*qd[0] + 0.784029968642*qdd[0] + 1.252222*(t0*t0) + 25.9836065*t0;
     const double t2 = ((double)((qd[1]) > 0.0) - (double)((qd[1]) < 0.0));
@@ -6742,6 +6855,9 @@ void puma560_drive_torques(const double *restrict qd, const double *restrict qdd
  * each sample's arithmetic straight into its place in the output. */
 void puma560_drive_torques_batch(size_t n, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict params, double *restrict tau_all)
 {
+    (void)qd_all;
+    (void)qdd_all;
+    (void)params;
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
         for (size_t i = 0; i < m; ++i) {
@@ -6775,6 +6891,10 @@ void puma560_drive_torques_batch(size_t n, const double *restrict qd_all, const 
  */
 void puma560_actuator_torques(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
 {
+    (void)q;
+    (void)qd;
+    (void)qdd;
+    (void)params;
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[1], q[2], q[3], q[4], q[5]};
     double kg_sin[8], kg_cos[8];
@@ -7012,6 +7132,10 @@ void puma560_actuator_torques(const double *restrict q, const double *restrict q
  * each sample's arithmetic straight into its place in the output. */
 void puma560_actuator_torques_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict params, double *restrict tau_all)
 {
+    (void)q_all;
+    (void)qd_all;
+    (void)qdd_all;
+    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {

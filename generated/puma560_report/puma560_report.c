@@ -42,6 +42,8 @@ __attribute__((simd("notinbranch"), const, nothrow)) double cos(double);
  */
 void puma560_report_fk(const double *restrict q, const double *restrict params, double *restrict T)
 {
+    (void)q;
+    (void)params;
     const double t0 = q[1] + q[2];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], t0, q[1], q[3], q[4], q[5]};
@@ -114,6 +116,8 @@ void puma560_report_fk(const double *restrict q, const double *restrict params, 
  * each sample's arithmetic straight into its place in the output. */
 void puma560_report_fk_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict T_all)
 {
+    (void)q_all;
+    (void)params;
     double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -201,6 +205,8 @@ void puma560_report_fk_batch(size_t n, const double *restrict q_all, const doubl
  */
 void puma560_report_link_transforms(const double *restrict q, const double *restrict params, double *restrict T)
 {
+    (void)q;
+    (void)params;
     const double t0 = q[1] + q[2];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4], q[5]};
@@ -362,6 +368,8 @@ void puma560_report_link_transforms(const double *restrict q, const double *rest
  * each sample's arithmetic straight into its place in the output. */
 void puma560_report_link_transforms_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict T_all)
 {
+    (void)q_all;
+    (void)params;
     double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -538,6 +546,8 @@ void puma560_report_link_transforms_batch(size_t n, const double *restrict q_all
  */
 void puma560_report_star_matrices(const double *restrict q, const double *restrict params, double *restrict Qs)
 {
+    (void)q;
+    (void)params;
     const double t0 = q[1] + q[2];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
@@ -698,6 +708,8 @@ void puma560_report_star_matrices(const double *restrict q, const double *restri
  * each sample's arithmetic straight into its place in the output. */
 void puma560_report_star_matrices_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict Qs_all)
 {
+    (void)q_all;
+    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -872,6 +884,9 @@ void puma560_report_star_matrices_batch(size_t n, const double *restrict q_all, 
  */
 void puma560_report_star_rates(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict Qsd)
 {
+    (void)q;
+    (void)qd;
+    (void)params;
     const double t0 = q[1] + q[2];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
@@ -1079,6 +1094,9 @@ void puma560_report_star_rates(const double *restrict q, const double *restrict 
  * each sample's arithmetic straight into its place in the output. */
 void puma560_report_star_rates_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict Qsd_all)
 {
+    (void)q_all;
+    (void)qd_all;
+    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -1301,6 +1319,8 @@ void puma560_report_star_rates_batch(size_t n, const double *restrict q_all, con
  */
 void puma560_report_jacobian(const double *restrict q, const double *restrict params, double *restrict J)
 {
+    (void)q;
+    (void)params;
     const double t0 = q[1] + q[2];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4], q[2]};
@@ -1407,6 +1427,8 @@ void puma560_report_jacobian(const double *restrict q, const double *restrict pa
  * each sample's arithmetic straight into its place in the output. */
 void puma560_report_jacobian_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict J_all)
 {
+    (void)q_all;
+    (void)params;
     double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -1528,6 +1550,8 @@ void puma560_report_jacobian_batch(size_t n, const double *restrict q_all, const
  */
 void puma560_report_link_jacobians(const double *restrict q, const double *restrict params, double *restrict J)
 {
+    (void)q;
+    (void)params;
     const double t0 = q[1] + q[2];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
@@ -1835,6 +1859,8 @@ void puma560_report_link_jacobians(const double *restrict q, const double *restr
  * each sample's arithmetic straight into its place in the output. */
 void puma560_report_link_jacobians_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict J_all)
 {
+    (void)q_all;
+    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -2156,6 +2182,9 @@ void puma560_report_link_jacobians_batch(size_t n, const double *restrict q_all,
  */
 void puma560_report_link_velocities(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict v)
 {
+    (void)q;
+    (void)qd;
+    (void)params;
     const double t0 = q[1] + q[2];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
@@ -2298,6 +2327,9 @@ void puma560_report_link_velocities(const double *restrict q, const double *rest
  * each sample's arithmetic straight into its place in the output. */
 void puma560_report_link_velocities_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict v_all)
 {
+    (void)q_all;
+    (void)qd_all;
+    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -2455,6 +2487,10 @@ void puma560_report_link_velocities_batch(size_t n, const double *restrict q_all
  */
 void puma560_report_link_accelerations(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict va)
 {
+    (void)q;
+    (void)qd;
+    (void)qdd;
+    (void)params;
     const double t0 = q[1] + q[2];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
@@ -2666,6 +2702,10 @@ void puma560_report_link_accelerations(const double *restrict q, const double *r
  * each sample's arithmetic straight into its place in the output. */
 void puma560_report_link_accelerations_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict params, double *restrict va_all)
 {
+    (void)q_all;
+    (void)qd_all;
+    (void)qdd_all;
+    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -2893,6 +2933,9 @@ void puma560_report_link_accelerations_batch(size_t n, const double *restrict q_
  */
 void puma560_report_statics(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau)
 {
+    (void)q;
+    (void)w;
+    (void)params;
     const double t0 = q[1] + q[2];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
@@ -2995,6 +3038,9 @@ void puma560_report_statics(const double *restrict q, const double *restrict w, 
  * each sample's arithmetic straight into its place in the output. */
 void puma560_report_statics_batch(size_t n, const double *restrict q_all, const double *restrict w_all, const double *restrict params, double *restrict tau_all)
 {
+    (void)q_all;
+    (void)w_all;
+    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -3112,6 +3158,9 @@ void puma560_report_statics_batch(size_t n, const double *restrict q_all, const 
  */
 void puma560_report_statics_virtual_work(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau)
 {
+    (void)q;
+    (void)w;
+    (void)params;
     const double t0 = q[1] + q[2];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4], q[2]};
@@ -3216,6 +3265,9 @@ void puma560_report_statics_virtual_work(const double *restrict q, const double 
  * each sample's arithmetic straight into its place in the output. */
 void puma560_report_statics_virtual_work_batch(size_t n, const double *restrict q_all, const double *restrict w_all, const double *restrict params, double *restrict tau_all)
 {
+    (void)q_all;
+    (void)w_all;
+    (void)params;
     double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -3336,6 +3388,10 @@ void puma560_report_statics_virtual_work_batch(size_t n, const double *restrict 
  */
 void puma560_report_rnea(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
 {
+    (void)q;
+    (void)qd;
+    (void)qdd;
+    (void)params;
     tau[0] = 0.0;
     tau[1] = 0.0;
     tau[2] = 0.0;
@@ -3348,6 +3404,10 @@ void puma560_report_rnea(const double *restrict q, const double *restrict qd, co
  * each sample's arithmetic straight into its place in the output. */
 void puma560_report_rnea_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict params, double *restrict tau_all)
 {
+    (void)q_all;
+    (void)qd_all;
+    (void)qdd_all;
+    (void)params;
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
         for (size_t i = 0; i < m; ++i) {
@@ -3367,6 +3427,8 @@ void puma560_report_rnea_batch(size_t n, const double *restrict q_all, const dou
  */
 void puma560_report_gravity(const double *restrict q, const double *restrict params, double *restrict g)
 {
+    (void)q;
+    (void)params;
     g[0] = 0.0;
     g[1] = 0.0;
     g[2] = 0.0;
@@ -3379,6 +3441,8 @@ void puma560_report_gravity(const double *restrict q, const double *restrict par
  * each sample's arithmetic straight into its place in the output. */
 void puma560_report_gravity_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict g_all)
 {
+    (void)q_all;
+    (void)params;
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
         for (size_t i = 0; i < m; ++i) {
@@ -3398,6 +3462,9 @@ void puma560_report_gravity_batch(size_t n, const double *restrict q_all, const 
  */
 void puma560_report_coriolis(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict c)
 {
+    (void)q;
+    (void)qd;
+    (void)params;
     c[0] = 0.0;
     c[1] = 0.0;
     c[2] = 0.0;
@@ -3410,6 +3477,9 @@ void puma560_report_coriolis(const double *restrict q, const double *restrict qd
  * each sample's arithmetic straight into its place in the output. */
 void puma560_report_coriolis_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict c_all)
 {
+    (void)q_all;
+    (void)qd_all;
+    (void)params;
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
         for (size_t i = 0; i < m; ++i) {
@@ -3429,6 +3499,8 @@ void puma560_report_coriolis_batch(size_t n, const double *restrict q_all, const
  */
 void puma560_report_mass_matrix(const double *restrict q, const double *restrict params, double *restrict M)
 {
+    (void)q;
+    (void)params;
     M[0] = 0.0;
     M[1] = 0.0;
     M[2] = 0.0;
@@ -3471,6 +3543,8 @@ void puma560_report_mass_matrix(const double *restrict q, const double *restrict
  * each sample's arithmetic straight into its place in the output. */
 void puma560_report_mass_matrix_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict M_all)
 {
+    (void)q_all;
+    (void)params;
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
         for (size_t i = 0; i < m; ++i) {
@@ -3520,6 +3594,9 @@ void puma560_report_mass_matrix_batch(size_t n, const double *restrict q_all, co
  */
 void puma560_report_kinetic_energy(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict T)
 {
+    (void)q;
+    (void)qd;
+    (void)params;
     T[0] = 0.0;
 }
 
@@ -3527,6 +3604,9 @@ void puma560_report_kinetic_energy(const double *restrict q, const double *restr
  * each sample's arithmetic straight into its place in the output. */
 void puma560_report_kinetic_energy_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict T_all)
 {
+    (void)q_all;
+    (void)qd_all;
+    (void)params;
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
         for (size_t i = 0; i < m; ++i) {
