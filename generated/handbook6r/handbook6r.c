@@ -52,6 +52,8 @@ void handbook6r_fk(const double *restrict q, const double *restrict params, doub
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s23 = kg_sin[1];
@@ -129,6 +131,8 @@ void handbook6r_fk_batch(size_t n, const double *restrict q_all, const double *r
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             double *restrict T = T_all + 16 * (i0 + i);
             const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
@@ -201,6 +205,8 @@ void handbook6r_link_transforms(const double *restrict q, const double *restrict
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s2 = kg_sin[1];
@@ -368,6 +374,8 @@ void handbook6r_link_transforms_batch(size_t n, const double *restrict q_all, co
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             double *restrict T = T_all + 96 * (i0 + i);
             const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
@@ -530,6 +538,8 @@ void handbook6r_star_matrices(const double *restrict q, const double *restrict p
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s23 = kg_sin[1];
@@ -693,6 +703,8 @@ void handbook6r_star_matrices_batch(size_t n, const double *restrict q_all, cons
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             double *restrict Qs = Qs_all + 96 * (i0 + i);
             const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
@@ -853,6 +865,8 @@ void handbook6r_star_rates(const double *restrict q, const double *restrict qd, 
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s23 = kg_sin[1];
@@ -1060,6 +1074,8 @@ void handbook6r_star_rates_batch(size_t n, const double *restrict q_all, const d
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             const double *restrict qd = qd_all + 6 * (i0 + i);
             double *restrict Qsd = Qsd_all + 96 * (i0 + i);
@@ -1263,6 +1279,8 @@ void handbook6r_jacobian(const double *restrict q, const double *restrict params
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s2 = kg_sin[1];
@@ -1365,6 +1383,8 @@ void handbook6r_jacobian_batch(size_t n, const double *restrict q_all, const dou
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             double *restrict J = J_all + 36 * (i0 + i);
             const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
@@ -1462,6 +1482,8 @@ void handbook6r_link_jacobians(const double *restrict q, const double *restrict 
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s23 = kg_sin[1];
@@ -1762,6 +1784,8 @@ void handbook6r_link_jacobians_batch(size_t n, const double *restrict q_all, con
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             double *restrict J = J_all + 216 * (i0 + i);
             const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
@@ -2059,6 +2083,8 @@ void handbook6r_link_velocities(const double *restrict q, const double *restrict
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s23 = kg_sin[1];
@@ -2200,6 +2226,8 @@ void handbook6r_link_velocities_batch(size_t n, const double *restrict q_all, co
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             const double *restrict qd = qd_all + 6 * (i0 + i);
             double *restrict v = v_all + 36 * (i0 + i);
@@ -2339,6 +2367,8 @@ void handbook6r_link_accelerations(const double *restrict q, const double *restr
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s23 = kg_sin[1];
@@ -2543,6 +2573,8 @@ void handbook6r_link_accelerations_batch(size_t n, const double *restrict q_all,
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             const double *restrict qd = qd_all + 6 * (i0 + i);
             const double *restrict qdd = qdd_all + 6 * (i0 + i);
@@ -2744,6 +2776,8 @@ void handbook6r_statics(const double *restrict q, const double *restrict w, cons
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s23 = kg_sin[1];
@@ -2848,6 +2882,8 @@ void handbook6r_statics_batch(size_t n, const double *restrict q_all, const doub
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             const double *restrict w = w_all + 36 * (i0 + i);
             double *restrict tau = tau_all + 6 * (i0 + i);
@@ -2949,6 +2985,8 @@ void handbook6r_statics_virtual_work(const double *restrict q, const double *res
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s23 = kg_sin[1];
@@ -3047,6 +3085,8 @@ void handbook6r_statics_virtual_work_batch(size_t n, const double *restrict q_al
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             const double *restrict w = w_all + 36 * (i0 + i);
             double *restrict tau = tau_all + 6 * (i0 + i);

@@ -56,6 +56,8 @@ void planar2r_fk(const double *restrict q, const double *restrict params, double
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s12 = kg_sin[0];
     const double c12 = kg_cos[0];
     const double s1 = kg_sin[1];
@@ -100,6 +102,8 @@ void planar2r_fk_batch(size_t n, const double *restrict q_all, const double *res
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             double *restrict T = T_all + 16 * (i0 + i);
             const double s12 = kg_sin[0 * KINEGEN_BLOCK + i];
@@ -143,6 +147,8 @@ void planar2r_link_transforms(const double *restrict q, const double *restrict p
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s12 = kg_sin[1];
@@ -205,6 +211,8 @@ void planar2r_link_transforms_batch(size_t n, const double *restrict q_all, cons
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             double *restrict T = T_all + 32 * (i0 + i);
             const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
@@ -266,6 +274,8 @@ void planar2r_points(const double *restrict q, const double *restrict params, do
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s12 = kg_sin[1];
@@ -308,6 +318,8 @@ void planar2r_points_batch(size_t n, const double *restrict q_all, const double 
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             double *restrict p = p_all + 6 * (i0 + i);
             const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
@@ -348,6 +360,8 @@ void planar2r_star_matrices(const double *restrict q, const double *restrict par
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double t0 = c1*params[0];
@@ -404,6 +418,8 @@ void planar2r_star_matrices_batch(size_t n, const double *restrict q_all, const 
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             double *restrict Qs = Qs_all + 32 * (i0 + i);
             const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
@@ -461,6 +477,8 @@ void planar2r_star_rates(const double *restrict q, const double *restrict qd, co
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double t0 = c1*params[0];
@@ -520,6 +538,8 @@ void planar2r_star_rates_batch(size_t n, const double *restrict q_all, const dou
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             const double *restrict qd = qd_all + 2 * (i0 + i);
             double *restrict Qsd = Qsd_all + 32 * (i0 + i);
@@ -580,6 +600,8 @@ void planar2r_jacobian(const double *restrict q, const double *restrict params, 
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s12 = kg_sin[1];
@@ -624,6 +646,8 @@ void planar2r_jacobian_batch(size_t n, const double *restrict q_all, const doubl
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             double *restrict J = J_all + 12 * (i0 + i);
             const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
@@ -667,6 +691,8 @@ void planar2r_link_jacobians(const double *restrict q, const double *restrict pa
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s12 = kg_sin[1];
@@ -723,6 +749,8 @@ void planar2r_link_jacobians_batch(size_t n, const double *restrict q_all, const
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             double *restrict J = J_all + 24 * (i0 + i);
             const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
@@ -778,6 +806,8 @@ void planar2r_point_jacobians(const double *restrict q, const double *restrict p
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s12 = kg_sin[1];
@@ -840,6 +870,8 @@ void planar2r_point_jacobians_batch(size_t n, const double *restrict q_all, cons
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             double *restrict J = J_all + 24 * (i0 + i);
             const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
@@ -902,6 +934,8 @@ void planar2r_link_velocities(const double *restrict q, const double *restrict q
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s12 = kg_sin[1];
@@ -952,6 +986,8 @@ void planar2r_link_velocities_batch(size_t n, const double *restrict q_all, cons
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             const double *restrict qd = qd_all + 2 * (i0 + i);
             double *restrict v = v_all + 12 * (i0 + i);
@@ -1003,6 +1039,8 @@ void planar2r_link_accelerations(const double *restrict q, const double *restric
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s12 = kg_sin[1];
@@ -1061,6 +1099,8 @@ void planar2r_link_accelerations_batch(size_t n, const double *restrict q_all, c
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             const double *restrict qd = qd_all + 2 * (i0 + i);
             const double *restrict qdd = qdd_all + 2 * (i0 + i);
@@ -1119,6 +1159,8 @@ void planar2r_point_velocities(const double *restrict q, const double *restrict 
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s12 = kg_sin[1];
@@ -1169,6 +1211,8 @@ void planar2r_point_velocities_batch(size_t n, const double *restrict q_all, con
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             const double *restrict qd = qd_all + 2 * (i0 + i);
             double *restrict v = v_all + 6 * (i0 + i);
@@ -1220,6 +1264,8 @@ void planar2r_point_accelerations(const double *restrict q, const double *restri
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s12 = kg_sin[1];
@@ -1280,6 +1326,8 @@ void planar2r_point_accelerations_batch(size_t n, const double *restrict q_all, 
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             const double *restrict qd = qd_all + 2 * (i0 + i);
             const double *restrict qdd = qdd_all + 2 * (i0 + i);
@@ -1340,6 +1388,8 @@ void planar2r_statics(const double *restrict q, const double *restrict w, const 
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s12 = kg_sin[1];
@@ -1382,6 +1432,8 @@ void planar2r_statics_batch(size_t n, const double *restrict q_all, const double
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             const double *restrict w = w_all + 12 * (i0 + i);
             double *restrict tau = tau_all + 2 * (i0 + i);
@@ -1424,6 +1476,8 @@ void planar2r_statics_virtual_work(const double *restrict q, const double *restr
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s12 = kg_sin[1];
@@ -1467,6 +1521,8 @@ void planar2r_statics_virtual_work_batch(size_t n, const double *restrict q_all,
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             const double *restrict w = w_all + 12 * (i0 + i);
             double *restrict tau = tau_all + 2 * (i0 + i);
@@ -1510,6 +1566,8 @@ void planar2r_rnea(const double *restrict q, const double *restrict qd, const do
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s2 = kg_sin[0];
     const double c2 = kg_cos[0];
     const double t0 = (qd[0]*qd[0]);
@@ -1553,6 +1611,8 @@ void planar2r_rnea_batch(size_t n, const double *restrict q_all, const double *r
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             const double *restrict qd = qd_all + 2 * (i0 + i);
             const double *restrict qdd = qdd_all + 2 * (i0 + i);
@@ -1624,6 +1684,8 @@ void planar2r_coriolis(const double *restrict q, const double *restrict qd, cons
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s2 = kg_sin[0];
     const double c2 = kg_cos[0];
     const double t0 = (qd[0]*qd[0]);
@@ -1661,6 +1723,8 @@ void planar2r_coriolis_batch(size_t n, const double *restrict q_all, const doubl
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             const double *restrict qd = qd_all + 2 * (i0 + i);
             double *restrict c = c_all + 2 * (i0 + i);
@@ -1698,6 +1762,8 @@ void planar2r_mass_matrix(const double *restrict q, const double *restrict param
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double c2 = kg_cos[0];
     const double t0 = (params[0]*params[0]);
     const double t1 = 0.25*params[2]*t0 + params[4];
@@ -1730,6 +1796,8 @@ void planar2r_mass_matrix_batch(size_t n, const double *restrict q_all, const do
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             double *restrict M = M_all + 4 * (i0 + i);
             const double c2 = kg_cos[0 * KINEGEN_BLOCK + i];
@@ -1763,6 +1831,8 @@ void planar2r_kinetic_energy(const double *restrict q, const double *restrict qd
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s2 = kg_sin[0];
     const double c2 = kg_cos[0];
     const double t0 = 0.25*(params[0]*params[0])*params[2] + params[4];
@@ -1797,6 +1867,8 @@ void planar2r_kinetic_energy_batch(size_t n, const double *restrict q_all, const
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             const double *restrict qd = qd_all + 2 * (i0 + i);
             double *restrict T = T_all + 1 * (i0 + i);
@@ -1833,6 +1905,8 @@ void planar2r_forward_dynamics(const double *restrict q, const double *restrict 
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s2 = kg_sin[0];
     const double c2 = kg_cos[0];
     const double t0 = 0.5*params[1]*params[3];
@@ -1885,6 +1959,8 @@ void planar2r_forward_dynamics_batch(size_t n, const double *restrict q_all, con
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             const double *restrict qd = qd_all + 2 * (i0 + i);
             const double *restrict tau = tau_all + 2 * (i0 + i);

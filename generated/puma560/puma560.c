@@ -58,6 +58,8 @@ void puma560_fk(const double *restrict q, const double *restrict params, double 
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s23 = kg_sin[1];
@@ -136,6 +138,8 @@ void puma560_fk_batch(size_t n, const double *restrict q_all, const double *rest
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             double *restrict T = T_all + 16 * (i0 + i);
             const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
@@ -209,6 +213,8 @@ void puma560_link_transforms(const double *restrict q, const double *restrict pa
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s2 = kg_sin[1];
@@ -382,6 +388,8 @@ void puma560_link_transforms_batch(size_t n, const double *restrict q_all, const
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             double *restrict T = T_all + 96 * (i0 + i);
             const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
@@ -550,6 +558,8 @@ void puma560_points(const double *restrict q, const double *restrict params, dou
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s23 = kg_sin[1];
@@ -612,6 +622,8 @@ void puma560_points_batch(size_t n, const double *restrict q_all, const double *
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             double *restrict p = p_all + 6 * (i0 + i);
             const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
@@ -670,6 +682,8 @@ void puma560_star_matrices(const double *restrict q, const double *restrict para
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s2 = kg_sin[1];
@@ -841,6 +855,8 @@ void puma560_star_matrices_batch(size_t n, const double *restrict q_all, const d
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             double *restrict Qs = Qs_all + 96 * (i0 + i);
             const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
@@ -1009,6 +1025,8 @@ void puma560_star_rates(const double *restrict q, const double *restrict qd, con
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s2 = kg_sin[1];
@@ -1228,6 +1246,8 @@ void puma560_star_rates_batch(size_t n, const double *restrict q_all, const doub
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             const double *restrict qd = qd_all + 6 * (i0 + i);
             double *restrict Qsd = Qsd_all + 96 * (i0 + i);
@@ -1443,6 +1463,8 @@ void puma560_jacobian(const double *restrict q, const double *restrict params, d
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s2 = kg_sin[1];
@@ -1549,6 +1571,8 @@ void puma560_jacobian_batch(size_t n, const double *restrict q_all, const double
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             double *restrict J = J_all + 36 * (i0 + i);
             const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
@@ -1650,6 +1674,8 @@ void puma560_link_jacobians(const double *restrict q, const double *restrict par
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s2 = kg_sin[1];
@@ -1968,6 +1994,8 @@ void puma560_link_jacobians_batch(size_t n, const double *restrict q_all, const 
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             double *restrict J = J_all + 216 * (i0 + i);
             const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
@@ -2282,6 +2310,8 @@ void puma560_point_jacobians(const double *restrict q, const double *restrict pa
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s2 = kg_sin[1];
@@ -2447,6 +2477,8 @@ void puma560_point_jacobians_batch(size_t n, const double *restrict q_all, const
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             double *restrict J = J_all + 72 * (i0 + i);
             const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
@@ -2608,6 +2640,8 @@ void puma560_link_velocities(const double *restrict q, const double *restrict qd
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s2 = kg_sin[1];
@@ -2762,6 +2796,8 @@ void puma560_link_velocities_batch(size_t n, const double *restrict q_all, const
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             const double *restrict qd = qd_all + 6 * (i0 + i);
             double *restrict v = v_all + 36 * (i0 + i);
@@ -2914,6 +2950,8 @@ void puma560_link_accelerations(const double *restrict q, const double *restrict
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s2 = kg_sin[1];
@@ -3138,6 +3176,8 @@ void puma560_link_accelerations_batch(size_t n, const double *restrict q_all, co
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             const double *restrict qd = qd_all + 6 * (i0 + i);
             const double *restrict qdd = qdd_all + 6 * (i0 + i);
@@ -3359,6 +3399,8 @@ void puma560_point_velocities(const double *restrict q, const double *restrict q
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s2 = kg_sin[1];
@@ -3477,6 +3519,8 @@ void puma560_point_velocities_batch(size_t n, const double *restrict q_all, cons
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             const double *restrict qd = qd_all + 6 * (i0 + i);
             double *restrict v = v_all + 6 * (i0 + i);
@@ -3593,6 +3637,8 @@ void puma560_point_accelerations(const double *restrict q, const double *restric
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s2 = kg_sin[1];
@@ -3772,6 +3818,8 @@ void puma560_point_accelerations_batch(size_t n, const double *restrict q_all, c
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             const double *restrict qd = qd_all + 6 * (i0 + i);
             const double *restrict qdd = qdd_all + 6 * (i0 + i);
@@ -3948,6 +3996,8 @@ void puma560_statics(const double *restrict q, const double *restrict w, const d
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s2 = kg_sin[1];
@@ -4078,6 +4128,8 @@ void puma560_statics_batch(size_t n, const double *restrict q_all, const double 
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             const double *restrict w = w_all + 36 * (i0 + i);
             double *restrict tau = tau_all + 6 * (i0 + i);
@@ -4205,6 +4257,8 @@ void puma560_statics_virtual_work(const double *restrict q, const double *restri
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s2 = kg_sin[1];
@@ -4344,6 +4398,8 @@ void puma560_statics_virtual_work_batch(size_t n, const double *restrict q_all, 
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             const double *restrict w = w_all + 36 * (i0 + i);
             double *restrict tau = tau_all + 6 * (i0 + i);
@@ -4479,6 +4535,8 @@ void puma560_rnea(const double *restrict q, const double *restrict qd, const dou
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s2 = kg_sin[0];
     const double c2 = kg_cos[0];
     const double s3 = kg_sin[1];
@@ -4717,6 +4775,8 @@ void puma560_rnea_batch(size_t n, const double *restrict q_all, const double *re
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             const double *restrict qd = qd_all + 6 * (i0 + i);
             const double *restrict qdd = qdd_all + 6 * (i0 + i);
@@ -4951,6 +5011,8 @@ void puma560_gravity(const double *restrict q, const double *restrict params, do
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s2 = kg_sin[0];
     const double c2 = kg_cos[0];
     const double s3 = kg_sin[1];
@@ -5061,6 +5123,8 @@ void puma560_gravity_batch(size_t n, const double *restrict q_all, const double 
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             double *restrict g = g_all + 6 * (i0 + i);
             const double s2 = kg_sin[0 * KINEGEN_BLOCK + i];
@@ -5168,6 +5232,8 @@ void puma560_coriolis(const double *restrict q, const double *restrict qd, const
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s2 = kg_sin[0];
     const double c2 = kg_cos[0];
     const double s3 = kg_sin[1];
@@ -5387,6 +5453,8 @@ void puma560_coriolis_batch(size_t n, const double *restrict q_all, const double
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             const double *restrict qd = qd_all + 6 * (i0 + i);
             double *restrict c = c_all + 6 * (i0 + i);
@@ -5602,6 +5670,8 @@ void puma560_mass_matrix(const double *restrict q, const double *restrict params
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s2 = kg_sin[0];
     const double c2 = kg_cos[0];
     const double s3 = kg_sin[1];
@@ -5770,6 +5840,8 @@ void puma560_mass_matrix_batch(size_t n, const double *restrict q_all, const dou
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             double *restrict M = M_all + 36 * (i0 + i);
             const double s2 = kg_sin[0 * KINEGEN_BLOCK + i];
@@ -5935,6 +6007,8 @@ void puma560_kinetic_energy(const double *restrict q, const double *restrict qd,
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s2 = kg_sin[0];
     const double c2 = kg_cos[0];
     const double s3 = kg_sin[1];
@@ -6025,6 +6099,8 @@ void puma560_kinetic_energy_batch(size_t n, const double *restrict q_all, const 
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             const double *restrict qd = qd_all + 6 * (i0 + i);
             double *restrict T = T_all + 1 * (i0 + i);
@@ -6113,6 +6189,8 @@ void puma560_forward_dynamics(const double *restrict q, const double *restrict q
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s2 = kg_sin[0];
     const double c2 = kg_cos[0];
     const double s3 = kg_sin[1];
@@ -6477,6 +6555,8 @@ void puma560_forward_dynamics_batch(size_t n, const double *restrict q_all, cons
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             const double *restrict qd = qd_all + 6 * (i0 + i);
             const double *restrict tau = tau_all + 6 * (i0 + i);
@@ -6902,6 +6982,8 @@ void puma560_actuator_torques(const double *restrict q, const double *restrict q
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s2 = kg_sin[0];
     const double c2 = kg_cos[0];
     const double s3 = kg_sin[1];
@@ -7152,6 +7234,8 @@ void puma560_actuator_torques_batch(size_t n, const double *restrict q_all, cons
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             const double *restrict qd = qd_all + 6 * (i0 + i);
             const double *restrict qdd = qdd_all + 6 * (i0 + i);

@@ -52,6 +52,8 @@ void puma560_report_fk(const double *restrict q, const double *restrict params, 
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s23 = kg_sin[1];
@@ -136,6 +138,8 @@ void puma560_report_fk_batch(size_t n, const double *restrict q_all, const doubl
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             double *restrict T = T_all + 16 * (i0 + i);
             const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
@@ -215,6 +219,8 @@ void puma560_report_link_transforms(const double *restrict q, const double *rest
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s2 = kg_sin[1];
@@ -388,6 +394,8 @@ void puma560_report_link_transforms_batch(size_t n, const double *restrict q_all
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             double *restrict T = T_all + 96 * (i0 + i);
             const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
@@ -556,6 +564,8 @@ void puma560_report_star_matrices(const double *restrict q, const double *restri
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s2 = kg_sin[1];
@@ -727,6 +737,8 @@ void puma560_report_star_matrices_batch(size_t n, const double *restrict q_all, 
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             double *restrict Qs = Qs_all + 96 * (i0 + i);
             const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
@@ -895,6 +907,8 @@ void puma560_report_star_rates(const double *restrict q, const double *restrict 
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s2 = kg_sin[1];
@@ -1114,6 +1128,8 @@ void puma560_report_star_rates_batch(size_t n, const double *restrict q_all, con
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             const double *restrict qd = qd_all + 6 * (i0 + i);
             double *restrict Qsd = Qsd_all + 96 * (i0 + i);
@@ -1329,6 +1345,8 @@ void puma560_report_jacobian(const double *restrict q, const double *restrict pa
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s2 = kg_sin[1];
@@ -1447,6 +1465,8 @@ void puma560_report_jacobian_batch(size_t n, const double *restrict q_all, const
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             double *restrict J = J_all + 36 * (i0 + i);
             const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
@@ -1560,6 +1580,8 @@ void puma560_report_link_jacobians(const double *restrict q, const double *restr
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s2 = kg_sin[1];
@@ -1878,6 +1900,8 @@ void puma560_report_link_jacobians_batch(size_t n, const double *restrict q_all,
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             double *restrict J = J_all + 216 * (i0 + i);
             const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
@@ -2193,6 +2217,8 @@ void puma560_report_link_velocities(const double *restrict q, const double *rest
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s2 = kg_sin[1];
@@ -2347,6 +2373,8 @@ void puma560_report_link_velocities_batch(size_t n, const double *restrict q_all
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             const double *restrict qd = qd_all + 6 * (i0 + i);
             double *restrict v = v_all + 36 * (i0 + i);
@@ -2499,6 +2527,8 @@ void puma560_report_link_accelerations(const double *restrict q, const double *r
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s2 = kg_sin[1];
@@ -2723,6 +2753,8 @@ void puma560_report_link_accelerations_batch(size_t n, const double *restrict q_
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             const double *restrict qd = qd_all + 6 * (i0 + i);
             const double *restrict qdd = qdd_all + 6 * (i0 + i);
@@ -2944,6 +2976,8 @@ void puma560_report_statics(const double *restrict q, const double *restrict w, 
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s2 = kg_sin[1];
@@ -3058,6 +3092,8 @@ void puma560_report_statics_batch(size_t n, const double *restrict q_all, const 
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             const double *restrict w = w_all + 36 * (i0 + i);
             double *restrict tau = tau_all + 6 * (i0 + i);
@@ -3169,6 +3205,8 @@ void puma560_report_statics_virtual_work(const double *restrict q, const double 
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
+    (void)kg_sin;
+    (void)kg_cos;
     const double s1 = kg_sin[0];
     const double c1 = kg_cos[0];
     const double s2 = kg_sin[1];
@@ -3286,6 +3324,8 @@ void puma560_report_statics_virtual_work_batch(size_t n, const double *restrict 
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
+        (void)kg_sin;
+        (void)kg_cos;
         for (size_t i = 0; i < m; ++i) {
             const double *restrict w = w_all + 36 * (i0 + i);
             double *restrict tau = tau_all + 6 * (i0 + i);

@@ -40,6 +40,14 @@ def test_generated_c_compiles_warning_free_and_runs_standalone(tmp_path, numeric
     assert np.allclose(out[:, 0], want, atol=1e-14) and np.allclose(out[:, 1], want, atol=1e-14)
 
 
+@pytest.mark.parametrize("name", ["planar2r", "handbook6r", "puma560_report"])
+def test_every_builtin_robot_compiles_warning_free(tmp_path, name):
+    write_bundle(generate(kinegen.robot(name)), tmp_path)
+    for extra in ([], ["-O3", "-fno-math-errno", "-fno-builtin-sin", "-fno-builtin-cos", "-DKINEGEN_LIBMVEC"]):
+        subprocess.run([CC, "-std=c99", "-Wall", "-Wextra", "-pedantic", "-Werror", *extra, "-c",
+                        str(tmp_path / f"{name}.c"), "-o", str(tmp_path / f"{name}.o")], check=True, capture_output=True)
+
+
 def test_header_is_valid_cplusplus(tmp_path):
     cxx = shutil.which("c++") or shutil.which("g++")
     if cxx is None:
