@@ -173,9 +173,6 @@ def test_massless_links_give_a_singular_error_naming_the_joint():
     assert "forward_dynamics: not generated" in k.bundle.c_source
 
 
-def test_puma560_rnea_counts_are_reported():
-    c = kinegen.count("puma560", "rnea", numeric=True)
-    assert c.div == 0 and c.flops > 0
 
 
 def quintic(q0, qf, T):

@@ -23,7 +23,7 @@ from ..errors import SingularError
 from ..ir import Builder, Kernel, Tensor, optimize
 from ..model import Robot
 from ..model.types import joint_symbols
-from ..opcount import count_kernel
+from ..opcount import cheapest
 from .transforms import constant_frames, inputs, joint_matrix, param_subs
 
 Vec = sp.Matrix
@@ -200,15 +200,9 @@ def _ins(robot: Robot, numeric: bool, *names: str) -> tuple[Tensor, ...]:
 FORMS = ("origin", "com")
 
 
-def cheapest(build) -> Kernel:
+def cheapest_form(build) -> Kernel:
     """The kernel with the fewest Mu + Ad among ``build(form)`` for every Newton–Euler form."""
-    best = None
-    for form in FORMS:
-        k = build(form)
-        key = (count_kernel(k).flops, count_kernel(k).astuple())
-        if best is None or key < best[0]:
-            best = (key, k)
-    return best[1]
+    return cheapest(build(form) for form in FORMS)
 
 
 def rnea(robot: Robot, numeric: bool = False) -> Kernel:
@@ -219,7 +213,7 @@ def rnea(robot: Robot, numeric: bool = False) -> Kernel:
         return optimize(Kernel("rnea", _ins(robot, numeric, "qd", "qdd"), (Tensor("tau", (robot.dof,), tuple(tau)),),
                                tuple(b.assignments), doc="Inverse dynamics tau = M qdd + C qd + g (Newton-Euler).",
                                meta={"form": form}))
-    return cheapest(build)
+    return cheapest_form(build)
 
 
 def gravity(robot: Robot, numeric: bool = False) -> Kernel:
@@ -228,7 +222,7 @@ def gravity(robot: Robot, numeric: bool = False) -> Kernel:
         tau = rnea_torques(b, robot, param_subs(robot, numeric), _zeros(robot.dof), _zeros(robot.dof), form=form)
         return optimize(Kernel("gravity", inputs(robot, numeric), (Tensor("g", (robot.dof,), tuple(tau)),),
                                tuple(b.assignments), doc="Gravity torques g(q).", meta={"form": form}))
-    return cheapest(build)
+    return cheapest_form(build)
 
 
 def coriolis(robot: Robot, numeric: bool = False) -> Kernel:
@@ -239,7 +233,7 @@ def coriolis(robot: Robot, numeric: bool = False) -> Kernel:
         return optimize(Kernel("coriolis", _ins(robot, numeric, "qd"), (Tensor("c", (robot.dof,), tuple(tau)),),
                                tuple(b.assignments), doc="Coriolis and centrifugal torques C(q, qd) qd.",
                                meta={"form": form}))
-    return cheapest(build)
+    return cheapest_form(build)
 
 
 def mass_matrix_entries(b: Builder, robot: Robot, subs) -> sp.Matrix:
@@ -300,7 +294,7 @@ def kinetic_energy(robot: Robot, numeric: bool = False) -> Kernel:
 
 def forward_dynamics(robot: Robot, numeric: bool = False) -> Kernel:
     """qdd = M^-1 (tau - C qd - g): M = L D L^T, forward and back substitution (no inverse)."""
-    return cheapest(lambda form: _forward_dynamics(robot, numeric, form))
+    return cheapest_form(lambda form: _forward_dynamics(robot, numeric, form))
 
 
 def _forward_dynamics(robot: Robot, numeric: bool, form: str) -> Kernel:
@@ -379,4 +373,4 @@ def actuator_torques(robot: Robot, numeric: bool = False) -> Kernel:
                                (Tensor("tau", (robot.dof,), tuple(tau)),), tuple(b.assignments),
                                doc="Inverse dynamics with drive terms: rnea + rotor inertia + friction.",
                                meta={"form": form}))
-    return cheapest(build)
+    return cheapest_form(build)

@@ -25,7 +25,7 @@ import sympy as sp
 from ..ir import Builder, Kernel, Tensor, optimize
 from ..model import Robot
 from ..model.types import joint_symbols
-from ..opcount import count_kernel
+from ..opcount import cheapest
 from .transforms import _link_recursion, constant_frames, inputs, joint_matrix, param_subs
 
 Vec = sp.Matrix
@@ -92,7 +92,7 @@ class Chain:
         return self.n, self.tool[:3, 3]
 
 
-def _kernel(name: str, robot: Robot, numeric: bool, ins, outputs, b: Builder, doc: str, **meta) -> Kernel:
+def _kernel(name: str, ins, outputs, b: Builder, doc: str, **meta) -> Kernel:
     return optimize(Kernel(name, tuple(ins), tuple(outputs), tuple(b.assignments), doc=doc, meta=meta))
 
 
@@ -113,7 +113,7 @@ def star_matrices(robot: Robot, numeric: bool = False) -> Kernel:
     entries = []
     for k in range(1, c.n + 1):
         entries += _skew4(*c.star(k))
-    return _kernel("star_matrices", robot, numeric, inputs(robot, numeric),
+    return _kernel("star_matrices", inputs(robot, numeric),
                    [Tensor("Qs", (c.n, 4, 4), tuple(entries))], c.b,
                    "Star matrices Q*_k = T Q_k T^-1 through their dual vectors (Rosa & Paul eq. 36A, 98).")
 
@@ -145,7 +145,7 @@ def star_rates(robot: Robot, numeric: bool = False) -> Kernel:
     qd = joint_symbols("qd", robot.dof)
     rates = _star_rates(c, _velocity_recursion(c, qd))
     entries = [e for u, s in rates for e in _skew4(u, s)]
-    return _kernel("star_rates", robot, numeric, rate_inputs(robot, numeric, "qd"),
+    return _kernel("star_rates", rate_inputs(robot, numeric, "qd"),
                    [Tensor("Qsd", (c.n, 4, 4), tuple(entries))], c.b,
                    "Star-matrix rates Qdot*_k = D_{k-1} Q*_k - Q*_k D_{k-1} (Rosa & Paul eq. 63).")
 
@@ -199,7 +199,7 @@ def _motion_kernel(robot: Robot, numeric: bool, name: str, what: str, accel: boo
         ("points", False): "Velocities V = D_m X of the points of interest, (npoints, 3) (eq. 39).",
         ("points", True): "Accelerations A = Ddot_m X + D_m V of the points of interest (eq. 54).",
     }
-    return _kernel(name, robot, numeric, rate_inputs(robot, numeric, *names), [out], c.b, docs[what, accel])
+    return _kernel(name, rate_inputs(robot, numeric, *names), [out], c.b, docs[what, accel])
 
 
 def link_velocities(robot: Robot, numeric: bool = False) -> Kernel:
@@ -260,21 +260,16 @@ SCHEMES = {"star": _columns_star, "local": _columns_local}
 
 def _jacobian_kernel(robot: Robot, numeric: bool, name: str, targets, doc: str) -> Kernel:
     """Cheapest scheme after the passes; ``targets(chain)`` lists (link, local point) pairs."""
-    best = None
-    for scheme, columns in SCHEMES.items():
+    def build(scheme: str) -> Kernel:
         c = Chain(robot, numeric)
         entries = []
-        for link, local in targets(c):
-            cols = columns(c, link, local)
-            entries += [cols[k][r] for r in range(6) for k in range(c.n)]
         tlist = targets(c)
+        for link, local in tlist:
+            cols = SCHEMES[scheme](c, link, local)
+            entries += [cols[k][r] for r in range(6) for k in range(c.n)]
         shape = (6, c.n) if name == "jacobian" else (len(tlist), 6, c.n)
-        k = _kernel(name, robot, numeric, inputs(robot, numeric), [Tensor("J", shape, tuple(entries))], c.b,
-                    doc, scheme=scheme)
-        key = (count_kernel(k).flops, count_kernel(k).astuple())
-        if best is None or key < best[0]:
-            best = (key, k)
-    return best[1]
+        return _kernel(name, inputs(robot, numeric), [Tensor("J", shape, tuple(entries))], c.b, doc, scheme=scheme)
+    return cheapest(build(s) for s in SCHEMES)
 
 
 def jacobian(robot: Robot, numeric: bool = False) -> Kernel:
@@ -319,27 +314,23 @@ def statics(robot: Robot, numeric: bool = False) -> Kernel:
         w, t = c.star(n)
         tau[n - 1] = c.b.let(-(w.dot(moment) + t.dot(force)))
     ins = inputs(robot, numeric)
-    return _kernel("statics", robot, numeric, ins[:1] + (w_in,) + ins[1:], [Tensor("tau", (c.n,), tuple(tau))],
+    return _kernel("statics", ins[:1] + (w_in,) + ins[1:], [Tensor("tau", (c.n,), tuple(tau))],
                    c.b, "Static actuator torques for wrenches [F; M] at each link COM (eqs. 72-78).")
 
 
 def statics_virtual_work(robot: Robot, numeric: bool = False) -> Kernel:
     """The same torques by virtual work: tau = -sum_n J_n(COM_n)^T [F_n; M_n] (eq. 89)."""
-    best = None
-    for scheme, columns in SCHEMES.items():
+    def build(scheme: str) -> Kernel:
         c = Chain(robot, numeric)
         w_in, loads = _wrench_input(robot)
         tau = [sp.Integer(0)] * c.n
         for n in range(1, c.n + 1):
             f, m = loads[n - 1]
             wrench = Vec.vstack(f, m)
-            for k, col in enumerate(columns(c, n, c.com(n))):
+            for k, col in enumerate(SCHEMES[scheme](c, n, c.com(n))):
                 tau[k] = tau[k] - col.dot(wrench)
         ins = inputs(robot, numeric)
-        k = _kernel("statics_virtual_work", robot, numeric, ins[:1] + (w_in,) + ins[1:],
-                    [Tensor("tau", (c.n,), tuple(c.b.let(t) for t in tau))], c.b,
-                    "Static actuator torques by virtual work, -sum J_n^T [F_n; M_n] (eq. 89).", scheme=scheme)
-        key = (count_kernel(k).flops, count_kernel(k).astuple())
-        if best is None or key < best[0]:
-            best = (key, k)
-    return best[1]
+        return _kernel("statics_virtual_work", ins[:1] + (w_in,) + ins[1:],
+                       [Tensor("tau", (c.n,), tuple(c.b.let(t) for t in tau))], c.b,
+                       "Static actuator torques by virtual work, -sum J_n^T [F_n; M_n] (eq. 89).", scheme=scheme)
+    return cheapest(build(s) for s in SCHEMES)

@@ -18,7 +18,7 @@ from sympy.simplify.fu import TR10i
 
 from ..ir import Builder, Kernel, Tensor, optimize
 from ..model import Robot
-from ..opcount import count_kernel
+from ..opcount import cheapest
 
 
 @dataclass(frozen=True)
@@ -204,14 +204,8 @@ def fk(robot: Robot, numeric: bool = False) -> Kernel:
     """The tool pose base · A_1 … A_N · tool, shape (4, 4); cheapest of the candidate schemes."""
     subs = param_subs(robot, numeric)
     segs = segments(robot, subs)
-    best = None
-    for split in range(len(segs) + 1):
-        for column in (None, 0, 1, 2):
-            k = _fk_candidate(robot, numeric, segs, split, column)
-            key = (count_kernel(k).flops, count_kernel(k).astuple())
-            if best is None or key < best[0]:
-                best = (key, k)
-    return best[1]
+    return cheapest(_fk_candidate(robot, numeric, segs, split, column)
+                    for split in range(len(segs) + 1) for column in (None, 0, 1, 2))
 
 
 def _fk_candidate(robot: Robot, numeric: bool, segs: list[Segment], split: int, column: int | None) -> Kernel:

@@ -85,6 +85,19 @@ def count_expr(e: sp.Expr) -> OpCount:
     raise TypeError(f"cannot count operations of {type(e).__name__}: {e}")
 
 
+def cheapest(candidates) -> Kernel:
+    """The candidate kernel with the fewest Mu + Ad (ties: fewest Mu, then the first)."""
+    best = None
+    for k in candidates:
+        c = count_kernel(k)
+        key = (c.flops, c.astuple())
+        if best is None or key < best[0]:
+            best = (key, k)
+    if best is None:
+        raise ValueError("no candidate kernels")
+    return best[1]
+
+
 def count_kernel(k: Kernel) -> OpCount:
     """Sum over every assignment and output entry of the kernel as emitted."""
     total = ZERO
