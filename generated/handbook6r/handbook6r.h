@@ -19,6 +19,9 @@
  *   handbook6r_coriolis              0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   handbook6r_mass_matrix           0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   handbook6r_kinetic_energy        0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ *   handbook6r_rnea_action           0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ *   handbook6r_equivalent_inertia    0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ *   handbook6r_link_kinetic_energy   0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  * Shapes: q (dof,); transforms (4, 4) row-major; batch forms take n samples contiguous.
  * forward_dynamics: not generated: robot 'handbook6r', joint 1: the mass matrix is singular for every q (the links moved by joint 1 carry no inertia about it); forward dynamics is undefined
  */
@@ -88,6 +91,18 @@ void handbook6r_mass_matrix_batch(size_t n, const double *q, const double *param
 /* Kinetic energy 1/2 sum v_k^T I_k v_k. q[6] qd[6] params[4] -> T[1]; batch: samples contiguous, params shared. */
 void handbook6r_kinetic_energy(const double *q, const double *qd, const double *params, double *T);
 void handbook6r_kinetic_energy_batch(size_t n, const double *q, const double *qd, const double *params, double *T);
+
+/* Inverse dynamics by action matrices (Legnani; PUMA report Section 4.1). q[6] qd[6] qdd[6] params[4] -> tau[6]; batch: samples contiguous, params shared. */
+void handbook6r_rnea_action(const double *q, const double *qd, const double *qdd, const double *params, double *tau);
+void handbook6r_rnea_action_batch(size_t n, const double *q, const double *qd, const double *qdd, const double *params, double *tau);
+
+/* Equivalent joint inertia: axial inertia of links i..N (diag M). q[6] params[4] -> J[6]; batch: samples contiguous, params shared. */
+void handbook6r_equivalent_inertia(const double *q, const double *params, double *J);
+void handbook6r_equivalent_inertia_batch(size_t n, const double *q, const double *params, double *J);
+
+/* Kinetic energy of every link, 1/2 v_k^T I_k v_k. q[6] qd[6] params[4] -> T[6]; batch: samples contiguous, params shared. */
+void handbook6r_link_kinetic_energy(const double *q, const double *qd, const double *params, double *T);
+void handbook6r_link_kinetic_energy_batch(size_t n, const double *q, const double *qd, const double *params, double *T);
 
 #ifdef __cplusplus
 }

@@ -19,6 +19,9 @@
 #   handbook6r_coriolis              0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
 #   handbook6r_mass_matrix           0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
 #   handbook6r_kinetic_energy        0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+#   handbook6r_rnea_action           0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+#   handbook6r_equivalent_inertia    0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+#   handbook6r_link_kinetic_energy   0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
 # Shapes: q (dof,); transforms (4, 4) row-major; batch forms take n samples contiguous.
 # forward_dynamics: not generated: robot 'handbook6r', joint 1: the mass matrix is singular for every q (the links moved by joint 1 carry no inertia about it); forward dynamics is undefined
 """NumPy kernels of handbook6r, vectorised over a leading batch axis: q has shape (..., 6)."""
@@ -1482,4 +1485,40 @@ def kinetic_energy(q, qd, params):
     """Kinetic energy 1/2 sum v_k^T I_k v_k. 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls."""
     T = np.empty(q.shape[:-1] + (1,))
     T[..., 0] = 0.0
+    return T
+
+
+def rnea_action(q, qd, qdd, params):
+    """Inverse dynamics by action matrices (Legnani; PUMA report Section 4.1). 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls."""
+    tau = np.empty(q.shape[:-1] + (6,))
+    tau[..., 0] = 0.0
+    tau[..., 1] = 0.0
+    tau[..., 2] = 0.0
+    tau[..., 3] = 0.0
+    tau[..., 4] = 0.0
+    tau[..., 5] = 0.0
+    return tau
+
+
+def equivalent_inertia(q, params):
+    """Equivalent joint inertia: axial inertia of links i..N (diag M). 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls."""
+    J = np.empty(q.shape[:-1] + (6,))
+    J[..., 0] = 0.0
+    J[..., 1] = 0.0
+    J[..., 2] = 0.0
+    J[..., 3] = 0.0
+    J[..., 4] = 0.0
+    J[..., 5] = 0.0
+    return J
+
+
+def link_kinetic_energy(q, qd, params):
+    """Kinetic energy of every link, 1/2 v_k^T I_k v_k. 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls."""
+    T = np.empty(q.shape[:-1] + (6,))
+    T[..., 0] = 0.0
+    T[..., 1] = 0.0
+    T[..., 2] = 0.0
+    T[..., 3] = 0.0
+    T[..., 4] = 0.0
+    T[..., 5] = 0.0
     return T

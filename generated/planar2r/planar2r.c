@@ -24,6 +24,9 @@
  *   planar2r_mass_matrix           13 Mu + 6 Ad, 0 Div, 0 sqrt, 1 calls
  *   planar2r_kinetic_energy        24 Mu + 8 Ad, 0 Div, 0 sqrt, 2 calls
  *   planar2r_forward_dynamics      32 Mu + 15 Ad, 2 Div, 0 sqrt, 2 calls
+ *   planar2r_rnea_action           92 Mu + 50 Ad, 0 Div, 0 sqrt, 4 calls
+ *   planar2r_equivalent_inertia    12 Mu + 5 Ad, 0 Div, 0 sqrt, 1 calls
+ *   planar2r_link_kinetic_energy   24 Mu + 7 Ad, 0 Div, 0 sqrt, 2 calls
  * Shapes: q (dof,); transforms (4, 4) row-major; batch forms take n samples contiguous.
  */
 #include <math.h>
@@ -1995,6 +1998,314 @@ void planar2r_forward_dynamics_batch(size_t n, const double *restrict q_all, con
             const double t25 = t18*t22 - t19*t24;
             qdd[0] = t25;
             qdd[1] = t24;
+        }
+    }
+}
+
+/* Inverse dynamics by action matrices (Legnani; PUMA report Section 4.1).
+ * 92 Mu + 50 Ad, 0 Div, 0 sqrt, 4 calls
+ */
+void planar2r_rnea_action(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
+{
+    (void)q;
+    (void)qd;
+    (void)qdd;
+    (void)params;
+    const double t0 = q[0] + q[1];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    (void)kg_sin;
+    (void)kg_cos;
+    const double s1 = kg_sin[0];
+    const double c1 = kg_cos[0];
+    const double s12 = kg_sin[1];
+    const double c12 = kg_cos[1];
+    const double t1 = c1*params[0];
+    const double t2 = params[0]*s1;
+    const double t3 = c12*params[1] + t1;
+    const double t4 = params[1]*s12 + t2;
+    const double t5 = qd[0] + qd[1];
+    const double t6 = qd[1]*t2;
+    const double t7 = -qd[1]*t1;
+    const double t8 = qd[0]*t1;
+    const double t9 = qd[0]*t2;
+    const double t10 = qdd[0] + qdd[1];
+    const double t11 = qd[1]*t8 + qdd[1]*t2;
+    const double t12 = qd[1]*t9 - qdd[1]*t1;
+    const double t13 = t11 - t5*t7;
+    const double t14 = t12 + t5*t6;
+    const double t15 = -(t5*t5);
+    const double t16 = 0.5*params[5];
+    const double t17 = 0.5*params[1];
+    const double t18 = params[3]*t17;
+    const double t19 = -c12*t18 + params[3]*t3;
+    const double t20 = 0.25*(params[1]*params[1])*params[3] + t16;
+    const double t21 = c12*t20 - params[3]*t17*t3;
+    const double t22 = c12*t21 + (s12*s12)*t16 + t19*t3;
+    const double t23 = -c12*s12*t16;
+    const double t24 = s12*t21 + t19*t4 + t23;
+    const double t25 = params[3]*t4;
+    const double t26 = -s12*t18 + t25;
+    const double t27 = s12*t20 - t17*t25;
+    const double t28 = c12*t27 + t23 + t26*t3;
+    const double t29 = (c12*c12)*t16 + s12*t27 + t26*t4;
+    const double t30 = t10*t29 - t13*t26 - t15*t24;
+    const double t31 = -params[3]*t13 + t10*t26 - t15*t19;
+    const double t32 = -t10*t22 - t14*t19 - t15*t28;
+    const double t33 = -params[3]*t14 - t10*t19 - t15*t26;
+    const double t34 = -t30 + t32;
+    const double t35 = t1*t33 - t2*t31 - t34;
+    const double t36 = -(qd[0]*qd[0]);
+    const double t37 = 0.5*params[4];
+    const double t38 = params[2]*t1;
+    const double t39 = 0.5*params[0];
+    const double t40 = params[2]*t39;
+    const double t41 = -c1*t40 + t38;
+    const double t42 = 0.25*(params[0]*params[0])*params[2] + t37;
+    const double t43 = c1*t42 - t38*t39;
+    const double t44 = c1*t43 + (s1*s1)*t37 + t1*t41;
+    const double t45 = -c1*s1*t37;
+    const double t46 = s1*t43 + t2*t41 + t45;
+    const double t47 = params[2]*t2 - s1*t40;
+    const double t48 = -params[2]*t2*t39 + s1*t42;
+    const double t49 = c1*t48 + t1*t47 + t45;
+    const double t50 = (c1*c1)*t37 + s1*t48 + t2*t47;
+    const double t51 = qdd[0]*t50 - t36*t46;
+    const double t52 = -qdd[0]*t44 - t36*t49;
+    const double t53 = t34 - t51 + t52;
+    tau[0] = -t53;
+    tau[1] = t35;
+}
+
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void planar2r_rnea_action_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict params, double *restrict tau_all)
+{
+    (void)q_all;
+    (void)qd_all;
+    (void)qdd_all;
+    (void)params;
+    double kg_arg[2 * KINEGEN_BLOCK] = {0.0};
+    double kg_sin[2 * KINEGEN_BLOCK], kg_cos[2 * KINEGEN_BLOCK];
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict q = q_all + 2 * (i0 + i);
+            const double t0 = q[0] + q[1];
+            kg_arg[0 * KINEGEN_BLOCK + i] = q[0];
+            kg_arg[1 * KINEGEN_BLOCK + i] = t0;
+        }
+        for (size_t j = 0; j < 2 * KINEGEN_BLOCK; ++j) {
+            kg_sin[j] = sin(kg_arg[j]);
+            kg_cos[j] = cos(kg_arg[j]);
+        }
+        (void)kg_sin;
+        (void)kg_cos;
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict qd = qd_all + 2 * (i0 + i);
+            const double *restrict qdd = qdd_all + 2 * (i0 + i);
+            double *restrict tau = tau_all + 2 * (i0 + i);
+            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
+            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
+            const double s12 = kg_sin[1 * KINEGEN_BLOCK + i];
+            const double c12 = kg_cos[1 * KINEGEN_BLOCK + i];
+            const double t1 = c1*params[0];
+            const double t2 = params[0]*s1;
+            const double t3 = c12*params[1] + t1;
+            const double t4 = params[1]*s12 + t2;
+            const double t5 = qd[0] + qd[1];
+            const double t6 = qd[1]*t2;
+            const double t7 = -qd[1]*t1;
+            const double t8 = qd[0]*t1;
+            const double t9 = qd[0]*t2;
+            const double t10 = qdd[0] + qdd[1];
+            const double t11 = qd[1]*t8 + qdd[1]*t2;
+            const double t12 = qd[1]*t9 - qdd[1]*t1;
+            const double t13 = t11 - t5*t7;
+            const double t14 = t12 + t5*t6;
+            const double t15 = -(t5*t5);
+            const double t16 = 0.5*params[5];
+            const double t17 = 0.5*params[1];
+            const double t18 = params[3]*t17;
+            const double t19 = -c12*t18 + params[3]*t3;
+            const double t20 = 0.25*(params[1]*params[1])*params[3] + t16;
+            const double t21 = c12*t20 - params[3]*t17*t3;
+            const double t22 = c12*t21 + (s12*s12)*t16 + t19*t3;
+            const double t23 = -c12*s12*t16;
+            const double t24 = s12*t21 + t19*t4 + t23;
+            const double t25 = params[3]*t4;
+            const double t26 = -s12*t18 + t25;
+            const double t27 = s12*t20 - t17*t25;
+            const double t28 = c12*t27 + t23 + t26*t3;
+            const double t29 = (c12*c12)*t16 + s12*t27 + t26*t4;
+            const double t30 = t10*t29 - t13*t26 - t15*t24;
+            const double t31 = -params[3]*t13 + t10*t26 - t15*t19;
+            const double t32 = -t10*t22 - t14*t19 - t15*t28;
+            const double t33 = -params[3]*t14 - t10*t19 - t15*t26;
+            const double t34 = -t30 + t32;
+            const double t35 = t1*t33 - t2*t31 - t34;
+            const double t36 = -(qd[0]*qd[0]);
+            const double t37 = 0.5*params[4];
+            const double t38 = params[2]*t1;
+            const double t39 = 0.5*params[0];
+            const double t40 = params[2]*t39;
+            const double t41 = -c1*t40 + t38;
+            const double t42 = 0.25*(params[0]*params[0])*params[2] + t37;
+            const double t43 = c1*t42 - t38*t39;
+            const double t44 = c1*t43 + (s1*s1)*t37 + t1*t41;
+            const double t45 = -c1*s1*t37;
+            const double t46 = s1*t43 + t2*t41 + t45;
+            const double t47 = params[2]*t2 - s1*t40;
+            const double t48 = -params[2]*t2*t39 + s1*t42;
+            const double t49 = c1*t48 + t1*t47 + t45;
+            const double t50 = (c1*c1)*t37 + s1*t48 + t2*t47;
+            const double t51 = qdd[0]*t50 - t36*t46;
+            const double t52 = -qdd[0]*t44 - t36*t49;
+            const double t53 = t34 - t51 + t52;
+            tau[0] = -t53;
+            tau[1] = t35;
+        }
+    }
+}
+
+/* Equivalent joint inertia: axial inertia of links i..N (diag M).
+ * 12 Mu + 5 Ad, 0 Div, 0 sqrt, 1 calls
+ */
+void planar2r_equivalent_inertia(const double *restrict q, const double *restrict params, double *restrict J)
+{
+    (void)q;
+    (void)params;
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[1]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(1, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    (void)kg_sin;
+    (void)kg_cos;
+    const double c2 = kg_cos[0];
+    const double t0 = (params[0]*params[0]);
+    const double t1 = 0.25*params[2]*t0 + params[4];
+    const double t2 = 0.5*params[1]*params[3];
+    const double t3 = 0.25*(params[1]*params[1])*params[3] + params[5];
+    const double t4 = c2*t2;
+    const double t5 = 2.0*params[0]*t4 + params[3]*t0 + t1 + t3;
+    J[0] = t5;
+    J[1] = t3;
+}
+
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void planar2r_equivalent_inertia_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict J_all)
+{
+    (void)q_all;
+    (void)params;
+    double kg_arg[1 * KINEGEN_BLOCK] = {0.0};
+    double kg_sin[1 * KINEGEN_BLOCK], kg_cos[1 * KINEGEN_BLOCK];
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict q = q_all + 2 * (i0 + i);
+            kg_arg[0 * KINEGEN_BLOCK + i] = q[1];
+        }
+        for (size_t j = 0; j < 1 * KINEGEN_BLOCK; ++j) {
+            kg_sin[j] = sin(kg_arg[j]);
+            kg_cos[j] = cos(kg_arg[j]);
+        }
+        (void)kg_sin;
+        (void)kg_cos;
+        for (size_t i = 0; i < m; ++i) {
+            double *restrict J = J_all + 2 * (i0 + i);
+            const double c2 = kg_cos[0 * KINEGEN_BLOCK + i];
+            const double t0 = (params[0]*params[0]);
+            const double t1 = 0.25*params[2]*t0 + params[4];
+            const double t2 = 0.5*params[1]*params[3];
+            const double t3 = 0.25*(params[1]*params[1])*params[3] + params[5];
+            const double t4 = c2*t2;
+            const double t5 = 2.0*params[0]*t4 + params[3]*t0 + t1 + t3;
+            J[0] = t5;
+            J[1] = t3;
+        }
+    }
+}
+
+/* Kinetic energy of every link, 1/2 v_k^T I_k v_k.
+ * 24 Mu + 7 Ad, 0 Div, 0 sqrt, 2 calls
+ */
+void planar2r_link_kinetic_energy(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict T)
+{
+    (void)q;
+    (void)qd;
+    (void)params;
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[1]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(1, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    (void)kg_sin;
+    (void)kg_cos;
+    const double s2 = kg_sin[0];
+    const double c2 = kg_cos[0];
+    const double t0 = 0.25*(params[0]*params[0])*params[2] + params[4];
+    const double t1 = 0.5*params[3];
+    const double t2 = params[1]*t1;
+    const double t3 = 0.25*(params[1]*params[1])*params[3] + params[5];
+    const double t4 = 0.5*(qd[0]*qd[0])*t0;
+    const double t5 = params[0]*qd[0];
+    const double t6 = s2*t5;
+    const double t7 = c2*t5;
+    const double t8 = qd[0] + qd[1];
+    const double t9 = t1*(t6*t6) + 0.5*t7*(params[3]*t7 + t2*t8) + 0.5*t8*(t2*t7 + t3*t8);
+    T[0] = t4;
+    T[1] = t9;
+}
+
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void planar2r_link_kinetic_energy_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict T_all)
+{
+    (void)q_all;
+    (void)qd_all;
+    (void)params;
+    double kg_arg[1 * KINEGEN_BLOCK] = {0.0};
+    double kg_sin[1 * KINEGEN_BLOCK], kg_cos[1 * KINEGEN_BLOCK];
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict q = q_all + 2 * (i0 + i);
+            kg_arg[0 * KINEGEN_BLOCK + i] = q[1];
+        }
+        for (size_t j = 0; j < 1 * KINEGEN_BLOCK; ++j) {
+            kg_sin[j] = sin(kg_arg[j]);
+            kg_cos[j] = cos(kg_arg[j]);
+        }
+        (void)kg_sin;
+        (void)kg_cos;
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict qd = qd_all + 2 * (i0 + i);
+            double *restrict T = T_all + 2 * (i0 + i);
+            const double s2 = kg_sin[0 * KINEGEN_BLOCK + i];
+            const double c2 = kg_cos[0 * KINEGEN_BLOCK + i];
+            const double t0 = 0.25*(params[0]*params[0])*params[2] + params[4];
+            const double t1 = 0.5*params[3];
+            const double t2 = params[1]*t1;
+            const double t3 = 0.25*(params[1]*params[1])*params[3] + params[5];
+            const double t4 = 0.5*(qd[0]*qd[0])*t0;
+            const double t5 = params[0]*qd[0];
+            const double t6 = s2*t5;
+            const double t7 = c2*t5;
+            const double t8 = qd[0] + qd[1];
+            const double t9 = t1*(t6*t6) + 0.5*t7*(params[3]*t7 + t2*t8) + 0.5*t8*(t2*t7 + t3*t8);
+            T[0] = t4;
+            T[1] = t9;
         }
     }
 }

@@ -24,6 +24,9 @@
  *   planar2r_mass_matrix           13 Mu + 6 Ad, 0 Div, 0 sqrt, 1 calls
  *   planar2r_kinetic_energy        24 Mu + 8 Ad, 0 Div, 0 sqrt, 2 calls
  *   planar2r_forward_dynamics      32 Mu + 15 Ad, 2 Div, 0 sqrt, 2 calls
+ *   planar2r_rnea_action           92 Mu + 50 Ad, 0 Div, 0 sqrt, 4 calls
+ *   planar2r_equivalent_inertia    12 Mu + 5 Ad, 0 Div, 0 sqrt, 1 calls
+ *   planar2r_link_kinetic_energy   24 Mu + 7 Ad, 0 Div, 0 sqrt, 2 calls
  * Shapes: q (dof,); transforms (4, 4) row-major; batch forms take n samples contiguous.
  */
 #ifndef KINEGEN_PLANAR2R_H
@@ -112,6 +115,18 @@ void planar2r_kinetic_energy_batch(size_t n, const double *q, const double *qd, 
 /* Forward dynamics qdd = M^-1 (tau - C qd - g) by L D L^T (no inverse). q[2] qd[2] tau[2] params[6] -> qdd[2]; batch: samples contiguous, params shared. */
 void planar2r_forward_dynamics(const double *q, const double *qd, const double *tau, const double *params, double *qdd);
 void planar2r_forward_dynamics_batch(size_t n, const double *q, const double *qd, const double *tau, const double *params, double *qdd);
+
+/* Inverse dynamics by action matrices (Legnani; PUMA report Section 4.1). q[2] qd[2] qdd[2] params[6] -> tau[2]; batch: samples contiguous, params shared. */
+void planar2r_rnea_action(const double *q, const double *qd, const double *qdd, const double *params, double *tau);
+void planar2r_rnea_action_batch(size_t n, const double *q, const double *qd, const double *qdd, const double *params, double *tau);
+
+/* Equivalent joint inertia: axial inertia of links i..N (diag M). q[2] params[6] -> J[2]; batch: samples contiguous, params shared. */
+void planar2r_equivalent_inertia(const double *q, const double *params, double *J);
+void planar2r_equivalent_inertia_batch(size_t n, const double *q, const double *params, double *J);
+
+/* Kinetic energy of every link, 1/2 v_k^T I_k v_k. q[2] qd[2] params[6] -> T[2]; batch: samples contiguous, params shared. */
+void planar2r_link_kinetic_energy(const double *q, const double *qd, const double *params, double *T);
+void planar2r_link_kinetic_energy_batch(size_t n, const double *q, const double *qd, const double *params, double *T);
 
 #ifdef __cplusplus
 }

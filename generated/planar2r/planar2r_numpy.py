@@ -24,6 +24,9 @@
 #   planar2r_mass_matrix           13 Mu + 6 Ad, 0 Div, 0 sqrt, 1 calls
 #   planar2r_kinetic_energy        24 Mu + 8 Ad, 0 Div, 0 sqrt, 2 calls
 #   planar2r_forward_dynamics      32 Mu + 15 Ad, 2 Div, 0 sqrt, 2 calls
+#   planar2r_rnea_action           92 Mu + 50 Ad, 0 Div, 0 sqrt, 4 calls
+#   planar2r_equivalent_inertia    12 Mu + 5 Ad, 0 Div, 0 sqrt, 1 calls
+#   planar2r_link_kinetic_energy   24 Mu + 7 Ad, 0 Div, 0 sqrt, 2 calls
 # Shapes: q (dof,); transforms (4, 4) row-major; batch forms take n samples contiguous.
 """NumPy kernels of planar2r, vectorised over a leading batch axis: q has shape (..., 2)."""
 import numpy as np
@@ -669,3 +672,104 @@ def forward_dynamics(q, qd, tau, params):
     qdd[..., 0] = t25
     qdd[..., 1] = t24
     return qdd
+
+
+def rnea_action(q, qd, qdd, params):
+    """Inverse dynamics by action matrices (Legnani; PUMA report Section 4.1). 92 Mu + 50 Ad, 0 Div, 0 sqrt, 4 calls."""
+    s1 = sin(q[..., 0])
+    c1 = cos(q[..., 0])
+    t0 = q[..., 0] + q[..., 1]
+    s12 = sin(t0)
+    c12 = cos(t0)
+    t1 = c1*params[0]
+    t2 = params[0]*s1
+    t3 = c12*params[1] + t1
+    t4 = params[1]*s12 + t2
+    t5 = qd[..., 0] + qd[..., 1]
+    t6 = qd[..., 1]*t2
+    t7 = -qd[..., 1]*t1
+    t8 = qd[..., 0]*t1
+    t9 = qd[..., 0]*t2
+    t10 = qdd[..., 0] + qdd[..., 1]
+    t11 = qd[..., 1]*t8 + qdd[..., 1]*t2
+    t12 = qd[..., 1]*t9 - qdd[..., 1]*t1
+    t13 = t11 - t5*t7
+    t14 = t12 + t5*t6
+    t15 = -(t5*t5)
+    t16 = 0.5*params[5]
+    t17 = 0.5*params[1]
+    t18 = params[3]*t17
+    t19 = -c12*t18 + params[3]*t3
+    t20 = 0.25*(params[1]*params[1])*params[3] + t16
+    t21 = c12*t20 - params[3]*t17*t3
+    t22 = c12*t21 + (s12*s12)*t16 + t19*t3
+    t23 = -c12*s12*t16
+    t24 = s12*t21 + t19*t4 + t23
+    t25 = params[3]*t4
+    t26 = -s12*t18 + t25
+    t27 = s12*t20 - t17*t25
+    t28 = c12*t27 + t23 + t26*t3
+    t29 = (c12*c12)*t16 + s12*t27 + t26*t4
+    t30 = t10*t29 - t13*t26 - t15*t24
+    t31 = -params[3]*t13 + t10*t26 - t15*t19
+    t32 = -t10*t22 - t14*t19 - t15*t28
+    t33 = -params[3]*t14 - t10*t19 - t15*t26
+    t34 = -t30 + t32
+    t35 = t1*t33 - t2*t31 - t34
+    t36 = -(qd[..., 0]*qd[..., 0])
+    t37 = 0.5*params[4]
+    t38 = params[2]*t1
+    t39 = 0.5*params[0]
+    t40 = params[2]*t39
+    t41 = -c1*t40 + t38
+    t42 = 0.25*(params[0]*params[0])*params[2] + t37
+    t43 = c1*t42 - t38*t39
+    t44 = c1*t43 + (s1*s1)*t37 + t1*t41
+    t45 = -c1*s1*t37
+    t46 = s1*t43 + t2*t41 + t45
+    t47 = params[2]*t2 - s1*t40
+    t48 = -params[2]*t2*t39 + s1*t42
+    t49 = c1*t48 + t1*t47 + t45
+    t50 = (c1*c1)*t37 + s1*t48 + t2*t47
+    t51 = qdd[..., 0]*t50 - t36*t46
+    t52 = -qdd[..., 0]*t44 - t36*t49
+    t53 = t34 - t51 + t52
+    tau = np.empty(q.shape[:-1] + (2,))
+    tau[..., 0] = -t53
+    tau[..., 1] = t35
+    return tau
+
+
+def equivalent_inertia(q, params):
+    """Equivalent joint inertia: axial inertia of links i..N (diag M). 12 Mu + 5 Ad, 0 Div, 0 sqrt, 1 calls."""
+    c2 = cos(q[..., 1])
+    t0 = (params[0]*params[0])
+    t1 = 0.25*params[2]*t0 + params[4]
+    t2 = 0.5*params[1]*params[3]
+    t3 = 0.25*(params[1]*params[1])*params[3] + params[5]
+    t4 = c2*t2
+    t5 = 2.0*params[0]*t4 + params[3]*t0 + t1 + t3
+    J = np.empty(q.shape[:-1] + (2,))
+    J[..., 0] = t5
+    J[..., 1] = t3
+    return J
+
+
+def link_kinetic_energy(q, qd, params):
+    """Kinetic energy of every link, 1/2 v_k^T I_k v_k. 24 Mu + 7 Ad, 0 Div, 0 sqrt, 2 calls."""
+    c2 = cos(q[..., 1])
+    s2 = sin(q[..., 1])
+    t0 = 0.25*(params[0]*params[0])*params[2] + params[4]
+    t1 = 0.5*params[3]
+    t2 = params[1]*t1
+    t3 = 0.25*(params[1]*params[1])*params[3] + params[5]
+    t4 = 0.5*(qd[..., 0]*qd[..., 0])*t0
+    t5 = params[0]*qd[..., 0]
+    t6 = s2*t5
+    t7 = c2*t5
+    t8 = qd[..., 0] + qd[..., 1]
+    t9 = t1*(t6*t6) + 0.5*t7*(params[3]*t7 + t2*t8) + 0.5*t8*(t2*t7 + t3*t8)
+    T = np.empty(q.shape[:-1] + (2,))
+    T[..., 0] = t4
+    T[..., 1] = t9
+    return T

@@ -24,6 +24,9 @@
  *   puma560_mass_matrix           160 Mu + 110 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_kinetic_energy        166 Mu + 104 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_forward_dynamics      517 Mu + 354 Ad, 6 Div, 0 sqrt, 10 calls
+ *   puma560_rnea_action           808 Mu + 617 Ad, 0 Div, 0 sqrt, 12 calls
+ *   puma560_equivalent_inertia    91 Mu + 66 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_link_kinetic_energy   166 Mu + 99 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_drive_torques         30 Mu + 18 Ad, 0 Div, 0 sqrt, 6 calls
  *   puma560_actuator_torques      283 Mu + 220 Ad, 0 Div, 0 sqrt, 16 calls
  * Shapes: q (dof,); transforms (4, 4) row-major; batch forms take n samples contiguous.
@@ -114,6 +117,18 @@ void puma560_kinetic_energy_batch(size_t n, const double *q, const double *qd, c
 /* Forward dynamics qdd = M^-1 (tau - C qd - g) by L D L^T (no inverse). q[6] qd[6] tau[6] params[5] -> qdd[6]; batch: samples contiguous, params shared. */
 void puma560_forward_dynamics(const double *q, const double *qd, const double *tau, const double *params, double *qdd);
 void puma560_forward_dynamics_batch(size_t n, const double *q, const double *qd, const double *tau, const double *params, double *qdd);
+
+/* Inverse dynamics by action matrices (Legnani; PUMA report Section 4.1). q[6] qd[6] qdd[6] params[5] -> tau[6]; batch: samples contiguous, params shared. */
+void puma560_rnea_action(const double *q, const double *qd, const double *qdd, const double *params, double *tau);
+void puma560_rnea_action_batch(size_t n, const double *q, const double *qd, const double *qdd, const double *params, double *tau);
+
+/* Equivalent joint inertia: axial inertia of links i..N (diag M). q[6] params[5] -> J[6]; batch: samples contiguous, params shared. */
+void puma560_equivalent_inertia(const double *q, const double *params, double *J);
+void puma560_equivalent_inertia_batch(size_t n, const double *q, const double *params, double *J);
+
+/* Kinetic energy of every link, 1/2 v_k^T I_k v_k. q[6] qd[6] params[5] -> T[6]; batch: samples contiguous, params shared. */
+void puma560_link_kinetic_energy(const double *q, const double *qd, const double *params, double *T);
+void puma560_link_kinetic_energy_batch(size_t n, const double *q, const double *qd, const double *params, double *T);
 
 /* Drive torques G^2 Jm qdd + G^2 B qd + G Tc(sign(G qd)). qd[6] qdd[6] params[5] -> tau[6]; batch: samples contiguous, params shared. */
 void puma560_drive_torques(const double *qd, const double *qdd, const double *params, double *tau);

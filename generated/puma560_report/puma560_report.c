@@ -19,6 +19,9 @@
  *   puma560_report_coriolis              0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   puma560_report_mass_matrix           0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   puma560_report_kinetic_energy        0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ *   puma560_report_rnea_action           0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ *   puma560_report_equivalent_inertia    0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ *   puma560_report_link_kinetic_energy   0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  * Shapes: q (dof,); transforms (4, 4) row-major; batch forms take n samples contiguous.
  * forward_dynamics: not generated: robot 'puma560_report', joint 1: the mass matrix is singular for every q (the links moved by joint 1 carry no inertia about it); forward dynamics is undefined
  */
@@ -3652,6 +3655,117 @@ void puma560_report_kinetic_energy_batch(size_t n, const double *restrict q_all,
         for (size_t i = 0; i < m; ++i) {
             double *restrict T = T_all + 1 * (i0 + i);
             T[0] = 0.0;
+        }
+    }
+}
+
+/* Inverse dynamics by action matrices (Legnani; PUMA report Section 4.1).
+ * 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ */
+void puma560_report_rnea_action(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
+{
+    (void)q;
+    (void)qd;
+    (void)qdd;
+    (void)params;
+    tau[0] = 0.0;
+    tau[1] = 0.0;
+    tau[2] = 0.0;
+    tau[3] = 0.0;
+    tau[4] = 0.0;
+    tau[5] = 0.0;
+}
+
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void puma560_report_rnea_action_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict params, double *restrict tau_all)
+{
+    (void)q_all;
+    (void)qd_all;
+    (void)qdd_all;
+    (void)params;
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i) {
+            double *restrict tau = tau_all + 6 * (i0 + i);
+            tau[0] = 0.0;
+            tau[1] = 0.0;
+            tau[2] = 0.0;
+            tau[3] = 0.0;
+            tau[4] = 0.0;
+            tau[5] = 0.0;
+        }
+    }
+}
+
+/* Equivalent joint inertia: axial inertia of links i..N (diag M).
+ * 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ */
+void puma560_report_equivalent_inertia(const double *restrict q, const double *restrict params, double *restrict J)
+{
+    (void)q;
+    (void)params;
+    J[0] = 0.0;
+    J[1] = 0.0;
+    J[2] = 0.0;
+    J[3] = 0.0;
+    J[4] = 0.0;
+    J[5] = 0.0;
+}
+
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void puma560_report_equivalent_inertia_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict J_all)
+{
+    (void)q_all;
+    (void)params;
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i) {
+            double *restrict J = J_all + 6 * (i0 + i);
+            J[0] = 0.0;
+            J[1] = 0.0;
+            J[2] = 0.0;
+            J[3] = 0.0;
+            J[4] = 0.0;
+            J[5] = 0.0;
+        }
+    }
+}
+
+/* Kinetic energy of every link, 1/2 v_k^T I_k v_k.
+ * 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ */
+void puma560_report_link_kinetic_energy(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict T)
+{
+    (void)q;
+    (void)qd;
+    (void)params;
+    T[0] = 0.0;
+    T[1] = 0.0;
+    T[2] = 0.0;
+    T[3] = 0.0;
+    T[4] = 0.0;
+    T[5] = 0.0;
+}
+
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void puma560_report_link_kinetic_energy_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict T_all)
+{
+    (void)q_all;
+    (void)qd_all;
+    (void)params;
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i) {
+            double *restrict T = T_all + 6 * (i0 + i);
+            T[0] = 0.0;
+            T[1] = 0.0;
+            T[2] = 0.0;
+            T[3] = 0.0;
+            T[4] = 0.0;
+            T[5] = 0.0;
         }
     }
 }

@@ -231,3 +231,20 @@ def test_nan_in_nan_out_for_dynamics(backend):
     for name in ("rnea", "actuator_torques", "forward_dynamics"):
         out = getattr(k, name)(q, qd, qdd)
         assert np.isnan(out[1]).any() and np.isfinite(out[[0, 2]]).all(), name
+
+
+@pytest.mark.parametrize("backend", ["c", "numpy"])
+def test_action_matrices_energies_and_equivalent_inertia(arm, backend, rng):
+    k = kinegen.load(arm, backend=backend)
+    ch = numeric_chain(arm)
+    for q, qd, qdd in rng.uniform(-1.5, 1.5, (3, 3, arm.dof)):
+        assert relative_error(k.rnea_action(q, qd, qdd), k.rnea(q, qd, qdd)) < 1e-12  # two derivations agree
+        assert relative_error(k.link_kinetic_energy(q, qd),
+                              rd.link_kinetic_energies(ch, ch.masses, ch.inertias, q, qd)) < 1e-10
+        assert relative_error(k.equivalent_inertia(q), rd.equivalent_inertia(ch, ch.masses, ch.inertias, q)) < 1e-10
+
+
+def test_action_matrix_torques_equal_newton_euler_symbolically():
+    a = kinegen.closed_form("planar2r", "rnea_action")
+    b = kinegen.closed_form("planar2r", "rnea")
+    assert all(sp.simplify(x - y) == 0 for x, y in zip(a, b))

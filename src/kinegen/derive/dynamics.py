@@ -374,3 +374,88 @@ def actuator_torques(robot: Robot, numeric: bool = False) -> Kernel:
                                doc="Inverse dynamics with drive terms: rnea + rotor inertia + friction.",
                                meta={"form": form}))
     return cheapest_form(build)
+
+
+def equivalent_inertia(robot: Robot, numeric: bool = False) -> Kernel:
+    """Equivalent joint inertia (PUMA report Section 4.1): the axial inertia of links i..N about
+    joint i's axis, sum_j (I_xx,j + I_yy,j) in frame i-1, which is the diagonal of M (for a
+    prismatic joint, the mass it moves)."""
+    b = Builder()
+    M = mass_matrix_entries(b, robot, param_subs(robot, numeric))
+    diag = tuple(M[i, i] for i in range(robot.dof))
+    return optimize(Kernel("equivalent_inertia", inputs(robot, numeric), (Tensor("J", (robot.dof,), diag),),
+                           tuple(b.assignments), doc="Equivalent joint inertia: axial inertia of links i..N (diag M)."))
+
+
+def link_kinetic_energy(robot: Robot, numeric: bool = False) -> Kernel:
+    """Kinetic energy of each link, 1/2 trace(W I W^T) = 1/2 v_k^T I_k v_k (PUMA report Section 4.1)."""
+    b = Builder()
+    qd = joint_symbols("qd", robot.dof)
+    w, v = ZERO3(), ZERO3()
+    energies = []
+    for k, body in enumerate(bodies(b, robot, param_subs(robot, numeric))):
+        w, v = body.motion_in(b, w, v)
+        w, v = (w + body.s_w * qd[k]).applyfunc(b.let), (v + body.s_v * qd[k]).applyfunc(b.let)
+        iw, iv = body.inertia_times(w, v)
+        energies.append(b.let((w.dot(iw) + v.dot(iv)) / 2))
+    return optimize(Kernel("link_kinetic_energy", _ins(robot, numeric, "qd"), (Tensor("T", (robot.dof,), tuple(energies)),),
+                           tuple(b.assignments), doc="Kinetic energy of every link, 1/2 v_k^T I_k v_k."))
+
+
+def rnea_action(robot: Robot, numeric: bool = False) -> Kernel:
+    """Inverse dynamics by Legnani's action matrices (PUMA report Section 4.1), a second derivation:
+
+        Phi*_i = sum_{j>=i} skew{(H_g - H_0j) I_j},   phi_i = -Phi*_i o L_i
+
+    with skew{A} = A - A^T, I_j the 4x4 pseudo-inertia of link j in the base frame, H_0j = Ddot_j +
+    D_j D_j its acceleration matrix from Rosa & Paul's D matrices, H_g holding gravity in its last
+    column, and the pseudo-scalar product with the joint's star matrix L_i = Q*_i = [[w]x, t] giving
+    phi_i = -(w . M + t . F) for Phi* = [[[M]x, F], [-F^T, 0]]."""
+    from . import star
+    n = robot.dof
+    c = star.Chain(robot, numeric)
+    b, subs = c.b, c.subs
+    let = lambda m: m.applyfunc(b.let)
+    qd, qdd = joint_symbols("qd", n), joint_symbols("qdd", n)
+    vel = star._velocity_recursion(c, qd)
+    acc = star._acceleration_recursion(c, vel, qd, qdd)
+    g = Vec([sp.sympify(x) for x in robot.gravity])
+    g = g.xreplace(subs) if subs else g
+    h_g = sp.zeros(4, 4)
+    h_g[:3, 3] = g
+    val = (lambda e: sp.sympify(e).xreplace(subs)) if subs else sp.sympify
+    total = sp.zeros(4, 4)
+    tau = [None] * n
+    for k in range(n, 0, -1):
+        j = robot.joints[k - 1]
+        (om, d), (al, e) = vel[k - 1], acc[k - 1]
+        D = _skew4(om, d)
+        H = let(_skew4(al, e) + D * D)
+        pseudo = let(c.T[k] * _pseudo_inertia(j, val) * c.T[k].T)
+        a = let((h_g - H) * pseudo)
+        total = let(total + a - a.T)
+        w, t = c.star(k)
+        moment = Vec([total[2, 1], total[0, 2], total[1, 0]])
+        force = total[:3, 3]
+        tau[k - 1] = b.let(-(w.dot(moment) + t.dot(force)))
+    return optimize(Kernel("rnea_action", star.rate_inputs(robot, numeric, "qd", "qdd"),
+                           (Tensor("tau", (n,), tuple(tau)),), tuple(b.assignments),
+                           doc="Inverse dynamics by action matrices (Legnani; PUMA report Section 4.1)."))
+
+
+def _skew4(w: Vec, t: Vec) -> sp.Matrix:
+    return sp.Matrix([[0, -w[2], w[1], t[0]], [w[2], 0, -w[0], t[1]], [-w[1], w[0], 0, t[2]], [0, 0, 0, 0]])
+
+
+def _pseudo_inertia(joint, val) -> sp.Matrix:
+    """J = [[sum x x^T dm, m c], [m c^T, m]] in the link frame, from I_c, c and m."""
+    m = val(joint.inertia.mass)
+    c = Vec([val(x) for x in joint.inertia.com])
+    i_o = joint.inertia.matrix().applyfunc(val) + m * (c.dot(c) * sp.eye(3) - c * c.T)
+    second = (i_o.trace() / 2) * sp.eye(3) - i_o
+    out = sp.zeros(4, 4)
+    out[:3, :3] = second.applyfunc(sp.expand)
+    out[:3, 3] = m * c
+    out[3, :3] = (m * c).T
+    out[3, 3] = m
+    return out

@@ -73,10 +73,15 @@ def mass_matrix(chain, masses, inertias, q) -> np.ndarray:
 
 def kinetic_energy(chain, masses, inertias, q, qd) -> float:
     """1/2 sum m v_c^2 + 1/2 omega^T I omega, velocities by the same forward recursion."""
+    return float(np.sum(link_kinetic_energies(chain, masses, inertias, q, qd)))
+
+
+def link_kinetic_energies(chain, masses, inertias, q, qd) -> np.ndarray:
+    """Each link's 1/2 m v_c^2 + 1/2 omega^T I omega."""
     q, qd = np.asarray(q, dtype=float), np.asarray(qd, dtype=float)
     z, o, c, rot = _geometry(chain, q)
     w, v_prev, c_prev = np.zeros(3), np.zeros(3), o[0]
-    total = 0.0
+    out = []
     for k in range(len(q)):
         v_axis = v_prev + np.cross(w, o[k] - c_prev)
         if chain.types[k] == "R":
@@ -84,9 +89,25 @@ def kinetic_energy(chain, masses, inertias, q, qd) -> float:
             v_c = v_axis + np.cross(w, c[k] - o[k])
         else:
             v_c = v_axis + z[k] * qd[k] + np.cross(w, c[k] - o[k])
-        total += 0.5 * masses[k] * v_c @ v_c + 0.5 * w @ _inertia_world(inertias[k], rot[k]) @ w
+        out.append(0.5 * masses[k] * v_c @ v_c + 0.5 * w @ _inertia_world(inertias[k], rot[k]) @ w)
         v_prev, c_prev = v_c, c[k]
-    return total
+    return np.array(out)
+
+
+def equivalent_inertia(chain, masses, inertias, q) -> np.ndarray:
+    """Axial inertia of links i..N about joint i's axis (revolute) or the mass they carry (prismatic)."""
+    z, o, c, rot = _geometry(chain, q)
+    n = len(q)
+    out = np.zeros(n)
+    for i in range(n):
+        for j in range(i, n):
+            if chain.types[i] == "P":
+                out[i] += masses[j]
+                continue
+            r = c[j] - o[i]
+            about = _inertia_world(inertias[j], rot[j]) + masses[j] * (r @ r * np.eye(3) - np.outer(r, r))
+            out[i] += z[i] @ about @ z[i]
+    return out
 
 
 def drive_torques(chain, qd, qdd) -> np.ndarray:
