@@ -19,6 +19,7 @@
  *   handbook6r_coriolis              0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   handbook6r_mass_matrix           0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   handbook6r_kinetic_energy        0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ *   handbook6r_rnea_tool             65 Mu + 35 Ad, 0 Div, 0 sqrt, 12 calls
  *   handbook6r_rnea_action           0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   handbook6r_equivalent_inertia    0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   handbook6r_link_kinetic_energy   0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
@@ -91,6 +92,10 @@ void handbook6r_mass_matrix_batch(size_t n, const double *q, const double *param
 /* Kinetic energy 1/2 sum v_k^T I_k v_k. q[6] qd[6] params[4] -> T[1]; batch: samples contiguous, params shared. */
 void handbook6r_kinetic_energy(const double *q, const double *qd, const double *params, double *T);
 void handbook6r_kinetic_energy_batch(size_t n, const double *q, const double *qd, const double *params, double *T);
+
+/* Inverse dynamics plus the tool wrench: rnea + J^T [F; M] (base frame). q[6] qd[6] qdd[6] f[6] params[4] -> tau[6]; batch: samples contiguous, params shared. */
+void handbook6r_rnea_tool(const double *q, const double *qd, const double *qdd, const double *f, const double *params, double *tau);
+void handbook6r_rnea_tool_batch(size_t n, const double *q, const double *qd, const double *qdd, const double *f, const double *params, double *tau);
 
 /* Inverse dynamics by action matrices (Legnani; PUMA report Section 4.1). q[6] qd[6] qdd[6] params[4] -> tau[6]; batch: samples contiguous, params shared. */
 void handbook6r_rnea_action(const double *q, const double *qd, const double *qdd, const double *params, double *tau);

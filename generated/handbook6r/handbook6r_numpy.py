@@ -19,6 +19,7 @@
 #   handbook6r_coriolis              0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
 #   handbook6r_mass_matrix           0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
 #   handbook6r_kinetic_energy        0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+#   handbook6r_rnea_tool             65 Mu + 35 Ad, 0 Div, 0 sqrt, 12 calls
 #   handbook6r_rnea_action           0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
 #   handbook6r_equivalent_inertia    0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
 #   handbook6r_link_kinetic_energy   0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
@@ -1486,6 +1487,66 @@ def kinetic_energy(q, qd, params):
     T = np.empty(q.shape[:-1] + (1,))
     T[..., 0] = 0.0
     return T
+
+
+def rnea_tool(q, qd, qdd, f, params):
+    """Inverse dynamics plus the tool wrench: rnea + J^T [F; M] (base frame). 65 Mu + 35 Ad, 0 Div, 0 sqrt, 12 calls."""
+    s1 = sin(q[..., 0])
+    c1 = cos(q[..., 0])
+    c2 = cos(q[..., 1])
+    s2 = sin(q[..., 1])
+    t0 = q[..., 1] + q[..., 2]
+    c23 = cos(t0)
+    s23 = sin(t0)
+    c4 = cos(q[..., 3])
+    s4 = sin(q[..., 3])
+    s5 = sin(q[..., 4])
+    c5 = cos(q[..., 4])
+    s3 = sin(q[..., 2])
+    c3 = cos(q[..., 2])
+    t1 = c1*c2
+    t2 = -c1*s2
+    t3 = c2*s1
+    t4 = -s1*s2
+    t5 = c1*c23
+    t6 = -c1*s23
+    t7 = c23*s1
+    t8 = -s1*s23
+    t9 = c4*t5 + s1*s4
+    t10 = c4*s1 - s4*t5
+    t11 = -c1*s4 + c4*t7
+    t12 = -c1*c4 - s4*t7
+    t13 = -c4*s23
+    t14 = s23*s4
+    t15 = c5*t6 - s5*t9
+    t16 = c5*t8 - s5*t11
+    t17 = -c23*c5 - s5*t13
+    t18 = c3*params[2] + params[0] - params[3]*s3
+    t19 = c3*params[3] + params[2]*s3
+    t20 = c2*t18 - s2*t19
+    t21 = -c1*params[1] - s1*t20
+    t22 = c1*t20 - params[1]*s1
+    t23 = -t1*t19 + t18*t2
+    t24 = t18*t4 - t19*t3
+    t25 = -c2*t18 + s2*t19
+    t26 = params[2]*t6 - params[3]*t5
+    t27 = params[2]*t8 - params[3]*t7
+    t28 = -c23*params[2] + params[3]*s23
+    t29 = f[..., 0]*t21 + f[..., 1]*t22 + f[..., 5]
+    t30 = c1*f[..., 4] - f[..., 3]*s1
+    t31 = f[..., 0]*t23 + f[..., 1]*t24 + f[..., 2]*t25 + t30
+    t32 = f[..., 0]*t26 + f[..., 1]*t27 + f[..., 2]*t28 + t30
+    t33 = -c23*f[..., 5] + f[..., 3]*t6 + f[..., 4]*t8
+    t34 = -f[..., 3]*t10 - f[..., 4]*t12 - f[..., 5]*t14
+    t35 = f[..., 3]*t15 + f[..., 4]*t16 + f[..., 5]*t17
+    tau = np.empty(q.shape[:-1] + (6,))
+    tau[..., 0] = t29
+    tau[..., 1] = t31
+    tau[..., 2] = t32
+    tau[..., 3] = t33
+    tau[..., 4] = t34
+    tau[..., 5] = t35
+    return tau
 
 
 def rnea_action(q, qd, qdd, params):

@@ -24,6 +24,7 @@
  *   planar2r_mass_matrix           13 Mu + 6 Ad, 0 Div, 0 sqrt, 1 calls
  *   planar2r_kinetic_energy        24 Mu + 8 Ad, 0 Div, 0 sqrt, 2 calls
  *   planar2r_forward_dynamics      32 Mu + 15 Ad, 2 Div, 0 sqrt, 2 calls
+ *   planar2r_rnea_tool             32 Mu + 22 Ad, 0 Div, 0 sqrt, 6 calls
  *   planar2r_rnea_action           92 Mu + 50 Ad, 0 Div, 0 sqrt, 4 calls
  *   planar2r_equivalent_inertia    12 Mu + 5 Ad, 0 Div, 0 sqrt, 1 calls
  *   planar2r_link_kinetic_energy   24 Mu + 7 Ad, 0 Div, 0 sqrt, 2 calls
@@ -1998,6 +1999,129 @@ void planar2r_forward_dynamics_batch(size_t n, const double *restrict q_all, con
             const double t25 = t18*t22 - t19*t24;
             qdd[0] = t25;
             qdd[1] = t24;
+        }
+    }
+}
+
+/* Inverse dynamics plus the tool wrench: rnea + J^T [F; M] (base frame).
+ * 32 Mu + 22 Ad, 0 Div, 0 sqrt, 6 calls
+ */
+void planar2r_rnea_tool(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict f, const double *restrict params, double *restrict tau)
+{
+    (void)q;
+    (void)qd;
+    (void)qdd;
+    (void)f;
+    (void)params;
+    const double t0 = q[0] + q[1];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0, q[1]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(3, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    (void)kg_sin;
+    (void)kg_cos;
+    const double s1 = kg_sin[0];
+    const double c1 = kg_cos[0];
+    const double s12 = kg_sin[1];
+    const double c12 = kg_cos[1];
+    const double s2 = kg_sin[2];
+    const double c2 = kg_cos[2];
+    const double t1 = c1*params[0];
+    const double t2 = params[0]*s1;
+    const double t3 = c12*params[1] + t1;
+    const double t4 = params[1]*s12 + t2;
+    const double t5 = (qd[0]*qd[0]);
+    const double t6 = 0.5*params[0];
+    const double t7 = params[2]*qdd[0]*t6;
+    const double t8 = params[4]*qdd[0] + t6*t7;
+    const double t9 = params[0]*t5;
+    const double t10 = -c2*t9 + params[0]*qdd[0]*s2;
+    const double t11 = c2*params[0]*qdd[0] + s2*t9;
+    const double t12 = qd[0] + qd[1];
+    const double t13 = qdd[0] + qdd[1];
+    const double t14 = (t12*t12);
+    const double t15 = 0.5*params[1];
+    const double t16 = params[3]*(t10 - t14*t15);
+    const double t17 = params[3]*(t11 + t13*t15);
+    const double t18 = params[5]*t13 + t15*t17;
+    const double t19 = c2*t17 + s2*t16;
+    const double t20 = params[0]*t19 + t18;
+    const double t21 = t20 + t8;
+    const double t22 = t2 - t4;
+    const double t23 = -t1 + t3;
+    const double t24 = -f[0]*t4 + f[1]*t3 + f[5] + t21;
+    const double t25 = f[0]*t22 + f[1]*t23 + f[5] + t18;
+    tau[0] = t24;
+    tau[1] = t25;
+}
+
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void planar2r_rnea_tool_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict f_all, const double *restrict params, double *restrict tau_all)
+{
+    (void)q_all;
+    (void)qd_all;
+    (void)qdd_all;
+    (void)f_all;
+    (void)params;
+    double kg_arg[3 * KINEGEN_BLOCK] = {0.0};
+    double kg_sin[3 * KINEGEN_BLOCK], kg_cos[3 * KINEGEN_BLOCK];
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict q = q_all + 2 * (i0 + i);
+            const double t0 = q[0] + q[1];
+            kg_arg[0 * KINEGEN_BLOCK + i] = q[0];
+            kg_arg[1 * KINEGEN_BLOCK + i] = t0;
+            kg_arg[2 * KINEGEN_BLOCK + i] = q[1];
+        }
+        for (size_t j = 0; j < 3 * KINEGEN_BLOCK; ++j) {
+            kg_sin[j] = sin(kg_arg[j]);
+            kg_cos[j] = cos(kg_arg[j]);
+        }
+        (void)kg_sin;
+        (void)kg_cos;
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict qd = qd_all + 2 * (i0 + i);
+            const double *restrict qdd = qdd_all + 2 * (i0 + i);
+            const double *restrict f = f_all + 6 * (i0 + i);
+            double *restrict tau = tau_all + 2 * (i0 + i);
+            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
+            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
+            const double s12 = kg_sin[1 * KINEGEN_BLOCK + i];
+            const double c12 = kg_cos[1 * KINEGEN_BLOCK + i];
+            const double s2 = kg_sin[2 * KINEGEN_BLOCK + i];
+            const double c2 = kg_cos[2 * KINEGEN_BLOCK + i];
+            const double t1 = c1*params[0];
+            const double t2 = params[0]*s1;
+            const double t3 = c12*params[1] + t1;
+            const double t4 = params[1]*s12 + t2;
+            const double t5 = (qd[0]*qd[0]);
+            const double t6 = 0.5*params[0];
+            const double t7 = params[2]*qdd[0]*t6;
+            const double t8 = params[4]*qdd[0] + t6*t7;
+            const double t9 = params[0]*t5;
+            const double t10 = -c2*t9 + params[0]*qdd[0]*s2;
+            const double t11 = c2*params[0]*qdd[0] + s2*t9;
+            const double t12 = qd[0] + qd[1];
+            const double t13 = qdd[0] + qdd[1];
+            const double t14 = (t12*t12);
+            const double t15 = 0.5*params[1];
+            const double t16 = params[3]*(t10 - t14*t15);
+            const double t17 = params[3]*(t11 + t13*t15);
+            const double t18 = params[5]*t13 + t15*t17;
+            const double t19 = c2*t17 + s2*t16;
+            const double t20 = params[0]*t19 + t18;
+            const double t21 = t20 + t8;
+            const double t22 = t2 - t4;
+            const double t23 = -t1 + t3;
+            const double t24 = -f[0]*t4 + f[1]*t3 + f[5] + t21;
+            const double t25 = f[0]*t22 + f[1]*t23 + f[5] + t18;
+            tau[0] = t24;
+            tau[1] = t25;
         }
     }
 }

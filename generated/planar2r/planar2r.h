@@ -24,6 +24,7 @@
  *   planar2r_mass_matrix           13 Mu + 6 Ad, 0 Div, 0 sqrt, 1 calls
  *   planar2r_kinetic_energy        24 Mu + 8 Ad, 0 Div, 0 sqrt, 2 calls
  *   planar2r_forward_dynamics      32 Mu + 15 Ad, 2 Div, 0 sqrt, 2 calls
+ *   planar2r_rnea_tool             32 Mu + 22 Ad, 0 Div, 0 sqrt, 6 calls
  *   planar2r_rnea_action           92 Mu + 50 Ad, 0 Div, 0 sqrt, 4 calls
  *   planar2r_equivalent_inertia    12 Mu + 5 Ad, 0 Div, 0 sqrt, 1 calls
  *   planar2r_link_kinetic_energy   24 Mu + 7 Ad, 0 Div, 0 sqrt, 2 calls
@@ -115,6 +116,10 @@ void planar2r_kinetic_energy_batch(size_t n, const double *q, const double *qd, 
 /* Forward dynamics qdd = M^-1 (tau - C qd - g) by L D L^T (no inverse). q[2] qd[2] tau[2] params[6] -> qdd[2]; batch: samples contiguous, params shared. */
 void planar2r_forward_dynamics(const double *q, const double *qd, const double *tau, const double *params, double *qdd);
 void planar2r_forward_dynamics_batch(size_t n, const double *q, const double *qd, const double *tau, const double *params, double *qdd);
+
+/* Inverse dynamics plus the tool wrench: rnea + J^T [F; M] (base frame). q[2] qd[2] qdd[2] f[6] params[6] -> tau[2]; batch: samples contiguous, params shared. */
+void planar2r_rnea_tool(const double *q, const double *qd, const double *qdd, const double *f, const double *params, double *tau);
+void planar2r_rnea_tool_batch(size_t n, const double *q, const double *qd, const double *qdd, const double *f, const double *params, double *tau);
 
 /* Inverse dynamics by action matrices (Legnani; PUMA report Section 4.1). q[2] qd[2] qdd[2] params[6] -> tau[2]; batch: samples contiguous, params shared. */
 void planar2r_rnea_action(const double *q, const double *qd, const double *qdd, const double *params, double *tau);

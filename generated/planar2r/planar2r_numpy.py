@@ -24,6 +24,7 @@
 #   planar2r_mass_matrix           13 Mu + 6 Ad, 0 Div, 0 sqrt, 1 calls
 #   planar2r_kinetic_energy        24 Mu + 8 Ad, 0 Div, 0 sqrt, 2 calls
 #   planar2r_forward_dynamics      32 Mu + 15 Ad, 2 Div, 0 sqrt, 2 calls
+#   planar2r_rnea_tool             32 Mu + 22 Ad, 0 Div, 0 sqrt, 6 calls
 #   planar2r_rnea_action           92 Mu + 50 Ad, 0 Div, 0 sqrt, 4 calls
 #   planar2r_equivalent_inertia    12 Mu + 5 Ad, 0 Div, 0 sqrt, 1 calls
 #   planar2r_link_kinetic_energy   24 Mu + 7 Ad, 0 Div, 0 sqrt, 2 calls
@@ -672,6 +673,46 @@ def forward_dynamics(q, qd, tau, params):
     qdd[..., 0] = t25
     qdd[..., 1] = t24
     return qdd
+
+
+def rnea_tool(q, qd, qdd, f, params):
+    """Inverse dynamics plus the tool wrench: rnea + J^T [F; M] (base frame). 32 Mu + 22 Ad, 0 Div, 0 sqrt, 6 calls."""
+    c1 = cos(q[..., 0])
+    s1 = sin(q[..., 0])
+    t0 = q[..., 0] + q[..., 1]
+    c12 = cos(t0)
+    s12 = sin(t0)
+    s2 = sin(q[..., 1])
+    c2 = cos(q[..., 1])
+    t1 = c1*params[0]
+    t2 = params[0]*s1
+    t3 = c12*params[1] + t1
+    t4 = params[1]*s12 + t2
+    t5 = (qd[..., 0]*qd[..., 0])
+    t6 = 0.5*params[0]
+    t7 = params[2]*qdd[..., 0]*t6
+    t8 = params[4]*qdd[..., 0] + t6*t7
+    t9 = params[0]*t5
+    t10 = -c2*t9 + params[0]*qdd[..., 0]*s2
+    t11 = c2*params[0]*qdd[..., 0] + s2*t9
+    t12 = qd[..., 0] + qd[..., 1]
+    t13 = qdd[..., 0] + qdd[..., 1]
+    t14 = (t12*t12)
+    t15 = 0.5*params[1]
+    t16 = params[3]*(t10 - t14*t15)
+    t17 = params[3]*(t11 + t13*t15)
+    t18 = params[5]*t13 + t15*t17
+    t19 = c2*t17 + s2*t16
+    t20 = params[0]*t19 + t18
+    t21 = t20 + t8
+    t22 = t2 - t4
+    t23 = -t1 + t3
+    t24 = -f[..., 0]*t4 + f[..., 1]*t3 + f[..., 5] + t21
+    t25 = f[..., 0]*t22 + f[..., 1]*t23 + f[..., 5] + t18
+    tau = np.empty(q.shape[:-1] + (2,))
+    tau[..., 0] = t24
+    tau[..., 1] = t25
+    return tau
 
 
 def rnea_action(q, qd, qdd, params):

@@ -24,6 +24,7 @@
  *   puma560_mass_matrix           160 Mu + 110 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_kinetic_energy        166 Mu + 104 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_forward_dynamics      517 Mu + 354 Ad, 6 Div, 0 sqrt, 10 calls
+ *   puma560_rnea_tool             318 Mu + 236 Ad, 0 Div, 0 sqrt, 14 calls
  *   puma560_rnea_action           808 Mu + 617 Ad, 0 Div, 0 sqrt, 12 calls
  *   puma560_equivalent_inertia    91 Mu + 66 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_link_kinetic_energy   166 Mu + 99 Ad, 0 Div, 0 sqrt, 10 calls
@@ -117,6 +118,10 @@ void puma560_kinetic_energy_batch(size_t n, const double *q, const double *qd, c
 /* Forward dynamics qdd = M^-1 (tau - C qd - g) by L D L^T (no inverse). q[6] qd[6] tau[6] params[5] -> qdd[6]; batch: samples contiguous, params shared. */
 void puma560_forward_dynamics(const double *q, const double *qd, const double *tau, const double *params, double *qdd);
 void puma560_forward_dynamics_batch(size_t n, const double *q, const double *qd, const double *tau, const double *params, double *qdd);
+
+/* Inverse dynamics plus the tool wrench: rnea + J^T [F; M] (base frame). q[6] qd[6] qdd[6] f[6] params[5] -> tau[6]; batch: samples contiguous, params shared. */
+void puma560_rnea_tool(const double *q, const double *qd, const double *qdd, const double *f, const double *params, double *tau);
+void puma560_rnea_tool_batch(size_t n, const double *q, const double *qd, const double *qdd, const double *f, const double *params, double *tau);
 
 /* Inverse dynamics by action matrices (Legnani; PUMA report Section 4.1). q[6] qd[6] qdd[6] params[5] -> tau[6]; batch: samples contiguous, params shared. */
 void puma560_rnea_action(const double *q, const double *qd, const double *qdd, const double *params, double *tau);

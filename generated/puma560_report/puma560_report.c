@@ -19,6 +19,7 @@
  *   puma560_report_coriolis              0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   puma560_report_mass_matrix           0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   puma560_report_kinetic_energy        0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ *   puma560_report_rnea_tool             88 Mu + 49 Ad, 0 Div, 0 sqrt, 12 calls
  *   puma560_report_rnea_action           0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   puma560_report_equivalent_inertia    0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   puma560_report_link_kinetic_energy   0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
@@ -3655,6 +3656,202 @@ void puma560_report_kinetic_energy_batch(size_t n, const double *restrict q_all,
         for (size_t i = 0; i < m; ++i) {
             double *restrict T = T_all + 1 * (i0 + i);
             T[0] = 0.0;
+        }
+    }
+}
+
+/* Inverse dynamics plus the tool wrench: rnea + J^T [F; M] (base frame).
+ * 88 Mu + 49 Ad, 0 Div, 0 sqrt, 12 calls
+ */
+void puma560_report_rnea_tool(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict f, const double *restrict params, double *restrict tau)
+{
+    (void)q;
+    (void)qd;
+    (void)qdd;
+    (void)f;
+    (void)params;
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4], q[2]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    (void)kg_sin;
+    (void)kg_cos;
+    const double s1 = kg_sin[0];
+    const double c1 = kg_cos[0];
+    const double s2 = kg_sin[1];
+    const double c2 = kg_cos[1];
+    const double s23 = kg_sin[2];
+    const double c23 = kg_cos[2];
+    const double s4 = kg_sin[3];
+    const double c4 = kg_cos[3];
+    const double s5 = kg_sin[4];
+    const double c5 = kg_cos[4];
+    const double s3 = kg_sin[5];
+    const double c3 = kg_cos[5];
+    const double t1 = -c1*c2;
+    const double t2 = c1*s2;
+    const double t3 = -c2*s1;
+    const double t4 = s1*s2;
+    const double t5 = -c1*c23;
+    const double t6 = -c1*s23;
+    const double t7 = -c23*s1;
+    const double t8 = -s1*s23;
+    const double t9 = c4*t5 - s1*s4;
+    const double t10 = c4*s1 + s4*t5;
+    const double t11 = c1*s4 + c4*t7;
+    const double t12 = -c1*c4 + s4*t7;
+    const double t13 = c4*s23;
+    const double t14 = s23*s4;
+    const double t15 = c5*t6 - s5*t9;
+    const double t16 = c5*t8 - s5*t11;
+    const double t17 = -c23*c5 - s5*t13;
+    const double t18 = -params[5]*s5;
+    const double t19 = c5*params[5];
+    const double t20 = params[4] + t19;
+    const double t21 = c4*t18;
+    const double t22 = s4*t18;
+    const double t23 = -c3*params[2];
+    const double t24 = -params[2]*s3;
+    const double t25 = c3*t21 + s3*t20 + t23;
+    const double t26 = -c3*t20 + s3*t21 + t24;
+    const double t27 = params[3] + t22;
+    const double t28 = -c2*params[1];
+    const double t29 = -params[1]*s2;
+    const double t30 = c2*t25 - s2*t26 + t28;
+    const double t31 = c2*t26 + s2*t25 + t29;
+    const double t32 = -c1*t30 - s1*t27;
+    const double t33 = c1*t27 - s1*t30;
+    const double t34 = c1*t31;
+    const double t35 = s1*t31;
+    const double t36 = -t1*t26 + t2*t25;
+    const double t37 = t25*t4 - t26*t3;
+    const double t38 = c2*t25 - s2*t26;
+    const double t39 = -s1*t21 - t22*t5;
+    const double t40 = c1*t21 - t22*t7;
+    const double t41 = -s23*t22;
+    const double t42 = t18*t6 - t19*t9;
+    const double t43 = -t11*t19 + t18*t8;
+    const double t44 = -c23*t18 - t13*t19;
+    const double t45 = -f[0]*t33 + f[1]*t32 + f[5];
+    const double t46 = c1*f[4] - f[3]*s1;
+    const double t47 = f[0]*t34 + f[1]*t35 + f[2]*t30 + t46;
+    const double t48 = f[0]*t36 + f[1]*t37 + f[2]*t38 + t46;
+    const double t49 = -c23*f[5] + f[0]*t39 + f[1]*t40 + f[2]*t41 + f[3]*t6 + f[4]*t8;
+    const double t50 = f[0]*t42 + f[1]*t43 + f[2]*t44 + f[3]*t10 + f[4]*t12 + f[5]*t14;
+    const double t51 = f[3]*t15 + f[4]*t16 + f[5]*t17;
+    tau[0] = t45;
+    tau[1] = t47;
+    tau[2] = t48;
+    tau[3] = t49;
+    tau[4] = t50;
+    tau[5] = t51;
+}
+
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void puma560_report_rnea_tool_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict f_all, const double *restrict params, double *restrict tau_all)
+{
+    (void)q_all;
+    (void)qd_all;
+    (void)qdd_all;
+    (void)f_all;
+    (void)params;
+    double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
+    double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict q = q_all + 6 * (i0 + i);
+            const double t0 = q[1] + q[2];
+            kg_arg[0 * KINEGEN_BLOCK + i] = q[0];
+            kg_arg[1 * KINEGEN_BLOCK + i] = q[1];
+            kg_arg[2 * KINEGEN_BLOCK + i] = t0;
+            kg_arg[3 * KINEGEN_BLOCK + i] = q[3];
+            kg_arg[4 * KINEGEN_BLOCK + i] = q[4];
+            kg_arg[5 * KINEGEN_BLOCK + i] = q[2];
+        }
+        for (size_t j = 0; j < 6 * KINEGEN_BLOCK; ++j) {
+            kg_sin[j] = sin(kg_arg[j]);
+            kg_cos[j] = cos(kg_arg[j]);
+        }
+        (void)kg_sin;
+        (void)kg_cos;
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict f = f_all + 6 * (i0 + i);
+            double *restrict tau = tau_all + 6 * (i0 + i);
+            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
+            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
+            const double s2 = kg_sin[1 * KINEGEN_BLOCK + i];
+            const double c2 = kg_cos[1 * KINEGEN_BLOCK + i];
+            const double s23 = kg_sin[2 * KINEGEN_BLOCK + i];
+            const double c23 = kg_cos[2 * KINEGEN_BLOCK + i];
+            const double s4 = kg_sin[3 * KINEGEN_BLOCK + i];
+            const double c4 = kg_cos[3 * KINEGEN_BLOCK + i];
+            const double s5 = kg_sin[4 * KINEGEN_BLOCK + i];
+            const double c5 = kg_cos[4 * KINEGEN_BLOCK + i];
+            const double s3 = kg_sin[5 * KINEGEN_BLOCK + i];
+            const double c3 = kg_cos[5 * KINEGEN_BLOCK + i];
+            const double t1 = -c1*c2;
+            const double t2 = c1*s2;
+            const double t3 = -c2*s1;
+            const double t4 = s1*s2;
+            const double t5 = -c1*c23;
+            const double t6 = -c1*s23;
+            const double t7 = -c23*s1;
+            const double t8 = -s1*s23;
+            const double t9 = c4*t5 - s1*s4;
+            const double t10 = c4*s1 + s4*t5;
+            const double t11 = c1*s4 + c4*t7;
+            const double t12 = -c1*c4 + s4*t7;
+            const double t13 = c4*s23;
+            const double t14 = s23*s4;
+            const double t15 = c5*t6 - s5*t9;
+            const double t16 = c5*t8 - s5*t11;
+            const double t17 = -c23*c5 - s5*t13;
+            const double t18 = -params[5]*s5;
+            const double t19 = c5*params[5];
+            const double t20 = params[4] + t19;
+            const double t21 = c4*t18;
+            const double t22 = s4*t18;
+            const double t23 = -c3*params[2];
+            const double t24 = -params[2]*s3;
+            const double t25 = c3*t21 + s3*t20 + t23;
+            const double t26 = -c3*t20 + s3*t21 + t24;
+            const double t27 = params[3] + t22;
+            const double t28 = -c2*params[1];
+            const double t29 = -params[1]*s2;
+            const double t30 = c2*t25 - s2*t26 + t28;
+            const double t31 = c2*t26 + s2*t25 + t29;
+            const double t32 = -c1*t30 - s1*t27;
+            const double t33 = c1*t27 - s1*t30;
+            const double t34 = c1*t31;
+            const double t35 = s1*t31;
+            const double t36 = -t1*t26 + t2*t25;
+            const double t37 = t25*t4 - t26*t3;
+            const double t38 = c2*t25 - s2*t26;
+            const double t39 = -s1*t21 - t22*t5;
+            const double t40 = c1*t21 - t22*t7;
+            const double t41 = -s23*t22;
+            const double t42 = t18*t6 - t19*t9;
+            const double t43 = -t11*t19 + t18*t8;
+            const double t44 = -c23*t18 - t13*t19;
+            const double t45 = -f[0]*t33 + f[1]*t32 + f[5];
+            const double t46 = c1*f[4] - f[3]*s1;
+            const double t47 = f[0]*t34 + f[1]*t35 + f[2]*t30 + t46;
+            const double t48 = f[0]*t36 + f[1]*t37 + f[2]*t38 + t46;
+            const double t49 = -c23*f[5] + f[0]*t39 + f[1]*t40 + f[2]*t41 + f[3]*t6 + f[4]*t8;
+            const double t50 = f[0]*t42 + f[1]*t43 + f[2]*t44 + f[3]*t10 + f[4]*t12 + f[5]*t14;
+            const double t51 = f[3]*t15 + f[4]*t16 + f[5]*t17;
+            tau[0] = t45;
+            tau[1] = t47;
+            tau[2] = t48;
+            tau[3] = t49;
+            tau[4] = t50;
+            tau[5] = t51;
         }
     }
 }

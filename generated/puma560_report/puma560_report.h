@@ -19,6 +19,7 @@
  *   puma560_report_coriolis              0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   puma560_report_mass_matrix           0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   puma560_report_kinetic_energy        0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ *   puma560_report_rnea_tool             88 Mu + 49 Ad, 0 Div, 0 sqrt, 12 calls
  *   puma560_report_rnea_action           0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   puma560_report_equivalent_inertia    0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   puma560_report_link_kinetic_energy   0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
@@ -91,6 +92,10 @@ void puma560_report_mass_matrix_batch(size_t n, const double *q, const double *p
 /* Kinetic energy 1/2 sum v_k^T I_k v_k. q[6] qd[6] params[6] -> T[1]; batch: samples contiguous, params shared. */
 void puma560_report_kinetic_energy(const double *q, const double *qd, const double *params, double *T);
 void puma560_report_kinetic_energy_batch(size_t n, const double *q, const double *qd, const double *params, double *T);
+
+/* Inverse dynamics plus the tool wrench: rnea + J^T [F; M] (base frame). q[6] qd[6] qdd[6] f[6] params[6] -> tau[6]; batch: samples contiguous, params shared. */
+void puma560_report_rnea_tool(const double *q, const double *qd, const double *qdd, const double *f, const double *params, double *tau);
+void puma560_report_rnea_tool_batch(size_t n, const double *q, const double *qd, const double *qdd, const double *f, const double *params, double *tau);
 
 /* Inverse dynamics by action matrices (Legnani; PUMA report Section 4.1). q[6] qd[6] qdd[6] params[6] -> tau[6]; batch: samples contiguous, params shared. */
 void puma560_report_rnea_action(const double *q, const double *qd, const double *qdd, const double *params, double *tau);

@@ -19,6 +19,7 @@
 #   puma560_report_coriolis              0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
 #   puma560_report_mass_matrix           0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
 #   puma560_report_kinetic_energy        0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+#   puma560_report_rnea_tool             88 Mu + 49 Ad, 0 Div, 0 sqrt, 12 calls
 #   puma560_report_rnea_action           0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
 #   puma560_report_equivalent_inertia    0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
 #   puma560_report_link_kinetic_energy   0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
@@ -1614,6 +1615,82 @@ def kinetic_energy(q, qd, params):
     T = np.empty(q.shape[:-1] + (1,))
     T[..., 0] = 0.0
     return T
+
+
+def rnea_tool(q, qd, qdd, f, params):
+    """Inverse dynamics plus the tool wrench: rnea + J^T [F; M] (base frame). 88 Mu + 49 Ad, 0 Div, 0 sqrt, 12 calls."""
+    c1 = cos(q[..., 0])
+    s1 = sin(q[..., 0])
+    s2 = sin(q[..., 1])
+    c2 = cos(q[..., 1])
+    t0 = q[..., 1] + q[..., 2]
+    c23 = cos(t0)
+    s23 = sin(t0)
+    c4 = cos(q[..., 3])
+    s4 = sin(q[..., 3])
+    s5 = sin(q[..., 4])
+    c5 = cos(q[..., 4])
+    c3 = cos(q[..., 2])
+    s3 = sin(q[..., 2])
+    t1 = -c1*c2
+    t2 = c1*s2
+    t3 = -c2*s1
+    t4 = s1*s2
+    t5 = -c1*c23
+    t6 = -c1*s23
+    t7 = -c23*s1
+    t8 = -s1*s23
+    t9 = c4*t5 - s1*s4
+    t10 = c4*s1 + s4*t5
+    t11 = c1*s4 + c4*t7
+    t12 = -c1*c4 + s4*t7
+    t13 = c4*s23
+    t14 = s23*s4
+    t15 = c5*t6 - s5*t9
+    t16 = c5*t8 - s5*t11
+    t17 = -c23*c5 - s5*t13
+    t18 = -params[5]*s5
+    t19 = c5*params[5]
+    t20 = params[4] + t19
+    t21 = c4*t18
+    t22 = s4*t18
+    t23 = -c3*params[2]
+    t24 = -params[2]*s3
+    t25 = c3*t21 + s3*t20 + t23
+    t26 = -c3*t20 + s3*t21 + t24
+    t27 = params[3] + t22
+    t28 = -c2*params[1]
+    t29 = -params[1]*s2
+    t30 = c2*t25 - s2*t26 + t28
+    t31 = c2*t26 + s2*t25 + t29
+    t32 = -c1*t30 - s1*t27
+    t33 = c1*t27 - s1*t30
+    t34 = c1*t31
+    t35 = s1*t31
+    t36 = -t1*t26 + t2*t25
+    t37 = t25*t4 - t26*t3
+    t38 = c2*t25 - s2*t26
+    t39 = -s1*t21 - t22*t5
+    t40 = c1*t21 - t22*t7
+    t41 = -s23*t22
+    t42 = t18*t6 - t19*t9
+    t43 = -t11*t19 + t18*t8
+    t44 = -c23*t18 - t13*t19
+    t45 = -f[..., 0]*t33 + f[..., 1]*t32 + f[..., 5]
+    t46 = c1*f[..., 4] - f[..., 3]*s1
+    t47 = f[..., 0]*t34 + f[..., 1]*t35 + f[..., 2]*t30 + t46
+    t48 = f[..., 0]*t36 + f[..., 1]*t37 + f[..., 2]*t38 + t46
+    t49 = -c23*f[..., 5] + f[..., 0]*t39 + f[..., 1]*t40 + f[..., 2]*t41 + f[..., 3]*t6 + f[..., 4]*t8
+    t50 = f[..., 0]*t42 + f[..., 1]*t43 + f[..., 2]*t44 + f[..., 3]*t10 + f[..., 4]*t12 + f[..., 5]*t14
+    t51 = f[..., 3]*t15 + f[..., 4]*t16 + f[..., 5]*t17
+    tau = np.empty(q.shape[:-1] + (6,))
+    tau[..., 0] = t45
+    tau[..., 1] = t47
+    tau[..., 2] = t48
+    tau[..., 3] = t49
+    tau[..., 4] = t50
+    tau[..., 5] = t51
+    return tau
 
 
 def rnea_action(q, qd, qdd, params):

@@ -40,6 +40,7 @@ DERIVATIONS = {
     "mass_matrix": dynamics.mass_matrix,
     "kinetic_energy": dynamics.kinetic_energy,
     "forward_dynamics": dynamics.forward_dynamics,
+    "rnea_tool": dynamics.rnea_tool,
     "rnea_action": dynamics.rnea_action,
     "equivalent_inertia": dynamics.equivalent_inertia,
     "link_kinetic_energy": dynamics.link_kinetic_energy,

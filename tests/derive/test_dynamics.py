@@ -248,3 +248,24 @@ def test_action_matrix_torques_equal_newton_euler_symbolically():
     a = kinegen.closed_form("planar2r", "rnea_action")
     b = kinegen.closed_form("planar2r", "rnea")
     assert all(sp.simplify(x - y) == 0 for x, y in zip(a, b))
+
+
+def test_tool_wrench_adds_jacobian_transpose_times_wrench(arm, rng):
+    k = kinegen.load(arm)
+    for q, qd, qdd in rng.uniform(-1, 1, (3, 3, arm.dof)):
+        f = rng.normal(size=6)
+        assert relative_error(k.rnea_tool(q, qd, qdd, f), k.rnea(q, qd, qdd) + k.jacobian(q).T @ f) < 1e-12
+
+
+def test_planar2r_tip_loads_are_the_handbook_terms():
+    """The tip force/torque terms of Eqs. (4.23)-(4.24): T23 + l2 C12 F23y - l2 S12 F23x on joint 2 and
+    T23 + (l1 C1 + l2 C12) F23y - (l1 S1 + l2 S12) F23x on joint 1 (F23, T23: what link 2 exerts on
+    the environment)."""
+    l1, l2 = sp.symbols("l1 l2", real=True)
+    q1, q2 = sp.symbols("q1 q2", real=True)
+    fx, fy, _, _, _, mz = sp.symbols("f1:7", real=True)
+    tau = kinegen.closed_form("planar2r", "rnea_tool")
+    rigid = kinegen.closed_form("planar2r", "rnea")
+    c1, s1, c12, s12 = sp.cos(q1), sp.sin(q1), sp.cos(q1 + q2), sp.sin(q1 + q2)
+    assert sp.simplify(tau[1] - rigid[1] - (mz + l2 * c12 * fy - l2 * s12 * fx)) == 0
+    assert sp.simplify(tau[0] - rigid[0] - (mz + (l1 * c1 + l2 * c12) * fy - (l1 * s1 + l2 * s12) * fx)) == 0

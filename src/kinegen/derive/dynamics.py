@@ -459,3 +459,26 @@ def _pseudo_inertia(joint, val) -> sp.Matrix:
     out[3, :3] = (m * c).T
     out[3, 3] = m
     return out
+
+
+def rnea_tool(robot: Robot, numeric: bool = False) -> Kernel:
+    """Inverse dynamics with a wrench f = [F; M] that the tool exerts on its environment (base frame,
+    at the tool point): tau = rnea(q, qd, qdd) + J(q)^T f, J the manipulator Jacobian at the tool."""
+    from . import star
+
+    def build(form_scheme):
+        form, scheme = form_scheme
+        c = star.Chain(robot, numeric)
+        n = robot.dof
+        qd, qdd = joint_symbols("qd", n), joint_symbols("qdd", n)
+        wrench = joint_symbols("f", 6)
+        rigid = rnea_torques(c.b, robot, c.subs, qd, qdd, form=form)
+        link, local = c.tool_point()
+        cols = star.SCHEMES[scheme](c, link, local)
+        tau = [c.b.let(r + cols[k].dot(Vec(wrench))) for k, r in enumerate(rigid)]
+        ins = star.rate_inputs(robot, numeric, "qd", "qdd")
+        ins = ins[:3] + (Tensor("f", (6,), wrench),) + ins[3:]
+        return optimize(Kernel("rnea_tool", ins, (Tensor("tau", (n,), tuple(tau)),), tuple(c.b.assignments),
+                               doc="Inverse dynamics plus the tool wrench: rnea + J^T [F; M] (base frame).",
+                               meta={"form": form, "scheme": scheme}))
+    return cheapest(build((f, s)) for f in FORMS for s in star.SCHEMES)
