@@ -17,6 +17,14 @@ DATA = Path(__file__).resolve().parents[1] / "data"
 WITH_INERTIA = ["puma560", "planar2r", str(DATA / "mixed_modified.toml"), str(DATA / "puma560_paul_schaffa.toml")]
 
 
+@pytest.mark.parametrize("name", ["handbook6r", "puma560_report"])
+def test_robots_without_inertial_data_have_zero_dynamics(name, rng):
+    k = kinegen.load(name)
+    q, qd, qdd = rng.uniform(-1, 1, (3, 6))
+    assert not k.rnea(q, qd, qdd).any() and not k.mass_matrix(q).any()
+    assert "forward_dynamics" not in k.quantities
+
+
 @pytest.fixture(params=WITH_INERTIA, ids=lambda p: Path(p).stem)
 def arm(request):
     return kinegen.robot(request.param)
@@ -159,8 +167,17 @@ def test_lagrangian_check_of_a_spatial_three_link_arm():
         energy += (j.inertia.mass * v.dot(v) + w.dot(R * j.inertia.matrix() * R.T * w)) / 2
         potential += -j.inertia.mass * sp.Matrix(arm.gravity).dot(c)
     hess = sp.hessian(energy, qd)
-    diff = (hess - M).xreplace({p.symbol: p.value for p in arm.parameters})
+    values = {p.symbol: p.value for p in arm.parameters}
+    diff = (hess - M).xreplace(values)
     assert all(sp.simplify(sp.trigsimp(e)) == 0 for e in diff)
+    # Coriolis and centrifugal torques from the Christoffel symbols of the Lagrangian M
+    ml = hess.xreplace(values).applyfunc(sp.simplify)
+    c_lagrange = [sum(((ml[i, j].diff(q[k]) - ml[j, k].diff(q[i]) / 2) * qd[j] * qd[k]
+                       for j in range(3) for k in range(3)), sp.Integer(0)) for i in range(3)]
+    (c_kernel,) = derive(arm, "coriolis").inlined()
+    subs_qd = {sp.Symbol(f"qd{i + 1}", real=True): qd[i] for i in range(3)}
+    assert all(sp.simplify(sp.expand(c_lagrange[i] - c_kernel[i].xreplace(subs_qd).xreplace(values))) == 0
+               for i in range(3))
     grav = sp.Matrix([potential.diff(qi) for qi in q]) - g
     assert all(sp.simplify(e.xreplace({p.symbol: p.value for p in arm.parameters})) == 0 for e in grav)
 
