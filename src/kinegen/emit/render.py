@@ -72,10 +72,6 @@ class KernelView:
         """Trig arguments padded to a multiple of 8 (one or two AVX-512 / AVX2 vectors)."""
         return -(-len(self.trig) // 8) * 8
 
-    @property
-    def data_inputs(self) -> tuple[Arg, ...]:
-        return tuple(a for a in self.inputs if a.name != "params")
-
 
 def template_dir() -> Path:
     """``kinegen/templates`` in an installed package, the top-level ``templates/`` in a checkout."""
@@ -122,48 +118,49 @@ def view(kernel: Kernel, prefix: str, language: str) -> KernelView:
     body = tuple((lhs.name, show(rhs)) for lhs, rhs in kernel.assignments)
     stores = tuple((t.name, i, _unravel(i, t.shape), show(e)) for t in kernel.outputs for i, e in enumerate(t.entries))
     args = lambda ts: tuple(Arg(t.name, t.size, t.shape) for t in ts)
-    pre, trig, post = _split_trig(kernel, show)
-    later = _used_later(kernel, {name for name, _ in pre})
-    owner = {sym: t for t in kernel.inputs if t.name != "params" for sym in t.entries}
-    is_trig = lambda rhs: rhs.func in (sp.sin, sp.cos)
-    last = max((i for i, (_, r) in enumerate(kernel.assignments) if is_trig(r)), default=-1)
-    head = [r for _, r in kernel.assignments[:last + 1]]
-    tail = [r for l, r in kernel.assignments[:last + 1] if l.name in later and not is_trig(r)] \
-        + [r for _, r in kernel.assignments[last + 1:]] + [e for t in kernel.outputs for e in t.entries]
-    reads = lambda exprs: {owner[x].name for e in exprs for x in e.free_symbols if x in owner}
+    # split at the last sin/cos assignment: 'pre' feeds the trig arguments, 'post' is the rest
+    last = max((i for i, (_, r) in enumerate(kernel.assignments) if _is_trig(r)), default=-1)
+    head, tail = kernel.assignments[:last + 1], kernel.assignments[last + 1:]
+    pre_defs = {l: r for l, r in head if not _is_trig(r)}
+    later = _needed(pre_defs, [r for _, r in tail] + [e for t in kernel.outputs for e in t.entries])
+    owner = {sym: t.name for t in kernel.inputs if t.name != "params" for sym in t.entries}
+    reads = lambda exprs: {owner[x] for e in exprs for x in e.free_symbols if x in owner}
     pick = lambda names: tuple(a for a in args(kernel.inputs) if a.name in names)
+    tail_exprs = [pre_defs[l] for l in later] + [r for _, r in tail] + [e for t in kernel.outputs for e in t.entries]
     return KernelView(kernel.name, f"{prefix}_{kernel.name}", kernel.doc, args(kernel.inputs),
-                      args(kernel.outputs), body, stores, count_kernel(kernel), pre, trig, post,
-                      later, pick(reads(head)), pick(reads(tail) if trig else reads(head + tail)))
+                      args(kernel.outputs), body, stores, count_kernel(kernel),
+                      pre=tuple((l.name, show(r)) for l, r in pre_defs.items()),
+                      trig=_trig_slots(head, show),
+                      post=tuple((l.name, show(r)) for l, r in tail),
+                      pre_used_later=tuple(sorted(l.name for l in later)),
+                      trig_inputs=pick(reads(r for _, r in head)),
+                      body_inputs=pick(reads(tail_exprs) if last >= 0 else reads([r for _, r in head] + tail_exprs)))
 
 
-def _used_later(kernel: Kernel, names: set[str]) -> tuple[str, ...]:
-    """Those of ``names`` that right-hand sides after the sin/cos assignments still read."""
-    used: set[str] = set()
-    seen_trig = False
-    for lhs, rhs in kernel.assignments:
-        seen_trig = seen_trig or rhs.func in (sp.sin, sp.cos)
-        if seen_trig and rhs.func not in (sp.sin, sp.cos):
-            used |= {s.name for s in rhs.free_symbols}
-    for t in kernel.outputs:
-        for e in t.entries:
-            used |= {s.name for s in e.free_symbols}
-    return tuple(sorted(names & used))
+def _is_trig(rhs: sp.Expr) -> bool:
+    return rhs.func in (sp.sin, sp.cos)
 
 
-def _split_trig(kernel: Kernel, show):
-    """Split the body at its sin/cos assignments so one sample can evaluate them as one vector."""
-    is_trig = lambda rhs: rhs.func in (sp.sin, sp.cos)
-    last = max((i for i, (_, rhs) in enumerate(kernel.assignments) if is_trig(rhs)), default=-1)
-    pre = tuple((l.name, show(r)) for l, r in kernel.assignments[:last + 1] if not is_trig(r))
-    post = tuple((l.name, show(r)) for l, r in kernel.assignments[last + 1:])
-    args: dict[sp.Expr, list[str]] = {}
-    for lhs, rhs in kernel.assignments[:last + 1]:
-        if is_trig(rhs):
-            slot = args.setdefault(rhs.args[0], ["", ""])
+def _needed(defs: dict, exprs) -> list:
+    """The symbols of ``defs`` that ``exprs`` read, directly or through each other (in defs order)."""
+    need: set = set()
+    stack = [x for e in exprs for x in e.free_symbols if x in defs]
+    while stack:
+        x = stack.pop()
+        if x not in need:
+            need.add(x)
+            stack.extend(y for y in defs[x].free_symbols if y in defs)
+    return [x for x in defs if x in need]
+
+
+def _trig_slots(head, show) -> tuple[tuple[str, str, str], ...]:
+    """(sin name, cos name, argument) per distinct angle among the sin/cos assignments."""
+    slots: dict[sp.Expr, list[str]] = {}
+    for lhs, rhs in head:
+        if _is_trig(rhs):
+            slot = slots.setdefault(rhs.args[0], ["", ""])
             slot[0 if rhs.func is sp.sin else 1] = lhs.name
-    trig = tuple((sn, cn, show(arg)) for arg, (sn, cn) in args.items())
-    return pre, trig, post
+    return tuple((sn, cn, show(arg)) for arg, (sn, cn) in slots.items())
 
 
 def render(template: str, **context) -> str:
