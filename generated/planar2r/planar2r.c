@@ -18,13 +18,13 @@
  *   planar2r_point_accelerations   30 Mu + 19 Ad, 0 Div, 0 sqrt, 4 calls
  *   planar2r_statics               16 Mu + 14 Ad, 0 Div, 0 sqrt, 4 calls
  *   planar2r_statics_virtual_work  16 Mu + 16 Ad, 0 Div, 0 sqrt, 4 calls
- *   planar2r_rnea                  24 Mu + 11 Ad, 0 Div, 0 sqrt, 2 calls
+ *   planar2r_rnea                  23 Mu + 10 Ad, 0 Div, 0 sqrt, 2 calls
  *   planar2r_gravity               0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
- *   planar2r_coriolis              13 Mu + 4 Ad, 0 Div, 0 sqrt, 2 calls
+ *   planar2r_coriolis              10 Mu + 2 Ad, 0 Div, 0 sqrt, 1 calls
  *   planar2r_mass_matrix           13 Mu + 6 Ad, 0 Div, 0 sqrt, 1 calls
  *   planar2r_kinetic_energy        24 Mu + 8 Ad, 0 Div, 0 sqrt, 2 calls
- *   planar2r_forward_dynamics      32 Mu + 15 Ad, 2 Div, 0 sqrt, 2 calls
- *   planar2r_rnea_tool             32 Mu + 22 Ad, 0 Div, 0 sqrt, 6 calls
+ *   planar2r_forward_dynamics      28 Mu + 13 Ad, 2 Div, 0 sqrt, 2 calls
+ *   planar2r_rnea_tool             31 Mu + 21 Ad, 0 Div, 0 sqrt, 6 calls
  *   planar2r_rnea_action           92 Mu + 50 Ad, 0 Div, 0 sqrt, 4 calls
  *   planar2r_equivalent_inertia    12 Mu + 5 Ad, 0 Div, 0 sqrt, 1 calls
  *   planar2r_link_kinetic_energy   24 Mu + 7 Ad, 0 Div, 0 sqrt, 2 calls
@@ -1555,7 +1555,7 @@ void planar2r_statics_virtual_work_batch(size_t n, const double *restrict q_all,
 }
 
 /* Inverse dynamics tau = M qdd + C qd + g (Newton-Euler).
- * 24 Mu + 11 Ad, 0 Div, 0 sqrt, 2 calls
+ * 23 Mu + 10 Ad, 0 Div, 0 sqrt, 2 calls
  */
 void planar2r_rnea(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
 {
@@ -1574,25 +1574,24 @@ void planar2r_rnea(const double *restrict q, const double *restrict qd, const do
     (void)kg_cos;
     const double s2 = kg_sin[0];
     const double c2 = kg_cos[0];
-    const double t0 = (qd[0]*qd[0]);
-    const double t1 = 0.5*params[0];
-    const double t2 = params[2]*qdd[0]*t1;
-    const double t3 = params[4]*qdd[0] + t1*t2;
-    const double t4 = params[0]*t0;
-    const double t5 = -c2*t4 + params[0]*qdd[0]*s2;
-    const double t6 = c2*params[0]*qdd[0] + s2*t4;
+    const double t0 = (params[0]*params[0]);
+    const double t1 = 0.25*params[2]*t0 + params[3]*t0 + params[4];
+    const double t2 = 0.5*params[1]*params[3];
+    const double t3 = 0.25*(params[1]*params[1])*params[3] + params[5];
+    const double t4 = (qd[0]*qd[0]);
+    const double t5 = qdd[0]*t1;
+    const double t6 = c2*params[0]*qdd[0] + params[0]*s2*t4;
     const double t7 = qd[0] + qd[1];
     const double t8 = qdd[0] + qdd[1];
     const double t9 = (t7*t7);
-    const double t10 = 0.5*params[1];
-    const double t11 = params[3]*(-t10*t9 + t5);
-    const double t12 = params[3]*(t10*t8 + t6);
-    const double t13 = params[5]*t8 + t10*t12;
-    const double t14 = c2*t12 + s2*t11;
-    const double t15 = params[0]*t14 + t13;
-    const double t16 = t15 + t3;
-    tau[0] = t16;
-    tau[1] = t13;
+    const double t10 = -t2*t9;
+    const double t11 = t2*t8;
+    const double t12 = t2*t6 + t3*t8;
+    const double t13 = c2*t11 + s2*t10;
+    const double t14 = params[0]*t13 + t12;
+    const double t15 = t14 + t5;
+    tau[0] = t15;
+    tau[1] = t12;
 }
 
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
@@ -1623,25 +1622,24 @@ void planar2r_rnea_batch(size_t n, const double *restrict q_all, const double *r
             double *restrict tau = tau_all + 2 * (i0 + i);
             const double s2 = kg_sin[0 * KINEGEN_BLOCK + i];
             const double c2 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double t0 = (qd[0]*qd[0]);
-            const double t1 = 0.5*params[0];
-            const double t2 = params[2]*qdd[0]*t1;
-            const double t3 = params[4]*qdd[0] + t1*t2;
-            const double t4 = params[0]*t0;
-            const double t5 = -c2*t4 + params[0]*qdd[0]*s2;
-            const double t6 = c2*params[0]*qdd[0] + s2*t4;
+            const double t0 = (params[0]*params[0]);
+            const double t1 = 0.25*params[2]*t0 + params[3]*t0 + params[4];
+            const double t2 = 0.5*params[1]*params[3];
+            const double t3 = 0.25*(params[1]*params[1])*params[3] + params[5];
+            const double t4 = (qd[0]*qd[0]);
+            const double t5 = qdd[0]*t1;
+            const double t6 = c2*params[0]*qdd[0] + params[0]*s2*t4;
             const double t7 = qd[0] + qd[1];
             const double t8 = qdd[0] + qdd[1];
             const double t9 = (t7*t7);
-            const double t10 = 0.5*params[1];
-            const double t11 = params[3]*(-t10*t9 + t5);
-            const double t12 = params[3]*(t10*t8 + t6);
-            const double t13 = params[5]*t8 + t10*t12;
-            const double t14 = c2*t12 + s2*t11;
-            const double t15 = params[0]*t14 + t13;
-            const double t16 = t15 + t3;
-            tau[0] = t16;
-            tau[1] = t13;
+            const double t10 = -t2*t9;
+            const double t11 = t2*t8;
+            const double t12 = t2*t6 + t3*t8;
+            const double t13 = c2*t11 + s2*t10;
+            const double t14 = params[0]*t13 + t12;
+            const double t15 = t14 + t5;
+            tau[0] = t15;
+            tau[1] = t12;
         }
     }
 }
@@ -1674,7 +1672,7 @@ void planar2r_gravity_batch(size_t n, const double *restrict q_all, const double
 }
 
 /* Coriolis and centrifugal torques C(q, qd) qd.
- * 13 Mu + 4 Ad, 0 Div, 0 sqrt, 2 calls
+ * 10 Mu + 2 Ad, 0 Div, 0 sqrt, 1 calls
  */
 void planar2r_coriolis(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict c)
 {
@@ -1691,21 +1689,17 @@ void planar2r_coriolis(const double *restrict q, const double *restrict qd, cons
     (void)kg_sin;
     (void)kg_cos;
     const double s2 = kg_sin[0];
-    const double c2 = kg_cos[0];
-    const double t0 = (qd[0]*qd[0]);
-    const double t1 = params[0]*t0;
-    const double t2 = -c2*t1;
-    const double t3 = s2*t1;
-    const double t4 = qd[0] + qd[1];
-    const double t5 = (t4*t4);
-    const double t6 = 0.5*params[1];
-    const double t7 = params[3]*(t2 - t5*t6);
-    const double t8 = params[3]*t3;
-    const double t9 = t6*t8;
-    const double t10 = c2*t8 + s2*t7;
-    const double t11 = params[0]*t10 + t9;
-    c[0] = t11;
-    c[1] = t9;
+    const double t0 = 0.5*params[1]*params[3];
+    const double t1 = (qd[0]*qd[0]);
+    const double t2 = params[0]*s2*t1;
+    const double t3 = qd[0] + qd[1];
+    const double t4 = (t3*t3);
+    const double t5 = -t0*t4;
+    const double t6 = t0*t2;
+    const double t7 = s2*t5;
+    const double t8 = params[0]*t7 + t6;
+    c[0] = t8;
+    c[1] = t6;
 }
 
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
@@ -1733,21 +1727,17 @@ void planar2r_coriolis_batch(size_t n, const double *restrict q_all, const doubl
             const double *restrict qd = qd_all + 2 * (i0 + i);
             double *restrict c = c_all + 2 * (i0 + i);
             const double s2 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double t0 = (qd[0]*qd[0]);
-            const double t1 = params[0]*t0;
-            const double t2 = -c2*t1;
-            const double t3 = s2*t1;
-            const double t4 = qd[0] + qd[1];
-            const double t5 = (t4*t4);
-            const double t6 = 0.5*params[1];
-            const double t7 = params[3]*(t2 - t5*t6);
-            const double t8 = params[3]*t3;
-            const double t9 = t6*t8;
-            const double t10 = c2*t8 + s2*t7;
-            const double t11 = params[0]*t10 + t9;
-            c[0] = t11;
-            c[1] = t9;
+            const double t0 = 0.5*params[1]*params[3];
+            const double t1 = (qd[0]*qd[0]);
+            const double t2 = params[0]*s2*t1;
+            const double t3 = qd[0] + qd[1];
+            const double t4 = (t3*t3);
+            const double t5 = -t0*t4;
+            const double t6 = t0*t2;
+            const double t7 = s2*t5;
+            const double t8 = params[0]*t7 + t6;
+            c[0] = t8;
+            c[1] = t6;
         }
     }
 }
@@ -1894,7 +1884,7 @@ void planar2r_kinetic_energy_batch(size_t n, const double *restrict q_all, const
 }
 
 /* Forward dynamics qdd = M^-1 (tau - C qd - g) by L D L^T (no inverse).
- * 32 Mu + 15 Ad, 2 Div, 0 sqrt, 2 calls
+ * 28 Mu + 13 Ad, 2 Div, 0 sqrt, 2 calls
  */
 void planar2r_forward_dynamics(const double *restrict q, const double *restrict qd, const double *restrict tau, const double *restrict params, double *restrict qdd)
 {
@@ -1915,32 +1905,29 @@ void planar2r_forward_dynamics(const double *restrict q, const double *restrict 
     const double c2 = kg_cos[0];
     const double t0 = 0.5*params[1]*params[3];
     const double t1 = (qd[0]*qd[0]);
-    const double t2 = params[0]*t1;
-    const double t3 = -c2*t2;
-    const double t4 = s2*t2;
-    const double t5 = qd[0] + qd[1];
-    const double t6 = (t5*t5);
-    const double t7 = params[3]*t3 - t0*t6;
-    const double t8 = params[3]*t4;
-    const double t9 = t0*t4;
-    const double t10 = c2*t8 + s2*t7;
-    const double t11 = params[0]*t10 + t9;
-    const double t12 = (params[0]*params[0]);
-    const double t13 = 0.25*params[2]*t12 + params[4];
-    const double t14 = 0.25*(params[1]*params[1])*params[3] + params[5];
-    const double t15 = c2*t0;
-    const double t16 = 2.0*params[0]*t15 + params[3]*t12 + t13 + t14;
-    const double t17 = params[0]*t15 + t14;
-    const double t18 = 1.0/(t16);
-    const double t19 = t17*t18;
-    const double t20 = t14 - t16*(t19*t19);
-    const double t21 = 1.0/(t20);
-    const double t22 = -t11 + tau[0];
-    const double t23 = -t19*t22 - t9 + tau[1];
-    const double t24 = t21*t23;
-    const double t25 = t18*t22 - t19*t24;
-    qdd[0] = t25;
-    qdd[1] = t24;
+    const double t2 = params[0]*s2*t1;
+    const double t3 = qd[0] + qd[1];
+    const double t4 = (t3*t3);
+    const double t5 = -t0*t4;
+    const double t6 = t0*t2;
+    const double t7 = s2*t5;
+    const double t8 = params[0]*t7 + t6;
+    const double t9 = (params[0]*params[0]);
+    const double t10 = 0.25*params[2]*t9 + params[3]*t9 + params[4];
+    const double t11 = 0.25*(params[1]*params[1])*params[3] + params[5];
+    const double t12 = c2*t0;
+    const double t13 = 2.0*params[0]*t12 + t10 + t11;
+    const double t14 = params[0]*t12 + t11;
+    const double t15 = 1.0/(t13);
+    const double t16 = t14*t15;
+    const double t17 = t11 - t13*(t16*t16);
+    const double t18 = 1.0/(t17);
+    const double t19 = -t8 + tau[0];
+    const double t20 = -t16*t19 - t6 + tau[1];
+    const double t21 = t18*t20;
+    const double t22 = t15*t19 - t16*t21;
+    qdd[0] = t22;
+    qdd[1] = t21;
 }
 
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
@@ -1973,38 +1960,35 @@ void planar2r_forward_dynamics_batch(size_t n, const double *restrict q_all, con
             const double c2 = kg_cos[0 * KINEGEN_BLOCK + i];
             const double t0 = 0.5*params[1]*params[3];
             const double t1 = (qd[0]*qd[0]);
-            const double t2 = params[0]*t1;
-            const double t3 = -c2*t2;
-            const double t4 = s2*t2;
-            const double t5 = qd[0] + qd[1];
-            const double t6 = (t5*t5);
-            const double t7 = params[3]*t3 - t0*t6;
-            const double t8 = params[3]*t4;
-            const double t9 = t0*t4;
-            const double t10 = c2*t8 + s2*t7;
-            const double t11 = params[0]*t10 + t9;
-            const double t12 = (params[0]*params[0]);
-            const double t13 = 0.25*params[2]*t12 + params[4];
-            const double t14 = 0.25*(params[1]*params[1])*params[3] + params[5];
-            const double t15 = c2*t0;
-            const double t16 = 2.0*params[0]*t15 + params[3]*t12 + t13 + t14;
-            const double t17 = params[0]*t15 + t14;
-            const double t18 = 1.0/(t16);
-            const double t19 = t17*t18;
-            const double t20 = t14 - t16*(t19*t19);
-            const double t21 = 1.0/(t20);
-            const double t22 = -t11 + tau[0];
-            const double t23 = -t19*t22 - t9 + tau[1];
-            const double t24 = t21*t23;
-            const double t25 = t18*t22 - t19*t24;
-            qdd[0] = t25;
-            qdd[1] = t24;
+            const double t2 = params[0]*s2*t1;
+            const double t3 = qd[0] + qd[1];
+            const double t4 = (t3*t3);
+            const double t5 = -t0*t4;
+            const double t6 = t0*t2;
+            const double t7 = s2*t5;
+            const double t8 = params[0]*t7 + t6;
+            const double t9 = (params[0]*params[0]);
+            const double t10 = 0.25*params[2]*t9 + params[3]*t9 + params[4];
+            const double t11 = 0.25*(params[1]*params[1])*params[3] + params[5];
+            const double t12 = c2*t0;
+            const double t13 = 2.0*params[0]*t12 + t10 + t11;
+            const double t14 = params[0]*t12 + t11;
+            const double t15 = 1.0/(t13);
+            const double t16 = t14*t15;
+            const double t17 = t11 - t13*(t16*t16);
+            const double t18 = 1.0/(t17);
+            const double t19 = -t8 + tau[0];
+            const double t20 = -t16*t19 - t6 + tau[1];
+            const double t21 = t18*t20;
+            const double t22 = t15*t19 - t16*t21;
+            qdd[0] = t22;
+            qdd[1] = t21;
         }
     }
 }
 
 /* Inverse dynamics plus the tool wrench: rnea + J^T [F; M] (base frame).
- * 32 Mu + 22 Ad, 0 Div, 0 sqrt, 6 calls
+ * 31 Mu + 21 Ad, 0 Div, 0 sqrt, 6 calls
  */
 void planar2r_rnea_tool(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict f, const double *restrict params, double *restrict tau)
 {
@@ -2033,29 +2017,28 @@ void planar2r_rnea_tool(const double *restrict q, const double *restrict qd, con
     const double t2 = params[0]*s1;
     const double t3 = c12*params[1] + t1;
     const double t4 = params[1]*s12 + t2;
-    const double t5 = (qd[0]*qd[0]);
-    const double t6 = 0.5*params[0];
-    const double t7 = params[2]*qdd[0]*t6;
-    const double t8 = params[4]*qdd[0] + t6*t7;
-    const double t9 = params[0]*t5;
-    const double t10 = -c2*t9 + params[0]*qdd[0]*s2;
-    const double t11 = c2*params[0]*qdd[0] + s2*t9;
+    const double t5 = (params[0]*params[0]);
+    const double t6 = 0.25*params[2]*t5 + params[3]*t5 + params[4];
+    const double t7 = 0.5*params[1]*params[3];
+    const double t8 = 0.25*(params[1]*params[1])*params[3] + params[5];
+    const double t9 = (qd[0]*qd[0]);
+    const double t10 = qdd[0]*t6;
+    const double t11 = c2*params[0]*qdd[0] + params[0]*s2*t9;
     const double t12 = qd[0] + qd[1];
     const double t13 = qdd[0] + qdd[1];
     const double t14 = (t12*t12);
-    const double t15 = 0.5*params[1];
-    const double t16 = params[3]*(t10 - t14*t15);
-    const double t17 = params[3]*(t11 + t13*t15);
-    const double t18 = params[5]*t13 + t15*t17;
-    const double t19 = c2*t17 + s2*t16;
-    const double t20 = params[0]*t19 + t18;
-    const double t21 = t20 + t8;
-    const double t22 = t2 - t4;
-    const double t23 = -t1 + t3;
-    const double t24 = -f[0]*t4 + f[1]*t3 + f[5] + t21;
-    const double t25 = f[0]*t22 + f[1]*t23 + f[5] + t18;
-    tau[0] = t24;
-    tau[1] = t25;
+    const double t15 = -t14*t7;
+    const double t16 = t13*t7;
+    const double t17 = t11*t7 + t13*t8;
+    const double t18 = c2*t16 + s2*t15;
+    const double t19 = params[0]*t18 + t17;
+    const double t20 = t10 + t19;
+    const double t21 = t2 - t4;
+    const double t22 = -t1 + t3;
+    const double t23 = -f[0]*t4 + f[1]*t3 + f[5] + t20;
+    const double t24 = f[0]*t21 + f[1]*t22 + f[5] + t17;
+    tau[0] = t23;
+    tau[1] = t24;
 }
 
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
@@ -2099,29 +2082,28 @@ void planar2r_rnea_tool_batch(size_t n, const double *restrict q_all, const doub
             const double t2 = params[0]*s1;
             const double t3 = c12*params[1] + t1;
             const double t4 = params[1]*s12 + t2;
-            const double t5 = (qd[0]*qd[0]);
-            const double t6 = 0.5*params[0];
-            const double t7 = params[2]*qdd[0]*t6;
-            const double t8 = params[4]*qdd[0] + t6*t7;
-            const double t9 = params[0]*t5;
-            const double t10 = -c2*t9 + params[0]*qdd[0]*s2;
-            const double t11 = c2*params[0]*qdd[0] + s2*t9;
+            const double t5 = (params[0]*params[0]);
+            const double t6 = 0.25*params[2]*t5 + params[3]*t5 + params[4];
+            const double t7 = 0.5*params[1]*params[3];
+            const double t8 = 0.25*(params[1]*params[1])*params[3] + params[5];
+            const double t9 = (qd[0]*qd[0]);
+            const double t10 = qdd[0]*t6;
+            const double t11 = c2*params[0]*qdd[0] + params[0]*s2*t9;
             const double t12 = qd[0] + qd[1];
             const double t13 = qdd[0] + qdd[1];
             const double t14 = (t12*t12);
-            const double t15 = 0.5*params[1];
-            const double t16 = params[3]*(t10 - t14*t15);
-            const double t17 = params[3]*(t11 + t13*t15);
-            const double t18 = params[5]*t13 + t15*t17;
-            const double t19 = c2*t17 + s2*t16;
-            const double t20 = params[0]*t19 + t18;
-            const double t21 = t20 + t8;
-            const double t22 = t2 - t4;
-            const double t23 = -t1 + t3;
-            const double t24 = -f[0]*t4 + f[1]*t3 + f[5] + t21;
-            const double t25 = f[0]*t22 + f[1]*t23 + f[5] + t18;
-            tau[0] = t24;
-            tau[1] = t25;
+            const double t15 = -t14*t7;
+            const double t16 = t13*t7;
+            const double t17 = t11*t7 + t13*t8;
+            const double t18 = c2*t16 + s2*t15;
+            const double t19 = params[0]*t18 + t17;
+            const double t20 = t10 + t19;
+            const double t21 = t2 - t4;
+            const double t22 = -t1 + t3;
+            const double t23 = -f[0]*t4 + f[1]*t3 + f[5] + t20;
+            const double t24 = f[0]*t21 + f[1]*t22 + f[5] + t17;
+            tau[0] = t23;
+            tau[1] = t24;
         }
     }
 }
@@ -2315,11 +2297,11 @@ void planar2r_equivalent_inertia(const double *restrict q, const double *restric
     (void)kg_cos;
     const double c2 = kg_cos[0];
     const double t0 = (params[0]*params[0]);
-    const double t1 = 0.25*params[2]*t0 + params[4];
+    const double t1 = 0.25*params[2]*t0 + params[3]*t0 + params[4];
     const double t2 = 0.5*params[1]*params[3];
     const double t3 = 0.25*(params[1]*params[1])*params[3] + params[5];
     const double t4 = c2*t2;
-    const double t5 = 2.0*params[0]*t4 + params[3]*t0 + t1 + t3;
+    const double t5 = 2.0*params[0]*t4 + t1 + t3;
     J[0] = t5;
     J[1] = t3;
 }
@@ -2348,11 +2330,11 @@ void planar2r_equivalent_inertia_batch(size_t n, const double *restrict q_all, c
             double *restrict J = J_all + 2 * (i0 + i);
             const double c2 = kg_cos[0 * KINEGEN_BLOCK + i];
             const double t0 = (params[0]*params[0]);
-            const double t1 = 0.25*params[2]*t0 + params[4];
+            const double t1 = 0.25*params[2]*t0 + params[3]*t0 + params[4];
             const double t2 = 0.5*params[1]*params[3];
             const double t3 = 0.25*(params[1]*params[1])*params[3] + params[5];
             const double t4 = c2*t2;
-            const double t5 = 2.0*params[0]*t4 + params[3]*t0 + t1 + t3;
+            const double t5 = 2.0*params[0]*t4 + t1 + t3;
             J[0] = t5;
             J[1] = t3;
         }

@@ -18,13 +18,13 @@
 #   planar2r_point_accelerations   30 Mu + 19 Ad, 0 Div, 0 sqrt, 4 calls
 #   planar2r_statics               16 Mu + 14 Ad, 0 Div, 0 sqrt, 4 calls
 #   planar2r_statics_virtual_work  16 Mu + 16 Ad, 0 Div, 0 sqrt, 4 calls
-#   planar2r_rnea                  24 Mu + 11 Ad, 0 Div, 0 sqrt, 2 calls
+#   planar2r_rnea                  23 Mu + 10 Ad, 0 Div, 0 sqrt, 2 calls
 #   planar2r_gravity               0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
-#   planar2r_coriolis              13 Mu + 4 Ad, 0 Div, 0 sqrt, 2 calls
+#   planar2r_coriolis              10 Mu + 2 Ad, 0 Div, 0 sqrt, 1 calls
 #   planar2r_mass_matrix           13 Mu + 6 Ad, 0 Div, 0 sqrt, 1 calls
 #   planar2r_kinetic_energy        24 Mu + 8 Ad, 0 Div, 0 sqrt, 2 calls
-#   planar2r_forward_dynamics      32 Mu + 15 Ad, 2 Div, 0 sqrt, 2 calls
-#   planar2r_rnea_tool             32 Mu + 22 Ad, 0 Div, 0 sqrt, 6 calls
+#   planar2r_forward_dynamics      28 Mu + 13 Ad, 2 Div, 0 sqrt, 2 calls
+#   planar2r_rnea_tool             31 Mu + 21 Ad, 0 Div, 0 sqrt, 6 calls
 #   planar2r_rnea_action           92 Mu + 50 Ad, 0 Div, 0 sqrt, 4 calls
 #   planar2r_equivalent_inertia    12 Mu + 5 Ad, 0 Div, 0 sqrt, 1 calls
 #   planar2r_link_kinetic_energy   24 Mu + 7 Ad, 0 Div, 0 sqrt, 2 calls
@@ -546,29 +546,28 @@ def statics_virtual_work(q, w, params):
 
 
 def rnea(q, qd, qdd, params):
-    """Inverse dynamics tau = M qdd + C qd + g (Newton-Euler). 24 Mu + 11 Ad, 0 Div, 0 sqrt, 2 calls."""
+    """Inverse dynamics tau = M qdd + C qd + g (Newton-Euler). 23 Mu + 10 Ad, 0 Div, 0 sqrt, 2 calls."""
     s2 = sin(q[..., 1])
     c2 = cos(q[..., 1])
-    t0 = (qd[..., 0]*qd[..., 0])
-    t1 = 0.5*params[0]
-    t2 = params[2]*qdd[..., 0]*t1
-    t3 = params[4]*qdd[..., 0] + t1*t2
-    t4 = params[0]*t0
-    t5 = -c2*t4 + params[0]*qdd[..., 0]*s2
-    t6 = c2*params[0]*qdd[..., 0] + s2*t4
+    t0 = (params[0]*params[0])
+    t1 = 0.25*params[2]*t0 + params[3]*t0 + params[4]
+    t2 = 0.5*params[1]*params[3]
+    t3 = 0.25*(params[1]*params[1])*params[3] + params[5]
+    t4 = (qd[..., 0]*qd[..., 0])
+    t5 = qdd[..., 0]*t1
+    t6 = c2*params[0]*qdd[..., 0] + params[0]*s2*t4
     t7 = qd[..., 0] + qd[..., 1]
     t8 = qdd[..., 0] + qdd[..., 1]
     t9 = (t7*t7)
-    t10 = 0.5*params[1]
-    t11 = params[3]*(-t10*t9 + t5)
-    t12 = params[3]*(t10*t8 + t6)
-    t13 = params[5]*t8 + t10*t12
-    t14 = c2*t12 + s2*t11
-    t15 = params[0]*t14 + t13
-    t16 = t15 + t3
+    t10 = -t2*t9
+    t11 = t2*t8
+    t12 = t2*t6 + t3*t8
+    t13 = c2*t11 + s2*t10
+    t14 = params[0]*t13 + t12
+    t15 = t14 + t5
     tau = np.empty(q.shape[:-1] + (2,))
-    tau[..., 0] = t16
-    tau[..., 1] = t13
+    tau[..., 0] = t15
+    tau[..., 1] = t12
     return tau
 
 
@@ -581,24 +580,20 @@ def gravity(q, params):
 
 
 def coriolis(q, qd, params):
-    """Coriolis and centrifugal torques C(q, qd) qd. 13 Mu + 4 Ad, 0 Div, 0 sqrt, 2 calls."""
+    """Coriolis and centrifugal torques C(q, qd) qd. 10 Mu + 2 Ad, 0 Div, 0 sqrt, 1 calls."""
     s2 = sin(q[..., 1])
-    c2 = cos(q[..., 1])
-    t0 = (qd[..., 0]*qd[..., 0])
-    t1 = params[0]*t0
-    t2 = -c2*t1
-    t3 = s2*t1
-    t4 = qd[..., 0] + qd[..., 1]
-    t5 = (t4*t4)
-    t6 = 0.5*params[1]
-    t7 = params[3]*(t2 - t5*t6)
-    t8 = params[3]*t3
-    t9 = t6*t8
-    t10 = c2*t8 + s2*t7
-    t11 = params[0]*t10 + t9
+    t0 = 0.5*params[1]*params[3]
+    t1 = (qd[..., 0]*qd[..., 0])
+    t2 = params[0]*s2*t1
+    t3 = qd[..., 0] + qd[..., 1]
+    t4 = (t3*t3)
+    t5 = -t0*t4
+    t6 = t0*t2
+    t7 = s2*t5
+    t8 = params[0]*t7 + t6
     c = np.empty(q.shape[:-1] + (2,))
-    c[..., 0] = t11
-    c[..., 1] = t9
+    c[..., 0] = t8
+    c[..., 1] = t6
     return c
 
 
@@ -640,43 +635,40 @@ def kinetic_energy(q, qd, params):
 
 
 def forward_dynamics(q, qd, tau, params):
-    """Forward dynamics qdd = M^-1 (tau - C qd - g) by L D L^T (no inverse). 32 Mu + 15 Ad, 2 Div, 0 sqrt, 2 calls."""
+    """Forward dynamics qdd = M^-1 (tau - C qd - g) by L D L^T (no inverse). 28 Mu + 13 Ad, 2 Div, 0 sqrt, 2 calls."""
     s2 = sin(q[..., 1])
     c2 = cos(q[..., 1])
     t0 = 0.5*params[1]*params[3]
     t1 = (qd[..., 0]*qd[..., 0])
-    t2 = params[0]*t1
-    t3 = -c2*t2
-    t4 = s2*t2
-    t5 = qd[..., 0] + qd[..., 1]
-    t6 = (t5*t5)
-    t7 = params[3]*t3 - t0*t6
-    t8 = params[3]*t4
-    t9 = t0*t4
-    t10 = c2*t8 + s2*t7
-    t11 = params[0]*t10 + t9
-    t12 = (params[0]*params[0])
-    t13 = 0.25*params[2]*t12 + params[4]
-    t14 = 0.25*(params[1]*params[1])*params[3] + params[5]
-    t15 = c2*t0
-    t16 = 2.0*params[0]*t15 + params[3]*t12 + t13 + t14
-    t17 = params[0]*t15 + t14
-    t18 = 1.0/(t16)
-    t19 = t17*t18
-    t20 = t14 - t16*(t19*t19)
-    t21 = 1.0/(t20)
-    t22 = -t11 + tau[..., 0]
-    t23 = -t19*t22 - t9 + tau[..., 1]
-    t24 = t21*t23
-    t25 = t18*t22 - t19*t24
+    t2 = params[0]*s2*t1
+    t3 = qd[..., 0] + qd[..., 1]
+    t4 = (t3*t3)
+    t5 = -t0*t4
+    t6 = t0*t2
+    t7 = s2*t5
+    t8 = params[0]*t7 + t6
+    t9 = (params[0]*params[0])
+    t10 = 0.25*params[2]*t9 + params[3]*t9 + params[4]
+    t11 = 0.25*(params[1]*params[1])*params[3] + params[5]
+    t12 = c2*t0
+    t13 = 2.0*params[0]*t12 + t10 + t11
+    t14 = params[0]*t12 + t11
+    t15 = 1.0/(t13)
+    t16 = t14*t15
+    t17 = t11 - t13*(t16*t16)
+    t18 = 1.0/(t17)
+    t19 = -t8 + tau[..., 0]
+    t20 = -t16*t19 - t6 + tau[..., 1]
+    t21 = t18*t20
+    t22 = t15*t19 - t16*t21
     qdd = np.empty(q.shape[:-1] + (2,))
-    qdd[..., 0] = t25
-    qdd[..., 1] = t24
+    qdd[..., 0] = t22
+    qdd[..., 1] = t21
     return qdd
 
 
 def rnea_tool(q, qd, qdd, f, params):
-    """Inverse dynamics plus the tool wrench: rnea + J^T [F; M] (base frame). 32 Mu + 22 Ad, 0 Div, 0 sqrt, 6 calls."""
+    """Inverse dynamics plus the tool wrench: rnea + J^T [F; M] (base frame). 31 Mu + 21 Ad, 0 Div, 0 sqrt, 6 calls."""
     c1 = cos(q[..., 0])
     s1 = sin(q[..., 0])
     t0 = q[..., 0] + q[..., 1]
@@ -688,30 +680,29 @@ def rnea_tool(q, qd, qdd, f, params):
     t2 = params[0]*s1
     t3 = c12*params[1] + t1
     t4 = params[1]*s12 + t2
-    t5 = (qd[..., 0]*qd[..., 0])
-    t6 = 0.5*params[0]
-    t7 = params[2]*qdd[..., 0]*t6
-    t8 = params[4]*qdd[..., 0] + t6*t7
-    t9 = params[0]*t5
-    t10 = -c2*t9 + params[0]*qdd[..., 0]*s2
-    t11 = c2*params[0]*qdd[..., 0] + s2*t9
+    t5 = (params[0]*params[0])
+    t6 = 0.25*params[2]*t5 + params[3]*t5 + params[4]
+    t7 = 0.5*params[1]*params[3]
+    t8 = 0.25*(params[1]*params[1])*params[3] + params[5]
+    t9 = (qd[..., 0]*qd[..., 0])
+    t10 = qdd[..., 0]*t6
+    t11 = c2*params[0]*qdd[..., 0] + params[0]*s2*t9
     t12 = qd[..., 0] + qd[..., 1]
     t13 = qdd[..., 0] + qdd[..., 1]
     t14 = (t12*t12)
-    t15 = 0.5*params[1]
-    t16 = params[3]*(t10 - t14*t15)
-    t17 = params[3]*(t11 + t13*t15)
-    t18 = params[5]*t13 + t15*t17
-    t19 = c2*t17 + s2*t16
-    t20 = params[0]*t19 + t18
-    t21 = t20 + t8
-    t22 = t2 - t4
-    t23 = -t1 + t3
-    t24 = -f[..., 0]*t4 + f[..., 1]*t3 + f[..., 5] + t21
-    t25 = f[..., 0]*t22 + f[..., 1]*t23 + f[..., 5] + t18
+    t15 = -t14*t7
+    t16 = t13*t7
+    t17 = t11*t7 + t13*t8
+    t18 = c2*t16 + s2*t15
+    t19 = params[0]*t18 + t17
+    t20 = t10 + t19
+    t21 = t2 - t4
+    t22 = -t1 + t3
+    t23 = -f[..., 0]*t4 + f[..., 1]*t3 + f[..., 5] + t20
+    t24 = f[..., 0]*t21 + f[..., 1]*t22 + f[..., 5] + t17
     tau = np.empty(q.shape[:-1] + (2,))
-    tau[..., 0] = t24
-    tau[..., 1] = t25
+    tau[..., 0] = t23
+    tau[..., 1] = t24
     return tau
 
 
@@ -785,11 +776,11 @@ def equivalent_inertia(q, params):
     """Equivalent joint inertia: axial inertia of links i..N (diag M). 12 Mu + 5 Ad, 0 Div, 0 sqrt, 1 calls."""
     c2 = cos(q[..., 1])
     t0 = (params[0]*params[0])
-    t1 = 0.25*params[2]*t0 + params[4]
+    t1 = 0.25*params[2]*t0 + params[3]*t0 + params[4]
     t2 = 0.5*params[1]*params[3]
     t3 = 0.25*(params[1]*params[1])*params[3] + params[5]
     t4 = c2*t2
-    t5 = 2.0*params[0]*t4 + params[3]*t0 + t1 + t3
+    t5 = 2.0*params[0]*t4 + t1 + t3
     J = np.empty(q.shape[:-1] + (2,))
     J[..., 0] = t5
     J[..., 1] = t3

@@ -18,18 +18,18 @@
  *   puma560_point_accelerations   246 Mu + 180 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_statics               140 Mu + 125 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_statics_virtual_work  198 Mu + 143 Ad, 0 Div, 0 sqrt, 12 calls
- *   puma560_rnea                  253 Mu + 196 Ad, 0 Div, 0 sqrt, 10 calls
- *   puma560_gravity               79 Mu + 50 Ad, 0 Div, 0 sqrt, 10 calls
- *   puma560_coriolis              242 Mu + 171 Ad, 0 Div, 0 sqrt, 10 calls
- *   puma560_mass_matrix           160 Mu + 110 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_rnea                  225 Mu + 178 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_gravity               31 Mu + 15 Ad, 0 Div, 0 sqrt, 8 calls
+ *   puma560_coriolis              207 Mu + 150 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_mass_matrix           148 Mu + 99 Ad, 0 Div, 0 sqrt, 8 calls
  *   puma560_kinetic_energy        166 Mu + 104 Ad, 0 Div, 0 sqrt, 10 calls
- *   puma560_forward_dynamics      517 Mu + 354 Ad, 6 Div, 0 sqrt, 10 calls
- *   puma560_rnea_tool             318 Mu + 236 Ad, 0 Div, 0 sqrt, 14 calls
+ *   puma560_forward_dynamics      449 Mu + 301 Ad, 6 Div, 0 sqrt, 10 calls
+ *   puma560_rnea_tool             290 Mu + 218 Ad, 0 Div, 0 sqrt, 14 calls
  *   puma560_rnea_action           808 Mu + 617 Ad, 0 Div, 0 sqrt, 12 calls
- *   puma560_equivalent_inertia    91 Mu + 66 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_equivalent_inertia    78 Mu + 56 Ad, 0 Div, 0 sqrt, 8 calls
  *   puma560_link_kinetic_energy   166 Mu + 99 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_drive_torques         30 Mu + 18 Ad, 0 Div, 0 sqrt, 6 calls
- *   puma560_actuator_torques      283 Mu + 220 Ad, 0 Div, 0 sqrt, 16 calls
+ *   puma560_actuator_torques      255 Mu + 202 Ad, 0 Div, 0 sqrt, 16 calls
  * Shapes: q (dof,); transforms (4, 4) row-major; batch forms take n samples contiguous.
  */
 #ifndef KINEGEN_PUMA560_H

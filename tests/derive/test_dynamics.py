@@ -286,3 +286,33 @@ def test_planar2r_tip_loads_are_the_handbook_terms():
     c1, s1, c12, s12 = sp.cos(q1), sp.sin(q1), sp.cos(q1 + q2), sp.sin(q1 + q2)
     assert sp.simplify(tau[1] - rigid[1] - (mz + l2 * c12 * fy - l2 * s12 * fx)) == 0
     assert sp.simplify(tau[0] - rigid[0] - (mz + (l1 * c1 + l2 * c12) * fy - (l1 * s1 + l2 * s12) * fx)) == 0
+
+
+def test_grouped_parameters_leave_every_torque_unchanged():
+    """Moving each revolute link's axisymmetric inertia onto its parent is exact (base parameters)."""
+    from kinegen.derive import dynamics as dy
+    from kinegen.model.types import joint_symbols
+    r = kinegen.robot("planar2r")
+    qd, qdd = joint_symbols("qd", 2), joint_symbols("qdd", 2)
+    plain = kernel_inline(dy, r, qd, qdd, "origin")
+    grouped = kernel_inline(dy, r, qd, qdd, "grouped")
+    assert all(sp.simplify(a - b) == 0 for a, b in zip(plain, grouped))
+    links = dy.group_parameters(r, dy.link_inertias(r, None))
+    assert all(m == 0 for _, jtype, m, _, _ in links)  # all-revolute: every mass moves to the base
+
+
+def kernel_inline(dy, robot, qd, qdd, form):
+    from kinegen.ir import Builder
+    b = Builder()
+    tau = dy.rnea_torques(b, robot, None, qd, qdd, form=form)
+    values = {}
+    for lhs, rhs in b.assignments:
+        values[lhs] = rhs.xreplace(values)
+    return [sp.expand(t.xreplace(values)) for t in tau]
+
+
+def test_puma560_rnea_below_the_published_customized_counts():
+    # ARM's symbolically simplified PUMA RNE: 224 Mu / 174 Ad (Corke's manual); kinegen with the
+    # Armstrong parameters baked in and the inertial parameters regrouped must do better
+    c = kinegen.count("puma560", "rnea", numeric=True)
+    assert c.mul < 224 and c.add < 174 and c.div == 0

@@ -35,18 +35,19 @@ class Body:
     F_(k-1) (E = R^T, p), the motion subspace [e_z; 0] (R) or [0; e_z] (P), and the spatial inertia
     at the origin (m, h = m c, I_o = I_c + m (c.c 1 - c c^T))."""
 
-    def __init__(self, b: Builder, transform: sp.Matrix, jtype: str, m, com: Vec, inertia: sp.Matrix):
+    def __init__(self, b: Builder, transform: sp.Matrix, jtype: str, m, h: Vec, i_o: sp.Matrix):
         a = transform.applyfunc(b.let)
         self.E = a[:3, :3].T
         self.p = a[:3, 3]
         ez = Vec([0, 0, 1])
         self.s_w, self.s_v = (ez, ZERO3()) if jtype == "R" else (ZERO3(), ez)
         self.m = m
-        self.c = com
-        self.Ic = inertia
-        self.h = (m * com).applyfunc(sp.expand).applyfunc(b.let)
-        i_o = inertia + m * (com.dot(com) * sp.eye(3) - com * com.T)
+        self.h = h.applyfunc(sp.expand).applyfunc(b.let)
         self.I = i_o.applyfunc(sp.expand).applyfunc(b.let)
+        # at the centre of mass (only when the mass is not zero): c = h / m, I_c = I_o - m (c.c 1 - c c^T)
+        self.c = (h / m).applyfunc(sp.simplify) if m != 0 else None
+        self.Ic = (i_o - m * (self.c.dot(self.c) * sp.eye(3) - self.c * self.c.T)).applyfunc(sp.simplify) \
+            if m != 0 else None
 
     def motion_in(self, b: Builder, w: Vec, v: Vec) -> tuple[Vec, Vec]:
         """^kX_(k-1) [w; v]: from frame k-1 to frame k."""
@@ -89,11 +90,13 @@ def _distal_constant(j) -> sp.Matrix:
     return m
 
 
-def bodies(b: Builder, robot: Robot, subs) -> list[Body]:
-    """The links in proximal frames. Modified DH and Paul–Schaffa frames already are; a standard DH
-    link k is re-expressed in F_k = T_(k-1) J_k (J the joint motion), so that F_(k-1) -> F_k is the
-    constant Tz(d)Tx(a)Rx(alpha) of row k-1 followed by J_k, and link k's inertial data (given in
-    frame k = F_k K_k) are moved by the constant K_k, exactly, once, at derivation time."""
+def link_inertias(robot: Robot, subs) -> list[tuple[sp.Matrix, str, sp.Expr, Vec, sp.Matrix]]:
+    """(transform F_(k-1) -> F_k, joint type, m, h, I_o) of every link in its proximal frame F_k.
+
+    Modified DH and Paul–Schaffa frames already are proximal; a standard DH link k is re-expressed
+    in F_k = T_(k-1) J_k (J the joint motion), so that F_(k-1) -> F_k is the constant Tz(d)Tx(a)Rx(alpha)
+    of row k-1 followed by J_k, and link k's inertial data (given in frame k = F_k K_k) are moved by
+    the constant K_k, exactly, once, at derivation time."""
     val = (lambda e: sp.sympify(e).xreplace(subs)) if subs else sp.sympify
     out = []
     previous = sp.eye(4)
@@ -112,8 +115,49 @@ def bodies(b: Builder, robot: Robot, subs) -> list[Body]:
             inertia = (rot * inertia * rot.T).applyfunc(sp.expand)
         else:
             transform = joint_matrix(robot, k, subs)
-        out.append(Body(b, transform, j.type, m, com, inertia))
+        i_o = (inertia + m * (com.dot(com) * sp.eye(3) - com * com.T)).applyfunc(sp.expand)
+        out.append((transform, j.type, m, (m * com).applyfunc(sp.expand), i_o))
     return out
+
+
+def group_parameters(robot: Robot, links):
+    """Regroup the inertial parameters without changing any joint torque (base parameters).
+
+    For a revolute joint k the part of link k's inertia that is invariant under rotation about its
+    axis, m, h = (0, 0, h_z) and I_o = diag(I_yy, I_yy, 0), moves onto link k-1 through the constant
+    transform of F_k in F_(k-1) (for k = 1 onto the fixed base, where it drops out); link k keeps
+    I_xx - I_yy, I_xy, I_xz, I_yz, I_zz, h_x, h_y and no mass. Torques, the mass matrix and the total
+    kinetic energy are unchanged (the moved part's energy and moments about the axis do not depend
+    on the joint angle); operations on the zeros vanish. Applied from the tip to the base."""
+    links = [list(x) for x in links]
+    for k in range(len(links) - 1, -1, -1):
+        transform, jtype, m, h, i_o = links[k]
+        if jtype != "R" or (m == 0 and h[2] == 0 and i_o[1, 1] == 0):
+            continue
+        sym_h = Vec([0, 0, h[2]])
+        sym_i = sp.diag(i_o[1, 1], i_o[1, 1], 0)
+        links[k][2:] = [sp.Integer(0), Vec([h[0], h[1], 0]), (i_o - sym_i).applyfunc(sp.expand)]
+        if k == 0:
+            continue
+        q = robot.q[k]
+        fixed = transform.xreplace({q: 0})
+        rot, t = fixed[:3, :3], fixed[:3, 3]
+        hr = rot * sym_h
+        st, sh = _skew(t), _skew(hr)
+        moved_i = (rot * sym_i * rot.T - m * st * st - st * sh - sh * st).applyfunc(sp.expand)
+        parent = links[k - 1]
+        parent[2] = parent[2] + m
+        parent[3] = (parent[3] + hr + m * t).applyfunc(sp.expand)
+        parent[4] = (parent[4] + moved_i).applyfunc(sp.expand)
+    return [tuple(x) for x in links]
+
+
+def bodies(b: Builder, robot: Robot, subs, grouped: bool = False) -> list[Body]:
+    """The links as Bodies in their proximal frames; ``grouped`` regroups the inertial parameters."""
+    links = link_inertias(robot, subs)
+    if grouped:
+        links = group_parameters(robot, links)
+    return [Body(b, *link) for link in links]
 
 
 def gravity_in_base(robot: Robot, subs) -> Vec:
@@ -140,7 +184,7 @@ def rnea_torques(b: Builder, robot: Robot, subs, qd, qdd, with_gravity: bool = T
     moment at its centre of mass instead (F = m (a + U c), N = I_c omegad + omega x I_c omega + c x F),
     which is cheaper when the inertia about the COM is diagonal; derivations try both."""
     let = lambda v: v.applyfunc(b.let)
-    links = bodies(b, robot, subs)
+    links = bodies(b, robot, subs, grouped=form == "grouped")
     ez = Vec([0, 0, 1])
     w, dw = ZERO3(), ZERO3()
     a = -gravity_in_base(robot, subs) if with_gravity else ZERO3()
@@ -156,7 +200,7 @@ def rnea_torques(b: Builder, robot: Robot, subs, qd, qdd, with_gravity: bool = T
             w, dw = ew, edw
             a = let(a + ez * qdd[k] + 2 * w.cross(ez) * qd[k])
         u = _u_matrix(b, w, dw)
-        if form == "origin":  # first moments and inertia about the frame origin
+        if form != "com" or body.c is None:  # first moments and inertia about the frame origin
             force = let(body.m * a + u * body.h)
             iw = let(body.I * w)
             moment = let(body.I * dw + w.cross(iw) + body.h.cross(a))
@@ -197,7 +241,7 @@ def _ins(robot: Robot, numeric: bool, *names: str) -> tuple[Tensor, ...]:
     return base[:1] + extra + base[1:]
 
 
-FORMS = ("origin", "com")
+FORMS = ("origin", "com", "grouped")
 
 
 def cheapest_form(build) -> Kernel:
@@ -236,10 +280,10 @@ def coriolis(robot: Robot, numeric: bool = False) -> Kernel:
     return cheapest_form(build)
 
 
-def mass_matrix_entries(b: Builder, robot: Robot, subs) -> sp.Matrix:
+def mass_matrix_entries(b: Builder, robot: Robot, subs, grouped: bool = False) -> sp.Matrix:
     """Composite-rigid-body algorithm: M_ij = S_i^T (composite force of link j's subtree)."""
     let = lambda v: v.applyfunc(b.let)
-    links = bodies(b, robot, subs)
+    links = bodies(b, robot, subs, grouped=grouped)
     n = robot.dof
     comp = [(body.m, body.h, body.I) for body in links]  # composite inertia (m, h, I_o), frame k
     for k in range(n - 1, 0, -1):
@@ -270,10 +314,13 @@ def _skew(v: Vec) -> sp.Matrix:
 
 
 def mass_matrix(robot: Robot, numeric: bool = False) -> Kernel:
-    b = Builder()
-    M = mass_matrix_entries(b, robot, param_subs(robot, numeric))
-    return optimize(Kernel("mass_matrix", inputs(robot, numeric), (Tensor("M", (robot.dof, robot.dof), tuple(M)),),
-                           tuple(b.assignments), doc="Joint-space inertia matrix M(q) (composite rigid body)."))
+    def build(grouped: bool) -> Kernel:
+        b = Builder()
+        M = mass_matrix_entries(b, robot, param_subs(robot, numeric), grouped)
+        return optimize(Kernel("mass_matrix", inputs(robot, numeric), (Tensor("M", (robot.dof, robot.dof), tuple(M)),),
+                               tuple(b.assignments), doc="Joint-space inertia matrix M(q) (composite rigid body).",
+                               meta={"grouped": grouped}))
+    return cheapest(build(g) for g in (False, True))
 
 
 def kinetic_energy(robot: Robot, numeric: bool = False) -> Kernel:
@@ -303,7 +350,7 @@ def _forward_dynamics(robot: Robot, numeric: bool, form: str) -> Kernel:
     n = robot.dof
     qd, tau = joint_symbols("qd", n), joint_symbols("tau", n)
     bias = rnea_torques(b, robot, subs, qd, _zeros(n), form=form)
-    M = mass_matrix_entries(b, robot, subs)
+    M = mass_matrix_entries(b, robot, subs, grouped=form == "grouped")
     L = sp.eye(n)
     D, inv = [None] * n, [None] * n
     for j in range(n):
@@ -381,7 +428,7 @@ def equivalent_inertia(robot: Robot, numeric: bool = False) -> Kernel:
     joint i's axis, sum_j (I_xx,j + I_yy,j) in frame i-1, which is the diagonal of M (for a
     prismatic joint, the mass it moves)."""
     b = Builder()
-    M = mass_matrix_entries(b, robot, param_subs(robot, numeric))
+    M = mass_matrix_entries(b, robot, param_subs(robot, numeric), grouped=True)
     diag = tuple(M[i, i] for i in range(robot.dof))
     return optimize(Kernel("equivalent_inertia", inputs(robot, numeric), (Tensor("J", (robot.dof,), diag),),
                            tuple(b.assignments), doc="Equivalent joint inertia: axial inertia of links i..N (diag M)."))
