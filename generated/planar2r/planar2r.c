@@ -22,7 +22,7 @@
  *   planar2r_gravity               0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   planar2r_coriolis              10 Mu + 2 Ad, 0 Div, 0 sqrt, 1 calls
  *   planar2r_mass_matrix           13 Mu + 6 Ad, 0 Div, 0 sqrt, 1 calls
- *   planar2r_kinetic_energy        24 Mu + 8 Ad, 0 Div, 0 sqrt, 2 calls
+ *   planar2r_kinetic_energy        19 Mu + 7 Ad, 0 Div, 0 sqrt, 1 calls
  *   planar2r_forward_dynamics      28 Mu + 13 Ad, 2 Div, 0 sqrt, 2 calls
  *   planar2r_rnea_tool             31 Mu + 21 Ad, 0 Div, 0 sqrt, 6 calls
  *   planar2r_rnea_action           92 Mu + 50 Ad, 0 Div, 0 sqrt, 4 calls
@@ -1811,7 +1811,7 @@ void planar2r_mass_matrix_batch(size_t n, const double *restrict q_all, const do
 }
 
 /* Kinetic energy 1/2 sum v_k^T I_k v_k.
- * 24 Mu + 8 Ad, 0 Div, 0 sqrt, 2 calls
+ * 19 Mu + 7 Ad, 0 Div, 0 sqrt, 1 calls
  */
 void planar2r_kinetic_energy(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict T)
 {
@@ -1827,18 +1827,17 @@ void planar2r_kinetic_energy(const double *restrict q, const double *restrict qd
     }
     (void)kg_sin;
     (void)kg_cos;
-    const double s2 = kg_sin[0];
     const double c2 = kg_cos[0];
-    const double t0 = 0.25*(params[0]*params[0])*params[2] + params[4];
-    const double t1 = 0.5*params[3];
-    const double t2 = params[1]*t1;
+    const double t0 = (params[0]*params[0]);
+    const double t1 = 0.25*params[2]*t0 + params[3]*t0 + params[4];
+    const double t2 = 0.5*params[1]*params[3];
     const double t3 = 0.25*(params[1]*params[1])*params[3] + params[5];
-    const double t4 = 0.5*(qd[0]*qd[0])*t0;
-    const double t5 = params[0]*qd[0];
-    const double t6 = s2*t5;
-    const double t7 = c2*t5;
-    const double t8 = qd[0] + qd[1];
-    const double t9 = t1*(t6*t6) + t4 + 0.5*t7*(params[3]*t7 + t2*t8) + 0.5*t8*(t2*t7 + t3*t8);
+    const double t4 = 0.5*(qd[0]*qd[0])*t1;
+    const double t5 = c2*params[0]*qd[0];
+    const double t6 = qd[0] + qd[1];
+    const double t7 = t2*t5;
+    const double t8 = 0.5*t6;
+    const double t9 = t4 + t7*t8 + t8*(t3*t6 + t7);
     T[0] = t9;
 }
 
@@ -1866,18 +1865,17 @@ void planar2r_kinetic_energy_batch(size_t n, const double *restrict q_all, const
         for (size_t i = 0; i < m; ++i) {
             const double *restrict qd = qd_all + 2 * (i0 + i);
             double *restrict T = T_all + 1 * (i0 + i);
-            const double s2 = kg_sin[0 * KINEGEN_BLOCK + i];
             const double c2 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double t0 = 0.25*(params[0]*params[0])*params[2] + params[4];
-            const double t1 = 0.5*params[3];
-            const double t2 = params[1]*t1;
+            const double t0 = (params[0]*params[0]);
+            const double t1 = 0.25*params[2]*t0 + params[3]*t0 + params[4];
+            const double t2 = 0.5*params[1]*params[3];
             const double t3 = 0.25*(params[1]*params[1])*params[3] + params[5];
-            const double t4 = 0.5*(qd[0]*qd[0])*t0;
-            const double t5 = params[0]*qd[0];
-            const double t6 = s2*t5;
-            const double t7 = c2*t5;
-            const double t8 = qd[0] + qd[1];
-            const double t9 = t1*(t6*t6) + t4 + 0.5*t7*(params[3]*t7 + t2*t8) + 0.5*t8*(t2*t7 + t3*t8);
+            const double t4 = 0.5*(qd[0]*qd[0])*t1;
+            const double t5 = c2*params[0]*qd[0];
+            const double t6 = qd[0] + qd[1];
+            const double t7 = t2*t5;
+            const double t8 = 0.5*t6;
+            const double t9 = t4 + t7*t8 + t8*(t3*t6 + t7);
             T[0] = t9;
         }
     }

@@ -22,7 +22,7 @@
 #   planar2r_gravity               0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
 #   planar2r_coriolis              10 Mu + 2 Ad, 0 Div, 0 sqrt, 1 calls
 #   planar2r_mass_matrix           13 Mu + 6 Ad, 0 Div, 0 sqrt, 1 calls
-#   planar2r_kinetic_energy        24 Mu + 8 Ad, 0 Div, 0 sqrt, 2 calls
+#   planar2r_kinetic_energy        19 Mu + 7 Ad, 0 Div, 0 sqrt, 1 calls
 #   planar2r_forward_dynamics      28 Mu + 13 Ad, 2 Div, 0 sqrt, 2 calls
 #   planar2r_rnea_tool             31 Mu + 21 Ad, 0 Div, 0 sqrt, 6 calls
 #   planar2r_rnea_action           92 Mu + 50 Ad, 0 Div, 0 sqrt, 4 calls
@@ -616,19 +616,18 @@ def mass_matrix(q, params):
 
 
 def kinetic_energy(q, qd, params):
-    """Kinetic energy 1/2 sum v_k^T I_k v_k. 24 Mu + 8 Ad, 0 Div, 0 sqrt, 2 calls."""
+    """Kinetic energy 1/2 sum v_k^T I_k v_k. 19 Mu + 7 Ad, 0 Div, 0 sqrt, 1 calls."""
     c2 = cos(q[..., 1])
-    s2 = sin(q[..., 1])
-    t0 = 0.25*(params[0]*params[0])*params[2] + params[4]
-    t1 = 0.5*params[3]
-    t2 = params[1]*t1
+    t0 = (params[0]*params[0])
+    t1 = 0.25*params[2]*t0 + params[3]*t0 + params[4]
+    t2 = 0.5*params[1]*params[3]
     t3 = 0.25*(params[1]*params[1])*params[3] + params[5]
-    t4 = 0.5*(qd[..., 0]*qd[..., 0])*t0
-    t5 = params[0]*qd[..., 0]
-    t6 = s2*t5
-    t7 = c2*t5
-    t8 = qd[..., 0] + qd[..., 1]
-    t9 = t1*(t6*t6) + t4 + 0.5*t7*(params[3]*t7 + t2*t8) + 0.5*t8*(t2*t7 + t3*t8)
+    t4 = 0.5*(qd[..., 0]*qd[..., 0])*t1
+    t5 = c2*params[0]*qd[..., 0]
+    t6 = qd[..., 0] + qd[..., 1]
+    t7 = t2*t5
+    t8 = 0.5*t6
+    t9 = t4 + t7*t8 + t8*(t3*t6 + t7)
     T = np.empty(q.shape[:-1] + (1,))
     T[..., 0] = t9
     return T

@@ -22,7 +22,7 @@
  *   puma560_gravity               31 Mu + 15 Ad, 0 Div, 0 sqrt, 8 calls
  *   puma560_coriolis              207 Mu + 150 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_mass_matrix           148 Mu + 99 Ad, 0 Div, 0 sqrt, 8 calls
- *   puma560_kinetic_energy        166 Mu + 104 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_kinetic_energy        114 Mu + 78 Ad, 0 Div, 0 sqrt, 8 calls
  *   puma560_forward_dynamics      449 Mu + 301 Ad, 6 Div, 0 sqrt, 10 calls
  *   puma560_rnea_tool             290 Mu + 218 Ad, 0 Div, 0 sqrt, 14 calls
  *   puma560_rnea_action           808 Mu + 617 Ad, 0 Div, 0 sqrt, 12 calls
@@ -5771,7 +5771,7 @@ void puma560_mass_matrix_batch(size_t n, const double *restrict q_all, const dou
 }
 
 /* Kinetic energy 1/2 sum v_k^T I_k v_k.
- * 166 Mu + 104 Ad, 0 Div, 0 sqrt, 10 calls
+ * 114 Mu + 78 Ad, 0 Div, 0 sqrt, 8 calls
  */
 void puma560_kinetic_energy(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict T)
 {
@@ -5779,9 +5779,9 @@ void puma560_kinetic_energy(const double *restrict q, const double *restrict qd,
     (void)qd;
     (void)params;
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[1], q[2], q[3], q[4], q[5]};
+    const double kg_arg[8] = {q[1], q[2], q[3], q[4]};
     double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
+    for (int j = 0; j < KINEGEN_TRIG(4, 8); ++j) {
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
@@ -5795,63 +5795,58 @@ void puma560_kinetic_energy(const double *restrict q, const double *restrict qd,
     const double c4 = kg_cos[2];
     const double s5 = kg_sin[3];
     const double c5 = kg_cos[3];
-    const double s6 = kg_sin[4];
-    const double c6 = kg_cos[4];
-    const double t0 = 17.4*(params[1]*params[1]) - 12.66024*params[1];
-    const double t1 = t0 + 3.727456406;
-    const double t2 = 0.03798072 - 0.1044*params[1];
-    const double t3 = t0 + 2.842524056;
-    const double t4 = 1.4401023 - 3.9585*params[1];
-    const double t5 = 4.8*params[2];
-    const double t6 = t5 - 0.09744;
-    const double t7 = 4.8*params[3] + 0.06768;
-    const double t8 = 4.8*(params[3]*params[3]) + 0.13536*params[3];
-    const double t9 = t8 + 0.090474288;
-    const double t10 = 4.8*(params[2]*params[2]) - 0.19488*params[2];
-    const double t11 = t10 + t8 + 0.01543232;
-    const double t12 = 0.0068208 - 0.336*params[2];
-    const double t13 = t10 + 0.111498032;
-    const double t14 = -0.06768*params[2] - params[3]*t5 + 0.09744*params[3] + 0.001373904;
-    const double t15 = -0.336*params[3] - 0.0047376;
-    const double t16 = 0.82*params[4] + 0.01558;
-    const double t17 = 0.82*(params[4]*params[4]) + 0.03116*params[4] + 0.00209602;
-    const double t18 = 0.175*(qd[0]*qd[0]);
-    const double t19 = qd[0]*s2;
-    const double t20 = c2*qd[0];
-    const double t21 = 0.5*qd[1]*(qd[1]*t3 + t19*t4 - 0.023751*t20) + t18 + 0.5*t19*(qd[1]*t4 + 1.03118515*t19 + t2*t20) + 0.5*t20*(-0.023751*qd[1] + t1*t20 + t19*t2);
-    const double t22 = c3*t19 + s3*t20;
-    const double t23 = c3*t20 - s3*t19;
-    const double t24 = params[1]*qd[1];
-    const double t25 = s3*t24;
-    const double t26 = c3*t24;
-    const double t27 = -params[1]*t20;
-    const double t28 = qd[1] + qd[2];
-    const double t29 = t21 + 0.5*t22*(t12*t23 + t14*t28 + t22*t9 - t26*t7 + 0.336*t27) + 0.5*t23*(t11*t23 + t12*t22 + t15*t28 + t25*t7 - t27*t6) + 0.5*t25*(t23*t7 + 4.8*t25 - 0.336*t28) + 0.5*t26*(-t22*t7 + 4.8*t26 + t28*t6) + 0.5*t27*(0.336*t22 - t23*t6 + 4.8*t27) + 0.5*t28*(t13*t28 + t14*t22 + t15*t23 - 0.336*t25 + t26*t6);
-    const double t30 = c4*t22 - s4*t28;
-    const double t31 = -c4*t28 - s4*t22;
-    const double t32 = params[3]*t23 + t25;
-    const double t33 = -params[2]*t23 + t27;
-    const double t34 = c4*t32 - s4*t33;
-    const double t35 = -c4*t33 - s4*t32;
-    const double t36 = params[2]*t28 - params[3]*t22 + t26;
-    const double t37 = qd[3] + t23;
-    const double t38 = t29 + 0.5*t30*(-t16*t35 + t17*t30) + 0.5*t31*(t16*t34 + t17*t31) + 0.5*t34*(t16*t31 + 0.82*t34) + 0.5*t35*(-t16*t30 + 0.82*t35) + 0.41*(t36*t36) + 0.00065*(t37*t37);
-    const double t39 = c5*t30 + s5*t37;
-    const double t40 = c5*t37 - s5*t30;
-    const double t41 = params[4]*t31 + t34;
-    const double t42 = c5*t41 + s5*t36;
-    const double t43 = c5*t36 - s5*t41;
-    const double t44 = params[4]*t30 - t35;
-    const double t45 = qd[4] - t31;
-    const double t46 = (t43*t43);
-    const double t47 = t38 + 0.00015*(t39*t39) + 0.00015*(t40*t40) + 0.17*(t42*t42) + 0.17*(t44*t44) + 0.0002*(t45*t45) + 0.17*t46;
-    const double t48 = c6*t39 - s6*t45;
-    const double t49 = -c6*t45 - s6*t39;
-    const double t50 = c6*t42 - s6*t44;
-    const double t51 = -c6*t44 - s6*t42;
-    const double t52 = qd[5] + t40;
-    const double t53 = 0.045*t46 + t47 + 0.5*t48*(0.00024216*t48 - 0.00288*t51) + 0.5*t49*(0.00024216*t49 + 0.00288*t50) + 0.5*t50*(0.00288*t49 + 0.09*t50) + 0.5*t51*(-0.00288*t48 + 0.09*t51) + 2e-05*(t52*t52);
-    T[0] = t53;
+    const double t0 = 23.45*(params[1]*params[1]) - 12.66024*params[1];
+    const double t1 = 0.19488*params[2];
+    const double t2 = 6.05*(params[2]*params[2]);
+    const double t3 = -t1 + t2;
+    const double t4 = 6.05*(params[3]*params[3]) + 0.13536*params[3] + t0 + t3 + 4.092888726;
+    const double t5 = -t0 - 2.696271256;
+    const double t6 = 0.03798072 - 0.1044*params[1];
+    const double t7 = -6.05*params[1]*params[3] - 4.02618*params[1] + 1.4401023;
+    const double t8 = t0 + 2.842524056;
+    const double t9 = 6.05*params[2];
+    const double t10 = t9 - 0.09744;
+    const double t11 = 1.25*params[4];
+    const double t12 = t11 + 0.35158;
+    const double t13 = 1.25*(params[4]*params[4]) + 0.03116*params[4];
+    const double t14 = t1 + t13 - t2 + 0.077137988;
+    const double t15 = -params[2]*t11 - 0.35158*params[2] + 0.0068208;
+    const double t16 = -0.06768*params[2] - params[3]*t9 + 0.09744*params[3] + 0.001373904;
+    const double t17 = -params[3]*t11 - 0.35158*params[3] - 0.0047376;
+    const double t18 = t13 + t3 + 0.113594052;
+    const double t19 = 0.5*(qd[0]*qd[0])*t4;
+    const double t20 = qd[0]*s2;
+    const double t21 = c2*qd[0];
+    const double t22 = 0.5*qd[1]*(qd[1]*t8 + t20*t7 - 0.023751*t21) + t19 + 0.5*t20*(qd[1]*t7 + t20*t5 + t21*t6) + 0.5*t21*(-0.023751*qd[1] + t20*t6);
+    const double t23 = c3*t20 + s3*t21;
+    const double t24 = c3*t21 - s3*t20;
+    const double t25 = params[1]*qd[1];
+    const double t26 = s3*t25;
+    const double t27 = c3*t25;
+    const double t28 = -params[1]*t21;
+    const double t29 = qd[1] + qd[2];
+    const double t30 = t12*t26;
+    const double t31 = t10*t27;
+    const double t32 = 0.5*t29;
+    const double t33 = t22 + 0.5*t23*(t12*t28 + t14*t23 + t15*t24 + t16*t29) + 0.5*t24*(-t10*t28 + t15*t23 + t17*t29) + 0.5*t28*(-t10*t24 + t12*t23) - t30*t32 + t31*t32 + t32*(t16*t23 + t17*t24 + t18*t29 - t30 + t31);
+    const double t34 = c4*t23 - s4*t29;
+    const double t35 = -c4*t29 - s4*t23;
+    const double t36 = params[3]*t24 + t26;
+    const double t37 = -params[2]*t24 + t28;
+    const double t38 = c4*t36 - s4*t37;
+    const double t39 = -c4*t37 - s4*t36;
+    const double t40 = params[2]*t29 - params[3]*t23 + t27;
+    const double t41 = qd[3] + t24;
+    const double t42 = t33 + 0.00015*(t34*t34) + 0.0008*(t41*t41);
+    const double t43 = c5*t34 + s5*t41;
+    const double t44 = c5*t41 - s5*t34;
+    const double t45 = c5*(params[4]*t35 + t38) + s5*t40;
+    const double t46 = params[4]*t34 - t39;
+    const double t47 = qd[4] - t35;
+    const double t48 = t42 + 0.00144*t43*t46 + 0.5*t43*(0.00024216*t43 + 0.00288*t46) - 0.00144*t45*t47 + 0.5*t47*(-0.00288*t45 + 0.00064216*t47);
+    const double t49 = qd[5] + t44;
+    const double t50 = t48 + 2e-05*(t49*t49);
+    T[0] = t50;
 }
 
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
@@ -5861,8 +5856,8 @@ void puma560_kinetic_energy_batch(size_t n, const double *restrict q_all, const 
     (void)q_all;
     (void)qd_all;
     (void)params;
-    double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
-    double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
+    double kg_arg[4 * KINEGEN_BLOCK] = {0.0};
+    double kg_sin[4 * KINEGEN_BLOCK], kg_cos[4 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
         for (size_t i = 0; i < m; ++i) {
@@ -5871,9 +5866,8 @@ void puma560_kinetic_energy_batch(size_t n, const double *restrict q_all, const 
             kg_arg[1 * KINEGEN_BLOCK + i] = q[2];
             kg_arg[2 * KINEGEN_BLOCK + i] = q[3];
             kg_arg[3 * KINEGEN_BLOCK + i] = q[4];
-            kg_arg[4 * KINEGEN_BLOCK + i] = q[5];
         }
-        for (size_t j = 0; j < 5 * KINEGEN_BLOCK; ++j) {
+        for (size_t j = 0; j < 4 * KINEGEN_BLOCK; ++j) {
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
@@ -5890,63 +5884,58 @@ void puma560_kinetic_energy_batch(size_t n, const double *restrict q_all, const 
             const double c4 = kg_cos[2 * KINEGEN_BLOCK + i];
             const double s5 = kg_sin[3 * KINEGEN_BLOCK + i];
             const double c5 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s6 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c6 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double t0 = 17.4*(params[1]*params[1]) - 12.66024*params[1];
-            const double t1 = t0 + 3.727456406;
-            const double t2 = 0.03798072 - 0.1044*params[1];
-            const double t3 = t0 + 2.842524056;
-            const double t4 = 1.4401023 - 3.9585*params[1];
-            const double t5 = 4.8*params[2];
-            const double t6 = t5 - 0.09744;
-            const double t7 = 4.8*params[3] + 0.06768;
-            const double t8 = 4.8*(params[3]*params[3]) + 0.13536*params[3];
-            const double t9 = t8 + 0.090474288;
-            const double t10 = 4.8*(params[2]*params[2]) - 0.19488*params[2];
-            const double t11 = t10 + t8 + 0.01543232;
-            const double t12 = 0.0068208 - 0.336*params[2];
-            const double t13 = t10 + 0.111498032;
-            const double t14 = -0.06768*params[2] - params[3]*t5 + 0.09744*params[3] + 0.001373904;
-            const double t15 = -0.336*params[3] - 0.0047376;
-            const double t16 = 0.82*params[4] + 0.01558;
-            const double t17 = 0.82*(params[4]*params[4]) + 0.03116*params[4] + 0.00209602;
-            const double t18 = 0.175*(qd[0]*qd[0]);
-            const double t19 = qd[0]*s2;
-            const double t20 = c2*qd[0];
-            const double t21 = 0.5*qd[1]*(qd[1]*t3 + t19*t4 - 0.023751*t20) + t18 + 0.5*t19*(qd[1]*t4 + 1.03118515*t19 + t2*t20) + 0.5*t20*(-0.023751*qd[1] + t1*t20 + t19*t2);
-            const double t22 = c3*t19 + s3*t20;
-            const double t23 = c3*t20 - s3*t19;
-            const double t24 = params[1]*qd[1];
-            const double t25 = s3*t24;
-            const double t26 = c3*t24;
-            const double t27 = -params[1]*t20;
-            const double t28 = qd[1] + qd[2];
-            const double t29 = t21 + 0.5*t22*(t12*t23 + t14*t28 + t22*t9 - t26*t7 + 0.336*t27) + 0.5*t23*(t11*t23 + t12*t22 + t15*t28 + t25*t7 - t27*t6) + 0.5*t25*(t23*t7 + 4.8*t25 - 0.336*t28) + 0.5*t26*(-t22*t7 + 4.8*t26 + t28*t6) + 0.5*t27*(0.336*t22 - t23*t6 + 4.8*t27) + 0.5*t28*(t13*t28 + t14*t22 + t15*t23 - 0.336*t25 + t26*t6);
-            const double t30 = c4*t22 - s4*t28;
-            const double t31 = -c4*t28 - s4*t22;
-            const double t32 = params[3]*t23 + t25;
-            const double t33 = -params[2]*t23 + t27;
-            const double t34 = c4*t32 - s4*t33;
-            const double t35 = -c4*t33 - s4*t32;
-            const double t36 = params[2]*t28 - params[3]*t22 + t26;
-            const double t37 = qd[3] + t23;
-            const double t38 = t29 + 0.5*t30*(-t16*t35 + t17*t30) + 0.5*t31*(t16*t34 + t17*t31) + 0.5*t34*(t16*t31 + 0.82*t34) + 0.5*t35*(-t16*t30 + 0.82*t35) + 0.41*(t36*t36) + 0.00065*(t37*t37);
-            const double t39 = c5*t30 + s5*t37;
-            const double t40 = c5*t37 - s5*t30;
-            const double t41 = params[4]*t31 + t34;
-            const double t42 = c5*t41 + s5*t36;
-            const double t43 = c5*t36 - s5*t41;
-            const double t44 = params[4]*t30 - t35;
-            const double t45 = qd[4] - t31;
-            const double t46 = (t43*t43);
-            const double t47 = t38 + 0.00015*(t39*t39) + 0.00015*(t40*t40) + 0.17*(t42*t42) + 0.17*(t44*t44) + 0.0002*(t45*t45) + 0.17*t46;
-            const double t48 = c6*t39 - s6*t45;
-            const double t49 = -c6*t45 - s6*t39;
-            const double t50 = c6*t42 - s6*t44;
-            const double t51 = -c6*t44 - s6*t42;
-            const double t52 = qd[5] + t40;
-            const double t53 = 0.045*t46 + t47 + 0.5*t48*(0.00024216*t48 - 0.00288*t51) + 0.5*t49*(0.00024216*t49 + 0.00288*t50) + 0.5*t50*(0.00288*t49 + 0.09*t50) + 0.5*t51*(-0.00288*t48 + 0.09*t51) + 2e-05*(t52*t52);
-            T[0] = t53;
+            const double t0 = 23.45*(params[1]*params[1]) - 12.66024*params[1];
+            const double t1 = 0.19488*params[2];
+            const double t2 = 6.05*(params[2]*params[2]);
+            const double t3 = -t1 + t2;
+            const double t4 = 6.05*(params[3]*params[3]) + 0.13536*params[3] + t0 + t3 + 4.092888726;
+            const double t5 = -t0 - 2.696271256;
+            const double t6 = 0.03798072 - 0.1044*params[1];
+            const double t7 = -6.05*params[1]*params[3] - 4.02618*params[1] + 1.4401023;
+            const double t8 = t0 + 2.842524056;
+            const double t9 = 6.05*params[2];
+            const double t10 = t9 - 0.09744;
+            const double t11 = 1.25*params[4];
+            const double t12 = t11 + 0.35158;
+            const double t13 = 1.25*(params[4]*params[4]) + 0.03116*params[4];
+            const double t14 = t1 + t13 - t2 + 0.077137988;
+            const double t15 = -params[2]*t11 - 0.35158*params[2] + 0.0068208;
+            const double t16 = -0.06768*params[2] - params[3]*t9 + 0.09744*params[3] + 0.001373904;
+            const double t17 = -params[3]*t11 - 0.35158*params[3] - 0.0047376;
+            const double t18 = t13 + t3 + 0.113594052;
+            const double t19 = 0.5*(qd[0]*qd[0])*t4;
+            const double t20 = qd[0]*s2;
+            const double t21 = c2*qd[0];
+            const double t22 = 0.5*qd[1]*(qd[1]*t8 + t20*t7 - 0.023751*t21) + t19 + 0.5*t20*(qd[1]*t7 + t20*t5 + t21*t6) + 0.5*t21*(-0.023751*qd[1] + t20*t6);
+            const double t23 = c3*t20 + s3*t21;
+            const double t24 = c3*t21 - s3*t20;
+            const double t25 = params[1]*qd[1];
+            const double t26 = s3*t25;
+            const double t27 = c3*t25;
+            const double t28 = -params[1]*t21;
+            const double t29 = qd[1] + qd[2];
+            const double t30 = t12*t26;
+            const double t31 = t10*t27;
+            const double t32 = 0.5*t29;
+            const double t33 = t22 + 0.5*t23*(t12*t28 + t14*t23 + t15*t24 + t16*t29) + 0.5*t24*(-t10*t28 + t15*t23 + t17*t29) + 0.5*t28*(-t10*t24 + t12*t23) - t30*t32 + t31*t32 + t32*(t16*t23 + t17*t24 + t18*t29 - t30 + t31);
+            const double t34 = c4*t23 - s4*t29;
+            const double t35 = -c4*t29 - s4*t23;
+            const double t36 = params[3]*t24 + t26;
+            const double t37 = -params[2]*t24 + t28;
+            const double t38 = c4*t36 - s4*t37;
+            const double t39 = -c4*t37 - s4*t36;
+            const double t40 = params[2]*t29 - params[3]*t23 + t27;
+            const double t41 = qd[3] + t24;
+            const double t42 = t33 + 0.00015*(t34*t34) + 0.0008*(t41*t41);
+            const double t43 = c5*t34 + s5*t41;
+            const double t44 = c5*t41 - s5*t34;
+            const double t45 = c5*(params[4]*t35 + t38) + s5*t40;
+            const double t46 = params[4]*t34 - t39;
+            const double t47 = qd[4] - t35;
+            const double t48 = t42 + 0.00144*t43*t46 + 0.5*t43*(0.00024216*t43 + 0.00288*t46) - 0.00144*t45*t47 + 0.5*t47*(-0.00288*t45 + 0.00064216*t47);
+            const double t49 = qd[5] + t44;
+            const double t50 = t48 + 2e-05*(t49*t49);
+            T[0] = t50;
         }
     }
 }

@@ -22,7 +22,7 @@
  *   puma560_gravity               31 Mu + 15 Ad, 0 Div, 0 sqrt, 8 calls
  *   puma560_coriolis              207 Mu + 150 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_mass_matrix           148 Mu + 99 Ad, 0 Div, 0 sqrt, 8 calls
- *   puma560_kinetic_energy        166 Mu + 104 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_kinetic_energy        114 Mu + 78 Ad, 0 Div, 0 sqrt, 8 calls
  *   puma560_forward_dynamics      449 Mu + 301 Ad, 6 Div, 0 sqrt, 10 calls
  *   puma560_rnea_tool             290 Mu + 218 Ad, 0 Div, 0 sqrt, 14 calls
  *   puma560_rnea_action           808 Mu + 617 Ad, 0 Div, 0 sqrt, 12 calls

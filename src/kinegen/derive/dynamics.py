@@ -324,19 +324,22 @@ def mass_matrix(robot: Robot, numeric: bool = False) -> Kernel:
 
 
 def kinetic_energy(robot: Robot, numeric: bool = False) -> Kernel:
-    """T = 1/2 sum_k v_k^T I_k v_k over the links' spatial velocities."""
-    b = Builder()
-    subs = param_subs(robot, numeric)
-    qd = joint_symbols("qd", robot.dof)
-    w, v = ZERO3(), ZERO3()
-    total = sp.Integer(0)
-    for k, body in enumerate(bodies(b, robot, subs)):
-        w, v = body.motion_in(b, w, v)
-        w, v = (w + body.s_w * qd[k]).applyfunc(b.let), (v + body.s_v * qd[k]).applyfunc(b.let)
-        iw, iv = body.inertia_times(w, v)
-        total = b.let(total + (w.dot(iw) + v.dot(iv)) / 2)
-    return optimize(Kernel("kinetic_energy", _ins(robot, numeric, "qd"), (Tensor("T", (1,), (total,)),),
-                           tuple(b.assignments), doc="Kinetic energy 1/2 sum v_k^T I_k v_k."))
+    """T = 1/2 sum_k v_k^T I_k v_k over the links' spatial velocities (regrouped parameters allowed:
+    the total energy does not change)."""
+    def build(grouped: bool) -> Kernel:
+        b = Builder()
+        qd = joint_symbols("qd", robot.dof)
+        w, v = ZERO3(), ZERO3()
+        total = sp.Integer(0)
+        for k, body in enumerate(bodies(b, robot, param_subs(robot, numeric), grouped=grouped)):
+            w, v = body.motion_in(b, w, v)
+            w, v = (w + body.s_w * qd[k]).applyfunc(b.let), (v + body.s_v * qd[k]).applyfunc(b.let)
+            iw, iv = body.inertia_times(w, v)
+            total = b.let(total + (w.dot(iw) + v.dot(iv)) / 2)
+        return optimize(Kernel("kinetic_energy", _ins(robot, numeric, "qd"), (Tensor("T", (1,), (total,)),),
+                               tuple(b.assignments), doc="Kinetic energy 1/2 sum v_k^T I_k v_k.",
+                               meta={"grouped": grouped}))
+    return cheapest(build(g) for g in (False, True))
 
 
 def forward_dynamics(robot: Robot, numeric: bool = False) -> Kernel:
