@@ -316,3 +316,16 @@ def test_puma560_rnea_below_the_published_customized_counts():
     # Armstrong parameters baked in and the inertial parameters regrouped must do better
     c = kinegen.count("puma560", "rnea", numeric=True)
     assert c.mul < 224 and c.add < 174 and c.div == 0
+
+
+def test_simulate_accepts_tau_of_t_feedback_laws_and_constants():
+    robot = kinegen.robot("planar2r")
+    k = kinegen.load(robot)
+    q0, qd0 = np.array([0.1, -0.2]), np.zeros(2)
+    path = quintic(q0, np.array([0.5, 0.3]), 1.0)
+    of_t = kinegen.simulate(robot, lambda t: k.rnea(*path(t)), q0, qd0, (0, 1.0), t_eval=[1.0])
+    assert np.abs(of_t.q[-1] - [0.5, 0.3]).max() < 1e-7
+    held = kinegen.simulate(robot, np.zeros(2), q0, qd0, (0, 0.5))  # horizontal arm, no torque: stays
+    assert np.abs(held.q[-1] - q0).max() < 1e-12
+    with pytest.raises(ValueError, match="constant torques"):
+        kinegen.simulate(robot, np.zeros(3), q0, qd0, (0, 1))

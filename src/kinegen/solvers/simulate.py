@@ -1,6 +1,7 @@
 """Forward-dynamics simulation: integrate qdd = M^-1 (tau - C qd - g) with scipy's solve_ivp."""
 from __future__ import annotations
 
+import inspect
 from dataclasses import dataclass
 from typing import Callable
 
@@ -27,8 +28,9 @@ def simulate(robot, tau: Callable[[float, np.ndarray, np.ndarray], np.ndarray] |
              **solver_options) -> Simulation:
     """``kinegen.simulate``: integrate the robot's forward dynamics from (q0, qd0) over ``t_span``.
 
-    ``tau(t, q, qd)`` gives the joint torques (a constant array is accepted too). The state is
-    [q; qd]; the right-hand side is the generated ``forward_dynamics`` kernel (LDL^T solve).
+    ``tau`` gives the joint torques: a function of time ``tau(t)``, a feedback law
+    ``tau(t, q, qd)``, or a constant array. The state is [q; qd]; the right-hand side is the
+    generated ``forward_dynamics`` kernel (LDL^T solve).
     """
     from scipy.integrate import solve_ivp
 
@@ -40,7 +42,7 @@ def simulate(robot, tau: Callable[[float, np.ndarray, np.ndarray], np.ndarray] |
     q0, qd0 = np.asarray(q0, dtype=float), np.asarray(qd0, dtype=float)
     if q0.shape != (n,) or qd0.shape != (n,):
         raise ValueError(f"q0 and qd0 must have shape ({n},); got {q0.shape} and {qd0.shape}")
-    torque = (lambda t, q, qd: tau) if not callable(tau) else tau
+    torque = _torque_law(tau, n)
     fd = k.forward_dynamics
 
     def rhs(t, x):
@@ -53,3 +55,20 @@ def simulate(robot, tau: Callable[[float, np.ndarray, np.ndarray], np.ndarray] |
     sol = solve_ivp(rhs, t_span, np.concatenate([q0, qd0]), method=method, rtol=rtol, atol=atol,
                     t_eval=t_eval, **solver_options)
     return Simulation(sol.t, sol.y[:n].T, sol.y[n:].T, bool(sol.success), str(sol.message), int(sol.nfev), sol)
+
+
+def _torque_law(tau, n: int):
+    """tau(t, q, qd) from a constant, a function of t, or a function of (t, q, qd)."""
+    if not callable(tau):
+        value = np.asarray(tau, dtype=float)
+        if value.shape != (n,):
+            raise ValueError(f"constant torques must have shape ({n},); got {value.shape}")
+        return lambda t, q, qd: value
+    try:
+        params = [p for p in inspect.signature(tau).parameters.values()
+                  if p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD) and p.default is p.empty]
+        takes_state = len(params) >= 3 or any(p.kind == p.VAR_POSITIONAL
+                                              for p in inspect.signature(tau).parameters.values())
+    except (TypeError, ValueError):  # builtins without a signature: assume tau(t)
+        takes_state = False
+    return tau if takes_state else (lambda t, q, qd: tau(t))
