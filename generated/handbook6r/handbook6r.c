@@ -43,33 +43,27 @@ __attribute__((simd("notinbranch"), const, nothrow)) double cos(double);
 
 /* Tool pose T = base A_1 ... A_N tool (4x4 homogeneous).
  * 40 Mu + 20 Ad, 0 Div, 0 sqrt, 12 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void handbook6r_fk(const double *restrict q, const double *restrict params, double *restrict T)
+static inline void handbook6r_fk_core(const double *restrict q, const double *restrict params, double *restrict T, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)params;
-    const double t0 = q[1] + q[2];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], t0, q[1], q[3], q[4], q[5]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s23 = kg_sin[1];
-    const double c23 = kg_cos[1];
-    const double s2 = kg_sin[2];
-    const double c2 = kg_cos[2];
-    const double s4 = kg_sin[3];
-    const double c4 = kg_cos[3];
-    const double s5 = kg_sin[4];
-    const double c5 = kg_cos[4];
-    const double s6 = kg_sin[5];
-    const double c6 = kg_cos[5];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s23 = kg_sin[1 * ks];
+    const double c23 = kg_cos[1 * ks];
+    const double s2 = kg_sin[2 * ks];
+    const double c2 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
+    const double s6 = kg_sin[5 * ks];
+    const double c6 = kg_cos[5 * ks];
     const double t1 = c2*params[0];
     const double t2 = -params[0]*s2;
     const double t3 = -c5*s6;
@@ -111,12 +105,23 @@ void handbook6r_fk(const double *restrict q, const double *restrict params, doub
     T[15] = 1.0;
 }
 
+void handbook6r_fk(const double *restrict q, const double *restrict params, double *restrict T)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0, q[1], q[3], q[4], q[5]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    handbook6r_fk_core(q, params, T, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void handbook6r_fk_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict T_all)
 {
-    (void)q_all;
-    (void)params;
     double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -135,94 +140,34 @@ void handbook6r_fk_batch(size_t n, const double *restrict q_all, const double *r
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict T = T_all + 16 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s23 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c23 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s2 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double s6 = kg_sin[5 * KINEGEN_BLOCK + i];
-            const double c6 = kg_cos[5 * KINEGEN_BLOCK + i];
-            const double t1 = c2*params[0];
-            const double t2 = -params[0]*s2;
-            const double t3 = -c5*s6;
-            const double t4 = -s5*s6;
-            const double t5 = c4*t3 - c6*s4;
-            const double t6 = -c4*s5;
-            const double t7 = -c4*c6 - s4*t3;
-            const double t8 = s4*s5;
-            const double t9 = c23*t5 - s23*t4;
-            const double t10 = c23*t6 - c5*s23;
-            const double t11 = c23*params[2] - params[3]*s23 + t1;
-            const double t12 = -c23*t4 - s23*t5;
-            const double t13 = -c23*c5 - s23*t6;
-            const double t14 = -c23*params[3] - params[2]*s23 + t2;
-            const double t15 = c1*t9 - s1*t7;
-            const double t16 = c1*t10 - s1*t8;
-            const double t17 = c1*t11 - params[1]*s1;
-            const double t18 = c1*t7 + s1*t9;
-            const double t19 = c1*t8 + s1*t10;
-            const double t20 = c1*params[1] + s1*t11;
-            const double t21 = -t12*t19 + t13*t18;
-            const double t22 = t12*t16 - t13*t15;
-            const double t23 = t15*t19 - t16*t18;
-            T[0] = t21;
-            T[1] = t15;
-            T[2] = t16;
-            T[3] = t17;
-            T[4] = t22;
-            T[5] = t18;
-            T[6] = t19;
-            T[7] = t20;
-            T[8] = t23;
-            T[9] = t12;
-            T[10] = t13;
-            T[11] = t14;
-            T[12] = 0.0;
-            T[13] = 0.0;
-            T[14] = 0.0;
-            T[15] = 1.0;
-        }
+        for (size_t i = 0; i < m; ++i)
+            handbook6r_fk_core(q_all + 6 * (i0 + i), params, T_all + 16 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* All link transforms T_k = T_{k-1} A_k, k = 1..N, in the base frame.
  * 54 Mu + 25 Ad, 0 Div, 0 sqrt, 12 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void handbook6r_link_transforms(const double *restrict q, const double *restrict params, double *restrict T)
+static inline void handbook6r_link_transforms_core(const double *restrict q, const double *restrict params, double *restrict T, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)params;
-    const double t0 = q[1] + q[2];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4], q[5]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s2 = kg_sin[1];
-    const double c2 = kg_cos[1];
-    const double s23 = kg_sin[2];
-    const double c23 = kg_cos[2];
-    const double s4 = kg_sin[3];
-    const double c4 = kg_cos[3];
-    const double s5 = kg_sin[4];
-    const double c5 = kg_cos[4];
-    const double s6 = kg_sin[5];
-    const double c6 = kg_cos[5];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s2 = kg_sin[1 * ks];
+    const double c2 = kg_cos[1 * ks];
+    const double s23 = kg_sin[2 * ks];
+    const double c23 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
+    const double s6 = kg_sin[5 * ks];
+    const double c6 = kg_cos[5 * ks];
     const double t1 = c1*c2;
     const double t2 = -c1*s2;
     const double t3 = c2*s1;
@@ -354,12 +299,23 @@ void handbook6r_link_transforms(const double *restrict q, const double *restrict
     T[95] = 1.0;
 }
 
+void handbook6r_link_transforms(const double *restrict q, const double *restrict params, double *restrict T)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4], q[5]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    handbook6r_link_transforms_core(q, params, T, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void handbook6r_link_transforms_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict T_all)
 {
-    (void)q_all;
-    (void)params;
     double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -378,182 +334,32 @@ void handbook6r_link_transforms_batch(size_t n, const double *restrict q_all, co
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict T = T_all + 96 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s2 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s23 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c23 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double s6 = kg_sin[5 * KINEGEN_BLOCK + i];
-            const double c6 = kg_cos[5 * KINEGEN_BLOCK + i];
-            const double t1 = c1*c2;
-            const double t2 = -c1*s2;
-            const double t3 = c2*s1;
-            const double t4 = -s1*s2;
-            const double t5 = c2*params[0];
-            const double t6 = -params[0]*s2;
-            const double t7 = c1*c23;
-            const double t8 = -c1*s23;
-            const double t9 = c1*t5 - params[1]*s1;
-            const double t10 = c23*s1;
-            const double t11 = -s1*s23;
-            const double t12 = c1*params[1] + s1*t5;
-            const double t13 = c4*t7 + s1*s4;
-            const double t14 = c4*s1 - s4*t7;
-            const double t15 = params[2]*t7 + params[3]*t8 + t9;
-            const double t16 = -c1*s4 + c4*t10;
-            const double t17 = -c1*c4 - s4*t10;
-            const double t18 = params[2]*t10 + params[3]*t11 + t12;
-            const double t19 = -c4*s23;
-            const double t20 = s23*s4;
-            const double t21 = -c23*params[3] - params[2]*s23 + t6;
-            const double t22 = c5*t13 + s5*t8;
-            const double t23 = c5*t8 - s5*t13;
-            const double t24 = c5*t16 + s5*t11;
-            const double t25 = c5*t11 - s5*t16;
-            const double t26 = -c23*s5 + c5*t19;
-            const double t27 = -c23*c5 - s5*t19;
-            const double t28 = c6*t22 + s6*t14;
-            const double t29 = c6*t14 - s6*t22;
-            const double t30 = c6*t24 + s6*t17;
-            const double t31 = c6*t17 - s6*t24;
-            const double t32 = c6*t26 + s6*t20;
-            const double t33 = c6*t20 - s6*t26;
-            T[0] = c1;
-            T[1] = -s1;
-            T[2] = 0.0;
-            T[3] = 0.0;
-            T[4] = s1;
-            T[5] = c1;
-            T[6] = 0.0;
-            T[7] = 0.0;
-            T[8] = 0.0;
-            T[9] = 0.0;
-            T[10] = 1.0;
-            T[11] = 0.0;
-            T[12] = 0.0;
-            T[13] = 0.0;
-            T[14] = 0.0;
-            T[15] = 1.0;
-            T[16] = t1;
-            T[17] = t2;
-            T[18] = -s1;
-            T[19] = 0.0;
-            T[20] = t3;
-            T[21] = t4;
-            T[22] = c1;
-            T[23] = 0.0;
-            T[24] = -s2;
-            T[25] = -c2;
-            T[26] = 0.0;
-            T[27] = 0.0;
-            T[28] = 0.0;
-            T[29] = 0.0;
-            T[30] = 0.0;
-            T[31] = 1.0;
-            T[32] = t7;
-            T[33] = t8;
-            T[34] = -s1;
-            T[35] = t9;
-            T[36] = t10;
-            T[37] = t11;
-            T[38] = c1;
-            T[39] = t12;
-            T[40] = -s23;
-            T[41] = -c23;
-            T[42] = 0.0;
-            T[43] = t6;
-            T[44] = 0.0;
-            T[45] = 0.0;
-            T[46] = 0.0;
-            T[47] = 1.0;
-            T[48] = t13;
-            T[49] = t14;
-            T[50] = t8;
-            T[51] = t15;
-            T[52] = t16;
-            T[53] = t17;
-            T[54] = t11;
-            T[55] = t18;
-            T[56] = t19;
-            T[57] = t20;
-            T[58] = -c23;
-            T[59] = t21;
-            T[60] = 0.0;
-            T[61] = 0.0;
-            T[62] = 0.0;
-            T[63] = 1.0;
-            T[64] = t22;
-            T[65] = t23;
-            T[66] = -t14;
-            T[67] = t15;
-            T[68] = t24;
-            T[69] = t25;
-            T[70] = -t17;
-            T[71] = t18;
-            T[72] = t26;
-            T[73] = t27;
-            T[74] = -t20;
-            T[75] = t21;
-            T[76] = 0.0;
-            T[77] = 0.0;
-            T[78] = 0.0;
-            T[79] = 1.0;
-            T[80] = t28;
-            T[81] = t29;
-            T[82] = t23;
-            T[83] = t15;
-            T[84] = t30;
-            T[85] = t31;
-            T[86] = t25;
-            T[87] = t18;
-            T[88] = t32;
-            T[89] = t33;
-            T[90] = t27;
-            T[91] = t21;
-            T[92] = 0.0;
-            T[93] = 0.0;
-            T[94] = 0.0;
-            T[95] = 1.0;
-        }
+        for (size_t i = 0; i < m; ++i)
+            handbook6r_link_transforms_core(q_all + 6 * (i0 + i), params, T_all + 96 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Star matrices Q*_k = T Q_k T^-1 through their dual vectors (Rosa & Paul eq. 36A, 98).
  * 54 Mu + 26 Ad, 0 Div, 0 sqrt, 10 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void handbook6r_star_matrices(const double *restrict q, const double *restrict params, double *restrict Qs)
+static inline void handbook6r_star_matrices_core(const double *restrict q, const double *restrict params, double *restrict Qs, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)params;
-    const double t0 = q[1] + q[2];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], t0, q[1], q[3], q[4]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s23 = kg_sin[1];
-    const double c23 = kg_cos[1];
-    const double s2 = kg_sin[2];
-    const double c2 = kg_cos[2];
-    const double s4 = kg_sin[3];
-    const double c4 = kg_cos[3];
-    const double s5 = kg_sin[4];
-    const double c5 = kg_cos[4];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s23 = kg_sin[1 * ks];
+    const double c23 = kg_cos[1 * ks];
+    const double s2 = kg_sin[2 * ks];
+    const double c2 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
     const double t1 = c2*params[0];
     const double t2 = -params[0]*s2;
     const double t3 = c1*c23;
@@ -684,12 +490,23 @@ void handbook6r_star_matrices(const double *restrict q, const double *restrict p
     Qs[95] = 0.0;
 }
 
+void handbook6r_star_matrices(const double *restrict q, const double *restrict params, double *restrict Qs)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0, q[1], q[3], q[4]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    handbook6r_star_matrices_core(q, params, Qs, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void handbook6r_star_matrices_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict Qs_all)
 {
-    (void)q_all;
-    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -707,180 +524,33 @@ void handbook6r_star_matrices_batch(size_t n, const double *restrict q_all, cons
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict Qs = Qs_all + 96 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s23 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c23 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s2 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double t1 = c2*params[0];
-            const double t2 = -params[0]*s2;
-            const double t3 = c1*c23;
-            const double t4 = -c1*s23;
-            const double t5 = c1*t1 - params[1]*s1;
-            const double t6 = c23*s1;
-            const double t7 = -s1*s23;
-            const double t8 = c1*params[1] + s1*t1;
-            const double t9 = c4*t3 + s1*s4;
-            const double t10 = c4*s1 - s4*t3;
-            const double t11 = params[2]*t3 + params[3]*t4 + t5;
-            const double t12 = -c1*s4 + c4*t6;
-            const double t13 = -c1*c4 - s4*t6;
-            const double t14 = params[2]*t6 + params[3]*t7 + t8;
-            const double t15 = -c4*s23;
-            const double t16 = s23*s4;
-            const double t17 = -c23*params[3] - params[2]*s23 + t2;
-            const double t18 = c5*t4 - s5*t9;
-            const double t19 = c5*t7 - s5*t12;
-            const double t20 = -c23*c5 - s5*t15;
-            const double t21 = -c1*t2;
-            const double t22 = -s1*t2;
-            const double t23 = c1*t5 + s1*t8;
-            const double t24 = -c23*t14 - t17*t7;
-            const double t25 = c23*t11 + t17*t4;
-            const double t26 = t11*t7 - t14*t4;
-            const double t27 = t13*t17 - t14*t16;
-            const double t28 = -t10*t17 + t11*t16;
-            const double t29 = t10*t14 - t11*t13;
-            const double t30 = t14*t20 - t17*t19;
-            const double t31 = -t11*t20 + t17*t18;
-            const double t32 = t11*t19 - t14*t18;
-            Qs[0] = 0.0;
-            Qs[1] = -1.0;
-            Qs[2] = 0.0;
-            Qs[3] = 0.0;
-            Qs[4] = 1.0;
-            Qs[5] = 0.0;
-            Qs[6] = 0.0;
-            Qs[7] = 0.0;
-            Qs[8] = 0.0;
-            Qs[9] = 0.0;
-            Qs[10] = 0.0;
-            Qs[11] = 0.0;
-            Qs[12] = 0.0;
-            Qs[13] = 0.0;
-            Qs[14] = 0.0;
-            Qs[15] = 0.0;
-            Qs[16] = 0.0;
-            Qs[17] = 0.0;
-            Qs[18] = c1;
-            Qs[19] = 0.0;
-            Qs[20] = 0.0;
-            Qs[21] = 0.0;
-            Qs[22] = s1;
-            Qs[23] = 0.0;
-            Qs[24] = -c1;
-            Qs[25] = -s1;
-            Qs[26] = 0.0;
-            Qs[27] = 0.0;
-            Qs[28] = 0.0;
-            Qs[29] = 0.0;
-            Qs[30] = 0.0;
-            Qs[31] = 0.0;
-            Qs[32] = 0.0;
-            Qs[33] = 0.0;
-            Qs[34] = c1;
-            Qs[35] = t21;
-            Qs[36] = 0.0;
-            Qs[37] = 0.0;
-            Qs[38] = s1;
-            Qs[39] = t22;
-            Qs[40] = -c1;
-            Qs[41] = -s1;
-            Qs[42] = 0.0;
-            Qs[43] = t23;
-            Qs[44] = 0.0;
-            Qs[45] = 0.0;
-            Qs[46] = 0.0;
-            Qs[47] = 0.0;
-            Qs[48] = 0.0;
-            Qs[49] = c23;
-            Qs[50] = t7;
-            Qs[51] = t24;
-            Qs[52] = -c23;
-            Qs[53] = 0.0;
-            Qs[54] = -t4;
-            Qs[55] = t25;
-            Qs[56] = -t7;
-            Qs[57] = t4;
-            Qs[58] = 0.0;
-            Qs[59] = t26;
-            Qs[60] = 0.0;
-            Qs[61] = 0.0;
-            Qs[62] = 0.0;
-            Qs[63] = 0.0;
-            Qs[64] = 0.0;
-            Qs[65] = t16;
-            Qs[66] = -t13;
-            Qs[67] = t27;
-            Qs[68] = -t16;
-            Qs[69] = 0.0;
-            Qs[70] = t10;
-            Qs[71] = t28;
-            Qs[72] = t13;
-            Qs[73] = -t10;
-            Qs[74] = 0.0;
-            Qs[75] = t29;
-            Qs[76] = 0.0;
-            Qs[77] = 0.0;
-            Qs[78] = 0.0;
-            Qs[79] = 0.0;
-            Qs[80] = 0.0;
-            Qs[81] = -t20;
-            Qs[82] = t19;
-            Qs[83] = t30;
-            Qs[84] = t20;
-            Qs[85] = 0.0;
-            Qs[86] = -t18;
-            Qs[87] = t31;
-            Qs[88] = -t19;
-            Qs[89] = t18;
-            Qs[90] = 0.0;
-            Qs[91] = t32;
-            Qs[92] = 0.0;
-            Qs[93] = 0.0;
-            Qs[94] = 0.0;
-            Qs[95] = 0.0;
-        }
+        for (size_t i = 0; i < m; ++i)
+            handbook6r_star_matrices_core(q_all + 6 * (i0 + i), params, Qs_all + 96 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Star-matrix rates Qdot*_k = D_{k-1} Q*_k - Q*_k D_{k-1} (Rosa & Paul eq. 63).
  * 137 Mu + 80 Ad, 0 Div, 0 sqrt, 10 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void handbook6r_star_rates(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict Qsd)
+static inline void handbook6r_star_rates_core(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict Qsd, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)qd;
     (void)params;
-    const double t0 = q[1] + q[2];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], t0, q[1], q[3], q[4]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s23 = kg_sin[1];
-    const double c23 = kg_cos[1];
-    const double s2 = kg_sin[2];
-    const double c2 = kg_cos[2];
-    const double s4 = kg_sin[3];
-    const double c4 = kg_cos[3];
-    const double s5 = kg_sin[4];
-    const double c5 = kg_cos[4];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s23 = kg_sin[1 * ks];
+    const double c23 = kg_cos[1 * ks];
+    const double s2 = kg_sin[2 * ks];
+    const double c2 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
     const double t1 = c2*params[0];
     const double t2 = -params[0]*s2;
     const double t3 = c1*c23;
@@ -1054,13 +724,23 @@ void handbook6r_star_rates(const double *restrict q, const double *restrict qd, 
     Qsd[95] = 0.0;
 }
 
+void handbook6r_star_rates(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict Qsd)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0, q[1], q[3], q[4]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    handbook6r_star_rates_core(q, qd, params, Qsd, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void handbook6r_star_rates_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict Qsd_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -1078,225 +758,34 @@ void handbook6r_star_rates_batch(size_t n, const double *restrict q_all, const d
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict qd = qd_all + 6 * (i0 + i);
-            double *restrict Qsd = Qsd_all + 96 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s23 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c23 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s2 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double t1 = c2*params[0];
-            const double t2 = -params[0]*s2;
-            const double t3 = c1*c23;
-            const double t4 = -c1*s23;
-            const double t5 = c1*t1 - params[1]*s1;
-            const double t6 = c23*s1;
-            const double t7 = -s1*s23;
-            const double t8 = c1*params[1] + s1*t1;
-            const double t9 = c4*t3 + s1*s4;
-            const double t10 = c4*s1 - s4*t3;
-            const double t11 = params[2]*t3 + params[3]*t4 + t5;
-            const double t12 = -c1*s4 + c4*t6;
-            const double t13 = -c1*c4 - s4*t6;
-            const double t14 = params[2]*t6 + params[3]*t7 + t8;
-            const double t15 = -c4*s23;
-            const double t16 = s23*s4;
-            const double t17 = -c23*params[3] - params[2]*s23 + t2;
-            const double t18 = c5*t4 - s5*t9;
-            const double t19 = c5*t7 - s5*t12;
-            const double t20 = -c23*c5 - s5*t15;
-            const double t21 = -qd[1]*s1;
-            const double t22 = c1*qd[1];
-            const double t23 = -c1*t2;
-            const double t24 = -s1*t2;
-            const double t25 = c1*t5 + s1*t8;
-            const double t26 = -qd[2]*s1 + t21;
-            const double t27 = c1*qd[2] + t22;
-            const double t28 = qd[2]*t23;
-            const double t29 = qd[2]*t24;
-            const double t30 = qd[2]*t25;
-            const double t31 = -c23*t14 - t17*t7;
-            const double t32 = c23*t11 + t17*t4;
-            const double t33 = t11*t7 - t14*t4;
-            const double t34 = qd[3]*t4 + t26;
-            const double t35 = qd[3]*t7 + t27;
-            const double t36 = -c23*qd[3] + qd[0];
-            const double t37 = qd[3]*t31 + t28;
-            const double t38 = qd[3]*t32 + t29;
-            const double t39 = qd[3]*t33 + t30;
-            const double t40 = t13*t17 - t14*t16;
-            const double t41 = -t10*t17 + t11*t16;
-            const double t42 = t10*t14 - t11*t13;
-            const double t43 = -qd[4]*t10 + t34;
-            const double t44 = -qd[4]*t13 + t35;
-            const double t45 = -qd[4]*t16 + t36;
-            const double t46 = qd[4]*t40 + t37;
-            const double t47 = qd[4]*t41 + t38;
-            const double t48 = qd[4]*t42 + t39;
-            const double t49 = t14*t20 - t17*t19;
-            const double t50 = -t11*t20 + t17*t18;
-            const double t51 = t11*t19 - t14*t18;
-            const double t52 = -c1*qd[0];
-            const double t53 = -qd[0]*s1;
-            const double t54 = c1*t21 + s1*t22;
-            const double t55 = -qd[0]*t24 + t22*t25;
-            const double t56 = qd[0]*t23 - t21*t25;
-            const double t57 = t21*t24 - t22*t23;
-            const double t58 = -c23*t27 - qd[0]*t7;
-            const double t59 = c23*t26 + qd[0]*t4;
-            const double t60 = t26*t7 - t27*t4;
-            const double t61 = -c23*t29 - qd[0]*t32 + t27*t33 - t30*t7;
-            const double t62 = c23*t28 + qd[0]*t31 - t26*t33 + t30*t4;
-            const double t63 = t26*t32 - t27*t31 + t28*t7 - t29*t4;
-            const double t64 = t13*t36 - t16*t35;
-            const double t65 = -t10*t36 + t16*t34;
-            const double t66 = t10*t35 - t13*t34;
-            const double t67 = t13*t39 - t16*t38 + t35*t42 - t36*t41;
-            const double t68 = -t10*t39 + t16*t37 - t34*t42 + t36*t40;
-            const double t69 = t10*t38 - t13*t37 + t34*t41 - t35*t40;
-            const double t70 = -t19*t45 + t20*t44;
-            const double t71 = t18*t45 - t20*t43;
-            const double t72 = -t18*t44 + t19*t43;
-            const double t73 = -t19*t48 + t20*t47 + t44*t51 - t45*t50;
-            const double t74 = t18*t48 - t20*t46 - t43*t51 + t45*t49;
-            const double t75 = -t18*t47 + t19*t46 + t43*t50 - t44*t49;
-            Qsd[0] = 0.0;
-            Qsd[1] = 0.0;
-            Qsd[2] = 0.0;
-            Qsd[3] = 0.0;
-            Qsd[4] = 0.0;
-            Qsd[5] = 0.0;
-            Qsd[6] = 0.0;
-            Qsd[7] = 0.0;
-            Qsd[8] = 0.0;
-            Qsd[9] = 0.0;
-            Qsd[10] = 0.0;
-            Qsd[11] = 0.0;
-            Qsd[12] = 0.0;
-            Qsd[13] = 0.0;
-            Qsd[14] = 0.0;
-            Qsd[15] = 0.0;
-            Qsd[16] = 0.0;
-            Qsd[17] = 0.0;
-            Qsd[18] = t53;
-            Qsd[19] = 0.0;
-            Qsd[20] = 0.0;
-            Qsd[21] = 0.0;
-            Qsd[22] = -t52;
-            Qsd[23] = 0.0;
-            Qsd[24] = -t53;
-            Qsd[25] = t52;
-            Qsd[26] = 0.0;
-            Qsd[27] = 0.0;
-            Qsd[28] = 0.0;
-            Qsd[29] = 0.0;
-            Qsd[30] = 0.0;
-            Qsd[31] = 0.0;
-            Qsd[32] = 0.0;
-            Qsd[33] = -t54;
-            Qsd[34] = t53;
-            Qsd[35] = t55;
-            Qsd[36] = t54;
-            Qsd[37] = 0.0;
-            Qsd[38] = -t52;
-            Qsd[39] = t56;
-            Qsd[40] = -t53;
-            Qsd[41] = t52;
-            Qsd[42] = 0.0;
-            Qsd[43] = t57;
-            Qsd[44] = 0.0;
-            Qsd[45] = 0.0;
-            Qsd[46] = 0.0;
-            Qsd[47] = 0.0;
-            Qsd[48] = 0.0;
-            Qsd[49] = -t60;
-            Qsd[50] = t59;
-            Qsd[51] = t61;
-            Qsd[52] = t60;
-            Qsd[53] = 0.0;
-            Qsd[54] = -t58;
-            Qsd[55] = t62;
-            Qsd[56] = -t59;
-            Qsd[57] = t58;
-            Qsd[58] = 0.0;
-            Qsd[59] = t63;
-            Qsd[60] = 0.0;
-            Qsd[61] = 0.0;
-            Qsd[62] = 0.0;
-            Qsd[63] = 0.0;
-            Qsd[64] = 0.0;
-            Qsd[65] = -t66;
-            Qsd[66] = t65;
-            Qsd[67] = t67;
-            Qsd[68] = t66;
-            Qsd[69] = 0.0;
-            Qsd[70] = -t64;
-            Qsd[71] = t68;
-            Qsd[72] = -t65;
-            Qsd[73] = t64;
-            Qsd[74] = 0.0;
-            Qsd[75] = t69;
-            Qsd[76] = 0.0;
-            Qsd[77] = 0.0;
-            Qsd[78] = 0.0;
-            Qsd[79] = 0.0;
-            Qsd[80] = 0.0;
-            Qsd[81] = -t72;
-            Qsd[82] = t71;
-            Qsd[83] = t73;
-            Qsd[84] = t72;
-            Qsd[85] = 0.0;
-            Qsd[86] = -t70;
-            Qsd[87] = t74;
-            Qsd[88] = -t71;
-            Qsd[89] = t70;
-            Qsd[90] = 0.0;
-            Qsd[91] = t75;
-            Qsd[92] = 0.0;
-            Qsd[93] = 0.0;
-            Qsd[94] = 0.0;
-            Qsd[95] = 0.0;
-        }
+        for (size_t i = 0; i < m; ++i)
+            handbook6r_star_rates_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), params, Qsd_all + 96 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Manipulator Jacobian at the tool point, rows [v; omega], base frame (eq. 53).
  * 46 Mu + 20 Ad, 0 Div, 0 sqrt, 12 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void handbook6r_jacobian(const double *restrict q, const double *restrict params, double *restrict J)
+static inline void handbook6r_jacobian_core(const double *restrict q, const double *restrict params, double *restrict J, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)params;
-    const double t0 = q[1] + q[2];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4], q[2]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s2 = kg_sin[1];
-    const double c2 = kg_cos[1];
-    const double s23 = kg_sin[2];
-    const double c23 = kg_cos[2];
-    const double s4 = kg_sin[3];
-    const double c4 = kg_cos[3];
-    const double s5 = kg_sin[4];
-    const double c5 = kg_cos[4];
-    const double s3 = kg_sin[5];
-    const double c3 = kg_cos[5];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s2 = kg_sin[1 * ks];
+    const double c2 = kg_cos[1 * ks];
+    const double s23 = kg_sin[2 * ks];
+    const double c23 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
+    const double s3 = kg_sin[5 * ks];
+    const double c3 = kg_cos[5 * ks];
     const double t1 = c1*c2;
     const double t2 = -c1*s2;
     const double t3 = c2*s1;
@@ -1363,12 +852,23 @@ void handbook6r_jacobian(const double *restrict q, const double *restrict params
     J[35] = t17;
 }
 
+void handbook6r_jacobian(const double *restrict q, const double *restrict params, double *restrict J)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4], q[2]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    handbook6r_jacobian_core(q, params, J, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void handbook6r_jacobian_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict J_all)
 {
-    (void)q_all;
-    (void)params;
     double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -1387,117 +887,32 @@ void handbook6r_jacobian_batch(size_t n, const double *restrict q_all, const dou
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict J = J_all + 36 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s2 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s23 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c23 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double s3 = kg_sin[5 * KINEGEN_BLOCK + i];
-            const double c3 = kg_cos[5 * KINEGEN_BLOCK + i];
-            const double t1 = c1*c2;
-            const double t2 = -c1*s2;
-            const double t3 = c2*s1;
-            const double t4 = -s1*s2;
-            const double t5 = c1*c23;
-            const double t6 = -c1*s23;
-            const double t7 = c23*s1;
-            const double t8 = -s1*s23;
-            const double t9 = c4*t5 + s1*s4;
-            const double t10 = c4*s1 - s4*t5;
-            const double t11 = -c1*s4 + c4*t7;
-            const double t12 = -c1*c4 - s4*t7;
-            const double t13 = -c4*s23;
-            const double t14 = s23*s4;
-            const double t15 = c5*t6 - s5*t9;
-            const double t16 = c5*t8 - s5*t11;
-            const double t17 = -c23*c5 - s5*t13;
-            const double t18 = c3*params[2] + params[0] - params[3]*s3;
-            const double t19 = c3*params[3] + params[2]*s3;
-            const double t20 = c2*t18 - s2*t19;
-            const double t21 = -c1*params[1] - s1*t20;
-            const double t22 = c1*t20 - params[1]*s1;
-            const double t23 = -t1*t19 + t18*t2;
-            const double t24 = t18*t4 - t19*t3;
-            const double t25 = -c2*t18 + s2*t19;
-            const double t26 = params[2]*t6 - params[3]*t5;
-            const double t27 = params[2]*t8 - params[3]*t7;
-            const double t28 = -c23*params[2] + params[3]*s23;
-            J[0] = t21;
-            J[1] = t23;
-            J[2] = t26;
-            J[3] = 0.0;
-            J[4] = 0.0;
-            J[5] = 0.0;
-            J[6] = t22;
-            J[7] = t24;
-            J[8] = t27;
-            J[9] = 0.0;
-            J[10] = 0.0;
-            J[11] = 0.0;
-            J[12] = 0.0;
-            J[13] = t25;
-            J[14] = t28;
-            J[15] = 0.0;
-            J[16] = 0.0;
-            J[17] = 0.0;
-            J[18] = 0.0;
-            J[19] = -s1;
-            J[20] = -s1;
-            J[21] = t6;
-            J[22] = -t10;
-            J[23] = t15;
-            J[24] = 0.0;
-            J[25] = c1;
-            J[26] = c1;
-            J[27] = t8;
-            J[28] = -t12;
-            J[29] = t16;
-            J[30] = 1.0;
-            J[31] = 0.0;
-            J[32] = 0.0;
-            J[33] = -c23;
-            J[34] = -t14;
-            J[35] = t17;
-        }
+        for (size_t i = 0; i < m; ++i)
+            handbook6r_jacobian_core(q_all + 6 * (i0 + i), params, J_all + 36 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Member Jacobians [U_m; W_m] of each link frame origin (eqs. 40, 51, 53).
  * 50 Mu + 36 Ad, 0 Div, 0 sqrt, 10 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void handbook6r_link_jacobians(const double *restrict q, const double *restrict params, double *restrict J)
+static inline void handbook6r_link_jacobians_core(const double *restrict q, const double *restrict params, double *restrict J, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)params;
-    const double t0 = q[1] + q[2];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], t0, q[1], q[3], q[4]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s23 = kg_sin[1];
-    const double c23 = kg_cos[1];
-    const double s2 = kg_sin[2];
-    const double c2 = kg_cos[2];
-    const double s4 = kg_sin[3];
-    const double c4 = kg_cos[3];
-    const double s5 = kg_sin[4];
-    const double c5 = kg_cos[4];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s23 = kg_sin[1 * ks];
+    const double c23 = kg_cos[1 * ks];
+    const double s2 = kg_sin[2 * ks];
+    const double c2 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
     const double t1 = c2*params[0];
     const double t2 = -params[0]*s2;
     const double t3 = c1*c23;
@@ -1765,12 +1180,23 @@ void handbook6r_link_jacobians(const double *restrict q, const double *restrict 
     J[215] = t20;
 }
 
+void handbook6r_link_jacobians(const double *restrict q, const double *restrict params, double *restrict J)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0, q[1], q[3], q[4]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    handbook6r_link_jacobians_core(q, params, J, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void handbook6r_link_jacobians_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict J_all)
 {
-    (void)q_all;
-    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -1788,317 +1214,33 @@ void handbook6r_link_jacobians_batch(size_t n, const double *restrict q_all, con
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict J = J_all + 216 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s23 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c23 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s2 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double t1 = c2*params[0];
-            const double t2 = -params[0]*s2;
-            const double t3 = c1*c23;
-            const double t4 = -c1*s23;
-            const double t5 = c1*t1 - params[1]*s1;
-            const double t6 = c23*s1;
-            const double t7 = -s1*s23;
-            const double t8 = c1*params[1] + s1*t1;
-            const double t9 = c4*t3 + s1*s4;
-            const double t10 = c4*s1 - s4*t3;
-            const double t11 = params[2]*t3 + params[3]*t4 + t5;
-            const double t12 = -c1*s4 + c4*t6;
-            const double t13 = -c1*c4 - s4*t6;
-            const double t14 = params[2]*t6 + params[3]*t7 + t8;
-            const double t15 = -c4*s23;
-            const double t16 = s23*s4;
-            const double t17 = -c23*params[3] - params[2]*s23 + t2;
-            const double t18 = c5*t4 - s5*t9;
-            const double t19 = c5*t7 - s5*t12;
-            const double t20 = -c23*c5 - s5*t15;
-            const double t21 = c1*t2;
-            const double t22 = -s1*t2;
-            const double t23 = -c1*t5 - s1*t8;
-            const double t24 = c1*t17;
-            const double t25 = -s1*t17;
-            const double t26 = -c1*t11 - s1*t14;
-            const double t27 = -t21 + t24;
-            const double t28 = t22 - t25;
-            const double t29 = -t23 + t26;
-            const double t30 = -c23*t14;
-            const double t31 = t17*t7;
-            const double t32 = t30 - t31;
-            const double t33 = -t30 + t31 + t32;
-            const double t34 = t13*t17;
-            const double t35 = t14*t16;
-            const double t36 = t34 - t35;
-            const double t37 = t10*t14;
-            const double t38 = t11*t13;
-            const double t39 = t37 - t38;
-            const double t40 = -t34 + t35 + t36;
-            const double t41 = -t37 + t38 + t39;
-            const double t42 = t14*t20;
-            const double t43 = t17*t19;
-            const double t44 = t42 - t43;
-            const double t45 = t11*t19;
-            const double t46 = t14*t18;
-            const double t47 = t45 - t46;
-            const double t48 = -t42 + t43 + t44;
-            const double t49 = -t45 + t46 + t47;
-            J[0] = 0.0;
-            J[1] = 0.0;
-            J[2] = 0.0;
-            J[3] = 0.0;
-            J[4] = 0.0;
-            J[5] = 0.0;
-            J[6] = 0.0;
-            J[7] = 0.0;
-            J[8] = 0.0;
-            J[9] = 0.0;
-            J[10] = 0.0;
-            J[11] = 0.0;
-            J[12] = 0.0;
-            J[13] = 0.0;
-            J[14] = 0.0;
-            J[15] = 0.0;
-            J[16] = 0.0;
-            J[17] = 0.0;
-            J[18] = 0.0;
-            J[19] = 0.0;
-            J[20] = 0.0;
-            J[21] = 0.0;
-            J[22] = 0.0;
-            J[23] = 0.0;
-            J[24] = 0.0;
-            J[25] = 0.0;
-            J[26] = 0.0;
-            J[27] = 0.0;
-            J[28] = 0.0;
-            J[29] = 0.0;
-            J[30] = 1.0;
-            J[31] = 0.0;
-            J[32] = 0.0;
-            J[33] = 0.0;
-            J[34] = 0.0;
-            J[35] = 0.0;
-            J[36] = 0.0;
-            J[37] = 0.0;
-            J[38] = 0.0;
-            J[39] = 0.0;
-            J[40] = 0.0;
-            J[41] = 0.0;
-            J[42] = 0.0;
-            J[43] = 0.0;
-            J[44] = 0.0;
-            J[45] = 0.0;
-            J[46] = 0.0;
-            J[47] = 0.0;
-            J[48] = 0.0;
-            J[49] = 0.0;
-            J[50] = 0.0;
-            J[51] = 0.0;
-            J[52] = 0.0;
-            J[53] = 0.0;
-            J[54] = 0.0;
-            J[55] = -s1;
-            J[56] = 0.0;
-            J[57] = 0.0;
-            J[58] = 0.0;
-            J[59] = 0.0;
-            J[60] = 0.0;
-            J[61] = c1;
-            J[62] = 0.0;
-            J[63] = 0.0;
-            J[64] = 0.0;
-            J[65] = 0.0;
-            J[66] = 1.0;
-            J[67] = 0.0;
-            J[68] = 0.0;
-            J[69] = 0.0;
-            J[70] = 0.0;
-            J[71] = 0.0;
-            J[72] = -t8;
-            J[73] = t21;
-            J[74] = 0.0;
-            J[75] = 0.0;
-            J[76] = 0.0;
-            J[77] = 0.0;
-            J[78] = t5;
-            J[79] = -t22;
-            J[80] = 0.0;
-            J[81] = 0.0;
-            J[82] = 0.0;
-            J[83] = 0.0;
-            J[84] = 0.0;
-            J[85] = t23;
-            J[86] = 0.0;
-            J[87] = 0.0;
-            J[88] = 0.0;
-            J[89] = 0.0;
-            J[90] = 0.0;
-            J[91] = -s1;
-            J[92] = -s1;
-            J[93] = 0.0;
-            J[94] = 0.0;
-            J[95] = 0.0;
-            J[96] = 0.0;
-            J[97] = c1;
-            J[98] = c1;
-            J[99] = 0.0;
-            J[100] = 0.0;
-            J[101] = 0.0;
-            J[102] = 1.0;
-            J[103] = 0.0;
-            J[104] = 0.0;
-            J[105] = 0.0;
-            J[106] = 0.0;
-            J[107] = 0.0;
-            J[108] = -t14;
-            J[109] = t24;
-            J[110] = t27;
-            J[111] = t33;
-            J[112] = 0.0;
-            J[113] = 0.0;
-            J[114] = t11;
-            J[115] = -t25;
-            J[116] = t28;
-            J[117] = 0.0;
-            J[118] = 0.0;
-            J[119] = 0.0;
-            J[120] = 0.0;
-            J[121] = t26;
-            J[122] = t29;
-            J[123] = 0.0;
-            J[124] = 0.0;
-            J[125] = 0.0;
-            J[126] = 0.0;
-            J[127] = -s1;
-            J[128] = -s1;
-            J[129] = t4;
-            J[130] = 0.0;
-            J[131] = 0.0;
-            J[132] = 0.0;
-            J[133] = c1;
-            J[134] = c1;
-            J[135] = t7;
-            J[136] = 0.0;
-            J[137] = 0.0;
-            J[138] = 1.0;
-            J[139] = 0.0;
-            J[140] = 0.0;
-            J[141] = -c23;
-            J[142] = 0.0;
-            J[143] = 0.0;
-            J[144] = -t14;
-            J[145] = t24;
-            J[146] = t27;
-            J[147] = t33;
-            J[148] = t40;
-            J[149] = 0.0;
-            J[150] = t11;
-            J[151] = -t25;
-            J[152] = t28;
-            J[153] = 0.0;
-            J[154] = 0.0;
-            J[155] = 0.0;
-            J[156] = 0.0;
-            J[157] = t26;
-            J[158] = t29;
-            J[159] = 0.0;
-            J[160] = t41;
-            J[161] = 0.0;
-            J[162] = 0.0;
-            J[163] = -s1;
-            J[164] = -s1;
-            J[165] = t4;
-            J[166] = -t10;
-            J[167] = 0.0;
-            J[168] = 0.0;
-            J[169] = c1;
-            J[170] = c1;
-            J[171] = t7;
-            J[172] = -t13;
-            J[173] = 0.0;
-            J[174] = 1.0;
-            J[175] = 0.0;
-            J[176] = 0.0;
-            J[177] = -c23;
-            J[178] = -t16;
-            J[179] = 0.0;
-            J[180] = -t14;
-            J[181] = t24;
-            J[182] = t27;
-            J[183] = t33;
-            J[184] = t40;
-            J[185] = t48;
-            J[186] = t11;
-            J[187] = -t25;
-            J[188] = t28;
-            J[189] = 0.0;
-            J[190] = 0.0;
-            J[191] = 0.0;
-            J[192] = 0.0;
-            J[193] = t26;
-            J[194] = t29;
-            J[195] = 0.0;
-            J[196] = t41;
-            J[197] = t49;
-            J[198] = 0.0;
-            J[199] = -s1;
-            J[200] = -s1;
-            J[201] = t4;
-            J[202] = -t10;
-            J[203] = t18;
-            J[204] = 0.0;
-            J[205] = c1;
-            J[206] = c1;
-            J[207] = t7;
-            J[208] = -t13;
-            J[209] = t19;
-            J[210] = 1.0;
-            J[211] = 0.0;
-            J[212] = 0.0;
-            J[213] = -c23;
-            J[214] = -t16;
-            J[215] = t20;
-        }
+        for (size_t i = 0; i < m; ++i)
+            handbook6r_link_jacobians_core(q_all + 6 * (i0 + i), params, J_all + 216 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Link frame velocities [v of the origin; omega] in the base frame, (N, 6) (eq. 39).
  * 103 Mu + 70 Ad, 0 Div, 0 sqrt, 10 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void handbook6r_link_velocities(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict v)
+static inline void handbook6r_link_velocities_core(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict v, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)qd;
     (void)params;
-    const double t0 = q[1] + q[2];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], t0, q[1], q[3], q[4]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s23 = kg_sin[1];
-    const double c23 = kg_cos[1];
-    const double s2 = kg_sin[2];
-    const double c2 = kg_cos[2];
-    const double s4 = kg_sin[3];
-    const double c4 = kg_cos[3];
-    const double s5 = kg_sin[4];
-    const double c5 = kg_cos[4];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s23 = kg_sin[1 * ks];
+    const double c23 = kg_cos[1 * ks];
+    const double s2 = kg_sin[2 * ks];
+    const double c2 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
     const double t1 = c2*params[0];
     const double t2 = -params[0]*s2;
     const double t3 = c1*c23;
@@ -2206,13 +1348,23 @@ void handbook6r_link_velocities(const double *restrict q, const double *restrict
     v[35] = t54;
 }
 
+void handbook6r_link_velocities(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict v)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0, q[1], q[3], q[4]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    handbook6r_link_velocities_core(q, qd, params, v, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void handbook6r_link_velocities_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict v_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -2230,159 +1382,34 @@ void handbook6r_link_velocities_batch(size_t n, const double *restrict q_all, co
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict qd = qd_all + 6 * (i0 + i);
-            double *restrict v = v_all + 36 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s23 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c23 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s2 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double t1 = c2*params[0];
-            const double t2 = -params[0]*s2;
-            const double t3 = c1*c23;
-            const double t4 = -c1*s23;
-            const double t5 = c1*t1 - params[1]*s1;
-            const double t6 = c23*s1;
-            const double t7 = -s1*s23;
-            const double t8 = c1*params[1] + s1*t1;
-            const double t9 = c4*t3 + s1*s4;
-            const double t10 = c4*s1 - s4*t3;
-            const double t11 = params[2]*t3 + params[3]*t4 + t5;
-            const double t12 = -c1*s4 + c4*t6;
-            const double t13 = -c1*c4 - s4*t6;
-            const double t14 = params[2]*t6 + params[3]*t7 + t8;
-            const double t15 = -c4*s23;
-            const double t16 = s23*s4;
-            const double t17 = -c23*params[3] - params[2]*s23 + t2;
-            const double t18 = c5*t4 - s5*t9;
-            const double t19 = c5*t7 - s5*t12;
-            const double t20 = -c23*c5 - s5*t15;
-            const double t21 = -qd[1]*s1;
-            const double t22 = c1*qd[1];
-            const double t23 = -c1*t2;
-            const double t24 = -s1*t2;
-            const double t25 = c1*t5 + s1*t8;
-            const double t26 = -qd[2]*s1 + t21;
-            const double t27 = c1*qd[2] + t22;
-            const double t28 = qd[2]*t23;
-            const double t29 = qd[2]*t24;
-            const double t30 = qd[2]*t25;
-            const double t31 = -c23*t14 - t17*t7;
-            const double t32 = c23*t11 + t17*t4;
-            const double t33 = t11*t7 - t14*t4;
-            const double t34 = qd[3]*t4 + t26;
-            const double t35 = qd[3]*t7 + t27;
-            const double t36 = -c23*qd[3] + qd[0];
-            const double t37 = qd[3]*t31 + t28;
-            const double t38 = qd[3]*t32 + t29;
-            const double t39 = qd[3]*t33 + t30;
-            const double t40 = t13*t17 - t14*t16;
-            const double t41 = -t10*t17 + t11*t16;
-            const double t42 = t10*t14 - t11*t13;
-            const double t43 = -qd[4]*t10 + t34;
-            const double t44 = -qd[4]*t13 + t35;
-            const double t45 = -qd[4]*t16 + t36;
-            const double t46 = qd[4]*t40 + t37;
-            const double t47 = qd[4]*t41 + t38;
-            const double t48 = qd[4]*t42 + t39;
-            const double t49 = t14*t20 - t17*t19;
-            const double t50 = -t11*t20 + t17*t18;
-            const double t51 = t11*t19 - t14*t18;
-            const double t52 = qd[5]*t18 + t43;
-            const double t53 = qd[5]*t19 + t44;
-            const double t54 = qd[5]*t20 + t45;
-            const double t55 = qd[5]*t49 + t46;
-            const double t56 = qd[5]*t50 + t47;
-            const double t57 = qd[5]*t51 + t48;
-            const double t58 = -qd[0]*t8 + t2*t27 + t28;
-            const double t59 = qd[0]*t5 - t2*t26 + t29;
-            const double t60 = t26*t8 - t27*t5 + t30;
-            const double t61 = -t14*t36 + t17*t35 + t37;
-            const double t62 = t11*t36 - t17*t34 + t38;
-            const double t63 = -t11*t35 + t14*t34 + t39;
-            const double t64 = -t14*t45 + t17*t44 + t46;
-            const double t65 = t11*t45 - t17*t43 + t47;
-            const double t66 = -t11*t44 + t14*t43 + t48;
-            const double t67 = -t14*t54 + t17*t53 + t55;
-            const double t68 = t11*t54 - t17*t52 + t56;
-            const double t69 = -t11*t53 + t14*t52 + t57;
-            v[0] = 0.0;
-            v[1] = 0.0;
-            v[2] = 0.0;
-            v[3] = 0.0;
-            v[4] = 0.0;
-            v[5] = qd[0];
-            v[6] = 0.0;
-            v[7] = 0.0;
-            v[8] = 0.0;
-            v[9] = t21;
-            v[10] = t22;
-            v[11] = qd[0];
-            v[12] = t58;
-            v[13] = t59;
-            v[14] = t60;
-            v[15] = t26;
-            v[16] = t27;
-            v[17] = qd[0];
-            v[18] = t61;
-            v[19] = t62;
-            v[20] = t63;
-            v[21] = t34;
-            v[22] = t35;
-            v[23] = t36;
-            v[24] = t64;
-            v[25] = t65;
-            v[26] = t66;
-            v[27] = t43;
-            v[28] = t44;
-            v[29] = t45;
-            v[30] = t67;
-            v[31] = t68;
-            v[32] = t69;
-            v[33] = t52;
-            v[34] = t53;
-            v[35] = t54;
-        }
+        for (size_t i = 0; i < m; ++i)
+            handbook6r_link_velocities_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), params, v_all + 36 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Link frame accelerations [a of the origin; alpha] in the base frame, (N, 6) (eq. 54).
  * 266 Mu + 204 Ad, 0 Div, 0 sqrt, 10 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void handbook6r_link_accelerations(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict va)
+static inline void handbook6r_link_accelerations_core(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict va, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)qd;
     (void)qdd;
     (void)params;
-    const double t0 = q[1] + q[2];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], t0, q[1], q[3], q[4]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s23 = kg_sin[1];
-    const double c23 = kg_cos[1];
-    const double s2 = kg_sin[2];
-    const double c2 = kg_cos[2];
-    const double s4 = kg_sin[3];
-    const double c4 = kg_cos[3];
-    const double s5 = kg_sin[4];
-    const double c5 = kg_cos[4];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s23 = kg_sin[1 * ks];
+    const double c23 = kg_cos[1 * ks];
+    const double s2 = kg_sin[2 * ks];
+    const double c2 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
     const double t1 = c2*params[0];
     const double t2 = -params[0]*s2;
     const double t3 = c1*c23;
@@ -2552,14 +1579,23 @@ void handbook6r_link_accelerations(const double *restrict q, const double *restr
     va[35] = t104;
 }
 
+void handbook6r_link_accelerations(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict va)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0, q[1], q[3], q[4]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    handbook6r_link_accelerations_core(q, qd, qdd, params, va, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void handbook6r_link_accelerations_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict params, double *restrict va_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)qdd_all;
-    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -2577,221 +1613,33 @@ void handbook6r_link_accelerations_batch(size_t n, const double *restrict q_all,
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict qd = qd_all + 6 * (i0 + i);
-            const double *restrict qdd = qdd_all + 6 * (i0 + i);
-            double *restrict va = va_all + 36 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s23 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c23 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s2 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double t1 = c2*params[0];
-            const double t2 = -params[0]*s2;
-            const double t3 = c1*c23;
-            const double t4 = -c1*s23;
-            const double t5 = c1*t1 - params[1]*s1;
-            const double t6 = c23*s1;
-            const double t7 = -s1*s23;
-            const double t8 = c1*params[1] + s1*t1;
-            const double t9 = c4*t3 + s1*s4;
-            const double t10 = c4*s1 - s4*t3;
-            const double t11 = params[2]*t3 + params[3]*t4 + t5;
-            const double t12 = -c1*s4 + c4*t6;
-            const double t13 = -c1*c4 - s4*t6;
-            const double t14 = params[2]*t6 + params[3]*t7 + t8;
-            const double t15 = -c4*s23;
-            const double t16 = s23*s4;
-            const double t17 = -c23*params[3] - params[2]*s23 + t2;
-            const double t18 = c5*t4 - s5*t9;
-            const double t19 = c5*t7 - s5*t12;
-            const double t20 = -c23*c5 - s5*t15;
-            const double t21 = -qd[1]*s1;
-            const double t22 = c1*qd[1];
-            const double t23 = -c1*t2;
-            const double t24 = -s1*t2;
-            const double t25 = c1*t5 + s1*t8;
-            const double t26 = -qd[2]*s1 + t21;
-            const double t27 = c1*qd[2] + t22;
-            const double t28 = qd[2]*t23;
-            const double t29 = qd[2]*t24;
-            const double t30 = qd[2]*t25;
-            const double t31 = -c23*t14 - t17*t7;
-            const double t32 = c23*t11 + t17*t4;
-            const double t33 = t11*t7 - t14*t4;
-            const double t34 = qd[3]*t4 + t26;
-            const double t35 = qd[3]*t7 + t27;
-            const double t36 = -c23*qd[3] + qd[0];
-            const double t37 = qd[3]*t31 + t28;
-            const double t38 = qd[3]*t32 + t29;
-            const double t39 = qd[3]*t33 + t30;
-            const double t40 = t13*t17 - t14*t16;
-            const double t41 = -t10*t17 + t11*t16;
-            const double t42 = t10*t14 - t11*t13;
-            const double t43 = -qd[4]*t10 + t34;
-            const double t44 = -qd[4]*t13 + t35;
-            const double t45 = -qd[4]*t16 + t36;
-            const double t46 = qd[4]*t40 + t37;
-            const double t47 = qd[4]*t41 + t38;
-            const double t48 = qd[4]*t42 + t39;
-            const double t49 = t14*t20 - t17*t19;
-            const double t50 = -t11*t20 + t17*t18;
-            const double t51 = t11*t19 - t14*t18;
-            const double t52 = qd[5]*t18 + t43;
-            const double t53 = qd[5]*t19 + t44;
-            const double t54 = qd[5]*t20 + t45;
-            const double t55 = qd[5]*t49 + t46;
-            const double t56 = qd[5]*t50 + t47;
-            const double t57 = qd[5]*t51 + t48;
-            const double t58 = -c1*qd[0];
-            const double t59 = -qd[0]*s1;
-            const double t60 = c1*t21 + s1*t22;
-            const double t61 = -qd[0]*t24 + t22*t25;
-            const double t62 = qd[0]*t23 - t21*t25;
-            const double t63 = t21*t24 - t22*t23;
-            const double t64 = -c23*t27 - qd[0]*t7;
-            const double t65 = c23*t26 + qd[0]*t4;
-            const double t66 = t26*t7 - t27*t4;
-            const double t67 = -c23*t29 - qd[0]*t32 + t27*t33 - t30*t7;
-            const double t68 = c23*t28 + qd[0]*t31 - t26*t33 + t30*t4;
-            const double t69 = t26*t32 - t27*t31 + t28*t7 - t29*t4;
-            const double t70 = t13*t36 - t16*t35;
-            const double t71 = -t10*t36 + t16*t34;
-            const double t72 = t10*t35 - t13*t34;
-            const double t73 = t13*t39 - t16*t38 + t35*t42 - t36*t41;
-            const double t74 = -t10*t39 + t16*t37 - t34*t42 + t36*t40;
-            const double t75 = t10*t38 - t13*t37 + t34*t41 - t35*t40;
-            const double t76 = -t19*t45 + t20*t44;
-            const double t77 = t18*t45 - t20*t43;
-            const double t78 = -t18*t44 + t19*t43;
-            const double t79 = -t19*t48 + t20*t47 + t44*t51 - t45*t50;
-            const double t80 = t18*t48 - t20*t46 - t43*t51 + t45*t49;
-            const double t81 = -t18*t47 + t19*t46 + t43*t50 - t44*t49;
-            const double t82 = qd[1]*t58 - qdd[1]*s1;
-            const double t83 = c1*qdd[1] + qd[1]*t59;
-            const double t84 = qd[2]*t58 - qdd[2]*s1 + t82;
-            const double t85 = c1*qdd[2] + qd[2]*t59 + t83;
-            const double t86 = qd[2]*t60 + qdd[0];
-            const double t87 = qd[2]*t61 + qdd[2]*t23;
-            const double t88 = qd[2]*t62 + qdd[2]*t24;
-            const double t89 = qd[2]*t63 + qdd[2]*t25;
-            const double t90 = qd[3]*t64 + qdd[3]*t4 + t84;
-            const double t91 = qd[3]*t65 + qdd[3]*t7 + t85;
-            const double t92 = -c23*qdd[3] + qd[3]*t66 + t86;
-            const double t93 = qd[3]*t67 + qdd[3]*t31 + t87;
-            const double t94 = qd[3]*t68 + qdd[3]*t32 + t88;
-            const double t95 = qd[3]*t69 + qdd[3]*t33 + t89;
-            const double t96 = qd[4]*t70 - qdd[4]*t10 + t90;
-            const double t97 = qd[4]*t71 - qdd[4]*t13 + t91;
-            const double t98 = qd[4]*t72 - qdd[4]*t16 + t92;
-            const double t99 = qd[4]*t73 + qdd[4]*t40 + t93;
-            const double t100 = qd[4]*t74 + qdd[4]*t41 + t94;
-            const double t101 = qd[4]*t75 + qdd[4]*t42 + t95;
-            const double t102 = qd[5]*t76 + qdd[5]*t18 + t96;
-            const double t103 = qd[5]*t77 + qdd[5]*t19 + t97;
-            const double t104 = qd[5]*t78 + qdd[5]*t20 + t98;
-            const double t105 = qd[5]*t79 + qdd[5]*t49 + t99;
-            const double t106 = qd[5]*t80 + qdd[5]*t50 + t100;
-            const double t107 = qd[5]*t81 + qdd[5]*t51 + t101;
-            const double t108 = -qd[0]*t8 + t2*t27 + t28;
-            const double t109 = qd[0]*t5 - t2*t26 + t29;
-            const double t110 = t26*t8 - t27*t5 + t30;
-            const double t111 = -qd[0]*t109 + t110*t27 + t2*t85 - t8*t86 + t87;
-            const double t112 = qd[0]*t108 - t110*t26 - t2*t84 + t5*t86 + t88;
-            const double t113 = -t108*t27 + t109*t26 - t5*t85 + t8*t84 + t89;
-            const double t114 = -t14*t36 + t17*t35 + t37;
-            const double t115 = t11*t36 - t17*t34 + t38;
-            const double t116 = -t11*t35 + t14*t34 + t39;
-            const double t117 = -t115*t36 + t116*t35 - t14*t92 + t17*t91 + t93;
-            const double t118 = t11*t92 + t114*t36 - t116*t34 - t17*t90 + t94;
-            const double t119 = -t11*t91 - t114*t35 + t115*t34 + t14*t90 + t95;
-            const double t120 = -t14*t45 + t17*t44 + t46;
-            const double t121 = t11*t45 - t17*t43 + t47;
-            const double t122 = -t11*t44 + t14*t43 + t48;
-            const double t123 = -t121*t45 + t122*t44 - t14*t98 + t17*t97 + t99;
-            const double t124 = t100 + t11*t98 + t120*t45 - t122*t43 - t17*t96;
-            const double t125 = t101 - t11*t97 - t120*t44 + t121*t43 + t14*t96;
-            const double t126 = -t14*t54 + t17*t53 + t55;
-            const double t127 = t11*t54 - t17*t52 + t56;
-            const double t128 = -t11*t53 + t14*t52 + t57;
-            const double t129 = t103*t17 - t104*t14 + t105 - t127*t54 + t128*t53;
-            const double t130 = -t102*t17 + t104*t11 + t106 + t126*t54 - t128*t52;
-            const double t131 = t102*t14 - t103*t11 + t107 - t126*t53 + t127*t52;
-            va[0] = 0.0;
-            va[1] = 0.0;
-            va[2] = 0.0;
-            va[3] = 0.0;
-            va[4] = 0.0;
-            va[5] = qdd[0];
-            va[6] = 0.0;
-            va[7] = 0.0;
-            va[8] = 0.0;
-            va[9] = t82;
-            va[10] = t83;
-            va[11] = qdd[0];
-            va[12] = t111;
-            va[13] = t112;
-            va[14] = t113;
-            va[15] = t84;
-            va[16] = t85;
-            va[17] = t86;
-            va[18] = t117;
-            va[19] = t118;
-            va[20] = t119;
-            va[21] = t90;
-            va[22] = t91;
-            va[23] = t92;
-            va[24] = t123;
-            va[25] = t124;
-            va[26] = t125;
-            va[27] = t96;
-            va[28] = t97;
-            va[29] = t98;
-            va[30] = t129;
-            va[31] = t130;
-            va[32] = t131;
-            va[33] = t102;
-            va[34] = t103;
-            va[35] = t104;
-        }
+        for (size_t i = 0; i < m; ++i)
+            handbook6r_link_accelerations_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), qdd_all + 6 * (i0 + i), params, va_all + 36 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Static actuator torques for wrenches [F; M] at each link COM (eqs. 72-78).
  * 103 Mu + 92 Ad, 0 Div, 0 sqrt, 10 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void handbook6r_statics(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau)
+static inline void handbook6r_statics_core(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)w;
     (void)params;
-    const double t0 = q[1] + q[2];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], t0, q[1], q[3], q[4]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s23 = kg_sin[1];
-    const double c23 = kg_cos[1];
-    const double s2 = kg_sin[2];
-    const double c2 = kg_cos[2];
-    const double s4 = kg_sin[3];
-    const double c4 = kg_cos[3];
-    const double s5 = kg_sin[4];
-    const double c5 = kg_cos[4];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s23 = kg_sin[1 * ks];
+    const double c23 = kg_cos[1 * ks];
+    const double s2 = kg_sin[2 * ks];
+    const double c2 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
     const double t1 = c2*params[0];
     const double t2 = -params[0]*s2;
     const double t3 = c1*c23;
@@ -2862,13 +1710,23 @@ void handbook6r_statics(const double *restrict q, const double *restrict w, cons
     tau[5] = t27;
 }
 
+void handbook6r_statics(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0, q[1], q[3], q[4]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    handbook6r_statics_core(q, w, params, tau, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void handbook6r_statics_batch(size_t n, const double *restrict q_all, const double *restrict w_all, const double *restrict params, double *restrict tau_all)
 {
-    (void)q_all;
-    (void)w_all;
-    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -2886,121 +1744,33 @@ void handbook6r_statics_batch(size_t n, const double *restrict q_all, const doub
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict w = w_all + 36 * (i0 + i);
-            double *restrict tau = tau_all + 6 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s23 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c23 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s2 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double t1 = c2*params[0];
-            const double t2 = -params[0]*s2;
-            const double t3 = c1*c23;
-            const double t4 = -c1*s23;
-            const double t5 = c1*t1 - params[1]*s1;
-            const double t6 = c23*s1;
-            const double t7 = -s1*s23;
-            const double t8 = c1*params[1] + s1*t1;
-            const double t9 = c4*t3 + s1*s4;
-            const double t10 = c4*s1 - s4*t3;
-            const double t11 = params[2]*t3 + params[3]*t4 + t5;
-            const double t12 = -c1*s4 + c4*t6;
-            const double t13 = -c1*c4 - s4*t6;
-            const double t14 = params[2]*t6 + params[3]*t7 + t8;
-            const double t15 = -c4*s23;
-            const double t16 = s23*s4;
-            const double t17 = -c23*params[3] - params[2]*s23 + t2;
-            const double t18 = c5*t4 - s5*t9;
-            const double t19 = c5*t7 - s5*t12;
-            const double t20 = -c23*c5 - s5*t15;
-            const double t21 = t14*w[32] - t17*w[31] + w[33];
-            const double t22 = -t11*w[32] + t17*w[30] + w[34];
-            const double t23 = t11*w[31] - t14*w[30] + w[35];
-            const double t24 = t14*t20 - t17*t19;
-            const double t25 = -t11*t20 + t17*t18;
-            const double t26 = t11*t19 - t14*t18;
-            const double t27 = -t18*t21 - t19*t22 - t20*t23 - t24*w[30] - t25*w[31] - t26*w[32];
-            const double t28 = w[24] + w[30];
-            const double t29 = w[25] + w[31];
-            const double t30 = w[26] + w[32];
-            const double t31 = t14*w[26] - t17*w[25] + t21 + w[27];
-            const double t32 = -t11*w[26] + t17*w[24] + t22 + w[28];
-            const double t33 = t11*w[25] - t14*w[24] + t23 + w[29];
-            const double t34 = t13*t17 - t14*t16;
-            const double t35 = -t10*t17 + t11*t16;
-            const double t36 = t10*t14 - t11*t13;
-            const double t37 = t10*t31 + t13*t32 + t16*t33 - t28*t34 - t29*t35 - t30*t36;
-            const double t38 = t28 + w[18];
-            const double t39 = t29 + w[19];
-            const double t40 = t30 + w[20];
-            const double t41 = t14*w[20] - t17*w[19] + t31 + w[21];
-            const double t42 = -t11*w[20] + t17*w[18] + t32 + w[22];
-            const double t43 = t11*w[19] - t14*w[18] + t33 + w[23];
-            const double t44 = -c23*t14 - t17*t7;
-            const double t45 = c23*t11 + t17*t4;
-            const double t46 = t11*t7 - t14*t4;
-            const double t47 = c23*t43 - t38*t44 - t39*t45 - t4*t41 - t40*t46 - t42*t7;
-            const double t48 = t38 + w[12];
-            const double t49 = t39 + w[13];
-            const double t50 = t40 + w[14];
-            const double t51 = -t2*w[13] + t41 + t8*w[14] + w[15];
-            const double t52 = t2*w[12] + t42 - t5*w[14] + w[16];
-            const double t53 = t43 + t5*w[13] - t8*w[12] + w[17];
-            const double t54 = -c1*t2;
-            const double t55 = -s1*t2;
-            const double t56 = c1*t5 + s1*t8;
-            const double t57 = -c1*t52 + s1*t51 - t48*t54 - t49*t55 - t50*t56;
-            const double t58 = t51 + w[9];
-            const double t59 = t52 + w[10];
-            const double t60 = t53 + w[11];
-            const double t61 = -c1*t59 + s1*t58;
-            const double t62 = t60 + w[5];
-            tau[0] = -t62;
-            tau[1] = t61;
-            tau[2] = t57;
-            tau[3] = t47;
-            tau[4] = t37;
-            tau[5] = t27;
-        }
+        for (size_t i = 0; i < m; ++i)
+            handbook6r_statics_core(q_all + 6 * (i0 + i), w_all + 36 * (i0 + i), params, tau_all + 6 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Static actuator torques by virtual work, -sum J_n^T [F_n; M_n] (eq. 89).
  * 116 Mu + 103 Ad, 0 Div, 0 sqrt, 10 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void handbook6r_statics_virtual_work(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau)
+static inline void handbook6r_statics_virtual_work_core(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)w;
     (void)params;
-    const double t0 = q[1] + q[2];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], t0, q[1], q[3], q[4]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s23 = kg_sin[1];
-    const double c23 = kg_cos[1];
-    const double s2 = kg_sin[2];
-    const double c2 = kg_cos[2];
-    const double s4 = kg_sin[3];
-    const double c4 = kg_cos[3];
-    const double s5 = kg_sin[4];
-    const double c5 = kg_cos[4];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s23 = kg_sin[1 * ks];
+    const double c23 = kg_cos[1 * ks];
+    const double s2 = kg_sin[2 * ks];
+    const double c2 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
     const double t1 = c2*params[0];
     const double t2 = -params[0]*s2;
     const double t3 = c1*c23;
@@ -3065,13 +1835,23 @@ void handbook6r_statics_virtual_work(const double *restrict q, const double *res
     tau[5] = t56;
 }
 
+void handbook6r_statics_virtual_work(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0, q[1], q[3], q[4]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    handbook6r_statics_virtual_work_core(q, w, params, tau, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void handbook6r_statics_virtual_work_batch(size_t n, const double *restrict q_all, const double *restrict w_all, const double *restrict params, double *restrict tau_all)
 {
-    (void)q_all;
-    (void)w_all;
-    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -3089,91 +1869,17 @@ void handbook6r_statics_virtual_work_batch(size_t n, const double *restrict q_al
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict w = w_all + 36 * (i0 + i);
-            double *restrict tau = tau_all + 6 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s23 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c23 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s2 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double t1 = c2*params[0];
-            const double t2 = -params[0]*s2;
-            const double t3 = c1*c23;
-            const double t4 = -c1*s23;
-            const double t5 = c1*t1 - params[1]*s1;
-            const double t6 = c23*s1;
-            const double t7 = -s1*s23;
-            const double t8 = c1*params[1] + s1*t1;
-            const double t9 = c4*t3 + s1*s4;
-            const double t10 = c4*s1 - s4*t3;
-            const double t11 = params[2]*t3 + params[3]*t4 + t5;
-            const double t12 = -c1*s4 + c4*t6;
-            const double t13 = -c1*c4 - s4*t6;
-            const double t14 = params[2]*t6 + params[3]*t7 + t8;
-            const double t15 = -c4*s23;
-            const double t16 = s23*s4;
-            const double t17 = -c23*params[3] - params[2]*s23 + t2;
-            const double t18 = c5*t4 - s5*t9;
-            const double t19 = c5*t7 - s5*t12;
-            const double t20 = -c23*c5 - s5*t15;
-            const double t21 = c1*t2;
-            const double t22 = -s1*t2;
-            const double t23 = -c1*t5 - s1*t8;
-            const double t24 = c1*t17;
-            const double t25 = -s1*t17;
-            const double t26 = -c1*t11 - s1*t14;
-            const double t27 = -t21 + t24;
-            const double t28 = t22 - t25;
-            const double t29 = -t23 + t26;
-            const double t30 = -c23*t14;
-            const double t31 = t17*t7;
-            const double t32 = t30 - t31;
-            const double t33 = -t30 + t31 + t32;
-            const double t34 = t13*t17;
-            const double t35 = t14*t16;
-            const double t36 = t34 - t35;
-            const double t37 = t10*t14;
-            const double t38 = t11*t13;
-            const double t39 = t37 - t38;
-            const double t40 = -t34 + t35 + t36;
-            const double t41 = -t37 + t38 + t39;
-            const double t42 = t14*t20;
-            const double t43 = t17*t19;
-            const double t44 = t42 - t43;
-            const double t45 = t11*t19;
-            const double t46 = t14*t18;
-            const double t47 = t45 - t46;
-            const double t48 = -t42 + t43 + t44;
-            const double t49 = -t45 + t46 + t47;
-            const double t50 = -t11*w[19] - t11*w[25] - t11*w[31] + t14*w[18] + t14*w[24] + t14*w[30] - t5*w[13] + t8*w[12] - w[11] - w[17] - w[23] - w[29] - w[35] - w[5];
-            const double t51 = c1*w[16] + c1*w[22] + c1*w[28] + c1*w[34] - s1*w[15] - s1*w[21] - s1*w[27] - s1*w[33];
-            const double t52 = -c1*w[10] + s1*w[9] - t21*w[12] + t22*w[13] - t23*w[14] - t24*w[18] - t24*w[24] - t24*w[30] + t25*w[19] + t25*w[25] + t25*w[31] - t26*w[20] - t26*w[26] - t26*w[32] - t51;
-            const double t53 = -t27*w[18] - t27*w[24] - t27*w[30] - t28*w[19] - t28*w[25] - t28*w[31] - t29*w[20] - t29*w[26] - t29*w[32] - t51;
-            const double t54 = c23*w[23] + c23*w[29] + c23*w[35] - t33*w[18] - t33*w[24] - t33*w[30] - t4*w[21] - t4*w[27] - t4*w[33] - t7*w[22] - t7*w[28] - t7*w[34];
-            const double t55 = t10*w[27] + t10*w[33] + t13*w[28] + t13*w[34] + t16*w[29] + t16*w[35] - t40*w[24] - t40*w[30] - t41*w[26] - t41*w[32];
-            const double t56 = -t18*w[33] - t19*w[34] - t20*w[35] - t48*w[30] - t49*w[32];
-            tau[0] = t50;
-            tau[1] = t52;
-            tau[2] = t53;
-            tau[3] = t54;
-            tau[4] = t55;
-            tau[5] = t56;
-        }
+        for (size_t i = 0; i < m; ++i)
+            handbook6r_statics_virtual_work_core(q_all + 6 * (i0 + i), w_all + 36 * (i0 + i), params, tau_all + 6 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Inverse dynamics tau = M qdd + C qd + g (Newton-Euler).
  * 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void handbook6r_rnea(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
+static inline void handbook6r_rnea_core(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
 {
     (void)q;
     (void)qd;
@@ -3187,32 +1893,28 @@ void handbook6r_rnea(const double *restrict q, const double *restrict qd, const 
     tau[5] = 0.0;
 }
 
+void handbook6r_rnea(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
+{
+    handbook6r_rnea_core(q, qd, qdd, params, tau);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void handbook6r_rnea_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict params, double *restrict tau_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)qdd_all;
-    (void)params;
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict tau = tau_all + 6 * (i0 + i);
-            tau[0] = 0.0;
-            tau[1] = 0.0;
-            tau[2] = 0.0;
-            tau[3] = 0.0;
-            tau[4] = 0.0;
-            tau[5] = 0.0;
-        }
+        for (size_t i = 0; i < m; ++i)
+            handbook6r_rnea_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), qdd_all + 6 * (i0 + i), params, tau_all + 6 * (i0 + i));
     }
 }
 
 /* Gravity torques g(q).
  * 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void handbook6r_gravity(const double *restrict q, const double *restrict params, double *restrict g)
+static inline void handbook6r_gravity_core(const double *restrict q, const double *restrict params, double *restrict g)
 {
     (void)q;
     (void)params;
@@ -3224,30 +1926,28 @@ void handbook6r_gravity(const double *restrict q, const double *restrict params,
     g[5] = 0.0;
 }
 
+void handbook6r_gravity(const double *restrict q, const double *restrict params, double *restrict g)
+{
+    handbook6r_gravity_core(q, params, g);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void handbook6r_gravity_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict g_all)
 {
-    (void)q_all;
-    (void)params;
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict g = g_all + 6 * (i0 + i);
-            g[0] = 0.0;
-            g[1] = 0.0;
-            g[2] = 0.0;
-            g[3] = 0.0;
-            g[4] = 0.0;
-            g[5] = 0.0;
-        }
+        for (size_t i = 0; i < m; ++i)
+            handbook6r_gravity_core(q_all + 6 * (i0 + i), params, g_all + 6 * (i0 + i));
     }
 }
 
 /* Coriolis and centrifugal torques C(q, qd) qd.
  * 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void handbook6r_coriolis(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict c)
+static inline void handbook6r_coriolis_core(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict c)
 {
     (void)q;
     (void)qd;
@@ -3260,31 +1960,28 @@ void handbook6r_coriolis(const double *restrict q, const double *restrict qd, co
     c[5] = 0.0;
 }
 
+void handbook6r_coriolis(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict c)
+{
+    handbook6r_coriolis_core(q, qd, params, c);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void handbook6r_coriolis_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict c_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)params;
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict c = c_all + 6 * (i0 + i);
-            c[0] = 0.0;
-            c[1] = 0.0;
-            c[2] = 0.0;
-            c[3] = 0.0;
-            c[4] = 0.0;
-            c[5] = 0.0;
-        }
+        for (size_t i = 0; i < m; ++i)
+            handbook6r_coriolis_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), params, c_all + 6 * (i0 + i));
     }
 }
 
 /* Joint-space inertia matrix M(q) (composite rigid body).
  * 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void handbook6r_mass_matrix(const double *restrict q, const double *restrict params, double *restrict M)
+static inline void handbook6r_mass_matrix_core(const double *restrict q, const double *restrict params, double *restrict M)
 {
     (void)q;
     (void)params;
@@ -3326,60 +2023,28 @@ void handbook6r_mass_matrix(const double *restrict q, const double *restrict par
     M[35] = 0.0;
 }
 
+void handbook6r_mass_matrix(const double *restrict q, const double *restrict params, double *restrict M)
+{
+    handbook6r_mass_matrix_core(q, params, M);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void handbook6r_mass_matrix_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict M_all)
 {
-    (void)q_all;
-    (void)params;
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict M = M_all + 36 * (i0 + i);
-            M[0] = 0.0;
-            M[1] = 0.0;
-            M[2] = 0.0;
-            M[3] = 0.0;
-            M[4] = 0.0;
-            M[5] = 0.0;
-            M[6] = 0.0;
-            M[7] = 0.0;
-            M[8] = 0.0;
-            M[9] = 0.0;
-            M[10] = 0.0;
-            M[11] = 0.0;
-            M[12] = 0.0;
-            M[13] = 0.0;
-            M[14] = 0.0;
-            M[15] = 0.0;
-            M[16] = 0.0;
-            M[17] = 0.0;
-            M[18] = 0.0;
-            M[19] = 0.0;
-            M[20] = 0.0;
-            M[21] = 0.0;
-            M[22] = 0.0;
-            M[23] = 0.0;
-            M[24] = 0.0;
-            M[25] = 0.0;
-            M[26] = 0.0;
-            M[27] = 0.0;
-            M[28] = 0.0;
-            M[29] = 0.0;
-            M[30] = 0.0;
-            M[31] = 0.0;
-            M[32] = 0.0;
-            M[33] = 0.0;
-            M[34] = 0.0;
-            M[35] = 0.0;
-        }
+        for (size_t i = 0; i < m; ++i)
+            handbook6r_mass_matrix_core(q_all + 6 * (i0 + i), params, M_all + 36 * (i0 + i));
     }
 }
 
 /* Kinetic energy 1/2 sum v_k^T I_k v_k.
  * 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void handbook6r_kinetic_energy(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict T)
+static inline void handbook6r_kinetic_energy_core(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict T)
 {
     (void)q;
     (void)qd;
@@ -3387,54 +2052,48 @@ void handbook6r_kinetic_energy(const double *restrict q, const double *restrict 
     T[0] = 0.0;
 }
 
+void handbook6r_kinetic_energy(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict T)
+{
+    handbook6r_kinetic_energy_core(q, qd, params, T);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void handbook6r_kinetic_energy_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict T_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)params;
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict T = T_all + 1 * (i0 + i);
-            T[0] = 0.0;
-        }
+        for (size_t i = 0; i < m; ++i)
+            handbook6r_kinetic_energy_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), params, T_all + 1 * (i0 + i));
     }
 }
 
 /* Inverse dynamics plus the tool wrench: rnea + J^T [F; M] (base frame).
  * 65 Mu + 35 Ad, 0 Div, 0 sqrt, 12 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void handbook6r_rnea_tool(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict f, const double *restrict params, double *restrict tau)
+static inline void handbook6r_rnea_tool_core(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict f, const double *restrict params, double *restrict tau, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)qd;
     (void)qdd;
     (void)f;
     (void)params;
-    const double t0 = q[1] + q[2];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4], q[2]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s2 = kg_sin[1];
-    const double c2 = kg_cos[1];
-    const double s23 = kg_sin[2];
-    const double c23 = kg_cos[2];
-    const double s4 = kg_sin[3];
-    const double c4 = kg_cos[3];
-    const double s5 = kg_sin[4];
-    const double c5 = kg_cos[4];
-    const double s3 = kg_sin[5];
-    const double c3 = kg_cos[5];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s2 = kg_sin[1 * ks];
+    const double c2 = kg_cos[1 * ks];
+    const double s23 = kg_sin[2 * ks];
+    const double c23 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
+    const double s3 = kg_sin[5 * ks];
+    const double c3 = kg_cos[5 * ks];
     const double t1 = c1*c2;
     const double t2 = -c1*s2;
     const double t3 = c2*s1;
@@ -3478,15 +2137,23 @@ void handbook6r_rnea_tool(const double *restrict q, const double *restrict qd, c
     tau[5] = t35;
 }
 
+void handbook6r_rnea_tool(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict f, const double *restrict params, double *restrict tau)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4], q[2]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    handbook6r_rnea_tool_core(q, qd, qdd, f, params, tau, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void handbook6r_rnea_tool_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict f_all, const double *restrict params, double *restrict tau_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)qdd_all;
-    (void)f_all;
-    (void)params;
     double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -3505,72 +2172,17 @@ void handbook6r_rnea_tool_batch(size_t n, const double *restrict q_all, const do
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict f = f_all + 6 * (i0 + i);
-            double *restrict tau = tau_all + 6 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s2 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s23 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c23 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double s3 = kg_sin[5 * KINEGEN_BLOCK + i];
-            const double c3 = kg_cos[5 * KINEGEN_BLOCK + i];
-            const double t1 = c1*c2;
-            const double t2 = -c1*s2;
-            const double t3 = c2*s1;
-            const double t4 = -s1*s2;
-            const double t5 = c1*c23;
-            const double t6 = -c1*s23;
-            const double t7 = c23*s1;
-            const double t8 = -s1*s23;
-            const double t9 = c4*t5 + s1*s4;
-            const double t10 = c4*s1 - s4*t5;
-            const double t11 = -c1*s4 + c4*t7;
-            const double t12 = -c1*c4 - s4*t7;
-            const double t13 = -c4*s23;
-            const double t14 = s23*s4;
-            const double t15 = c5*t6 - s5*t9;
-            const double t16 = c5*t8 - s5*t11;
-            const double t17 = -c23*c5 - s5*t13;
-            const double t18 = c3*params[2] + params[0] - params[3]*s3;
-            const double t19 = c3*params[3] + params[2]*s3;
-            const double t20 = c2*t18 - s2*t19;
-            const double t21 = -c1*params[1] - s1*t20;
-            const double t22 = c1*t20 - params[1]*s1;
-            const double t23 = -t1*t19 + t18*t2;
-            const double t24 = t18*t4 - t19*t3;
-            const double t25 = -c2*t18 + s2*t19;
-            const double t26 = params[2]*t6 - params[3]*t5;
-            const double t27 = params[2]*t8 - params[3]*t7;
-            const double t28 = -c23*params[2] + params[3]*s23;
-            const double t29 = f[0]*t21 + f[1]*t22 + f[5];
-            const double t30 = c1*f[4] - f[3]*s1;
-            const double t31 = f[0]*t23 + f[1]*t24 + f[2]*t25 + t30;
-            const double t32 = f[0]*t26 + f[1]*t27 + f[2]*t28 + t30;
-            const double t33 = -c23*f[5] + f[3]*t6 + f[4]*t8;
-            const double t34 = -f[3]*t10 - f[4]*t12 - f[5]*t14;
-            const double t35 = f[3]*t15 + f[4]*t16 + f[5]*t17;
-            tau[0] = t29;
-            tau[1] = t31;
-            tau[2] = t32;
-            tau[3] = t33;
-            tau[4] = t34;
-            tau[5] = t35;
-        }
+        for (size_t i = 0; i < m; ++i)
+            handbook6r_rnea_tool_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), qdd_all + 6 * (i0 + i), f_all + 6 * (i0 + i), params, tau_all + 6 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Inverse dynamics by action matrices (Legnani; PUMA report Section 4.1).
  * 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void handbook6r_rnea_action(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
+static inline void handbook6r_rnea_action_core(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
 {
     (void)q;
     (void)qd;
@@ -3584,32 +2196,28 @@ void handbook6r_rnea_action(const double *restrict q, const double *restrict qd,
     tau[5] = 0.0;
 }
 
+void handbook6r_rnea_action(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
+{
+    handbook6r_rnea_action_core(q, qd, qdd, params, tau);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void handbook6r_rnea_action_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict params, double *restrict tau_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)qdd_all;
-    (void)params;
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict tau = tau_all + 6 * (i0 + i);
-            tau[0] = 0.0;
-            tau[1] = 0.0;
-            tau[2] = 0.0;
-            tau[3] = 0.0;
-            tau[4] = 0.0;
-            tau[5] = 0.0;
-        }
+        for (size_t i = 0; i < m; ++i)
+            handbook6r_rnea_action_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), qdd_all + 6 * (i0 + i), params, tau_all + 6 * (i0 + i));
     }
 }
 
 /* Equivalent joint inertia: axial inertia of links i..N (diag M).
  * 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void handbook6r_equivalent_inertia(const double *restrict q, const double *restrict params, double *restrict J)
+static inline void handbook6r_equivalent_inertia_core(const double *restrict q, const double *restrict params, double *restrict J)
 {
     (void)q;
     (void)params;
@@ -3621,30 +2229,28 @@ void handbook6r_equivalent_inertia(const double *restrict q, const double *restr
     J[5] = 0.0;
 }
 
+void handbook6r_equivalent_inertia(const double *restrict q, const double *restrict params, double *restrict J)
+{
+    handbook6r_equivalent_inertia_core(q, params, J);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void handbook6r_equivalent_inertia_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict J_all)
 {
-    (void)q_all;
-    (void)params;
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict J = J_all + 6 * (i0 + i);
-            J[0] = 0.0;
-            J[1] = 0.0;
-            J[2] = 0.0;
-            J[3] = 0.0;
-            J[4] = 0.0;
-            J[5] = 0.0;
-        }
+        for (size_t i = 0; i < m; ++i)
+            handbook6r_equivalent_inertia_core(q_all + 6 * (i0 + i), params, J_all + 6 * (i0 + i));
     }
 }
 
 /* Kinetic energy of every link, 1/2 v_k^T I_k v_k.
  * 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void handbook6r_link_kinetic_energy(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict T)
+static inline void handbook6r_link_kinetic_energy_core(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict T)
 {
     (void)q;
     (void)qd;
@@ -3657,23 +2263,18 @@ void handbook6r_link_kinetic_energy(const double *restrict q, const double *rest
     T[5] = 0.0;
 }
 
+void handbook6r_link_kinetic_energy(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict T)
+{
+    handbook6r_link_kinetic_energy_core(q, qd, params, T);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void handbook6r_link_kinetic_energy_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict T_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)params;
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict T = T_all + 6 * (i0 + i);
-            T[0] = 0.0;
-            T[1] = 0.0;
-            T[2] = 0.0;
-            T[3] = 0.0;
-            T[4] = 0.0;
-            T[5] = 0.0;
-        }
+        for (size_t i = 0; i < m; ++i)
+            handbook6r_link_kinetic_energy_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), params, T_all + 6 * (i0 + i));
     }
 }

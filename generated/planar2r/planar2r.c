@@ -47,25 +47,19 @@ __attribute__((simd("notinbranch"), const, nothrow)) double cos(double);
 
 /* Tool pose T = base A_1 ... A_N tool (4x4 homogeneous).
  * 4 Mu + 3 Ad, 0 Div, 0 sqrt, 4 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void planar2r_fk(const double *restrict q, const double *restrict params, double *restrict T)
+static inline void planar2r_fk_core(const double *restrict q, const double *restrict params, double *restrict T, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)params;
-    const double t0 = q[0] + q[1];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {t0, q[0]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s12 = kg_sin[0];
-    const double c12 = kg_cos[0];
-    const double s1 = kg_sin[1];
-    const double c1 = kg_cos[1];
+    const double s12 = kg_sin[0 * ks];
+    const double c12 = kg_cos[0 * ks];
+    const double s1 = kg_sin[1 * ks];
+    const double c1 = kg_cos[1 * ks];
     const double t1 = c1*params[0] + c12*params[1];
     const double t2 = params[0]*s1 + params[1]*s12;
     T[0] = c12;
@@ -86,12 +80,23 @@ void planar2r_fk(const double *restrict q, const double *restrict params, double
     T[15] = 1.0;
 }
 
+void planar2r_fk(const double *restrict q, const double *restrict params, double *restrict T)
+{
+    const double t0 = q[0] + q[1];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {t0, q[0]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    planar2r_fk_core(q, params, T, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_fk_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict T_all)
 {
-    (void)q_all;
-    (void)params;
     double kg_arg[2 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[2 * KINEGEN_BLOCK], kg_cos[2 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -106,57 +111,26 @@ void planar2r_fk_batch(size_t n, const double *restrict q_all, const double *res
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict T = T_all + 16 * (i0 + i);
-            const double s12 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c12 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s1 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double t1 = c1*params[0] + c12*params[1];
-            const double t2 = params[0]*s1 + params[1]*s12;
-            T[0] = c12;
-            T[1] = -s12;
-            T[2] = 0.0;
-            T[3] = t1;
-            T[4] = s12;
-            T[5] = c12;
-            T[6] = 0.0;
-            T[7] = t2;
-            T[8] = 0.0;
-            T[9] = 0.0;
-            T[10] = 1.0;
-            T[11] = 0.0;
-            T[12] = 0.0;
-            T[13] = 0.0;
-            T[14] = 0.0;
-            T[15] = 1.0;
-        }
+        for (size_t i = 0; i < m; ++i)
+            planar2r_fk_core(q_all + 2 * (i0 + i), params, T_all + 16 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* All link transforms T_k = T_{k-1} A_k, k = 1..N, in the base frame.
  * 4 Mu + 3 Ad, 0 Div, 0 sqrt, 4 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void planar2r_link_transforms(const double *restrict q, const double *restrict params, double *restrict T)
+static inline void planar2r_link_transforms_core(const double *restrict q, const double *restrict params, double *restrict T, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)params;
-    const double t0 = q[0] + q[1];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], t0};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s12 = kg_sin[1];
-    const double c12 = kg_cos[1];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s12 = kg_sin[1 * ks];
+    const double c12 = kg_cos[1 * ks];
     const double t1 = c1*params[0];
     const double t2 = params[0]*s1;
     const double t3 = c12*params[1] + t1;
@@ -195,12 +169,23 @@ void planar2r_link_transforms(const double *restrict q, const double *restrict p
     T[31] = 1.0;
 }
 
+void planar2r_link_transforms(const double *restrict q, const double *restrict params, double *restrict T)
+{
+    const double t0 = q[0] + q[1];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    planar2r_link_transforms_core(q, params, T, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_link_transforms_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict T_all)
 {
-    (void)q_all;
-    (void)params;
     double kg_arg[2 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[2 * KINEGEN_BLOCK], kg_cos[2 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -215,75 +200,26 @@ void planar2r_link_transforms_batch(size_t n, const double *restrict q_all, cons
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict T = T_all + 32 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s12 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c12 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double t1 = c1*params[0];
-            const double t2 = params[0]*s1;
-            const double t3 = c12*params[1] + t1;
-            const double t4 = params[1]*s12 + t2;
-            T[0] = c1;
-            T[1] = -s1;
-            T[2] = 0.0;
-            T[3] = t1;
-            T[4] = s1;
-            T[5] = c1;
-            T[6] = 0.0;
-            T[7] = t2;
-            T[8] = 0.0;
-            T[9] = 0.0;
-            T[10] = 1.0;
-            T[11] = 0.0;
-            T[12] = 0.0;
-            T[13] = 0.0;
-            T[14] = 0.0;
-            T[15] = 1.0;
-            T[16] = c12;
-            T[17] = -s12;
-            T[18] = 0.0;
-            T[19] = t3;
-            T[20] = s12;
-            T[21] = c12;
-            T[22] = 0.0;
-            T[23] = t4;
-            T[24] = 0.0;
-            T[25] = 0.0;
-            T[26] = 1.0;
-            T[27] = 0.0;
-            T[28] = 0.0;
-            T[29] = 0.0;
-            T[30] = 0.0;
-            T[31] = 1.0;
-        }
+        for (size_t i = 0; i < m; ++i)
+            planar2r_link_transforms_core(q_all + 2 * (i0 + i), params, T_all + 32 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Points of interest X_m in the base frame: T_link X.
  * 10 Mu + 7 Ad, 0 Div, 0 sqrt, 4 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void planar2r_points(const double *restrict q, const double *restrict params, double *restrict p)
+static inline void planar2r_points_core(const double *restrict q, const double *restrict params, double *restrict p, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)params;
-    const double t0 = q[0] + q[1];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], t0};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s12 = kg_sin[1];
-    const double c12 = kg_cos[1];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s12 = kg_sin[1 * ks];
+    const double c12 = kg_cos[1 * ks];
     const double t1 = c1*params[0];
     const double t2 = params[0]*s1;
     const double t3 = c12*params[1] + t1;
@@ -302,12 +238,23 @@ void planar2r_points(const double *restrict q, const double *restrict params, do
     p[5] = 0.0;
 }
 
+void planar2r_points(const double *restrict q, const double *restrict params, double *restrict p)
+{
+    const double t0 = q[0] + q[1];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    planar2r_points_core(q, params, p, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_points_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict p_all)
 {
-    (void)q_all;
-    (void)params;
     double kg_arg[2 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[2 * KINEGEN_BLOCK], kg_cos[2 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -322,52 +269,24 @@ void planar2r_points_batch(size_t n, const double *restrict q_all, const double 
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict p = p_all + 6 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s12 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c12 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double t1 = c1*params[0];
-            const double t2 = params[0]*s1;
-            const double t3 = c12*params[1] + t1;
-            const double t4 = params[1]*s12 + t2;
-            const double t5 = 0.5*params[0];
-            const double t6 = -c1*t5 + t1;
-            const double t7 = -s1*t5 + t2;
-            const double t8 = 0.5*params[1];
-            const double t9 = -c12*t8 + t3;
-            const double t10 = -s12*t8 + t4;
-            p[0] = t6;
-            p[1] = t7;
-            p[2] = 0.0;
-            p[3] = t9;
-            p[4] = t10;
-            p[5] = 0.0;
-        }
+        for (size_t i = 0; i < m; ++i)
+            planar2r_points_core(q_all + 2 * (i0 + i), params, p_all + 6 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Star matrices Q*_k = T Q_k T^-1 through their dual vectors (Rosa & Paul eq. 36A, 98).
  * 2 Mu + 0 Ad, 0 Div, 0 sqrt, 2 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void planar2r_star_matrices(const double *restrict q, const double *restrict params, double *restrict Qs)
+static inline void planar2r_star_matrices_core(const double *restrict q, const double *restrict params, double *restrict Qs, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)params;
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(1, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
     const double t0 = c1*params[0];
     const double t1 = params[0]*s1;
     Qs[0] = 0.0;
@@ -404,12 +323,22 @@ void planar2r_star_matrices(const double *restrict q, const double *restrict par
     Qs[31] = 0.0;
 }
 
+void planar2r_star_matrices(const double *restrict q, const double *restrict params, double *restrict Qs)
+{
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(1, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    planar2r_star_matrices_core(q, params, Qs, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_star_matrices_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict Qs_all)
 {
-    (void)q_all;
-    (void)params;
     double kg_arg[1 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[1 * KINEGEN_BLOCK], kg_cos[1 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -422,69 +351,25 @@ void planar2r_star_matrices_batch(size_t n, const double *restrict q_all, const 
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict Qs = Qs_all + 32 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double t0 = c1*params[0];
-            const double t1 = params[0]*s1;
-            Qs[0] = 0.0;
-            Qs[1] = -1.0;
-            Qs[2] = 0.0;
-            Qs[3] = 0.0;
-            Qs[4] = 1.0;
-            Qs[5] = 0.0;
-            Qs[6] = 0.0;
-            Qs[7] = 0.0;
-            Qs[8] = 0.0;
-            Qs[9] = 0.0;
-            Qs[10] = 0.0;
-            Qs[11] = 0.0;
-            Qs[12] = 0.0;
-            Qs[13] = 0.0;
-            Qs[14] = 0.0;
-            Qs[15] = 0.0;
-            Qs[16] = 0.0;
-            Qs[17] = -1.0;
-            Qs[18] = 0.0;
-            Qs[19] = t1;
-            Qs[20] = 1.0;
-            Qs[21] = 0.0;
-            Qs[22] = 0.0;
-            Qs[23] = -t0;
-            Qs[24] = 0.0;
-            Qs[25] = 0.0;
-            Qs[26] = 0.0;
-            Qs[27] = 0.0;
-            Qs[28] = 0.0;
-            Qs[29] = 0.0;
-            Qs[30] = 0.0;
-            Qs[31] = 0.0;
-        }
+        for (size_t i = 0; i < m; ++i)
+            planar2r_star_matrices_core(q_all + 2 * (i0 + i), params, Qs_all + 32 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Star-matrix rates Qdot*_k = D_{k-1} Q*_k - Q*_k D_{k-1} (Rosa & Paul eq. 63).
  * 4 Mu + 0 Ad, 0 Div, 0 sqrt, 2 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void planar2r_star_rates(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict Qsd)
+static inline void planar2r_star_rates_core(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict Qsd, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)qd;
     (void)params;
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(1, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
     const double t0 = c1*params[0];
     const double t1 = params[0]*s1;
     const double t2 = qd[0]*t0;
@@ -523,13 +408,22 @@ void planar2r_star_rates(const double *restrict q, const double *restrict qd, co
     Qsd[31] = 0.0;
 }
 
+void planar2r_star_rates(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict Qsd)
+{
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(1, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    planar2r_star_rates_core(q, qd, params, Qsd, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_star_rates_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict Qsd_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)params;
     double kg_arg[1 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[1 * KINEGEN_BLOCK], kg_cos[1 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -542,74 +436,26 @@ void planar2r_star_rates_batch(size_t n, const double *restrict q_all, const dou
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict qd = qd_all + 2 * (i0 + i);
-            double *restrict Qsd = Qsd_all + 32 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double t0 = c1*params[0];
-            const double t1 = params[0]*s1;
-            const double t2 = qd[0]*t0;
-            const double t3 = qd[0]*t1;
-            Qsd[0] = 0.0;
-            Qsd[1] = 0.0;
-            Qsd[2] = 0.0;
-            Qsd[3] = 0.0;
-            Qsd[4] = 0.0;
-            Qsd[5] = 0.0;
-            Qsd[6] = 0.0;
-            Qsd[7] = 0.0;
-            Qsd[8] = 0.0;
-            Qsd[9] = 0.0;
-            Qsd[10] = 0.0;
-            Qsd[11] = 0.0;
-            Qsd[12] = 0.0;
-            Qsd[13] = 0.0;
-            Qsd[14] = 0.0;
-            Qsd[15] = 0.0;
-            Qsd[16] = 0.0;
-            Qsd[17] = 0.0;
-            Qsd[18] = 0.0;
-            Qsd[19] = t2;
-            Qsd[20] = 0.0;
-            Qsd[21] = 0.0;
-            Qsd[22] = 0.0;
-            Qsd[23] = t3;
-            Qsd[24] = 0.0;
-            Qsd[25] = 0.0;
-            Qsd[26] = 0.0;
-            Qsd[27] = 0.0;
-            Qsd[28] = 0.0;
-            Qsd[29] = 0.0;
-            Qsd[30] = 0.0;
-            Qsd[31] = 0.0;
-        }
+        for (size_t i = 0; i < m; ++i)
+            planar2r_star_rates_core(q_all + 2 * (i0 + i), qd_all + 2 * (i0 + i), params, Qsd_all + 32 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Manipulator Jacobian at the tool point, rows [v; omega], base frame (eq. 53).
  * 4 Mu + 5 Ad, 0 Div, 0 sqrt, 4 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void planar2r_jacobian(const double *restrict q, const double *restrict params, double *restrict J)
+static inline void planar2r_jacobian_core(const double *restrict q, const double *restrict params, double *restrict J, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)params;
-    const double t0 = q[0] + q[1];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], t0};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s12 = kg_sin[1];
-    const double c12 = kg_cos[1];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s12 = kg_sin[1 * ks];
+    const double c12 = kg_cos[1 * ks];
     const double t1 = c1*params[0];
     const double t2 = params[0]*s1;
     const double t3 = c12*params[1] + t1;
@@ -630,12 +476,23 @@ void planar2r_jacobian(const double *restrict q, const double *restrict params, 
     J[11] = 1.0;
 }
 
+void planar2r_jacobian(const double *restrict q, const double *restrict params, double *restrict J)
+{
+    const double t0 = q[0] + q[1];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    planar2r_jacobian_core(q, params, J, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_jacobian_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict J_all)
 {
-    (void)q_all;
-    (void)params;
     double kg_arg[2 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[2 * KINEGEN_BLOCK], kg_cos[2 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -650,57 +507,26 @@ void planar2r_jacobian_batch(size_t n, const double *restrict q_all, const doubl
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict J = J_all + 12 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s12 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c12 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double t1 = c1*params[0];
-            const double t2 = params[0]*s1;
-            const double t3 = c12*params[1] + t1;
-            const double t4 = params[1]*s12 + t2;
-            const double t5 = t2 - t4;
-            const double t6 = -t1 + t3;
-            J[0] = -t4;
-            J[1] = t5;
-            J[2] = t3;
-            J[3] = t6;
-            J[4] = 0.0;
-            J[5] = 0.0;
-            J[6] = 0.0;
-            J[7] = 0.0;
-            J[8] = 0.0;
-            J[9] = 0.0;
-            J[10] = 1.0;
-            J[11] = 1.0;
-        }
+        for (size_t i = 0; i < m; ++i)
+            planar2r_jacobian_core(q_all + 2 * (i0 + i), params, J_all + 12 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Member Jacobians [U_m; W_m] of each link frame origin (eqs. 40, 51, 53).
  * 4 Mu + 5 Ad, 0 Div, 0 sqrt, 4 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void planar2r_link_jacobians(const double *restrict q, const double *restrict params, double *restrict J)
+static inline void planar2r_link_jacobians_core(const double *restrict q, const double *restrict params, double *restrict J, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)params;
-    const double t0 = q[0] + q[1];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], t0};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s12 = kg_sin[1];
-    const double c12 = kg_cos[1];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s12 = kg_sin[1 * ks];
+    const double c12 = kg_cos[1 * ks];
     const double t1 = c1*params[0];
     const double t2 = params[0]*s1;
     const double t3 = c12*params[1] + t1;
@@ -733,12 +559,23 @@ void planar2r_link_jacobians(const double *restrict q, const double *restrict pa
     J[23] = 1.0;
 }
 
+void planar2r_link_jacobians(const double *restrict q, const double *restrict params, double *restrict J)
+{
+    const double t0 = q[0] + q[1];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    planar2r_link_jacobians_core(q, params, J, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_link_jacobians_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict J_all)
 {
-    (void)q_all;
-    (void)params;
     double kg_arg[2 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[2 * KINEGEN_BLOCK], kg_cos[2 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -753,69 +590,26 @@ void planar2r_link_jacobians_batch(size_t n, const double *restrict q_all, const
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict J = J_all + 24 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s12 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c12 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double t1 = c1*params[0];
-            const double t2 = params[0]*s1;
-            const double t3 = c12*params[1] + t1;
-            const double t4 = params[1]*s12 + t2;
-            const double t5 = t2 - t4;
-            const double t6 = -t1 + t3;
-            J[0] = -t2;
-            J[1] = 0.0;
-            J[2] = t1;
-            J[3] = 0.0;
-            J[4] = 0.0;
-            J[5] = 0.0;
-            J[6] = 0.0;
-            J[7] = 0.0;
-            J[8] = 0.0;
-            J[9] = 0.0;
-            J[10] = 1.0;
-            J[11] = 0.0;
-            J[12] = -t4;
-            J[13] = t5;
-            J[14] = t3;
-            J[15] = t6;
-            J[16] = 0.0;
-            J[17] = 0.0;
-            J[18] = 0.0;
-            J[19] = 0.0;
-            J[20] = 0.0;
-            J[21] = 0.0;
-            J[22] = 1.0;
-            J[23] = 1.0;
-        }
+        for (size_t i = 0; i < m; ++i)
+            planar2r_link_jacobians_core(q_all + 2 * (i0 + i), params, J_all + 24 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Jacobians [U; W] of the points of interest (eqs. 40, 51).
  * 10 Mu + 9 Ad, 0 Div, 0 sqrt, 4 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void planar2r_point_jacobians(const double *restrict q, const double *restrict params, double *restrict J)
+static inline void planar2r_point_jacobians_core(const double *restrict q, const double *restrict params, double *restrict J, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)params;
-    const double t0 = q[0] + q[1];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], t0};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s12 = kg_sin[1];
-    const double c12 = kg_cos[1];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s12 = kg_sin[1 * ks];
+    const double c12 = kg_cos[1 * ks];
     const double t1 = c1*params[0];
     const double t2 = params[0]*s1;
     const double t3 = c12*params[1] + t1;
@@ -854,12 +648,23 @@ void planar2r_point_jacobians(const double *restrict q, const double *restrict p
     J[23] = 1.0;
 }
 
+void planar2r_point_jacobians(const double *restrict q, const double *restrict params, double *restrict J)
+{
+    const double t0 = q[0] + q[1];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    planar2r_point_jacobians_core(q, params, J, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_point_jacobians_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict J_all)
 {
-    (void)q_all;
-    (void)params;
     double kg_arg[2 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[2 * KINEGEN_BLOCK], kg_cos[2 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -874,76 +679,27 @@ void planar2r_point_jacobians_batch(size_t n, const double *restrict q_all, cons
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict J = J_all + 24 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s12 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c12 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double t1 = c1*params[0];
-            const double t2 = params[0]*s1;
-            const double t3 = c12*params[1] + t1;
-            const double t4 = params[1]*s12 + t2;
-            const double t5 = 0.5*params[0];
-            const double t6 = -c1*t5 + t1;
-            const double t7 = -s1*t5 + t2;
-            const double t8 = 0.5*params[1];
-            const double t9 = -c12*t8 + t3;
-            const double t10 = -s12*t8 + t4;
-            const double t11 = -t10 + t2;
-            const double t12 = -t1 + t9;
-            J[0] = -t7;
-            J[1] = 0.0;
-            J[2] = t6;
-            J[3] = 0.0;
-            J[4] = 0.0;
-            J[5] = 0.0;
-            J[6] = 0.0;
-            J[7] = 0.0;
-            J[8] = 0.0;
-            J[9] = 0.0;
-            J[10] = 1.0;
-            J[11] = 0.0;
-            J[12] = -t10;
-            J[13] = t11;
-            J[14] = t9;
-            J[15] = t12;
-            J[16] = 0.0;
-            J[17] = 0.0;
-            J[18] = 0.0;
-            J[19] = 0.0;
-            J[20] = 0.0;
-            J[21] = 0.0;
-            J[22] = 1.0;
-            J[23] = 1.0;
-        }
+        for (size_t i = 0; i < m; ++i)
+            planar2r_point_jacobians_core(q_all + 2 * (i0 + i), params, J_all + 24 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Link frame velocities [v of the origin; omega] in the base frame, (N, 6) (eq. 39).
  * 10 Mu + 6 Ad, 0 Div, 0 sqrt, 4 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void planar2r_link_velocities(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict v)
+static inline void planar2r_link_velocities_core(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict v, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)qd;
     (void)params;
-    const double t0 = q[0] + q[1];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], t0};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s12 = kg_sin[1];
-    const double c12 = kg_cos[1];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s12 = kg_sin[1 * ks];
+    const double c12 = kg_cos[1 * ks];
     const double t1 = c1*params[0];
     const double t2 = params[0]*s1;
     const double t3 = c12*params[1] + t1;
@@ -969,13 +725,23 @@ void planar2r_link_velocities(const double *restrict q, const double *restrict q
     v[11] = t5;
 }
 
+void planar2r_link_velocities(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict v)
+{
+    const double t0 = q[0] + q[1];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    planar2r_link_velocities_core(q, qd, params, v, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_link_velocities_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict v_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)params;
     double kg_arg[2 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[2 * KINEGEN_BLOCK], kg_cos[2 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -990,65 +756,28 @@ void planar2r_link_velocities_batch(size_t n, const double *restrict q_all, cons
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict qd = qd_all + 2 * (i0 + i);
-            double *restrict v = v_all + 12 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s12 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c12 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double t1 = c1*params[0];
-            const double t2 = params[0]*s1;
-            const double t3 = c12*params[1] + t1;
-            const double t4 = params[1]*s12 + t2;
-            const double t5 = qd[0] + qd[1];
-            const double t6 = qd[1]*t2;
-            const double t7 = -qd[1]*t1;
-            const double t8 = -qd[0]*t2;
-            const double t9 = qd[0]*t1;
-            const double t10 = -t4*t5 + t6;
-            const double t11 = t3*t5 + t7;
-            v[0] = t8;
-            v[1] = t9;
-            v[2] = 0.0;
-            v[3] = 0.0;
-            v[4] = 0.0;
-            v[5] = qd[0];
-            v[6] = t10;
-            v[7] = t11;
-            v[8] = 0.0;
-            v[9] = 0.0;
-            v[10] = 0.0;
-            v[11] = t5;
-        }
+        for (size_t i = 0; i < m; ++i)
+            planar2r_link_velocities_core(q_all + 2 * (i0 + i), qd_all + 2 * (i0 + i), params, v_all + 12 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Link frame accelerations [a of the origin; alpha] in the base frame, (N, 6) (eq. 54).
  * 22 Mu + 15 Ad, 0 Div, 0 sqrt, 4 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void planar2r_link_accelerations(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict va)
+static inline void planar2r_link_accelerations_core(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict va, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)qd;
     (void)qdd;
     (void)params;
-    const double t0 = q[0] + q[1];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], t0};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s12 = kg_sin[1];
-    const double c12 = kg_cos[1];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s12 = kg_sin[1 * ks];
+    const double c12 = kg_cos[1 * ks];
     const double t1 = c1*params[0];
     const double t2 = params[0]*s1;
     const double t3 = c12*params[1] + t1;
@@ -1081,14 +810,23 @@ void planar2r_link_accelerations(const double *restrict q, const double *restric
     va[11] = t10;
 }
 
+void planar2r_link_accelerations(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict va)
+{
+    const double t0 = q[0] + q[1];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    planar2r_link_accelerations_core(q, qd, qdd, params, va, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_link_accelerations_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict params, double *restrict va_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)qdd_all;
-    (void)params;
     double kg_arg[2 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[2 * KINEGEN_BLOCK], kg_cos[2 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -1103,72 +841,27 @@ void planar2r_link_accelerations_batch(size_t n, const double *restrict q_all, c
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict qd = qd_all + 2 * (i0 + i);
-            const double *restrict qdd = qdd_all + 2 * (i0 + i);
-            double *restrict va = va_all + 12 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s12 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c12 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double t1 = c1*params[0];
-            const double t2 = params[0]*s1;
-            const double t3 = c12*params[1] + t1;
-            const double t4 = params[1]*s12 + t2;
-            const double t5 = qd[0] + qd[1];
-            const double t6 = qd[1]*t2;
-            const double t7 = -qd[1]*t1;
-            const double t8 = qd[0]*t1;
-            const double t9 = qd[0]*t2;
-            const double t10 = qdd[0] + qdd[1];
-            const double t11 = qd[1]*t8 + qdd[1]*t2;
-            const double t12 = qd[1]*t9 - qdd[1]*t1;
-            const double t13 = -qd[0]*t8 - qdd[0]*t2;
-            const double t14 = -qd[0]*t9 + qdd[0]*t1;
-            const double t15 = -t4*t5 + t6;
-            const double t16 = t3*t5 + t7;
-            const double t17 = -t10*t4 + t11 - t16*t5;
-            const double t18 = t10*t3 + t12 + t15*t5;
-            va[0] = t13;
-            va[1] = t14;
-            va[2] = 0.0;
-            va[3] = 0.0;
-            va[4] = 0.0;
-            va[5] = qdd[0];
-            va[6] = t17;
-            va[7] = t18;
-            va[8] = 0.0;
-            va[9] = 0.0;
-            va[10] = 0.0;
-            va[11] = t10;
-        }
+        for (size_t i = 0; i < m; ++i)
+            planar2r_link_accelerations_core(q_all + 2 * (i0 + i), qd_all + 2 * (i0 + i), qdd_all + 2 * (i0 + i), params, va_all + 12 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Velocities V = D_m X of the points of interest, (npoints, 3) (eq. 39).
  * 16 Mu + 10 Ad, 0 Div, 0 sqrt, 4 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void planar2r_point_velocities(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict v)
+static inline void planar2r_point_velocities_core(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict v, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)qd;
     (void)params;
-    const double t0 = q[0] + q[1];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], t0};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s12 = kg_sin[1];
-    const double c12 = kg_cos[1];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s12 = kg_sin[1 * ks];
+    const double c12 = kg_cos[1 * ks];
     const double t1 = c1*params[0];
     const double t2 = params[0]*s1;
     const double t3 = c12*params[1] + t1;
@@ -1194,13 +887,23 @@ void planar2r_point_velocities(const double *restrict q, const double *restrict 
     v[5] = 0.0;
 }
 
+void planar2r_point_velocities(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict v)
+{
+    const double t0 = q[0] + q[1];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    planar2r_point_velocities_core(q, qd, params, v, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_point_velocities_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict v_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)params;
     double kg_arg[2 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[2 * KINEGEN_BLOCK], kg_cos[2 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -1215,65 +918,28 @@ void planar2r_point_velocities_batch(size_t n, const double *restrict q_all, con
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict qd = qd_all + 2 * (i0 + i);
-            double *restrict v = v_all + 6 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s12 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c12 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double t1 = c1*params[0];
-            const double t2 = params[0]*s1;
-            const double t3 = c12*params[1] + t1;
-            const double t4 = params[1]*s12 + t2;
-            const double t5 = qd[0] + qd[1];
-            const double t6 = qd[1]*t2;
-            const double t7 = -qd[1]*t1;
-            const double t8 = 0.5*params[0];
-            const double t9 = -c1*t8 + t1;
-            const double t10 = -s1*t8 + t2;
-            const double t11 = -qd[0]*t10;
-            const double t12 = qd[0]*t9;
-            const double t13 = 0.5*params[1];
-            const double t14 = -c12*t13 + t3;
-            const double t15 = -s12*t13 + t4;
-            const double t16 = -t15*t5 + t6;
-            const double t17 = t14*t5 + t7;
-            v[0] = t11;
-            v[1] = t12;
-            v[2] = 0.0;
-            v[3] = t16;
-            v[4] = t17;
-            v[5] = 0.0;
-        }
+        for (size_t i = 0; i < m; ++i)
+            planar2r_point_velocities_core(q_all + 2 * (i0 + i), qd_all + 2 * (i0 + i), params, v_all + 6 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Accelerations A = Ddot_m X + D_m V of the points of interest (eq. 54).
  * 30 Mu + 19 Ad, 0 Div, 0 sqrt, 4 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void planar2r_point_accelerations(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict a)
+static inline void planar2r_point_accelerations_core(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict a, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)qd;
     (void)qdd;
     (void)params;
-    const double t0 = q[0] + q[1];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], t0};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s12 = kg_sin[1];
-    const double c12 = kg_cos[1];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s12 = kg_sin[1 * ks];
+    const double c12 = kg_cos[1 * ks];
     const double t1 = c1*params[0];
     const double t2 = params[0]*s1;
     const double t3 = c12*params[1] + t1;
@@ -1308,14 +974,23 @@ void planar2r_point_accelerations(const double *restrict q, const double *restri
     a[5] = 0.0;
 }
 
+void planar2r_point_accelerations(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict a)
+{
+    const double t0 = q[0] + q[1];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    planar2r_point_accelerations_core(q, qd, qdd, params, a, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_point_accelerations_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict params, double *restrict a_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)qdd_all;
-    (void)params;
     double kg_arg[2 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[2 * KINEGEN_BLOCK], kg_cos[2 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -1330,74 +1005,27 @@ void planar2r_point_accelerations_batch(size_t n, const double *restrict q_all, 
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict qd = qd_all + 2 * (i0 + i);
-            const double *restrict qdd = qdd_all + 2 * (i0 + i);
-            double *restrict a = a_all + 6 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s12 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c12 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double t1 = c1*params[0];
-            const double t2 = params[0]*s1;
-            const double t3 = c12*params[1] + t1;
-            const double t4 = params[1]*s12 + t2;
-            const double t5 = qd[0] + qd[1];
-            const double t6 = qd[1]*t2;
-            const double t7 = -qd[1]*t1;
-            const double t8 = qd[0]*t1;
-            const double t9 = qd[0]*t2;
-            const double t10 = qdd[0] + qdd[1];
-            const double t11 = qd[1]*t8 + qdd[1]*t2;
-            const double t12 = qd[1]*t9 - qdd[1]*t1;
-            const double t13 = 0.5*params[0];
-            const double t14 = -c1*t13 + t1;
-            const double t15 = -s1*t13 + t2;
-            const double t16 = -qd[0]*t15;
-            const double t17 = qd[0]*t14;
-            const double t18 = -qd[0]*t17 - qdd[0]*t15;
-            const double t19 = qd[0]*t16 + qdd[0]*t14;
-            const double t20 = 0.5*params[1];
-            const double t21 = -c12*t20 + t3;
-            const double t22 = -s12*t20 + t4;
-            const double t23 = -t22*t5 + t6;
-            const double t24 = t21*t5 + t7;
-            const double t25 = -t10*t22 + t11 - t24*t5;
-            const double t26 = t10*t21 + t12 + t23*t5;
-            a[0] = t18;
-            a[1] = t19;
-            a[2] = 0.0;
-            a[3] = t25;
-            a[4] = t26;
-            a[5] = 0.0;
-        }
+        for (size_t i = 0; i < m; ++i)
+            planar2r_point_accelerations_core(q_all + 2 * (i0 + i), qd_all + 2 * (i0 + i), qdd_all + 2 * (i0 + i), params, a_all + 6 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Static actuator torques for wrenches [F; M] at each link COM (eqs. 72-78).
  * 16 Mu + 14 Ad, 0 Div, 0 sqrt, 4 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void planar2r_statics(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau)
+static inline void planar2r_statics_core(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)w;
     (void)params;
-    const double t0 = q[0] + q[1];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], t0};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s12 = kg_sin[1];
-    const double c12 = kg_cos[1];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s12 = kg_sin[1 * ks];
+    const double c12 = kg_cos[1 * ks];
     const double t1 = c1*params[0];
     const double t2 = params[0]*s1;
     const double t3 = c12*params[1] + t1;
@@ -1415,13 +1043,23 @@ void planar2r_statics(const double *restrict q, const double *restrict w, const 
     tau[1] = t9;
 }
 
+void planar2r_statics(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau)
+{
+    const double t0 = q[0] + q[1];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    planar2r_statics_core(q, w, params, tau, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_statics_batch(size_t n, const double *restrict q_all, const double *restrict w_all, const double *restrict params, double *restrict tau_all)
 {
-    (void)q_all;
-    (void)w_all;
-    (void)params;
     double kg_arg[2 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[2 * KINEGEN_BLOCK], kg_cos[2 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -1436,56 +1074,27 @@ void planar2r_statics_batch(size_t n, const double *restrict q_all, const double
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict w = w_all + 12 * (i0 + i);
-            double *restrict tau = tau_all + 2 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s12 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c12 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double t1 = c1*params[0];
-            const double t2 = params[0]*s1;
-            const double t3 = c12*params[1] + t1;
-            const double t4 = params[1]*s12 + t2;
-            const double t5 = 0.5*params[1];
-            const double t6 = -c12*t5 + t3;
-            const double t7 = -s12*t5 + t4;
-            const double t8 = t6*w[7] - t7*w[6] + w[11];
-            const double t9 = t1*w[7] - t2*w[6] - t8;
-            const double t10 = 0.5*params[0];
-            const double t11 = -c1*t10 + t1;
-            const double t12 = -s1*t10 + t2;
-            const double t13 = t11*w[1] - t12*w[0] + t8 + w[5];
-            tau[0] = -t13;
-            tau[1] = t9;
-        }
+        for (size_t i = 0; i < m; ++i)
+            planar2r_statics_core(q_all + 2 * (i0 + i), w_all + 12 * (i0 + i), params, tau_all + 2 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Static actuator torques by virtual work, -sum J_n^T [F_n; M_n] (eq. 89).
  * 16 Mu + 16 Ad, 0 Div, 0 sqrt, 4 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void planar2r_statics_virtual_work(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau)
+static inline void planar2r_statics_virtual_work_core(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)w;
     (void)params;
-    const double t0 = q[0] + q[1];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], t0};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s12 = kg_sin[1];
-    const double c12 = kg_cos[1];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s12 = kg_sin[1 * ks];
+    const double c12 = kg_cos[1 * ks];
     const double t1 = c1*params[0];
     const double t2 = params[0]*s1;
     const double t3 = c12*params[1] + t1;
@@ -1504,13 +1113,23 @@ void planar2r_statics_virtual_work(const double *restrict q, const double *restr
     tau[1] = t14;
 }
 
+void planar2r_statics_virtual_work(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau)
+{
+    const double t0 = q[0] + q[1];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    planar2r_statics_virtual_work_core(q, w, params, tau, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_statics_virtual_work_batch(size_t n, const double *restrict q_all, const double *restrict w_all, const double *restrict params, double *restrict tau_all)
 {
-    (void)q_all;
-    (void)w_all;
-    (void)params;
     double kg_arg[2 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[2 * KINEGEN_BLOCK], kg_cos[2 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -1525,55 +1144,26 @@ void planar2r_statics_virtual_work_batch(size_t n, const double *restrict q_all,
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict w = w_all + 12 * (i0 + i);
-            double *restrict tau = tau_all + 2 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s12 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c12 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double t1 = c1*params[0];
-            const double t2 = params[0]*s1;
-            const double t3 = c12*params[1] + t1;
-            const double t4 = params[1]*s12 + t2;
-            const double t5 = 0.5*params[0];
-            const double t6 = -c1*t5 + t1;
-            const double t7 = -s1*t5 + t2;
-            const double t8 = 0.5*params[1];
-            const double t9 = -c12*t8 + t3;
-            const double t10 = -s12*t8 + t4;
-            const double t11 = -t10 + t2;
-            const double t12 = -t1 + t9;
-            const double t13 = t10*w[6] - t6*w[1] + t7*w[0] - t9*w[7] - w[11] - w[5];
-            const double t14 = -t11*w[6] - t12*w[7] - w[11];
-            tau[0] = t13;
-            tau[1] = t14;
-        }
+        for (size_t i = 0; i < m; ++i)
+            planar2r_statics_virtual_work_core(q_all + 2 * (i0 + i), w_all + 12 * (i0 + i), params, tau_all + 2 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Inverse dynamics tau = M qdd + C qd + g (Newton-Euler).
  * 23 Mu + 10 Ad, 0 Div, 0 sqrt, 2 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void planar2r_rnea(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
+static inline void planar2r_rnea_core(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)qd;
     (void)qdd;
     (void)params;
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[1]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(1, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s2 = kg_sin[0];
-    const double c2 = kg_cos[0];
+    const double s2 = kg_sin[0 * ks];
+    const double c2 = kg_cos[0 * ks];
     const double t0 = (params[0]*params[0]);
     const double t1 = 0.25*params[2]*t0 + params[3]*t0 + params[4];
     const double t2 = 0.5*params[1]*params[3];
@@ -1594,14 +1184,22 @@ void planar2r_rnea(const double *restrict q, const double *restrict qd, const do
     tau[1] = t12;
 }
 
+void planar2r_rnea(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
+{
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[1]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(1, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    planar2r_rnea_core(q, qd, qdd, params, tau, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_rnea_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict params, double *restrict tau_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)qdd_all;
-    (void)params;
     double kg_arg[1 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[1 * KINEGEN_BLOCK], kg_cos[1 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -1614,40 +1212,17 @@ void planar2r_rnea_batch(size_t n, const double *restrict q_all, const double *r
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict qd = qd_all + 2 * (i0 + i);
-            const double *restrict qdd = qdd_all + 2 * (i0 + i);
-            double *restrict tau = tau_all + 2 * (i0 + i);
-            const double s2 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double t0 = (params[0]*params[0]);
-            const double t1 = 0.25*params[2]*t0 + params[3]*t0 + params[4];
-            const double t2 = 0.5*params[1]*params[3];
-            const double t3 = 0.25*(params[1]*params[1])*params[3] + params[5];
-            const double t4 = (qd[0]*qd[0]);
-            const double t5 = qdd[0]*t1;
-            const double t6 = c2*params[0]*qdd[0] + params[0]*s2*t4;
-            const double t7 = qd[0] + qd[1];
-            const double t8 = qdd[0] + qdd[1];
-            const double t9 = (t7*t7);
-            const double t10 = -t2*t9;
-            const double t11 = t2*t8;
-            const double t12 = t2*t6 + t3*t8;
-            const double t13 = c2*t11 + s2*t10;
-            const double t14 = params[0]*t13 + t12;
-            const double t15 = t14 + t5;
-            tau[0] = t15;
-            tau[1] = t12;
-        }
+        for (size_t i = 0; i < m; ++i)
+            planar2r_rnea_core(q_all + 2 * (i0 + i), qd_all + 2 * (i0 + i), qdd_all + 2 * (i0 + i), params, tau_all + 2 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Gravity torques g(q).
  * 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void planar2r_gravity(const double *restrict q, const double *restrict params, double *restrict g)
+static inline void planar2r_gravity_core(const double *restrict q, const double *restrict params, double *restrict g)
 {
     (void)q;
     (void)params;
@@ -1655,40 +1230,35 @@ void planar2r_gravity(const double *restrict q, const double *restrict params, d
     g[1] = 0.0;
 }
 
+void planar2r_gravity(const double *restrict q, const double *restrict params, double *restrict g)
+{
+    planar2r_gravity_core(q, params, g);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_gravity_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict g_all)
 {
-    (void)q_all;
-    (void)params;
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict g = g_all + 2 * (i0 + i);
-            g[0] = 0.0;
-            g[1] = 0.0;
-        }
+        for (size_t i = 0; i < m; ++i)
+            planar2r_gravity_core(q_all + 2 * (i0 + i), params, g_all + 2 * (i0 + i));
     }
 }
 
 /* Coriolis and centrifugal torques C(q, qd) qd.
  * 10 Mu + 2 Ad, 0 Div, 0 sqrt, 1 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void planar2r_coriolis(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict c)
+static inline void planar2r_coriolis_core(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict c, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)qd;
     (void)params;
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[1]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(1, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s2 = kg_sin[0];
+    const double s2 = kg_sin[0 * ks];
     const double t0 = 0.5*params[1]*params[3];
     const double t1 = (qd[0]*qd[0]);
     const double t2 = params[0]*s2*t1;
@@ -1702,13 +1272,22 @@ void planar2r_coriolis(const double *restrict q, const double *restrict qd, cons
     c[1] = t6;
 }
 
+void planar2r_coriolis(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict c)
+{
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[1]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(1, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    planar2r_coriolis_core(q, qd, params, c, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_coriolis_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict c_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)params;
     double kg_arg[1 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[1 * KINEGEN_BLOCK], kg_cos[1 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -1721,44 +1300,23 @@ void planar2r_coriolis_batch(size_t n, const double *restrict q_all, const doubl
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict qd = qd_all + 2 * (i0 + i);
-            double *restrict c = c_all + 2 * (i0 + i);
-            const double s2 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double t0 = 0.5*params[1]*params[3];
-            const double t1 = (qd[0]*qd[0]);
-            const double t2 = params[0]*s2*t1;
-            const double t3 = qd[0] + qd[1];
-            const double t4 = (t3*t3);
-            const double t5 = -t0*t4;
-            const double t6 = t0*t2;
-            const double t7 = s2*t5;
-            const double t8 = params[0]*t7 + t6;
-            c[0] = t8;
-            c[1] = t6;
-        }
+        for (size_t i = 0; i < m; ++i)
+            planar2r_coriolis_core(q_all + 2 * (i0 + i), qd_all + 2 * (i0 + i), params, c_all + 2 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Joint-space inertia matrix M(q) (composite rigid body).
  * 13 Mu + 6 Ad, 0 Div, 0 sqrt, 1 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void planar2r_mass_matrix(const double *restrict q, const double *restrict params, double *restrict M)
+static inline void planar2r_mass_matrix_core(const double *restrict q, const double *restrict params, double *restrict M, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)params;
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[1]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(1, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double c2 = kg_cos[0];
+    const double c2 = kg_cos[0 * ks];
     const double t0 = (params[0]*params[0]);
     const double t1 = 0.25*params[2]*t0 + params[4];
     const double t2 = 0.5*params[1]*params[3];
@@ -1772,12 +1330,22 @@ void planar2r_mass_matrix(const double *restrict q, const double *restrict param
     M[3] = t3;
 }
 
+void planar2r_mass_matrix(const double *restrict q, const double *restrict params, double *restrict M)
+{
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[1]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(1, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    planar2r_mass_matrix_core(q, params, M, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_mass_matrix_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict M_all)
 {
-    (void)q_all;
-    (void)params;
     double kg_arg[1 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[1 * KINEGEN_BLOCK], kg_cos[1 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -1790,44 +1358,24 @@ void planar2r_mass_matrix_batch(size_t n, const double *restrict q_all, const do
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict M = M_all + 4 * (i0 + i);
-            const double c2 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double t0 = (params[0]*params[0]);
-            const double t1 = 0.25*params[2]*t0 + params[4];
-            const double t2 = 0.5*params[1]*params[3];
-            const double t3 = 0.25*(params[1]*params[1])*params[3] + params[5];
-            const double t4 = c2*t2;
-            const double t5 = 2.0*params[0]*t4 + params[3]*t0 + t1 + t3;
-            const double t6 = params[0]*t4 + t3;
-            M[0] = t5;
-            M[1] = t6;
-            M[2] = t6;
-            M[3] = t3;
-        }
+        for (size_t i = 0; i < m; ++i)
+            planar2r_mass_matrix_core(q_all + 2 * (i0 + i), params, M_all + 4 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Kinetic energy 1/2 sum v_k^T I_k v_k.
  * 19 Mu + 7 Ad, 0 Div, 0 sqrt, 1 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void planar2r_kinetic_energy(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict T)
+static inline void planar2r_kinetic_energy_core(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict T, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)qd;
     (void)params;
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[1]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(1, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double c2 = kg_cos[0];
+    const double c2 = kg_cos[0 * ks];
     const double t0 = (params[0]*params[0]);
     const double t1 = 0.25*params[2]*t0 + params[3]*t0 + params[4];
     const double t2 = 0.5*params[1]*params[3];
@@ -1841,13 +1389,22 @@ void planar2r_kinetic_energy(const double *restrict q, const double *restrict qd
     T[0] = t9;
 }
 
+void planar2r_kinetic_energy(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict T)
+{
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[1]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(1, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    planar2r_kinetic_energy_core(q, qd, params, T, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_kinetic_energy_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict T_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)params;
     double kg_arg[1 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[1 * KINEGEN_BLOCK], kg_cos[1 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -1860,47 +1417,26 @@ void planar2r_kinetic_energy_batch(size_t n, const double *restrict q_all, const
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict qd = qd_all + 2 * (i0 + i);
-            double *restrict T = T_all + 1 * (i0 + i);
-            const double c2 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double t0 = (params[0]*params[0]);
-            const double t1 = 0.25*params[2]*t0 + params[3]*t0 + params[4];
-            const double t2 = 0.5*params[1]*params[3];
-            const double t3 = 0.25*(params[1]*params[1])*params[3] + params[5];
-            const double t4 = 0.5*(qd[0]*qd[0])*t1;
-            const double t5 = c2*params[0]*qd[0];
-            const double t6 = qd[0] + qd[1];
-            const double t7 = t2*t5;
-            const double t8 = 0.5*t6;
-            const double t9 = t4 + t7*t8 + t8*(t3*t6 + t7);
-            T[0] = t9;
-        }
+        for (size_t i = 0; i < m; ++i)
+            planar2r_kinetic_energy_core(q_all + 2 * (i0 + i), qd_all + 2 * (i0 + i), params, T_all + 1 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Forward dynamics qdd = M^-1 (tau - C qd - g) by L D L^T (no inverse).
  * 28 Mu + 13 Ad, 2 Div, 0 sqrt, 2 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void planar2r_forward_dynamics(const double *restrict q, const double *restrict qd, const double *restrict tau, const double *restrict params, double *restrict qdd)
+static inline void planar2r_forward_dynamics_core(const double *restrict q, const double *restrict qd, const double *restrict tau, const double *restrict params, double *restrict qdd, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)qd;
     (void)tau;
     (void)params;
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[1]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(1, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s2 = kg_sin[0];
-    const double c2 = kg_cos[0];
+    const double s2 = kg_sin[0 * ks];
+    const double c2 = kg_cos[0 * ks];
     const double t0 = 0.5*params[1]*params[3];
     const double t1 = (qd[0]*qd[0]);
     const double t2 = params[0]*s2*t1;
@@ -1928,14 +1464,22 @@ void planar2r_forward_dynamics(const double *restrict q, const double *restrict 
     qdd[1] = t21;
 }
 
+void planar2r_forward_dynamics(const double *restrict q, const double *restrict qd, const double *restrict tau, const double *restrict params, double *restrict qdd)
+{
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[1]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(1, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    planar2r_forward_dynamics_core(q, qd, tau, params, qdd, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_forward_dynamics_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict tau_all, const double *restrict params, double *restrict qdd_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)tau_all;
-    (void)params;
     double kg_arg[1 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[1 * KINEGEN_BLOCK], kg_cos[1 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -1948,69 +1492,31 @@ void planar2r_forward_dynamics_batch(size_t n, const double *restrict q_all, con
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict qd = qd_all + 2 * (i0 + i);
-            const double *restrict tau = tau_all + 2 * (i0 + i);
-            double *restrict qdd = qdd_all + 2 * (i0 + i);
-            const double s2 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double t0 = 0.5*params[1]*params[3];
-            const double t1 = (qd[0]*qd[0]);
-            const double t2 = params[0]*s2*t1;
-            const double t3 = qd[0] + qd[1];
-            const double t4 = (t3*t3);
-            const double t5 = -t0*t4;
-            const double t6 = t0*t2;
-            const double t7 = s2*t5;
-            const double t8 = params[0]*t7 + t6;
-            const double t9 = (params[0]*params[0]);
-            const double t10 = 0.25*params[2]*t9 + params[3]*t9 + params[4];
-            const double t11 = 0.25*(params[1]*params[1])*params[3] + params[5];
-            const double t12 = c2*t0;
-            const double t13 = 2.0*params[0]*t12 + t10 + t11;
-            const double t14 = params[0]*t12 + t11;
-            const double t15 = 1.0/(t13);
-            const double t16 = t14*t15;
-            const double t17 = t11 - t13*(t16*t16);
-            const double t18 = 1.0/(t17);
-            const double t19 = -t8 + tau[0];
-            const double t20 = -t16*t19 - t6 + tau[1];
-            const double t21 = t18*t20;
-            const double t22 = t15*t19 - t16*t21;
-            qdd[0] = t22;
-            qdd[1] = t21;
-        }
+        for (size_t i = 0; i < m; ++i)
+            planar2r_forward_dynamics_core(q_all + 2 * (i0 + i), qd_all + 2 * (i0 + i), tau_all + 2 * (i0 + i), params, qdd_all + 2 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Inverse dynamics plus the tool wrench: rnea + J^T [F; M] (base frame).
  * 31 Mu + 21 Ad, 0 Div, 0 sqrt, 6 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void planar2r_rnea_tool(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict f, const double *restrict params, double *restrict tau)
+static inline void planar2r_rnea_tool_core(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict f, const double *restrict params, double *restrict tau, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)qd;
     (void)qdd;
     (void)f;
     (void)params;
-    const double t0 = q[0] + q[1];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], t0, q[1]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(3, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s12 = kg_sin[1];
-    const double c12 = kg_cos[1];
-    const double s2 = kg_sin[2];
-    const double c2 = kg_cos[2];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s12 = kg_sin[1 * ks];
+    const double c12 = kg_cos[1 * ks];
+    const double s2 = kg_sin[2 * ks];
+    const double c2 = kg_cos[2 * ks];
     const double t1 = c1*params[0];
     const double t2 = params[0]*s1;
     const double t3 = c12*params[1] + t1;
@@ -2039,15 +1545,23 @@ void planar2r_rnea_tool(const double *restrict q, const double *restrict qd, con
     tau[1] = t24;
 }
 
+void planar2r_rnea_tool(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict f, const double *restrict params, double *restrict tau)
+{
+    const double t0 = q[0] + q[1];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0, q[1]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(3, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    planar2r_rnea_tool_core(q, qd, qdd, f, params, tau, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_rnea_tool_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict f_all, const double *restrict params, double *restrict tau_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)qdd_all;
-    (void)f_all;
-    (void)params;
     double kg_arg[3 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[3 * KINEGEN_BLOCK], kg_cos[3 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -2063,72 +1577,28 @@ void planar2r_rnea_tool_batch(size_t n, const double *restrict q_all, const doub
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict qd = qd_all + 2 * (i0 + i);
-            const double *restrict qdd = qdd_all + 2 * (i0 + i);
-            const double *restrict f = f_all + 6 * (i0 + i);
-            double *restrict tau = tau_all + 2 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s12 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c12 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s2 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double t1 = c1*params[0];
-            const double t2 = params[0]*s1;
-            const double t3 = c12*params[1] + t1;
-            const double t4 = params[1]*s12 + t2;
-            const double t5 = (params[0]*params[0]);
-            const double t6 = 0.25*params[2]*t5 + params[3]*t5 + params[4];
-            const double t7 = 0.5*params[1]*params[3];
-            const double t8 = 0.25*(params[1]*params[1])*params[3] + params[5];
-            const double t9 = (qd[0]*qd[0]);
-            const double t10 = qdd[0]*t6;
-            const double t11 = c2*params[0]*qdd[0] + params[0]*s2*t9;
-            const double t12 = qd[0] + qd[1];
-            const double t13 = qdd[0] + qdd[1];
-            const double t14 = (t12*t12);
-            const double t15 = -t14*t7;
-            const double t16 = t13*t7;
-            const double t17 = t11*t7 + t13*t8;
-            const double t18 = c2*t16 + s2*t15;
-            const double t19 = params[0]*t18 + t17;
-            const double t20 = t10 + t19;
-            const double t21 = t2 - t4;
-            const double t22 = -t1 + t3;
-            const double t23 = -f[0]*t4 + f[1]*t3 + f[5] + t20;
-            const double t24 = f[0]*t21 + f[1]*t22 + f[5] + t17;
-            tau[0] = t23;
-            tau[1] = t24;
-        }
+        for (size_t i = 0; i < m; ++i)
+            planar2r_rnea_tool_core(q_all + 2 * (i0 + i), qd_all + 2 * (i0 + i), qdd_all + 2 * (i0 + i), f_all + 6 * (i0 + i), params, tau_all + 2 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Inverse dynamics by action matrices (Legnani; PUMA report Section 4.1).
  * 92 Mu + 50 Ad, 0 Div, 0 sqrt, 4 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void planar2r_rnea_action(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
+static inline void planar2r_rnea_action_core(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)qd;
     (void)qdd;
     (void)params;
-    const double t0 = q[0] + q[1];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], t0};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s12 = kg_sin[1];
-    const double c12 = kg_cos[1];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s12 = kg_sin[1 * ks];
+    const double c12 = kg_cos[1 * ks];
     const double t1 = c1*params[0];
     const double t2 = params[0]*s1;
     const double t3 = c12*params[1] + t1;
@@ -2186,14 +1656,23 @@ void planar2r_rnea_action(const double *restrict q, const double *restrict qd, c
     tau[1] = t35;
 }
 
+void planar2r_rnea_action(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
+{
+    const double t0 = q[0] + q[1];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    planar2r_rnea_action_core(q, qd, qdd, params, tau, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_rnea_action_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict params, double *restrict tau_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)qdd_all;
-    (void)params;
     double kg_arg[2 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[2 * KINEGEN_BLOCK], kg_cos[2 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -2208,92 +1687,23 @@ void planar2r_rnea_action_batch(size_t n, const double *restrict q_all, const do
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict qd = qd_all + 2 * (i0 + i);
-            const double *restrict qdd = qdd_all + 2 * (i0 + i);
-            double *restrict tau = tau_all + 2 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s12 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c12 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double t1 = c1*params[0];
-            const double t2 = params[0]*s1;
-            const double t3 = c12*params[1] + t1;
-            const double t4 = params[1]*s12 + t2;
-            const double t5 = qd[0] + qd[1];
-            const double t6 = qd[1]*t2;
-            const double t7 = -qd[1]*t1;
-            const double t8 = qd[0]*t1;
-            const double t9 = qd[0]*t2;
-            const double t10 = qdd[0] + qdd[1];
-            const double t11 = qd[1]*t8 + qdd[1]*t2;
-            const double t12 = qd[1]*t9 - qdd[1]*t1;
-            const double t13 = t11 - t5*t7;
-            const double t14 = t12 + t5*t6;
-            const double t15 = -(t5*t5);
-            const double t16 = 0.5*params[5];
-            const double t17 = 0.5*params[1];
-            const double t18 = params[3]*t17;
-            const double t19 = -c12*t18 + params[3]*t3;
-            const double t20 = 0.25*(params[1]*params[1])*params[3] + t16;
-            const double t21 = c12*t20 - params[3]*t17*t3;
-            const double t22 = c12*t21 + (s12*s12)*t16 + t19*t3;
-            const double t23 = -c12*s12*t16;
-            const double t24 = s12*t21 + t19*t4 + t23;
-            const double t25 = params[3]*t4;
-            const double t26 = -s12*t18 + t25;
-            const double t27 = s12*t20 - t17*t25;
-            const double t28 = c12*t27 + t23 + t26*t3;
-            const double t29 = (c12*c12)*t16 + s12*t27 + t26*t4;
-            const double t30 = t10*t29 - t13*t26 - t15*t24;
-            const double t31 = -params[3]*t13 + t10*t26 - t15*t19;
-            const double t32 = -t10*t22 - t14*t19 - t15*t28;
-            const double t33 = -params[3]*t14 - t10*t19 - t15*t26;
-            const double t34 = -t30 + t32;
-            const double t35 = t1*t33 - t2*t31 - t34;
-            const double t36 = -(qd[0]*qd[0]);
-            const double t37 = 0.5*params[4];
-            const double t38 = params[2]*t1;
-            const double t39 = 0.5*params[0];
-            const double t40 = params[2]*t39;
-            const double t41 = -c1*t40 + t38;
-            const double t42 = 0.25*(params[0]*params[0])*params[2] + t37;
-            const double t43 = c1*t42 - t38*t39;
-            const double t44 = c1*t43 + (s1*s1)*t37 + t1*t41;
-            const double t45 = -c1*s1*t37;
-            const double t46 = s1*t43 + t2*t41 + t45;
-            const double t47 = params[2]*t2 - s1*t40;
-            const double t48 = -params[2]*t2*t39 + s1*t42;
-            const double t49 = c1*t48 + t1*t47 + t45;
-            const double t50 = (c1*c1)*t37 + s1*t48 + t2*t47;
-            const double t51 = qdd[0]*t50 - t36*t46;
-            const double t52 = -qdd[0]*t44 - t36*t49;
-            const double t53 = t34 - t51 + t52;
-            tau[0] = -t53;
-            tau[1] = t35;
-        }
+        for (size_t i = 0; i < m; ++i)
+            planar2r_rnea_action_core(q_all + 2 * (i0 + i), qd_all + 2 * (i0 + i), qdd_all + 2 * (i0 + i), params, tau_all + 2 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Equivalent joint inertia: axial inertia of links i..N (diag M).
  * 12 Mu + 5 Ad, 0 Div, 0 sqrt, 1 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void planar2r_equivalent_inertia(const double *restrict q, const double *restrict params, double *restrict J)
+static inline void planar2r_equivalent_inertia_core(const double *restrict q, const double *restrict params, double *restrict J, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)params;
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[1]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(1, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double c2 = kg_cos[0];
+    const double c2 = kg_cos[0 * ks];
     const double t0 = (params[0]*params[0]);
     const double t1 = 0.25*params[2]*t0 + params[3]*t0 + params[4];
     const double t2 = 0.5*params[1]*params[3];
@@ -2304,12 +1714,22 @@ void planar2r_equivalent_inertia(const double *restrict q, const double *restric
     J[1] = t3;
 }
 
+void planar2r_equivalent_inertia(const double *restrict q, const double *restrict params, double *restrict J)
+{
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[1]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(1, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    planar2r_equivalent_inertia_core(q, params, J, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_equivalent_inertia_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict J_all)
 {
-    (void)q_all;
-    (void)params;
     double kg_arg[1 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[1 * KINEGEN_BLOCK], kg_cos[1 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -2322,42 +1742,25 @@ void planar2r_equivalent_inertia_batch(size_t n, const double *restrict q_all, c
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict J = J_all + 2 * (i0 + i);
-            const double c2 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double t0 = (params[0]*params[0]);
-            const double t1 = 0.25*params[2]*t0 + params[3]*t0 + params[4];
-            const double t2 = 0.5*params[1]*params[3];
-            const double t3 = 0.25*(params[1]*params[1])*params[3] + params[5];
-            const double t4 = c2*t2;
-            const double t5 = 2.0*params[0]*t4 + t1 + t3;
-            J[0] = t5;
-            J[1] = t3;
-        }
+        for (size_t i = 0; i < m; ++i)
+            planar2r_equivalent_inertia_core(q_all + 2 * (i0 + i), params, J_all + 2 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Kinetic energy of every link, 1/2 v_k^T I_k v_k.
  * 24 Mu + 7 Ad, 0 Div, 0 sqrt, 2 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void planar2r_link_kinetic_energy(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict T)
+static inline void planar2r_link_kinetic_energy_core(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict T, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)qd;
     (void)params;
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[1]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(1, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s2 = kg_sin[0];
-    const double c2 = kg_cos[0];
+    const double s2 = kg_sin[0 * ks];
+    const double c2 = kg_cos[0 * ks];
     const double t0 = 0.25*(params[0]*params[0])*params[2] + params[4];
     const double t1 = 0.5*params[3];
     const double t2 = params[1]*t1;
@@ -2372,13 +1775,22 @@ void planar2r_link_kinetic_energy(const double *restrict q, const double *restri
     T[1] = t9;
 }
 
+void planar2r_link_kinetic_energy(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict T)
+{
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[1]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(1, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    planar2r_link_kinetic_energy_core(q, qd, params, T, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void planar2r_link_kinetic_energy_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict T_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)params;
     double kg_arg[1 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[1 * KINEGEN_BLOCK], kg_cos[1 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -2391,25 +1803,7 @@ void planar2r_link_kinetic_energy_batch(size_t n, const double *restrict q_all, 
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict qd = qd_all + 2 * (i0 + i);
-            double *restrict T = T_all + 2 * (i0 + i);
-            const double s2 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double t0 = 0.25*(params[0]*params[0])*params[2] + params[4];
-            const double t1 = 0.5*params[3];
-            const double t2 = params[1]*t1;
-            const double t3 = 0.25*(params[1]*params[1])*params[3] + params[5];
-            const double t4 = 0.5*(qd[0]*qd[0])*t0;
-            const double t5 = params[0]*qd[0];
-            const double t6 = s2*t5;
-            const double t7 = c2*t5;
-            const double t8 = qd[0] + qd[1];
-            const double t9 = t1*(t6*t6) + 0.5*t7*(params[3]*t7 + t2*t8) + 0.5*t8*(t2*t7 + t3*t8);
-            T[0] = t4;
-            T[1] = t9;
-        }
+        for (size_t i = 0; i < m; ++i)
+            planar2r_link_kinetic_energy_core(q_all + 2 * (i0 + i), qd_all + 2 * (i0 + i), params, T_all + 2 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }

@@ -49,33 +49,27 @@ __attribute__((simd("notinbranch"), const, nothrow)) double cos(double);
 
 /* Tool pose T = base A_1 ... A_N tool (4x4 homogeneous).
  * 40 Mu + 21 Ad, 0 Div, 0 sqrt, 12 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_fk(const double *restrict q, const double *restrict params, double *restrict T)
+static inline void puma560_fk_core(const double *restrict q, const double *restrict params, double *restrict T, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)params;
-    const double t0 = q[1] + q[2];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], t0, q[1], q[3], q[4], q[5]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s23 = kg_sin[1];
-    const double c23 = kg_cos[1];
-    const double s2 = kg_sin[2];
-    const double c2 = kg_cos[2];
-    const double s4 = kg_sin[3];
-    const double c4 = kg_cos[3];
-    const double s5 = kg_sin[4];
-    const double c5 = kg_cos[4];
-    const double s6 = kg_sin[5];
-    const double c6 = kg_cos[5];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s23 = kg_sin[1 * ks];
+    const double c23 = kg_cos[1 * ks];
+    const double s2 = kg_sin[2 * ks];
+    const double c2 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
+    const double s6 = kg_sin[5 * ks];
+    const double c6 = kg_cos[5 * ks];
     const double t1 = c2*params[1] + c23*params[2];
     const double t2 = params[1]*s2 + params[2]*s23;
     const double t3 = -c5*s6;
@@ -118,12 +112,23 @@ void puma560_fk(const double *restrict q, const double *restrict params, double 
     T[15] = 1.0;
 }
 
+void puma560_fk(const double *restrict q, const double *restrict params, double *restrict T)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0, q[1], q[3], q[4], q[5]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_fk_core(q, params, T, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_fk_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict T_all)
 {
-    (void)q_all;
-    (void)params;
     double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -142,95 +147,34 @@ void puma560_fk_batch(size_t n, const double *restrict q_all, const double *rest
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict T = T_all + 16 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s23 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c23 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s2 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double s6 = kg_sin[5 * KINEGEN_BLOCK + i];
-            const double c6 = kg_cos[5 * KINEGEN_BLOCK + i];
-            const double t1 = c2*params[1] + c23*params[2];
-            const double t2 = params[1]*s2 + params[2]*s23;
-            const double t3 = -c5*s6;
-            const double t4 = -s5*s6;
-            const double t5 = c4*t3 - c6*s4;
-            const double t6 = -c4*s5;
-            const double t7 = c4*c6 + s4*t3;
-            const double t8 = -s4*s5;
-            const double t9 = c23*t5 - s23*t4;
-            const double t10 = c23*t6 - c5*s23;
-            const double t11 = -params[4]*s23 + t1;
-            const double t12 = c23*t4 + s23*t5;
-            const double t13 = c23*c5 + s23*t6;
-            const double t14 = c23*params[4] + t2;
-            const double t15 = c1*t9 - s1*t7;
-            const double t16 = c1*t10 - s1*t8;
-            const double t17 = c1*t11 + params[3]*s1;
-            const double t18 = c1*t7 + s1*t9;
-            const double t19 = c1*t8 + s1*t10;
-            const double t20 = -c1*params[3] + s1*t11;
-            const double t21 = params[0] + t14;
-            const double t22 = -t12*t19 + t13*t18;
-            const double t23 = t12*t16 - t13*t15;
-            const double t24 = t15*t19 - t16*t18;
-            T[0] = t22;
-            T[1] = t15;
-            T[2] = t16;
-            T[3] = t17;
-            T[4] = t23;
-            T[5] = t18;
-            T[6] = t19;
-            T[7] = t20;
-            T[8] = t24;
-            T[9] = t12;
-            T[10] = t13;
-            T[11] = t21;
-            T[12] = 0.0;
-            T[13] = 0.0;
-            T[14] = 0.0;
-            T[15] = 1.0;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_fk_core(q_all + 6 * (i0 + i), params, T_all + 16 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* All link transforms T_k = T_{k-1} A_k, k = 1..N, in the base frame.
  * 55 Mu + 26 Ad, 0 Div, 0 sqrt, 12 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_link_transforms(const double *restrict q, const double *restrict params, double *restrict T)
+static inline void puma560_link_transforms_core(const double *restrict q, const double *restrict params, double *restrict T, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)params;
-    const double t0 = q[1] + q[2];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4], q[5]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s2 = kg_sin[1];
-    const double c2 = kg_cos[1];
-    const double s23 = kg_sin[2];
-    const double c23 = kg_cos[2];
-    const double s4 = kg_sin[3];
-    const double c4 = kg_cos[3];
-    const double s5 = kg_sin[4];
-    const double c5 = kg_cos[4];
-    const double s6 = kg_sin[5];
-    const double c6 = kg_cos[5];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s2 = kg_sin[1 * ks];
+    const double c2 = kg_cos[1 * ks];
+    const double s23 = kg_sin[2 * ks];
+    const double c23 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
+    const double s6 = kg_sin[5 * ks];
+    const double c6 = kg_cos[5 * ks];
     const double t1 = c2*params[1];
     const double t2 = params[1]*s2;
     const double t3 = c1*c2;
@@ -368,12 +312,23 @@ void puma560_link_transforms(const double *restrict q, const double *restrict pa
     T[95] = 1.0;
 }
 
+void puma560_link_transforms(const double *restrict q, const double *restrict params, double *restrict T)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4], q[5]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_link_transforms_core(q, params, T, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_link_transforms_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict T_all)
 {
-    (void)q_all;
-    (void)params;
     double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -392,188 +347,32 @@ void puma560_link_transforms_batch(size_t n, const double *restrict q_all, const
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict T = T_all + 96 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s2 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s23 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c23 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double s6 = kg_sin[5 * KINEGEN_BLOCK + i];
-            const double c6 = kg_cos[5 * KINEGEN_BLOCK + i];
-            const double t1 = c2*params[1];
-            const double t2 = params[1]*s2;
-            const double t3 = c1*c2;
-            const double t4 = -c1*s2;
-            const double t5 = c1*t1;
-            const double t6 = c2*s1;
-            const double t7 = -s1*s2;
-            const double t8 = s1*t1;
-            const double t9 = params[0] + t2;
-            const double t10 = c23*params[2] + t1;
-            const double t11 = params[2]*s23 + t2;
-            const double t12 = c1*c23;
-            const double t13 = -c1*s23;
-            const double t14 = c1*t10 + params[3]*s1;
-            const double t15 = c23*s1;
-            const double t16 = -s1*s23;
-            const double t17 = -c1*params[3] + s1*t10;
-            const double t18 = params[0] + t11;
-            const double t19 = c4*t12 - s1*s4;
-            const double t20 = c4*s1 + s4*t12;
-            const double t21 = params[4]*t13 + t14;
-            const double t22 = c1*s4 + c4*t15;
-            const double t23 = -c1*c4 + s4*t15;
-            const double t24 = params[4]*t16 + t17;
-            const double t25 = c4*s23;
-            const double t26 = s23*s4;
-            const double t27 = c23*params[4] + t18;
-            const double t28 = c5*t19 + s5*t13;
-            const double t29 = c5*t13 - s5*t19;
-            const double t30 = c5*t22 + s5*t16;
-            const double t31 = c5*t16 - s5*t22;
-            const double t32 = c23*s5 + c5*t25;
-            const double t33 = c23*c5 - s5*t25;
-            const double t34 = c6*t28 - s6*t20;
-            const double t35 = -c6*t20 - s6*t28;
-            const double t36 = c6*t30 - s6*t23;
-            const double t37 = -c6*t23 - s6*t30;
-            const double t38 = c6*t32 - s6*t26;
-            const double t39 = -c6*t26 - s6*t32;
-            T[0] = c1;
-            T[1] = 0.0;
-            T[2] = s1;
-            T[3] = 0.0;
-            T[4] = s1;
-            T[5] = 0.0;
-            T[6] = -c1;
-            T[7] = 0.0;
-            T[8] = 0.0;
-            T[9] = 1.0;
-            T[10] = 0.0;
-            T[11] = params[0];
-            T[12] = 0.0;
-            T[13] = 0.0;
-            T[14] = 0.0;
-            T[15] = 1.0;
-            T[16] = t3;
-            T[17] = t4;
-            T[18] = s1;
-            T[19] = t5;
-            T[20] = t6;
-            T[21] = t7;
-            T[22] = -c1;
-            T[23] = t8;
-            T[24] = s2;
-            T[25] = c2;
-            T[26] = 0.0;
-            T[27] = t9;
-            T[28] = 0.0;
-            T[29] = 0.0;
-            T[30] = 0.0;
-            T[31] = 1.0;
-            T[32] = t12;
-            T[33] = -s1;
-            T[34] = t13;
-            T[35] = t14;
-            T[36] = t15;
-            T[37] = c1;
-            T[38] = t16;
-            T[39] = t17;
-            T[40] = s23;
-            T[41] = 0.0;
-            T[42] = c23;
-            T[43] = t18;
-            T[44] = 0.0;
-            T[45] = 0.0;
-            T[46] = 0.0;
-            T[47] = 1.0;
-            T[48] = t19;
-            T[49] = t13;
-            T[50] = t20;
-            T[51] = t21;
-            T[52] = t22;
-            T[53] = t16;
-            T[54] = t23;
-            T[55] = t24;
-            T[56] = t25;
-            T[57] = c23;
-            T[58] = t26;
-            T[59] = t27;
-            T[60] = 0.0;
-            T[61] = 0.0;
-            T[62] = 0.0;
-            T[63] = 1.0;
-            T[64] = t28;
-            T[65] = -t20;
-            T[66] = t29;
-            T[67] = t21;
-            T[68] = t30;
-            T[69] = -t23;
-            T[70] = t31;
-            T[71] = t24;
-            T[72] = t32;
-            T[73] = -t26;
-            T[74] = t33;
-            T[75] = t27;
-            T[76] = 0.0;
-            T[77] = 0.0;
-            T[78] = 0.0;
-            T[79] = 1.0;
-            T[80] = t34;
-            T[81] = t35;
-            T[82] = t29;
-            T[83] = t21;
-            T[84] = t36;
-            T[85] = t37;
-            T[86] = t31;
-            T[87] = t24;
-            T[88] = t38;
-            T[89] = t39;
-            T[90] = t33;
-            T[91] = t27;
-            T[92] = 0.0;
-            T[93] = 0.0;
-            T[94] = 0.0;
-            T[95] = 1.0;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_link_transforms_core(q_all + 6 * (i0 + i), params, T_all + 96 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Points of interest X_m in the base frame: T_link X.
  * 29 Mu + 17 Ad, 0 Div, 0 sqrt, 10 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_points(const double *restrict q, const double *restrict params, double *restrict p)
+static inline void puma560_points_core(const double *restrict q, const double *restrict params, double *restrict p, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)params;
-    const double t0 = q[1] + q[2];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], t0, q[1], q[3], q[4]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s23 = kg_sin[1];
-    const double c23 = kg_cos[1];
-    const double s2 = kg_sin[2];
-    const double c2 = kg_cos[2];
-    const double s4 = kg_sin[3];
-    const double c4 = kg_cos[3];
-    const double s5 = kg_sin[4];
-    const double c5 = kg_cos[4];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s23 = kg_sin[1 * ks];
+    const double c23 = kg_cos[1 * ks];
+    const double s2 = kg_sin[2 * ks];
+    const double c2 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
     const double t1 = c2*params[1] + c23*params[2];
     const double t2 = params[1]*s2 + params[2]*s23;
     const double t3 = c1*c23;
@@ -603,12 +402,23 @@ void puma560_points(const double *restrict q, const double *restrict params, dou
     p[5] = t21;
 }
 
+void puma560_points(const double *restrict q, const double *restrict params, double *restrict p)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0, q[1], q[3], q[4]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_points_core(q, params, p, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_points_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict p_all)
 {
-    (void)q_all;
-    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -626,78 +436,32 @@ void puma560_points_batch(size_t n, const double *restrict q_all, const double *
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict p = p_all + 6 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s23 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c23 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s2 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double t1 = c2*params[1] + c23*params[2];
-            const double t2 = params[1]*s2 + params[2]*s23;
-            const double t3 = c1*c23;
-            const double t4 = -c1*s23;
-            const double t5 = c1*t1 + params[3]*s1;
-            const double t6 = c23*s1;
-            const double t7 = -s1*s23;
-            const double t8 = -c1*params[3] + s1*t1;
-            const double t9 = params[0] + t2;
-            const double t10 = c4*t3 - s1*s4;
-            const double t11 = params[4]*t4 + t5;
-            const double t12 = c1*s4 + c4*t6;
-            const double t13 = params[4]*t7 + t8;
-            const double t14 = c4*s23;
-            const double t15 = c23*params[4] + t9;
-            const double t16 = c5*t4 - s5*t10;
-            const double t17 = c5*t7 - s5*t12;
-            const double t18 = c23*c5 - s5*t14;
-            const double t19 = t11 + 0.056*t16;
-            const double t20 = t13 + 0.056*t17;
-            const double t21 = t15 + 0.056*t18;
-            p[0] = t11;
-            p[1] = t13;
-            p[2] = t15;
-            p[3] = t19;
-            p[4] = t20;
-            p[5] = t21;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_points_core(q_all + 6 * (i0 + i), params, p_all + 6 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Star matrices Q*_k = T Q_k T^-1 through their dual vectors (Rosa & Paul eq. 36A, 98).
  * 57 Mu + 27 Ad, 0 Div, 0 sqrt, 10 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_star_matrices(const double *restrict q, const double *restrict params, double *restrict Qs)
+static inline void puma560_star_matrices_core(const double *restrict q, const double *restrict params, double *restrict Qs, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)params;
-    const double t0 = q[1] + q[2];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s2 = kg_sin[1];
-    const double c2 = kg_cos[1];
-    const double s23 = kg_sin[2];
-    const double c23 = kg_cos[2];
-    const double s4 = kg_sin[3];
-    const double c4 = kg_cos[3];
-    const double s5 = kg_sin[4];
-    const double c5 = kg_cos[4];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s2 = kg_sin[1 * ks];
+    const double c2 = kg_cos[1 * ks];
+    const double s23 = kg_sin[2 * ks];
+    const double c23 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
     const double t1 = c2*params[1];
     const double t2 = params[1]*s2;
     const double t3 = c1*t1;
@@ -836,12 +600,23 @@ void puma560_star_matrices(const double *restrict q, const double *restrict para
     Qs[95] = 0.0;
 }
 
+void puma560_star_matrices(const double *restrict q, const double *restrict params, double *restrict Qs)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_star_matrices_core(q, params, Qs, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_star_matrices_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict Qs_all)
 {
-    (void)q_all;
-    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -859,188 +634,33 @@ void puma560_star_matrices_batch(size_t n, const double *restrict q_all, const d
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict Qs = Qs_all + 96 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s2 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s23 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c23 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double t1 = c2*params[1];
-            const double t2 = params[1]*s2;
-            const double t3 = c1*t1;
-            const double t4 = s1*t1;
-            const double t5 = params[0] + t2;
-            const double t6 = c23*params[2] + t1;
-            const double t7 = params[2]*s23 + t2;
-            const double t8 = c1*c23;
-            const double t9 = -c1*s23;
-            const double t10 = c1*t6 + params[3]*s1;
-            const double t11 = c23*s1;
-            const double t12 = -s1*s23;
-            const double t13 = -c1*params[3] + s1*t6;
-            const double t14 = params[0] + t7;
-            const double t15 = c4*t8 - s1*s4;
-            const double t16 = c4*s1 + s4*t8;
-            const double t17 = params[4]*t9 + t10;
-            const double t18 = c1*s4 + c4*t11;
-            const double t19 = -c1*c4 + s4*t11;
-            const double t20 = params[4]*t12 + t13;
-            const double t21 = c4*s23;
-            const double t22 = s23*s4;
-            const double t23 = c23*params[4] + t14;
-            const double t24 = c5*t9 - s5*t15;
-            const double t25 = c5*t12 - s5*t18;
-            const double t26 = c23*c5 - s5*t21;
-            const double t27 = c1*params[0];
-            const double t28 = params[0]*s1;
-            const double t29 = c1*t5;
-            const double t30 = s1*t5;
-            const double t31 = -c1*t3 - s1*t4;
-            const double t32 = c23*t13 - t12*t14;
-            const double t33 = -c23*t10 + t14*t9;
-            const double t34 = t10*t12 - t13*t9;
-            const double t35 = -t19*t23 + t20*t22;
-            const double t36 = t16*t23 - t17*t22;
-            const double t37 = -t16*t20 + t17*t19;
-            const double t38 = t20*t26 - t23*t25;
-            const double t39 = -t17*t26 + t23*t24;
-            const double t40 = t17*t25 - t20*t24;
-            Qs[0] = 0.0;
-            Qs[1] = -1.0;
-            Qs[2] = 0.0;
-            Qs[3] = 0.0;
-            Qs[4] = 1.0;
-            Qs[5] = 0.0;
-            Qs[6] = 0.0;
-            Qs[7] = 0.0;
-            Qs[8] = 0.0;
-            Qs[9] = 0.0;
-            Qs[10] = 0.0;
-            Qs[11] = 0.0;
-            Qs[12] = 0.0;
-            Qs[13] = 0.0;
-            Qs[14] = 0.0;
-            Qs[15] = 0.0;
-            Qs[16] = 0.0;
-            Qs[17] = 0.0;
-            Qs[18] = -c1;
-            Qs[19] = t27;
-            Qs[20] = 0.0;
-            Qs[21] = 0.0;
-            Qs[22] = -s1;
-            Qs[23] = t28;
-            Qs[24] = c1;
-            Qs[25] = s1;
-            Qs[26] = 0.0;
-            Qs[27] = 0.0;
-            Qs[28] = 0.0;
-            Qs[29] = 0.0;
-            Qs[30] = 0.0;
-            Qs[31] = 0.0;
-            Qs[32] = 0.0;
-            Qs[33] = 0.0;
-            Qs[34] = -c1;
-            Qs[35] = t29;
-            Qs[36] = 0.0;
-            Qs[37] = 0.0;
-            Qs[38] = -s1;
-            Qs[39] = t30;
-            Qs[40] = c1;
-            Qs[41] = s1;
-            Qs[42] = 0.0;
-            Qs[43] = t31;
-            Qs[44] = 0.0;
-            Qs[45] = 0.0;
-            Qs[46] = 0.0;
-            Qs[47] = 0.0;
-            Qs[48] = 0.0;
-            Qs[49] = -c23;
-            Qs[50] = t12;
-            Qs[51] = t32;
-            Qs[52] = c23;
-            Qs[53] = 0.0;
-            Qs[54] = -t9;
-            Qs[55] = t33;
-            Qs[56] = -t12;
-            Qs[57] = t9;
-            Qs[58] = 0.0;
-            Qs[59] = t34;
-            Qs[60] = 0.0;
-            Qs[61] = 0.0;
-            Qs[62] = 0.0;
-            Qs[63] = 0.0;
-            Qs[64] = 0.0;
-            Qs[65] = -t22;
-            Qs[66] = t19;
-            Qs[67] = t35;
-            Qs[68] = t22;
-            Qs[69] = 0.0;
-            Qs[70] = -t16;
-            Qs[71] = t36;
-            Qs[72] = -t19;
-            Qs[73] = t16;
-            Qs[74] = 0.0;
-            Qs[75] = t37;
-            Qs[76] = 0.0;
-            Qs[77] = 0.0;
-            Qs[78] = 0.0;
-            Qs[79] = 0.0;
-            Qs[80] = 0.0;
-            Qs[81] = -t26;
-            Qs[82] = t25;
-            Qs[83] = t38;
-            Qs[84] = t26;
-            Qs[85] = 0.0;
-            Qs[86] = -t24;
-            Qs[87] = t39;
-            Qs[88] = -t25;
-            Qs[89] = t24;
-            Qs[90] = 0.0;
-            Qs[91] = t40;
-            Qs[92] = 0.0;
-            Qs[93] = 0.0;
-            Qs[94] = 0.0;
-            Qs[95] = 0.0;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_star_matrices_core(q_all + 6 * (i0 + i), params, Qs_all + 96 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Star-matrix rates Qdot*_k = D_{k-1} Q*_k - Q*_k D_{k-1} (Rosa & Paul eq. 63).
  * 146 Mu + 85 Ad, 0 Div, 0 sqrt, 10 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_star_rates(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict Qsd)
+static inline void puma560_star_rates_core(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict Qsd, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)qd;
     (void)params;
-    const double t0 = q[1] + q[2];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s2 = kg_sin[1];
-    const double c2 = kg_cos[1];
-    const double s23 = kg_sin[2];
-    const double c23 = kg_cos[2];
-    const double s4 = kg_sin[3];
-    const double c4 = kg_cos[3];
-    const double s5 = kg_sin[4];
-    const double c5 = kg_cos[4];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s2 = kg_sin[1 * ks];
+    const double c2 = kg_cos[1 * ks];
+    const double s23 = kg_sin[2 * ks];
+    const double c23 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
     const double t1 = c2*params[1];
     const double t2 = params[1]*s2;
     const double t3 = c1*t1;
@@ -1226,13 +846,23 @@ void puma560_star_rates(const double *restrict q, const double *restrict qd, con
     Qsd[95] = 0.0;
 }
 
+void puma560_star_rates(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict Qsd)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_star_rates_core(q, qd, params, Qsd, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_star_rates_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict Qsd_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -1250,237 +880,34 @@ void puma560_star_rates_batch(size_t n, const double *restrict q_all, const doub
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict qd = qd_all + 6 * (i0 + i);
-            double *restrict Qsd = Qsd_all + 96 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s2 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s23 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c23 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double t1 = c2*params[1];
-            const double t2 = params[1]*s2;
-            const double t3 = c1*t1;
-            const double t4 = s1*t1;
-            const double t5 = params[0] + t2;
-            const double t6 = c23*params[2] + t1;
-            const double t7 = params[2]*s23 + t2;
-            const double t8 = c1*c23;
-            const double t9 = -c1*s23;
-            const double t10 = c1*t6 + params[3]*s1;
-            const double t11 = c23*s1;
-            const double t12 = -s1*s23;
-            const double t13 = -c1*params[3] + s1*t6;
-            const double t14 = params[0] + t7;
-            const double t15 = c4*t8 - s1*s4;
-            const double t16 = c4*s1 + s4*t8;
-            const double t17 = params[4]*t9 + t10;
-            const double t18 = c1*s4 + c4*t11;
-            const double t19 = -c1*c4 + s4*t11;
-            const double t20 = params[4]*t12 + t13;
-            const double t21 = c4*s23;
-            const double t22 = s23*s4;
-            const double t23 = c23*params[4] + t14;
-            const double t24 = c5*t9 - s5*t15;
-            const double t25 = c5*t12 - s5*t18;
-            const double t26 = c23*c5 - s5*t21;
-            const double t27 = c1*params[0];
-            const double t28 = params[0]*s1;
-            const double t29 = qd[1]*s1;
-            const double t30 = -c1*qd[1];
-            const double t31 = qd[1]*t27;
-            const double t32 = qd[1]*t28;
-            const double t33 = c1*t5;
-            const double t34 = s1*t5;
-            const double t35 = -c1*t3 - s1*t4;
-            const double t36 = qd[2]*s1 + t29;
-            const double t37 = -c1*qd[2] + t30;
-            const double t38 = qd[2]*t33 + t31;
-            const double t39 = qd[2]*t34 + t32;
-            const double t40 = qd[2]*t35;
-            const double t41 = c23*t13 - t12*t14;
-            const double t42 = -c23*t10 + t14*t9;
-            const double t43 = t10*t12 - t13*t9;
-            const double t44 = qd[3]*t9 + t36;
-            const double t45 = qd[3]*t12 + t37;
-            const double t46 = c23*qd[3] + qd[0];
-            const double t47 = qd[3]*t41 + t38;
-            const double t48 = qd[3]*t42 + t39;
-            const double t49 = qd[3]*t43 + t40;
-            const double t50 = -t19*t23 + t20*t22;
-            const double t51 = t16*t23 - t17*t22;
-            const double t52 = -t16*t20 + t17*t19;
-            const double t53 = qd[4]*t16 + t44;
-            const double t54 = qd[4]*t19 + t45;
-            const double t55 = qd[4]*t22 + t46;
-            const double t56 = qd[4]*t50 + t47;
-            const double t57 = qd[4]*t51 + t48;
-            const double t58 = qd[4]*t52 + t49;
-            const double t59 = t20*t26 - t23*t25;
-            const double t60 = -t17*t26 + t23*t24;
-            const double t61 = t17*t25 - t20*t24;
-            const double t62 = c1*qd[0];
-            const double t63 = qd[0]*s1;
-            const double t64 = -qd[0]*t28;
-            const double t65 = qd[0]*t27;
-            const double t66 = -c1*t29 - s1*t30;
-            const double t67 = -c1*t31 - s1*t32 + t29*t34 - t30*t33;
-            const double t68 = -qd[0]*t34 + t30*t35;
-            const double t69 = qd[0]*t33 - t29*t35;
-            const double t70 = c23*t37 - qd[0]*t12;
-            const double t71 = -c23*t36 + qd[0]*t9;
-            const double t72 = t12*t36 - t37*t9;
-            const double t73 = c23*t39 - qd[0]*t42 - t12*t40 + t37*t43;
-            const double t74 = -c23*t38 + qd[0]*t41 - t36*t43 + t40*t9;
-            const double t75 = t12*t38 + t36*t42 - t37*t41 - t39*t9;
-            const double t76 = -t19*t46 + t22*t45;
-            const double t77 = t16*t46 - t22*t44;
-            const double t78 = -t16*t45 + t19*t44;
-            const double t79 = -t19*t49 + t22*t48 + t45*t52 - t46*t51;
-            const double t80 = t16*t49 - t22*t47 - t44*t52 + t46*t50;
-            const double t81 = -t16*t48 + t19*t47 + t44*t51 - t45*t50;
-            const double t82 = -t25*t55 + t26*t54;
-            const double t83 = t24*t55 - t26*t53;
-            const double t84 = -t24*t54 + t25*t53;
-            const double t85 = -t25*t58 + t26*t57 + t54*t61 - t55*t60;
-            const double t86 = t24*t58 - t26*t56 - t53*t61 + t55*t59;
-            const double t87 = -t24*t57 + t25*t56 + t53*t60 - t54*t59;
-            Qsd[0] = 0.0;
-            Qsd[1] = 0.0;
-            Qsd[2] = 0.0;
-            Qsd[3] = 0.0;
-            Qsd[4] = 0.0;
-            Qsd[5] = 0.0;
-            Qsd[6] = 0.0;
-            Qsd[7] = 0.0;
-            Qsd[8] = 0.0;
-            Qsd[9] = 0.0;
-            Qsd[10] = 0.0;
-            Qsd[11] = 0.0;
-            Qsd[12] = 0.0;
-            Qsd[13] = 0.0;
-            Qsd[14] = 0.0;
-            Qsd[15] = 0.0;
-            Qsd[16] = 0.0;
-            Qsd[17] = 0.0;
-            Qsd[18] = t63;
-            Qsd[19] = t64;
-            Qsd[20] = 0.0;
-            Qsd[21] = 0.0;
-            Qsd[22] = -t62;
-            Qsd[23] = t65;
-            Qsd[24] = -t63;
-            Qsd[25] = t62;
-            Qsd[26] = 0.0;
-            Qsd[27] = 0.0;
-            Qsd[28] = 0.0;
-            Qsd[29] = 0.0;
-            Qsd[30] = 0.0;
-            Qsd[31] = 0.0;
-            Qsd[32] = 0.0;
-            Qsd[33] = -t66;
-            Qsd[34] = t63;
-            Qsd[35] = t68;
-            Qsd[36] = t66;
-            Qsd[37] = 0.0;
-            Qsd[38] = -t62;
-            Qsd[39] = t69;
-            Qsd[40] = -t63;
-            Qsd[41] = t62;
-            Qsd[42] = 0.0;
-            Qsd[43] = t67;
-            Qsd[44] = 0.0;
-            Qsd[45] = 0.0;
-            Qsd[46] = 0.0;
-            Qsd[47] = 0.0;
-            Qsd[48] = 0.0;
-            Qsd[49] = -t72;
-            Qsd[50] = t71;
-            Qsd[51] = t73;
-            Qsd[52] = t72;
-            Qsd[53] = 0.0;
-            Qsd[54] = -t70;
-            Qsd[55] = t74;
-            Qsd[56] = -t71;
-            Qsd[57] = t70;
-            Qsd[58] = 0.0;
-            Qsd[59] = t75;
-            Qsd[60] = 0.0;
-            Qsd[61] = 0.0;
-            Qsd[62] = 0.0;
-            Qsd[63] = 0.0;
-            Qsd[64] = 0.0;
-            Qsd[65] = -t78;
-            Qsd[66] = t77;
-            Qsd[67] = t79;
-            Qsd[68] = t78;
-            Qsd[69] = 0.0;
-            Qsd[70] = -t76;
-            Qsd[71] = t80;
-            Qsd[72] = -t77;
-            Qsd[73] = t76;
-            Qsd[74] = 0.0;
-            Qsd[75] = t81;
-            Qsd[76] = 0.0;
-            Qsd[77] = 0.0;
-            Qsd[78] = 0.0;
-            Qsd[79] = 0.0;
-            Qsd[80] = 0.0;
-            Qsd[81] = -t84;
-            Qsd[82] = t83;
-            Qsd[83] = t85;
-            Qsd[84] = t84;
-            Qsd[85] = 0.0;
-            Qsd[86] = -t82;
-            Qsd[87] = t86;
-            Qsd[88] = -t83;
-            Qsd[89] = t82;
-            Qsd[90] = 0.0;
-            Qsd[91] = t87;
-            Qsd[92] = 0.0;
-            Qsd[93] = 0.0;
-            Qsd[94] = 0.0;
-            Qsd[95] = 0.0;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_star_rates_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), params, Qsd_all + 96 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Manipulator Jacobian at the tool point, rows [v; omega], base frame (eq. 53).
  * 46 Mu + 19 Ad, 0 Div, 0 sqrt, 12 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_jacobian(const double *restrict q, const double *restrict params, double *restrict J)
+static inline void puma560_jacobian_core(const double *restrict q, const double *restrict params, double *restrict J, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)params;
-    const double t0 = q[1] + q[2];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4], q[2]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s2 = kg_sin[1];
-    const double c2 = kg_cos[1];
-    const double s23 = kg_sin[2];
-    const double c23 = kg_cos[2];
-    const double s4 = kg_sin[3];
-    const double c4 = kg_cos[3];
-    const double s5 = kg_sin[4];
-    const double c5 = kg_cos[4];
-    const double s3 = kg_sin[5];
-    const double c3 = kg_cos[5];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s2 = kg_sin[1 * ks];
+    const double c2 = kg_cos[1 * ks];
+    const double s23 = kg_sin[2 * ks];
+    const double c23 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
+    const double s3 = kg_sin[5 * ks];
+    const double c3 = kg_cos[5 * ks];
     const double t1 = c1*c2;
     const double t2 = -c1*s2;
     const double t3 = c2*s1;
@@ -1551,12 +978,23 @@ void puma560_jacobian(const double *restrict q, const double *restrict params, d
     J[35] = t17;
 }
 
+void puma560_jacobian(const double *restrict q, const double *restrict params, double *restrict J)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4], q[2]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_jacobian_core(q, params, J, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_jacobian_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict J_all)
 {
-    (void)q_all;
-    (void)params;
     double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -1575,121 +1013,32 @@ void puma560_jacobian_batch(size_t n, const double *restrict q_all, const double
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict J = J_all + 36 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s2 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s23 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c23 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double s3 = kg_sin[5 * KINEGEN_BLOCK + i];
-            const double c3 = kg_cos[5 * KINEGEN_BLOCK + i];
-            const double t1 = c1*c2;
-            const double t2 = -c1*s2;
-            const double t3 = c2*s1;
-            const double t4 = -s1*s2;
-            const double t5 = c1*c23;
-            const double t6 = -c1*s23;
-            const double t7 = c23*s1;
-            const double t8 = -s1*s23;
-            const double t9 = c4*t5 - s1*s4;
-            const double t10 = c4*s1 + s4*t5;
-            const double t11 = c1*s4 + c4*t7;
-            const double t12 = -c1*c4 + s4*t7;
-            const double t13 = c4*s23;
-            const double t14 = s23*s4;
-            const double t15 = c5*t6 - s5*t9;
-            const double t16 = c5*t8 - s5*t11;
-            const double t17 = c23*c5 - s5*t13;
-            const double t18 = c3*params[2];
-            const double t19 = params[2]*s3;
-            const double t20 = -params[4]*s3 + t18;
-            const double t21 = c3*params[4] + t19;
-            const double t22 = c2*params[1];
-            const double t23 = params[1]*s2;
-            const double t24 = c2*t20 - s2*t21 + t22;
-            const double t25 = c2*t21 + s2*t20 + t23;
-            const double t26 = c1*t24 + params[3]*s1;
-            const double t27 = -c1*params[3] + s1*t24;
-            const double t28 = -c1*t25;
-            const double t29 = -s1*t25;
-            const double t30 = -t1*t21 + t2*t20;
-            const double t31 = t20*t4 - t21*t3;
-            const double t32 = c2*t20 - s2*t21;
-            J[0] = -t27;
-            J[1] = t28;
-            J[2] = t30;
-            J[3] = 0.0;
-            J[4] = 0.0;
-            J[5] = 0.0;
-            J[6] = t26;
-            J[7] = t29;
-            J[8] = t31;
-            J[9] = 0.0;
-            J[10] = 0.0;
-            J[11] = 0.0;
-            J[12] = 0.0;
-            J[13] = t24;
-            J[14] = t32;
-            J[15] = 0.0;
-            J[16] = 0.0;
-            J[17] = 0.0;
-            J[18] = 0.0;
-            J[19] = s1;
-            J[20] = s1;
-            J[21] = t6;
-            J[22] = t10;
-            J[23] = t15;
-            J[24] = 0.0;
-            J[25] = -c1;
-            J[26] = -c1;
-            J[27] = t8;
-            J[28] = t12;
-            J[29] = t16;
-            J[30] = 1.0;
-            J[31] = 0.0;
-            J[32] = 0.0;
-            J[33] = c23;
-            J[34] = t14;
-            J[35] = t17;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_jacobian_core(q_all + 6 * (i0 + i), params, J_all + 36 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Member Jacobians [U_m; W_m] of each link frame origin (eqs. 40, 51, 53).
  * 65 Mu + 50 Ad, 0 Div, 0 sqrt, 10 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_link_jacobians(const double *restrict q, const double *restrict params, double *restrict J)
+static inline void puma560_link_jacobians_core(const double *restrict q, const double *restrict params, double *restrict J, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)params;
-    const double t0 = q[1] + q[2];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s2 = kg_sin[1];
-    const double c2 = kg_cos[1];
-    const double s23 = kg_sin[2];
-    const double c23 = kg_cos[2];
-    const double s4 = kg_sin[3];
-    const double c4 = kg_cos[3];
-    const double s5 = kg_sin[4];
-    const double c5 = kg_cos[4];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s2 = kg_sin[1 * ks];
+    const double c2 = kg_cos[1 * ks];
+    const double s23 = kg_sin[2 * ks];
+    const double c23 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
     const double t1 = c2*params[1];
     const double t2 = params[1]*s2;
     const double t3 = c1*t1;
@@ -1975,12 +1324,23 @@ void puma560_link_jacobians(const double *restrict q, const double *restrict par
     J[215] = t26;
 }
 
+void puma560_link_jacobians(const double *restrict q, const double *restrict params, double *restrict J)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_link_jacobians_core(q, params, J, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_link_jacobians_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict J_all)
 {
-    (void)q_all;
-    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -1998,336 +1358,34 @@ void puma560_link_jacobians_batch(size_t n, const double *restrict q_all, const 
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict J = J_all + 216 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s2 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s23 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c23 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double t1 = c2*params[1];
-            const double t2 = params[1]*s2;
-            const double t3 = c1*t1;
-            const double t4 = s1*t1;
-            const double t5 = params[0] + t2;
-            const double t6 = c23*params[2] + t1;
-            const double t7 = params[2]*s23 + t2;
-            const double t8 = c1*c23;
-            const double t9 = -c1*s23;
-            const double t10 = c1*t6 + params[3]*s1;
-            const double t11 = c23*s1;
-            const double t12 = -s1*s23;
-            const double t13 = -c1*params[3] + s1*t6;
-            const double t14 = params[0] + t7;
-            const double t15 = c4*t8 - s1*s4;
-            const double t16 = c4*s1 + s4*t8;
-            const double t17 = params[4]*t9 + t10;
-            const double t18 = c1*s4 + c4*t11;
-            const double t19 = -c1*c4 + s4*t11;
-            const double t20 = params[4]*t12 + t13;
-            const double t21 = c4*s23;
-            const double t22 = s23*s4;
-            const double t23 = c23*params[4] + t14;
-            const double t24 = c5*t9 - s5*t15;
-            const double t25 = c5*t12 - s5*t18;
-            const double t26 = c23*c5 - s5*t21;
-            const double t27 = c1*params[0];
-            const double t28 = params[0]*s1;
-            const double t29 = -c1*t5;
-            const double t30 = t27 + t29;
-            const double t31 = s1*t5;
-            const double t32 = t28 - t31;
-            const double t33 = -c1*t3 - s1*t4;
-            const double t34 = -c1*t14;
-            const double t35 = t27 + t34;
-            const double t36 = s1*t14;
-            const double t37 = t28 - t36;
-            const double t38 = c1*t10 + s1*t13;
-            const double t39 = -t29 + t34;
-            const double t40 = t31 - t36;
-            const double t41 = t33 + t38;
-            const double t42 = -c1*t23;
-            const double t43 = t27 + t42;
-            const double t44 = s1*t23;
-            const double t45 = t28 - t44;
-            const double t46 = c1*t17 + s1*t20;
-            const double t47 = -t29 + t42;
-            const double t48 = t31 - t44;
-            const double t49 = t33 + t46;
-            const double t50 = c23*t13 - t12*t14;
-            const double t51 = -c23*t10 + t14*t9;
-            const double t52 = t10*t12 - t13*t9;
-            const double t53 = -c23*t20 + t12*t23 + t50;
-            const double t54 = c23*t17 - t23*t9 + t51;
-            const double t55 = -t12*t17 + t20*t9 + t52;
-            const double t56 = t16*t23;
-            const double t57 = t17*t22;
-            const double t58 = t56 - t57;
-            const double t59 = -t56 + t57 + t58;
-            const double t60 = t20*t26;
-            const double t61 = t23*t25;
-            const double t62 = t60 - t61;
-            const double t63 = t17*t25;
-            const double t64 = t20*t24;
-            const double t65 = t63 - t64;
-            const double t66 = -t60 + t61 + t62;
-            const double t67 = -t63 + t64 + t65;
-            J[0] = 0.0;
-            J[1] = 0.0;
-            J[2] = 0.0;
-            J[3] = 0.0;
-            J[4] = 0.0;
-            J[5] = 0.0;
-            J[6] = 0.0;
-            J[7] = 0.0;
-            J[8] = 0.0;
-            J[9] = 0.0;
-            J[10] = 0.0;
-            J[11] = 0.0;
-            J[12] = 0.0;
-            J[13] = 0.0;
-            J[14] = 0.0;
-            J[15] = 0.0;
-            J[16] = 0.0;
-            J[17] = 0.0;
-            J[18] = 0.0;
-            J[19] = 0.0;
-            J[20] = 0.0;
-            J[21] = 0.0;
-            J[22] = 0.0;
-            J[23] = 0.0;
-            J[24] = 0.0;
-            J[25] = 0.0;
-            J[26] = 0.0;
-            J[27] = 0.0;
-            J[28] = 0.0;
-            J[29] = 0.0;
-            J[30] = 1.0;
-            J[31] = 0.0;
-            J[32] = 0.0;
-            J[33] = 0.0;
-            J[34] = 0.0;
-            J[35] = 0.0;
-            J[36] = -t4;
-            J[37] = t30;
-            J[38] = 0.0;
-            J[39] = 0.0;
-            J[40] = 0.0;
-            J[41] = 0.0;
-            J[42] = t3;
-            J[43] = t32;
-            J[44] = 0.0;
-            J[45] = 0.0;
-            J[46] = 0.0;
-            J[47] = 0.0;
-            J[48] = 0.0;
-            J[49] = -t33;
-            J[50] = 0.0;
-            J[51] = 0.0;
-            J[52] = 0.0;
-            J[53] = 0.0;
-            J[54] = 0.0;
-            J[55] = s1;
-            J[56] = 0.0;
-            J[57] = 0.0;
-            J[58] = 0.0;
-            J[59] = 0.0;
-            J[60] = 0.0;
-            J[61] = -c1;
-            J[62] = 0.0;
-            J[63] = 0.0;
-            J[64] = 0.0;
-            J[65] = 0.0;
-            J[66] = 1.0;
-            J[67] = 0.0;
-            J[68] = 0.0;
-            J[69] = 0.0;
-            J[70] = 0.0;
-            J[71] = 0.0;
-            J[72] = -t13;
-            J[73] = t35;
-            J[74] = t39;
-            J[75] = 0.0;
-            J[76] = 0.0;
-            J[77] = 0.0;
-            J[78] = t10;
-            J[79] = t37;
-            J[80] = t40;
-            J[81] = 0.0;
-            J[82] = 0.0;
-            J[83] = 0.0;
-            J[84] = 0.0;
-            J[85] = t38;
-            J[86] = t41;
-            J[87] = 0.0;
-            J[88] = 0.0;
-            J[89] = 0.0;
-            J[90] = 0.0;
-            J[91] = s1;
-            J[92] = s1;
-            J[93] = 0.0;
-            J[94] = 0.0;
-            J[95] = 0.0;
-            J[96] = 0.0;
-            J[97] = -c1;
-            J[98] = -c1;
-            J[99] = 0.0;
-            J[100] = 0.0;
-            J[101] = 0.0;
-            J[102] = 1.0;
-            J[103] = 0.0;
-            J[104] = 0.0;
-            J[105] = 0.0;
-            J[106] = 0.0;
-            J[107] = 0.0;
-            J[108] = -t20;
-            J[109] = t43;
-            J[110] = t47;
-            J[111] = t53;
-            J[112] = 0.0;
-            J[113] = 0.0;
-            J[114] = t17;
-            J[115] = t45;
-            J[116] = t48;
-            J[117] = t54;
-            J[118] = 0.0;
-            J[119] = 0.0;
-            J[120] = 0.0;
-            J[121] = t46;
-            J[122] = t49;
-            J[123] = t55;
-            J[124] = 0.0;
-            J[125] = 0.0;
-            J[126] = 0.0;
-            J[127] = s1;
-            J[128] = s1;
-            J[129] = t9;
-            J[130] = 0.0;
-            J[131] = 0.0;
-            J[132] = 0.0;
-            J[133] = -c1;
-            J[134] = -c1;
-            J[135] = t12;
-            J[136] = 0.0;
-            J[137] = 0.0;
-            J[138] = 1.0;
-            J[139] = 0.0;
-            J[140] = 0.0;
-            J[141] = c23;
-            J[142] = 0.0;
-            J[143] = 0.0;
-            J[144] = -t20;
-            J[145] = t43;
-            J[146] = t47;
-            J[147] = t53;
-            J[148] = 0.0;
-            J[149] = 0.0;
-            J[150] = t17;
-            J[151] = t45;
-            J[152] = t48;
-            J[153] = t54;
-            J[154] = t59;
-            J[155] = 0.0;
-            J[156] = 0.0;
-            J[157] = t46;
-            J[158] = t49;
-            J[159] = t55;
-            J[160] = 0.0;
-            J[161] = 0.0;
-            J[162] = 0.0;
-            J[163] = s1;
-            J[164] = s1;
-            J[165] = t9;
-            J[166] = t16;
-            J[167] = 0.0;
-            J[168] = 0.0;
-            J[169] = -c1;
-            J[170] = -c1;
-            J[171] = t12;
-            J[172] = t19;
-            J[173] = 0.0;
-            J[174] = 1.0;
-            J[175] = 0.0;
-            J[176] = 0.0;
-            J[177] = c23;
-            J[178] = t22;
-            J[179] = 0.0;
-            J[180] = -t20;
-            J[181] = t43;
-            J[182] = t47;
-            J[183] = t53;
-            J[184] = 0.0;
-            J[185] = t66;
-            J[186] = t17;
-            J[187] = t45;
-            J[188] = t48;
-            J[189] = t54;
-            J[190] = t59;
-            J[191] = 0.0;
-            J[192] = 0.0;
-            J[193] = t46;
-            J[194] = t49;
-            J[195] = t55;
-            J[196] = 0.0;
-            J[197] = t67;
-            J[198] = 0.0;
-            J[199] = s1;
-            J[200] = s1;
-            J[201] = t9;
-            J[202] = t16;
-            J[203] = t24;
-            J[204] = 0.0;
-            J[205] = -c1;
-            J[206] = -c1;
-            J[207] = t12;
-            J[208] = t19;
-            J[209] = t25;
-            J[210] = 1.0;
-            J[211] = 0.0;
-            J[212] = 0.0;
-            J[213] = c23;
-            J[214] = t22;
-            J[215] = t26;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_link_jacobians_core(q_all + 6 * (i0 + i), params, J_all + 216 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Jacobians [U; W] of the points of interest (eqs. 40, 51).
  * 81 Mu + 39 Ad, 0 Div, 0 sqrt, 12 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_point_jacobians(const double *restrict q, const double *restrict params, double *restrict J)
+static inline void puma560_point_jacobians_core(const double *restrict q, const double *restrict params, double *restrict J, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)params;
-    const double t0 = q[1] + q[2];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4], q[2]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s2 = kg_sin[1];
-    const double c2 = kg_cos[1];
-    const double s23 = kg_sin[2];
-    const double c23 = kg_cos[2];
-    const double s4 = kg_sin[3];
-    const double c4 = kg_cos[3];
-    const double s5 = kg_sin[4];
-    const double c5 = kg_cos[4];
-    const double s3 = kg_sin[5];
-    const double c3 = kg_cos[5];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s2 = kg_sin[1 * ks];
+    const double c2 = kg_cos[1 * ks];
+    const double s23 = kg_sin[2 * ks];
+    const double c23 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
+    const double s3 = kg_sin[5 * ks];
+    const double c3 = kg_cos[5 * ks];
     const double t1 = c1*c2;
     const double t2 = -c1*s2;
     const double t3 = c2*s1;
@@ -2457,12 +1515,23 @@ void puma560_point_jacobians(const double *restrict q, const double *restrict pa
     J[71] = t17;
 }
 
+void puma560_point_jacobians(const double *restrict q, const double *restrict params, double *restrict J)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4], q[2]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_point_jacobians_core(q, params, J, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_point_jacobians_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict J_all)
 {
-    (void)q_all;
-    (void)params;
     double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -2481,181 +1550,33 @@ void puma560_point_jacobians_batch(size_t n, const double *restrict q_all, const
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict J = J_all + 72 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s2 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s23 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c23 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double s3 = kg_sin[5 * KINEGEN_BLOCK + i];
-            const double c3 = kg_cos[5 * KINEGEN_BLOCK + i];
-            const double t1 = c1*c2;
-            const double t2 = -c1*s2;
-            const double t3 = c2*s1;
-            const double t4 = -s1*s2;
-            const double t5 = c1*c23;
-            const double t6 = -c1*s23;
-            const double t7 = c23*s1;
-            const double t8 = -s1*s23;
-            const double t9 = c4*t5 - s1*s4;
-            const double t10 = c4*s1 + s4*t5;
-            const double t11 = c1*s4 + c4*t7;
-            const double t12 = -c1*c4 + s4*t7;
-            const double t13 = c4*s23;
-            const double t14 = s23*s4;
-            const double t15 = c5*t6 - s5*t9;
-            const double t16 = c5*t8 - s5*t11;
-            const double t17 = c23*c5 - s5*t13;
-            const double t18 = c3*params[2];
-            const double t19 = params[2]*s3;
-            const double t20 = -params[4]*s3 + t18;
-            const double t21 = c3*params[4] + t19;
-            const double t22 = c2*params[1];
-            const double t23 = params[1]*s2;
-            const double t24 = c2*t20 - s2*t21 + t22;
-            const double t25 = c2*t21 + s2*t20 + t23;
-            const double t26 = c1*t24 + params[3]*s1;
-            const double t27 = -c1*params[3] + s1*t24;
-            const double t28 = -c1*t25;
-            const double t29 = -s1*t25;
-            const double t30 = -t1*t21 + t2*t20;
-            const double t31 = t20*t4 - t21*t3;
-            const double t32 = c2*t20 - s2*t21;
-            const double t33 = -0.056*s5;
-            const double t34 = 0.056*c5;
-            const double t35 = params[4] + t34;
-            const double t36 = c4*t33;
-            const double t37 = s4*t33;
-            const double t38 = c3*t36 - s3*t35 + t18;
-            const double t39 = c3*t35 + s3*t36 + t19;
-            const double t40 = params[3] - t37;
-            const double t41 = c2*t38 - s2*t39 + t22;
-            const double t42 = c2*t39 + s2*t38 + t23;
-            const double t43 = c1*t41 + s1*t40;
-            const double t44 = -c1*t40 + s1*t41;
-            const double t45 = -c1*t42;
-            const double t46 = -s1*t42;
-            const double t47 = -t1*t39 + t2*t38;
-            const double t48 = -t3*t39 + t38*t4;
-            const double t49 = c2*t38 - s2*t39;
-            const double t50 = -s1*t36 - t37*t5;
-            const double t51 = c1*t36 - t37*t7;
-            const double t52 = -s23*t37;
-            const double t53 = t33*t6 - t34*t9;
-            const double t54 = -t11*t34 + t33*t8;
-            const double t55 = c23*t33 - t13*t34;
-            J[0] = -t27;
-            J[1] = t28;
-            J[2] = t30;
-            J[3] = 0.0;
-            J[4] = 0.0;
-            J[5] = 0.0;
-            J[6] = t26;
-            J[7] = t29;
-            J[8] = t31;
-            J[9] = 0.0;
-            J[10] = 0.0;
-            J[11] = 0.0;
-            J[12] = 0.0;
-            J[13] = t24;
-            J[14] = t32;
-            J[15] = 0.0;
-            J[16] = 0.0;
-            J[17] = 0.0;
-            J[18] = 0.0;
-            J[19] = s1;
-            J[20] = s1;
-            J[21] = t6;
-            J[22] = 0.0;
-            J[23] = 0.0;
-            J[24] = 0.0;
-            J[25] = -c1;
-            J[26] = -c1;
-            J[27] = t8;
-            J[28] = 0.0;
-            J[29] = 0.0;
-            J[30] = 1.0;
-            J[31] = 0.0;
-            J[32] = 0.0;
-            J[33] = c23;
-            J[34] = 0.0;
-            J[35] = 0.0;
-            J[36] = -t44;
-            J[37] = t45;
-            J[38] = t47;
-            J[39] = t50;
-            J[40] = t53;
-            J[41] = 0.0;
-            J[42] = t43;
-            J[43] = t46;
-            J[44] = t48;
-            J[45] = t51;
-            J[46] = t54;
-            J[47] = 0.0;
-            J[48] = 0.0;
-            J[49] = t41;
-            J[50] = t49;
-            J[51] = t52;
-            J[52] = t55;
-            J[53] = 0.0;
-            J[54] = 0.0;
-            J[55] = s1;
-            J[56] = s1;
-            J[57] = t6;
-            J[58] = t10;
-            J[59] = t15;
-            J[60] = 0.0;
-            J[61] = -c1;
-            J[62] = -c1;
-            J[63] = t8;
-            J[64] = t12;
-            J[65] = t16;
-            J[66] = 1.0;
-            J[67] = 0.0;
-            J[68] = 0.0;
-            J[69] = c23;
-            J[70] = t14;
-            J[71] = t17;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_point_jacobians_core(q_all + 6 * (i0 + i), params, J_all + 72 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Link frame velocities [v of the origin; omega] in the base frame, (N, 6) (eq. 39).
  * 114 Mu + 78 Ad, 0 Div, 0 sqrt, 10 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_link_velocities(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict v)
+static inline void puma560_link_velocities_core(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict v, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)qd;
     (void)params;
-    const double t0 = q[1] + q[2];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s2 = kg_sin[1];
-    const double c2 = kg_cos[1];
-    const double s23 = kg_sin[2];
-    const double c23 = kg_cos[2];
-    const double s4 = kg_sin[3];
-    const double c4 = kg_cos[3];
-    const double s5 = kg_sin[4];
-    const double c5 = kg_cos[4];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s2 = kg_sin[1 * ks];
+    const double c2 = kg_cos[1 * ks];
+    const double s23 = kg_sin[2 * ks];
+    const double c23 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
     const double t1 = c2*params[1];
     const double t2 = params[1]*s2;
     const double t3 = c1*t1;
@@ -2776,13 +1697,23 @@ void puma560_link_velocities(const double *restrict q, const double *restrict qd
     v[35] = t64;
 }
 
+void puma560_link_velocities(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict v)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_link_velocities_core(q, qd, params, v, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_link_velocities_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict v_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -2800,172 +1731,34 @@ void puma560_link_velocities_batch(size_t n, const double *restrict q_all, const
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict qd = qd_all + 6 * (i0 + i);
-            double *restrict v = v_all + 36 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s2 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s23 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c23 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double t1 = c2*params[1];
-            const double t2 = params[1]*s2;
-            const double t3 = c1*t1;
-            const double t4 = s1*t1;
-            const double t5 = params[0] + t2;
-            const double t6 = c23*params[2] + t1;
-            const double t7 = params[2]*s23 + t2;
-            const double t8 = c1*c23;
-            const double t9 = -c1*s23;
-            const double t10 = c1*t6 + params[3]*s1;
-            const double t11 = c23*s1;
-            const double t12 = -s1*s23;
-            const double t13 = -c1*params[3] + s1*t6;
-            const double t14 = params[0] + t7;
-            const double t15 = c4*t8 - s1*s4;
-            const double t16 = c4*s1 + s4*t8;
-            const double t17 = params[4]*t9 + t10;
-            const double t18 = c1*s4 + c4*t11;
-            const double t19 = -c1*c4 + s4*t11;
-            const double t20 = params[4]*t12 + t13;
-            const double t21 = c4*s23;
-            const double t22 = s23*s4;
-            const double t23 = c23*params[4] + t14;
-            const double t24 = c5*t9 - s5*t15;
-            const double t25 = c5*t12 - s5*t18;
-            const double t26 = c23*c5 - s5*t21;
-            const double t27 = c1*params[0];
-            const double t28 = params[0]*s1;
-            const double t29 = qd[1]*s1;
-            const double t30 = -c1*qd[1];
-            const double t31 = qd[1]*t27;
-            const double t32 = qd[1]*t28;
-            const double t33 = c1*t5;
-            const double t34 = s1*t5;
-            const double t35 = -c1*t3 - s1*t4;
-            const double t36 = qd[2]*s1 + t29;
-            const double t37 = -c1*qd[2] + t30;
-            const double t38 = qd[2]*t33 + t31;
-            const double t39 = qd[2]*t34 + t32;
-            const double t40 = qd[2]*t35;
-            const double t41 = c23*t13 - t12*t14;
-            const double t42 = -c23*t10 + t14*t9;
-            const double t43 = t10*t12 - t13*t9;
-            const double t44 = qd[3]*t9 + t36;
-            const double t45 = qd[3]*t12 + t37;
-            const double t46 = c23*qd[3] + qd[0];
-            const double t47 = qd[3]*t41 + t38;
-            const double t48 = qd[3]*t42 + t39;
-            const double t49 = qd[3]*t43 + t40;
-            const double t50 = -t19*t23 + t20*t22;
-            const double t51 = t16*t23 - t17*t22;
-            const double t52 = -t16*t20 + t17*t19;
-            const double t53 = qd[4]*t16 + t44;
-            const double t54 = qd[4]*t19 + t45;
-            const double t55 = qd[4]*t22 + t46;
-            const double t56 = qd[4]*t50 + t47;
-            const double t57 = qd[4]*t51 + t48;
-            const double t58 = qd[4]*t52 + t49;
-            const double t59 = t20*t26 - t23*t25;
-            const double t60 = -t17*t26 + t23*t24;
-            const double t61 = t17*t25 - t20*t24;
-            const double t62 = qd[5]*t24 + t53;
-            const double t63 = qd[5]*t25 + t54;
-            const double t64 = qd[5]*t26 + t55;
-            const double t65 = qd[5]*t59 + t56;
-            const double t66 = qd[5]*t60 + t57;
-            const double t67 = qd[5]*t61 + t58;
-            const double t68 = -qd[0]*t4 + t30*t5 + t31;
-            const double t69 = qd[0]*t3 - t29*t5 + t32;
-            const double t70 = t29*t4 - t3*t30;
-            const double t71 = -qd[0]*t13 + t14*t37 + t38;
-            const double t72 = qd[0]*t10 - t14*t36 + t39;
-            const double t73 = -t10*t37 + t13*t36 + t40;
-            const double t74 = -t20*t46 + t23*t45 + t47;
-            const double t75 = t17*t46 - t23*t44 + t48;
-            const double t76 = -t17*t45 + t20*t44 + t49;
-            const double t77 = -t20*t55 + t23*t54 + t56;
-            const double t78 = t17*t55 - t23*t53 + t57;
-            const double t79 = -t17*t54 + t20*t53 + t58;
-            const double t80 = -t20*t64 + t23*t63 + t65;
-            const double t81 = t17*t64 - t23*t62 + t66;
-            const double t82 = -t17*t63 + t20*t62 + t67;
-            v[0] = 0.0;
-            v[1] = 0.0;
-            v[2] = 0.0;
-            v[3] = 0.0;
-            v[4] = 0.0;
-            v[5] = qd[0];
-            v[6] = t68;
-            v[7] = t69;
-            v[8] = t70;
-            v[9] = t29;
-            v[10] = t30;
-            v[11] = qd[0];
-            v[12] = t71;
-            v[13] = t72;
-            v[14] = t73;
-            v[15] = t36;
-            v[16] = t37;
-            v[17] = qd[0];
-            v[18] = t74;
-            v[19] = t75;
-            v[20] = t76;
-            v[21] = t44;
-            v[22] = t45;
-            v[23] = t46;
-            v[24] = t77;
-            v[25] = t78;
-            v[26] = t79;
-            v[27] = t53;
-            v[28] = t54;
-            v[29] = t55;
-            v[30] = t80;
-            v[31] = t81;
-            v[32] = t82;
-            v[33] = t62;
-            v[34] = t63;
-            v[35] = t64;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_link_velocities_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), params, v_all + 36 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Link frame accelerations [a of the origin; alpha] in the base frame, (N, 6) (eq. 54).
  * 297 Mu + 229 Ad, 0 Div, 0 sqrt, 10 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_link_accelerations(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict va)
+static inline void puma560_link_accelerations_core(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict va, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)qd;
     (void)qdd;
     (void)params;
-    const double t0 = q[1] + q[2];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s2 = kg_sin[1];
-    const double c2 = kg_cos[1];
-    const double s23 = kg_sin[2];
-    const double c23 = kg_cos[2];
-    const double s4 = kg_sin[3];
-    const double c4 = kg_cos[3];
-    const double s5 = kg_sin[4];
-    const double c5 = kg_cos[4];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s2 = kg_sin[1 * ks];
+    const double c2 = kg_cos[1 * ks];
+    const double s23 = kg_sin[2 * ks];
+    const double c23 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
     const double t1 = c2*params[1];
     const double t2 = params[1]*s2;
     const double t3 = c1*t1;
@@ -3155,14 +1948,23 @@ void puma560_link_accelerations(const double *restrict q, const double *restrict
     va[35] = t118;
 }
 
+void puma560_link_accelerations(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict va)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_link_accelerations_core(q, qd, qdd, params, va, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_link_accelerations_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict params, double *restrict va_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)qdd_all;
-    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -3180,241 +1982,33 @@ void puma560_link_accelerations_batch(size_t n, const double *restrict q_all, co
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict qd = qd_all + 6 * (i0 + i);
-            const double *restrict qdd = qdd_all + 6 * (i0 + i);
-            double *restrict va = va_all + 36 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s2 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s23 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c23 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double t1 = c2*params[1];
-            const double t2 = params[1]*s2;
-            const double t3 = c1*t1;
-            const double t4 = s1*t1;
-            const double t5 = params[0] + t2;
-            const double t6 = c23*params[2] + t1;
-            const double t7 = params[2]*s23 + t2;
-            const double t8 = c1*c23;
-            const double t9 = -c1*s23;
-            const double t10 = c1*t6 + params[3]*s1;
-            const double t11 = c23*s1;
-            const double t12 = -s1*s23;
-            const double t13 = -c1*params[3] + s1*t6;
-            const double t14 = params[0] + t7;
-            const double t15 = c4*t8 - s1*s4;
-            const double t16 = c4*s1 + s4*t8;
-            const double t17 = params[4]*t9 + t10;
-            const double t18 = c1*s4 + c4*t11;
-            const double t19 = -c1*c4 + s4*t11;
-            const double t20 = params[4]*t12 + t13;
-            const double t21 = c4*s23;
-            const double t22 = s23*s4;
-            const double t23 = c23*params[4] + t14;
-            const double t24 = c5*t9 - s5*t15;
-            const double t25 = c5*t12 - s5*t18;
-            const double t26 = c23*c5 - s5*t21;
-            const double t27 = c1*params[0];
-            const double t28 = params[0]*s1;
-            const double t29 = qd[1]*s1;
-            const double t30 = -c1*qd[1];
-            const double t31 = qd[1]*t27;
-            const double t32 = qd[1]*t28;
-            const double t33 = c1*t5;
-            const double t34 = s1*t5;
-            const double t35 = -c1*t3 - s1*t4;
-            const double t36 = qd[2]*s1 + t29;
-            const double t37 = -c1*qd[2] + t30;
-            const double t38 = qd[2]*t33 + t31;
-            const double t39 = qd[2]*t34 + t32;
-            const double t40 = qd[2]*t35;
-            const double t41 = c23*t13 - t12*t14;
-            const double t42 = -c23*t10 + t14*t9;
-            const double t43 = t10*t12 - t13*t9;
-            const double t44 = qd[3]*t9 + t36;
-            const double t45 = qd[3]*t12 + t37;
-            const double t46 = c23*qd[3] + qd[0];
-            const double t47 = qd[3]*t41 + t38;
-            const double t48 = qd[3]*t42 + t39;
-            const double t49 = qd[3]*t43 + t40;
-            const double t50 = -t19*t23 + t20*t22;
-            const double t51 = t16*t23 - t17*t22;
-            const double t52 = -t16*t20 + t17*t19;
-            const double t53 = qd[4]*t16 + t44;
-            const double t54 = qd[4]*t19 + t45;
-            const double t55 = qd[4]*t22 + t46;
-            const double t56 = qd[4]*t50 + t47;
-            const double t57 = qd[4]*t51 + t48;
-            const double t58 = qd[4]*t52 + t49;
-            const double t59 = t20*t26 - t23*t25;
-            const double t60 = -t17*t26 + t23*t24;
-            const double t61 = t17*t25 - t20*t24;
-            const double t62 = qd[5]*t24 + t53;
-            const double t63 = qd[5]*t25 + t54;
-            const double t64 = qd[5]*t26 + t55;
-            const double t65 = qd[5]*t59 + t56;
-            const double t66 = qd[5]*t60 + t57;
-            const double t67 = qd[5]*t61 + t58;
-            const double t68 = c1*qd[0];
-            const double t69 = qd[0]*s1;
-            const double t70 = -qd[0]*t28;
-            const double t71 = qd[0]*t27;
-            const double t72 = -c1*t29 - s1*t30;
-            const double t73 = -c1*t31 - s1*t32 + t29*t34 - t30*t33;
-            const double t74 = -qd[0]*t34 + t30*t35;
-            const double t75 = qd[0]*t33 - t29*t35;
-            const double t76 = c23*t37 - qd[0]*t12;
-            const double t77 = -c23*t36 + qd[0]*t9;
-            const double t78 = t12*t36 - t37*t9;
-            const double t79 = c23*t39 - qd[0]*t42 - t12*t40 + t37*t43;
-            const double t80 = -c23*t38 + qd[0]*t41 - t36*t43 + t40*t9;
-            const double t81 = t12*t38 + t36*t42 - t37*t41 - t39*t9;
-            const double t82 = -t19*t46 + t22*t45;
-            const double t83 = t16*t46 - t22*t44;
-            const double t84 = -t16*t45 + t19*t44;
-            const double t85 = -t19*t49 + t22*t48 + t45*t52 - t46*t51;
-            const double t86 = t16*t49 - t22*t47 - t44*t52 + t46*t50;
-            const double t87 = -t16*t48 + t19*t47 + t44*t51 - t45*t50;
-            const double t88 = -t25*t55 + t26*t54;
-            const double t89 = t24*t55 - t26*t53;
-            const double t90 = -t24*t54 + t25*t53;
-            const double t91 = -t25*t58 + t26*t57 + t54*t61 - t55*t60;
-            const double t92 = t24*t58 - t26*t56 - t53*t61 + t55*t59;
-            const double t93 = -t24*t57 + t25*t56 + t53*t60 - t54*t59;
-            const double t94 = qd[1]*t68 + qdd[1]*s1;
-            const double t95 = -c1*qdd[1] + qd[1]*t69;
-            const double t96 = qd[1]*t70 + qdd[1]*t27;
-            const double t97 = qd[1]*t71 + qdd[1]*t28;
-            const double t98 = qd[2]*t68 + qdd[2]*s1 + t94;
-            const double t99 = -c1*qdd[2] + qd[2]*t69 + t95;
-            const double t100 = qd[2]*t72 + qdd[0];
-            const double t101 = qd[2]*t74 + qdd[2]*t33 + t96;
-            const double t102 = qd[2]*t75 + qdd[2]*t34 + t97;
-            const double t103 = qd[2]*t73 + qdd[2]*t35;
-            const double t104 = qd[3]*t76 + qdd[3]*t9 + t98;
-            const double t105 = qd[3]*t77 + qdd[3]*t12 + t99;
-            const double t106 = c23*qdd[3] + qd[3]*t78 + t100;
-            const double t107 = qd[3]*t79 + qdd[3]*t41 + t101;
-            const double t108 = qd[3]*t80 + qdd[3]*t42 + t102;
-            const double t109 = qd[3]*t81 + qdd[3]*t43 + t103;
-            const double t110 = qd[4]*t82 + qdd[4]*t16 + t104;
-            const double t111 = qd[4]*t83 + qdd[4]*t19 + t105;
-            const double t112 = qd[4]*t84 + qdd[4]*t22 + t106;
-            const double t113 = qd[4]*t85 + qdd[4]*t50 + t107;
-            const double t114 = qd[4]*t86 + qdd[4]*t51 + t108;
-            const double t115 = qd[4]*t87 + qdd[4]*t52 + t109;
-            const double t116 = qd[5]*t88 + qdd[5]*t24 + t110;
-            const double t117 = qd[5]*t89 + qdd[5]*t25 + t111;
-            const double t118 = qd[5]*t90 + qdd[5]*t26 + t112;
-            const double t119 = qd[5]*t91 + qdd[5]*t59 + t113;
-            const double t120 = qd[5]*t92 + qdd[5]*t60 + t114;
-            const double t121 = qd[5]*t93 + qdd[5]*t61 + t115;
-            const double t122 = -qd[0]*t4 + t30*t5 + t31;
-            const double t123 = qd[0]*t3 - t29*t5 + t32;
-            const double t124 = t29*t4 - t3*t30;
-            const double t125 = -qd[0]*t123 - qdd[0]*t4 + t124*t30 + t5*t95 + t96;
-            const double t126 = qd[0]*t122 + qdd[0]*t3 - t124*t29 - t5*t94 + t97;
-            const double t127 = -t122*t30 + t123*t29 - t3*t95 + t4*t94;
-            const double t128 = -qd[0]*t13 + t14*t37 + t38;
-            const double t129 = qd[0]*t10 - t14*t36 + t39;
-            const double t130 = -t10*t37 + t13*t36 + t40;
-            const double t131 = -qd[0]*t129 - t100*t13 + t101 + t130*t37 + t14*t99;
-            const double t132 = qd[0]*t128 + t10*t100 + t102 - t130*t36 - t14*t98;
-            const double t133 = -t10*t99 + t103 - t128*t37 + t129*t36 + t13*t98;
-            const double t134 = -t20*t46 + t23*t45 + t47;
-            const double t135 = t17*t46 - t23*t44 + t48;
-            const double t136 = -t17*t45 + t20*t44 + t49;
-            const double t137 = t105*t23 - t106*t20 + t107 - t135*t46 + t136*t45;
-            const double t138 = -t104*t23 + t106*t17 + t108 + t134*t46 - t136*t44;
-            const double t139 = t104*t20 - t105*t17 + t109 - t134*t45 + t135*t44;
-            const double t140 = -t20*t55 + t23*t54 + t56;
-            const double t141 = t17*t55 - t23*t53 + t57;
-            const double t142 = -t17*t54 + t20*t53 + t58;
-            const double t143 = t111*t23 - t112*t20 + t113 - t141*t55 + t142*t54;
-            const double t144 = -t110*t23 + t112*t17 + t114 + t140*t55 - t142*t53;
-            const double t145 = t110*t20 - t111*t17 + t115 - t140*t54 + t141*t53;
-            const double t146 = -t20*t64 + t23*t63 + t65;
-            const double t147 = t17*t64 - t23*t62 + t66;
-            const double t148 = -t17*t63 + t20*t62 + t67;
-            const double t149 = t117*t23 - t118*t20 + t119 - t147*t64 + t148*t63;
-            const double t150 = -t116*t23 + t118*t17 + t120 + t146*t64 - t148*t62;
-            const double t151 = t116*t20 - t117*t17 + t121 - t146*t63 + t147*t62;
-            va[0] = 0.0;
-            va[1] = 0.0;
-            va[2] = 0.0;
-            va[3] = 0.0;
-            va[4] = 0.0;
-            va[5] = qdd[0];
-            va[6] = t125;
-            va[7] = t126;
-            va[8] = t127;
-            va[9] = t94;
-            va[10] = t95;
-            va[11] = qdd[0];
-            va[12] = t131;
-            va[13] = t132;
-            va[14] = t133;
-            va[15] = t98;
-            va[16] = t99;
-            va[17] = t100;
-            va[18] = t137;
-            va[19] = t138;
-            va[20] = t139;
-            va[21] = t104;
-            va[22] = t105;
-            va[23] = t106;
-            va[24] = t143;
-            va[25] = t144;
-            va[26] = t145;
-            va[27] = t110;
-            va[28] = t111;
-            va[29] = t112;
-            va[30] = t149;
-            va[31] = t150;
-            va[32] = t151;
-            va[33] = t116;
-            va[34] = t117;
-            va[35] = t118;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_link_accelerations_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), qdd_all + 6 * (i0 + i), params, va_all + 36 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Velocities V = D_m X of the points of interest, (npoints, 3) (eq. 39).
  * 99 Mu + 64 Ad, 0 Div, 0 sqrt, 10 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_point_velocities(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict v)
+static inline void puma560_point_velocities_core(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict v, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)qd;
     (void)params;
-    const double t0 = q[1] + q[2];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s2 = kg_sin[1];
-    const double c2 = kg_cos[1];
-    const double s23 = kg_sin[2];
-    const double c23 = kg_cos[2];
-    const double s4 = kg_sin[3];
-    const double c4 = kg_cos[3];
-    const double s5 = kg_sin[4];
-    const double c5 = kg_cos[4];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s2 = kg_sin[1 * ks];
+    const double c2 = kg_cos[1 * ks];
+    const double s23 = kg_sin[2 * ks];
+    const double c23 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
     const double t1 = c2*params[1];
     const double t2 = params[1]*s2;
     const double t3 = c1*t1;
@@ -3499,13 +2093,23 @@ void puma560_point_velocities(const double *restrict q, const double *restrict q
     v[5] = t76;
 }
 
+void puma560_point_velocities(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict v)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_point_velocities_core(q, qd, params, v, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_point_velocities_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict v_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -3523,136 +2127,34 @@ void puma560_point_velocities_batch(size_t n, const double *restrict q_all, cons
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict qd = qd_all + 6 * (i0 + i);
-            double *restrict v = v_all + 6 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s2 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s23 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c23 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double t1 = c2*params[1];
-            const double t2 = params[1]*s2;
-            const double t3 = c1*t1;
-            const double t4 = s1*t1;
-            const double t5 = params[0] + t2;
-            const double t6 = c23*params[2] + t1;
-            const double t7 = params[2]*s23 + t2;
-            const double t8 = c1*c23;
-            const double t9 = -c1*s23;
-            const double t10 = c1*t6 + params[3]*s1;
-            const double t11 = c23*s1;
-            const double t12 = -s1*s23;
-            const double t13 = -c1*params[3] + s1*t6;
-            const double t14 = params[0] + t7;
-            const double t15 = c4*t8 - s1*s4;
-            const double t16 = c4*s1 + s4*t8;
-            const double t17 = params[4]*t9 + t10;
-            const double t18 = c1*s4 + c4*t11;
-            const double t19 = -c1*c4 + s4*t11;
-            const double t20 = params[4]*t12 + t13;
-            const double t21 = c4*s23;
-            const double t22 = s23*s4;
-            const double t23 = c23*params[4] + t14;
-            const double t24 = c5*t9 - s5*t15;
-            const double t25 = c5*t12 - s5*t18;
-            const double t26 = c23*c5 - s5*t21;
-            const double t27 = c1*params[0];
-            const double t28 = params[0]*s1;
-            const double t29 = qd[1]*s1;
-            const double t30 = -c1*qd[1];
-            const double t31 = qd[1]*t27;
-            const double t32 = qd[1]*t28;
-            const double t33 = c1*t5;
-            const double t34 = s1*t5;
-            const double t35 = -c1*t3 - s1*t4;
-            const double t36 = qd[2]*s1 + t29;
-            const double t37 = -c1*qd[2] + t30;
-            const double t38 = qd[2]*t33 + t31;
-            const double t39 = qd[2]*t34 + t32;
-            const double t40 = qd[2]*t35;
-            const double t41 = c23*t13 - t12*t14;
-            const double t42 = -c23*t10 + t14*t9;
-            const double t43 = t10*t12 - t13*t9;
-            const double t44 = qd[3]*t9 + t36;
-            const double t45 = qd[3]*t12 + t37;
-            const double t46 = c23*qd[3] + qd[0];
-            const double t47 = qd[3]*t41 + t38;
-            const double t48 = qd[3]*t42 + t39;
-            const double t49 = qd[3]*t43 + t40;
-            const double t50 = -t19*t23 + t20*t22;
-            const double t51 = t16*t23 - t17*t22;
-            const double t52 = -t16*t20 + t17*t19;
-            const double t53 = qd[4]*t16 + t44;
-            const double t54 = qd[4]*t19 + t45;
-            const double t55 = qd[4]*t22 + t46;
-            const double t56 = qd[4]*t50 + t47;
-            const double t57 = qd[4]*t51 + t48;
-            const double t58 = qd[4]*t52 + t49;
-            const double t59 = t20*t26 - t23*t25;
-            const double t60 = -t17*t26 + t23*t24;
-            const double t61 = t17*t25 - t20*t24;
-            const double t62 = qd[5]*t24 + t53;
-            const double t63 = qd[5]*t25 + t54;
-            const double t64 = qd[5]*t26 + t55;
-            const double t65 = qd[5]*t59 + t56;
-            const double t66 = qd[5]*t60 + t57;
-            const double t67 = qd[5]*t61 + t58;
-            const double t68 = -t20*t46 + t23*t45 + t47;
-            const double t69 = t17*t46 - t23*t44 + t48;
-            const double t70 = -t17*t45 + t20*t44 + t49;
-            const double t71 = t17 + 0.056*t24;
-            const double t72 = t20 + 0.056*t25;
-            const double t73 = t23 + 0.056*t26;
-            const double t74 = t63*t73 - t64*t72 + t65;
-            const double t75 = -t62*t73 + t64*t71 + t66;
-            const double t76 = t62*t72 - t63*t71 + t67;
-            v[0] = t68;
-            v[1] = t69;
-            v[2] = t70;
-            v[3] = t74;
-            v[4] = t75;
-            v[5] = t76;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_point_velocities_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), params, v_all + 6 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Accelerations A = Ddot_m X + D_m V of the points of interest (eq. 54).
  * 246 Mu + 180 Ad, 0 Div, 0 sqrt, 10 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_point_accelerations(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict a)
+static inline void puma560_point_accelerations_core(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict a, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)qd;
     (void)qdd;
     (void)params;
-    const double t0 = q[1] + q[2];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s2 = kg_sin[1];
-    const double c2 = kg_cos[1];
-    const double s23 = kg_sin[2];
-    const double c23 = kg_cos[2];
-    const double s4 = kg_sin[3];
-    const double c4 = kg_cos[3];
-    const double s5 = kg_sin[4];
-    const double c5 = kg_cos[4];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s2 = kg_sin[1 * ks];
+    const double c2 = kg_cos[1 * ks];
+    const double s23 = kg_sin[2 * ks];
+    const double c23 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
     const double t1 = c2*params[1];
     const double t2 = params[1]*s2;
     const double t3 = c1*t1;
@@ -3797,14 +2299,23 @@ void puma560_point_accelerations(const double *restrict q, const double *restric
     a[5] = t136;
 }
 
+void puma560_point_accelerations(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict a)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_point_accelerations_core(q, qd, qdd, params, a, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_point_accelerations_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict params, double *restrict a_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)qdd_all;
-    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -3822,196 +2333,33 @@ void puma560_point_accelerations_batch(size_t n, const double *restrict q_all, c
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict qd = qd_all + 6 * (i0 + i);
-            const double *restrict qdd = qdd_all + 6 * (i0 + i);
-            double *restrict a = a_all + 6 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s2 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s23 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c23 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double t1 = c2*params[1];
-            const double t2 = params[1]*s2;
-            const double t3 = c1*t1;
-            const double t4 = s1*t1;
-            const double t5 = params[0] + t2;
-            const double t6 = c23*params[2] + t1;
-            const double t7 = params[2]*s23 + t2;
-            const double t8 = c1*c23;
-            const double t9 = -c1*s23;
-            const double t10 = c1*t6 + params[3]*s1;
-            const double t11 = c23*s1;
-            const double t12 = -s1*s23;
-            const double t13 = -c1*params[3] + s1*t6;
-            const double t14 = params[0] + t7;
-            const double t15 = c4*t8 - s1*s4;
-            const double t16 = c4*s1 + s4*t8;
-            const double t17 = params[4]*t9 + t10;
-            const double t18 = c1*s4 + c4*t11;
-            const double t19 = -c1*c4 + s4*t11;
-            const double t20 = params[4]*t12 + t13;
-            const double t21 = c4*s23;
-            const double t22 = s23*s4;
-            const double t23 = c23*params[4] + t14;
-            const double t24 = c5*t9 - s5*t15;
-            const double t25 = c5*t12 - s5*t18;
-            const double t26 = c23*c5 - s5*t21;
-            const double t27 = c1*params[0];
-            const double t28 = params[0]*s1;
-            const double t29 = qd[1]*s1;
-            const double t30 = -c1*qd[1];
-            const double t31 = qd[1]*t27;
-            const double t32 = qd[1]*t28;
-            const double t33 = c1*t5;
-            const double t34 = s1*t5;
-            const double t35 = -c1*t3 - s1*t4;
-            const double t36 = qd[2]*s1 + t29;
-            const double t37 = -c1*qd[2] + t30;
-            const double t38 = qd[2]*t33 + t31;
-            const double t39 = qd[2]*t34 + t32;
-            const double t40 = qd[2]*t35;
-            const double t41 = c23*t13 - t12*t14;
-            const double t42 = -c23*t10 + t14*t9;
-            const double t43 = t10*t12 - t13*t9;
-            const double t44 = qd[3]*t9 + t36;
-            const double t45 = qd[3]*t12 + t37;
-            const double t46 = c23*qd[3] + qd[0];
-            const double t47 = qd[3]*t41 + t38;
-            const double t48 = qd[3]*t42 + t39;
-            const double t49 = qd[3]*t43 + t40;
-            const double t50 = -t19*t23 + t20*t22;
-            const double t51 = t16*t23 - t17*t22;
-            const double t52 = -t16*t20 + t17*t19;
-            const double t53 = qd[4]*t16 + t44;
-            const double t54 = qd[4]*t19 + t45;
-            const double t55 = qd[4]*t22 + t46;
-            const double t56 = qd[4]*t50 + t47;
-            const double t57 = qd[4]*t51 + t48;
-            const double t58 = qd[4]*t52 + t49;
-            const double t59 = t20*t26 - t23*t25;
-            const double t60 = -t17*t26 + t23*t24;
-            const double t61 = t17*t25 - t20*t24;
-            const double t62 = qd[5]*t24 + t53;
-            const double t63 = qd[5]*t25 + t54;
-            const double t64 = qd[5]*t26 + t55;
-            const double t65 = qd[5]*t59 + t56;
-            const double t66 = qd[5]*t60 + t57;
-            const double t67 = qd[5]*t61 + t58;
-            const double t68 = c1*qd[0];
-            const double t69 = qd[0]*s1;
-            const double t70 = -qd[0]*t28;
-            const double t71 = qd[0]*t27;
-            const double t72 = -c1*t29 - s1*t30;
-            const double t73 = -c1*t31 - s1*t32 + t29*t34 - t30*t33;
-            const double t74 = -qd[0]*t34 + t30*t35;
-            const double t75 = qd[0]*t33 - t29*t35;
-            const double t76 = c23*t37 - qd[0]*t12;
-            const double t77 = -c23*t36 + qd[0]*t9;
-            const double t78 = t12*t36 - t37*t9;
-            const double t79 = c23*t39 - qd[0]*t42 - t12*t40 + t37*t43;
-            const double t80 = -c23*t38 + qd[0]*t41 - t36*t43 + t40*t9;
-            const double t81 = t12*t38 + t36*t42 - t37*t41 - t39*t9;
-            const double t82 = -t19*t46 + t22*t45;
-            const double t83 = t16*t46 - t22*t44;
-            const double t84 = -t16*t45 + t19*t44;
-            const double t85 = -t19*t49 + t22*t48 + t45*t52 - t46*t51;
-            const double t86 = t16*t49 - t22*t47 - t44*t52 + t46*t50;
-            const double t87 = -t16*t48 + t19*t47 + t44*t51 - t45*t50;
-            const double t88 = -t25*t55 + t26*t54;
-            const double t89 = t24*t55 - t26*t53;
-            const double t90 = -t24*t54 + t25*t53;
-            const double t91 = -t25*t58 + t26*t57 + t54*t61 - t55*t60;
-            const double t92 = t24*t58 - t26*t56 - t53*t61 + t55*t59;
-            const double t93 = -t24*t57 + t25*t56 + t53*t60 - t54*t59;
-            const double t94 = qd[1]*t68 + qdd[1]*s1;
-            const double t95 = -c1*qdd[1] + qd[1]*t69;
-            const double t96 = qd[1]*t70 + qdd[1]*t27;
-            const double t97 = qd[1]*t71 + qdd[1]*t28;
-            const double t98 = qd[2]*t68 + qdd[2]*s1 + t94;
-            const double t99 = -c1*qdd[2] + qd[2]*t69 + t95;
-            const double t100 = qd[2]*t72 + qdd[0];
-            const double t101 = qd[2]*t74 + qdd[2]*t33 + t96;
-            const double t102 = qd[2]*t75 + qdd[2]*t34 + t97;
-            const double t103 = qd[2]*t73 + qdd[2]*t35;
-            const double t104 = qd[3]*t76 + qdd[3]*t9 + t98;
-            const double t105 = qd[3]*t77 + qdd[3]*t12 + t99;
-            const double t106 = c23*qdd[3] + qd[3]*t78 + t100;
-            const double t107 = qd[3]*t79 + qdd[3]*t41 + t101;
-            const double t108 = qd[3]*t80 + qdd[3]*t42 + t102;
-            const double t109 = qd[3]*t81 + qdd[3]*t43 + t103;
-            const double t110 = qd[4]*t82 + qdd[4]*t16 + t104;
-            const double t111 = qd[4]*t83 + qdd[4]*t19 + t105;
-            const double t112 = qd[4]*t84 + qdd[4]*t22 + t106;
-            const double t113 = qd[4]*t85 + qdd[4]*t50 + t107;
-            const double t114 = qd[4]*t86 + qdd[4]*t51 + t108;
-            const double t115 = qd[4]*t87 + qdd[4]*t52 + t109;
-            const double t116 = qd[5]*t88 + qdd[5]*t24 + t110;
-            const double t117 = qd[5]*t89 + qdd[5]*t25 + t111;
-            const double t118 = qd[5]*t90 + qdd[5]*t26 + t112;
-            const double t119 = qd[5]*t91 + qdd[5]*t59 + t113;
-            const double t120 = qd[5]*t92 + qdd[5]*t60 + t114;
-            const double t121 = qd[5]*t93 + qdd[5]*t61 + t115;
-            const double t122 = -t20*t46 + t23*t45 + t47;
-            const double t123 = t17*t46 - t23*t44 + t48;
-            const double t124 = -t17*t45 + t20*t44 + t49;
-            const double t125 = t105*t23 - t106*t20 + t107 - t123*t46 + t124*t45;
-            const double t126 = -t104*t23 + t106*t17 + t108 + t122*t46 - t124*t44;
-            const double t127 = t104*t20 - t105*t17 + t109 - t122*t45 + t123*t44;
-            const double t128 = t17 + 0.056*t24;
-            const double t129 = t20 + 0.056*t25;
-            const double t130 = t23 + 0.056*t26;
-            const double t131 = -t129*t64 + t130*t63 + t65;
-            const double t132 = t128*t64 - t130*t62 + t66;
-            const double t133 = -t128*t63 + t129*t62 + t67;
-            const double t134 = t117*t130 - t118*t129 + t119 - t132*t64 + t133*t63;
-            const double t135 = -t116*t130 + t118*t128 + t120 + t131*t64 - t133*t62;
-            const double t136 = t116*t129 - t117*t128 + t121 - t131*t63 + t132*t62;
-            a[0] = t125;
-            a[1] = t126;
-            a[2] = t127;
-            a[3] = t134;
-            a[4] = t135;
-            a[5] = t136;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_point_accelerations_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), qdd_all + 6 * (i0 + i), params, a_all + 6 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Static actuator torques for wrenches [F; M] at each link COM (eqs. 72-78).
  * 140 Mu + 125 Ad, 0 Div, 0 sqrt, 10 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_statics(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau)
+static inline void puma560_statics_core(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)w;
     (void)params;
-    const double t0 = q[1] + q[2];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s2 = kg_sin[1];
-    const double c2 = kg_cos[1];
-    const double s23 = kg_sin[2];
-    const double c23 = kg_cos[2];
-    const double s4 = kg_sin[3];
-    const double c4 = kg_cos[3];
-    const double s5 = kg_sin[4];
-    const double c5 = kg_cos[4];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s2 = kg_sin[1 * ks];
+    const double c2 = kg_cos[1 * ks];
+    const double s23 = kg_sin[2 * ks];
+    const double c23 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
     const double t1 = c2*params[1];
     const double t2 = params[1]*s2;
     const double t3 = c1*c2;
@@ -4108,13 +2456,23 @@ void puma560_statics(const double *restrict q, const double *restrict w, const d
     tau[5] = t40;
 }
 
+void puma560_statics(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_statics_core(q, w, params, tau, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_statics_batch(size_t n, const double *restrict q_all, const double *restrict w_all, const double *restrict params, double *restrict tau_all)
 {
-    (void)q_all;
-    (void)w_all;
-    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -4132,149 +2490,35 @@ void puma560_statics_batch(size_t n, const double *restrict q_all, const double 
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict w = w_all + 36 * (i0 + i);
-            double *restrict tau = tau_all + 6 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s2 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s23 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c23 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double t1 = c2*params[1];
-            const double t2 = params[1]*s2;
-            const double t3 = c1*c2;
-            const double t4 = -c1*s2;
-            const double t5 = c1*t1;
-            const double t6 = c2*s1;
-            const double t7 = -s1*s2;
-            const double t8 = s1*t1;
-            const double t9 = params[0] + t2;
-            const double t10 = c23*params[2] + t1;
-            const double t11 = params[2]*s23 + t2;
-            const double t12 = c1*c23;
-            const double t13 = -c1*s23;
-            const double t14 = c1*t10 + params[3]*s1;
-            const double t15 = c23*s1;
-            const double t16 = -s1*s23;
-            const double t17 = -c1*params[3] + s1*t10;
-            const double t18 = params[0] + t11;
-            const double t19 = c4*t12 - s1*s4;
-            const double t20 = c4*s1 + s4*t12;
-            const double t21 = params[4]*t13 + t14;
-            const double t22 = c1*s4 + c4*t15;
-            const double t23 = -c1*c4 + s4*t15;
-            const double t24 = params[4]*t16 + t17;
-            const double t25 = c4*s23;
-            const double t26 = s23*s4;
-            const double t27 = c23*params[4] + t18;
-            const double t28 = c5*t13 - s5*t19;
-            const double t29 = c5*t16 - s5*t22;
-            const double t30 = c23*c5 - s5*t25;
-            const double t31 = t21 + 0.032*t28;
-            const double t32 = t24 + 0.032*t29;
-            const double t33 = t27 + 0.032*t30;
-            const double t34 = t32*w[32] - t33*w[31] + w[33];
-            const double t35 = -t31*w[32] + t33*w[30] + w[34];
-            const double t36 = t31*w[31] - t32*w[30] + w[35];
-            const double t37 = t24*t30 - t27*t29;
-            const double t38 = -t21*t30 + t27*t28;
-            const double t39 = t21*t29 - t24*t28;
-            const double t40 = -t28*t34 - t29*t35 - t30*t36 - t37*w[30] - t38*w[31] - t39*w[32];
-            const double t41 = w[24] + w[30];
-            const double t42 = w[25] + w[31];
-            const double t43 = w[26] + w[32];
-            const double t44 = t24*w[26] - t27*w[25] + t34 + w[27];
-            const double t45 = -t21*w[26] + t27*w[24] + t35 + w[28];
-            const double t46 = t21*w[25] - t24*w[24] + t36 + w[29];
-            const double t47 = -t23*t27 + t24*t26;
-            const double t48 = t20*t27 - t21*t26;
-            const double t49 = -t20*t24 + t21*t23;
-            const double t50 = -t20*t44 - t23*t45 - t26*t46 - t41*t47 - t42*t48 - t43*t49;
-            const double t51 = 0.019*t13 + t21;
-            const double t52 = 0.019*t16 + t24;
-            const double t53 = 0.019*c23 + t27;
-            const double t54 = t41 + w[18];
-            const double t55 = t42 + w[19];
-            const double t56 = t43 + w[20];
-            const double t57 = t44 + t52*w[20] - t53*w[19] + w[21];
-            const double t58 = t45 - t51*w[20] + t53*w[18] + w[22];
-            const double t59 = t46 + t51*w[19] - t52*w[18] + w[23];
-            const double t60 = c23*t17 - t16*t18;
-            const double t61 = -c23*t14 + t13*t18;
-            const double t62 = -t13*t17 + t14*t16;
-            const double t63 = -c23*t59 - t13*t57 - t16*t58 - t54*t60 - t55*t61 - t56*t62;
-            const double t64 = 0.0141*s1 - 0.0203*t12 + 0.07*t13 + t14;
-            const double t65 = -0.0141*c1 - 0.0203*t15 + 0.07*t16 + t17;
-            const double t66 = 0.07*c23 - 0.0203*s23 + t18;
-            const double t67 = t54 + w[12];
-            const double t68 = t55 + w[13];
-            const double t69 = t56 + w[14];
-            const double t70 = t57 + t65*w[14] - t66*w[13] + w[15];
-            const double t71 = t58 - t64*w[14] + t66*w[12] + w[16];
-            const double t72 = t59 + t64*w[13] - t65*w[12] + w[17];
-            const double t73 = c1*t9;
-            const double t74 = s1*t9;
-            const double t75 = -c1*t5 - s1*t8;
-            const double t76 = c1*t71 - s1*t70 - t67*t73 - t68*t74 - t69*t75;
-            const double t77 = 0.2275*s1 - 0.3638*t3 + 0.006*t4 + t5;
-            const double t78 = -0.2275*c1 - 0.3638*t6 + 0.006*t7 + t8;
-            const double t79 = 0.006*c2 - 0.3638*s2 + t9;
-            const double t80 = t67 + w[6];
-            const double t81 = t68 + w[7];
-            const double t82 = t70 + t78*w[8] - t79*w[7] + w[9];
-            const double t83 = t71 - t77*w[8] + t79*w[6] + w[10];
-            const double t84 = t72 + t77*w[7] - t78*w[6] + w[11];
-            const double t85 = c1*params[0];
-            const double t86 = params[0]*s1;
-            const double t87 = c1*t83 - s1*t82 - t80*t85 - t81*t86;
-            const double t88 = t84 + w[5];
-            tau[0] = -t88;
-            tau[1] = t87;
-            tau[2] = t76;
-            tau[3] = t63;
-            tau[4] = t50;
-            tau[5] = t40;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_statics_core(q_all + 6 * (i0 + i), w_all + 36 * (i0 + i), params, tau_all + 6 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Static actuator torques by virtual work, -sum J_n^T [F_n; M_n] (eq. 89).
  * 198 Mu + 143 Ad, 0 Div, 0 sqrt, 12 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_statics_virtual_work(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau)
+static inline void puma560_statics_virtual_work_core(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)w;
     (void)params;
-    const double t0 = q[1] + q[2];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4], q[2]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s2 = kg_sin[1];
-    const double c2 = kg_cos[1];
-    const double s23 = kg_sin[2];
-    const double c23 = kg_cos[2];
-    const double s4 = kg_sin[3];
-    const double c4 = kg_cos[3];
-    const double s5 = kg_sin[4];
-    const double c5 = kg_cos[4];
-    const double s3 = kg_sin[5];
-    const double c3 = kg_cos[5];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s2 = kg_sin[1 * ks];
+    const double c2 = kg_cos[1 * ks];
+    const double s23 = kg_sin[2 * ks];
+    const double c23 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
+    const double s3 = kg_sin[5 * ks];
+    const double c3 = kg_cos[5 * ks];
     const double t1 = c1*c2;
     const double t2 = -c1*s2;
     const double t3 = c2*s1;
@@ -4377,13 +2621,23 @@ void puma560_statics_virtual_work(const double *restrict q, const double *restri
     tau[5] = t94;
 }
 
+void puma560_statics_virtual_work(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4], q[2]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_statics_virtual_work_core(q, w, params, tau, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_statics_virtual_work_batch(size_t n, const double *restrict q_all, const double *restrict w_all, const double *restrict params, double *restrict tau_all)
 {
-    (void)q_all;
-    (void)w_all;
-    (void)params;
     double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -4402,155 +2656,34 @@ void puma560_statics_virtual_work_batch(size_t n, const double *restrict q_all, 
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict w = w_all + 36 * (i0 + i);
-            double *restrict tau = tau_all + 6 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s2 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s23 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c23 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double s3 = kg_sin[5 * KINEGEN_BLOCK + i];
-            const double c3 = kg_cos[5 * KINEGEN_BLOCK + i];
-            const double t1 = c1*c2;
-            const double t2 = -c1*s2;
-            const double t3 = c2*s1;
-            const double t4 = -s1*s2;
-            const double t5 = c1*c23;
-            const double t6 = -c1*s23;
-            const double t7 = c23*s1;
-            const double t8 = -s1*s23;
-            const double t9 = c4*t5 - s1*s4;
-            const double t10 = c4*s1 + s4*t5;
-            const double t11 = c1*s4 + c4*t7;
-            const double t12 = -c1*c4 + s4*t7;
-            const double t13 = c4*s23;
-            const double t14 = s23*s4;
-            const double t15 = c5*t6 - s5*t9;
-            const double t16 = c5*t8 - s5*t11;
-            const double t17 = c23*c5 - s5*t13;
-            const double t18 = c2*params[1];
-            const double t19 = params[1]*s2;
-            const double t20 = -0.3638*c2 - 0.006*s2 + t18;
-            const double t21 = 0.006*c2 - 0.3638*s2 + t19;
-            const double t22 = c1*t20 + 0.2275*s1;
-            const double t23 = -0.2275*c1 + s1*t20;
-            const double t24 = -c1*t21;
-            const double t25 = -s1*t21;
-            const double t26 = c3*params[2];
-            const double t27 = params[2]*s3;
-            const double t28 = -0.0203*c3 - 0.07*s3 + t26;
-            const double t29 = 0.07*c3 - 0.0203*s3 + t27;
-            const double t30 = params[3] + 0.0141;
-            const double t31 = c2*t28 - s2*t29 + t18;
-            const double t32 = c2*t29 + s2*t28 + t19;
-            const double t33 = c1*t31 + s1*t30;
-            const double t34 = -c1*t30 + s1*t31;
-            const double t35 = -c1*t32;
-            const double t36 = -s1*t32;
-            const double t37 = -t1*t29 + t2*t28;
-            const double t38 = t28*t4 - t29*t3;
-            const double t39 = c2*t28 - s2*t29;
-            const double t40 = params[4] + 0.019;
-            const double t41 = -s3*t40 + t26;
-            const double t42 = c3*t40 + t27;
-            const double t43 = c2*t41 - s2*t42 + t18;
-            const double t44 = c2*t42 + s2*t41 + t19;
-            const double t45 = params[3]*s1;
-            const double t46 = c1*t43 + t45;
-            const double t47 = -c1*params[3];
-            const double t48 = s1*t43 + t47;
-            const double t49 = -c1*t44;
-            const double t50 = -s1*t44;
-            const double t51 = -t1*t42 + t2*t41;
-            const double t52 = -t3*t42 + t4*t41;
-            const double t53 = c2*t41 - s2*t42;
-            const double t54 = -params[4]*s3 + t26;
-            const double t55 = c3*params[4] + t27;
-            const double t56 = c2*t54 - s2*t55 + t18;
-            const double t57 = c2*t55 + s2*t54 + t19;
-            const double t58 = c1*t56 + t45;
-            const double t59 = s1*t56 + t47;
-            const double t60 = -c1*t57;
-            const double t61 = -s1*t57;
-            const double t62 = -t1*t55 + t2*t54;
-            const double t63 = -t3*t55 + t4*t54;
-            const double t64 = c2*t54 - s2*t55;
-            const double t65 = -0.032*s5;
-            const double t66 = 0.032*c5;
-            const double t67 = params[4] + t66;
-            const double t68 = c4*t65;
-            const double t69 = s4*t65;
-            const double t70 = c3*t68 - s3*t67 + t26;
-            const double t71 = c3*t67 + s3*t68 + t27;
-            const double t72 = params[3] - t69;
-            const double t73 = c2*t70 - s2*t71 + t18;
-            const double t74 = c2*t71 + s2*t70 + t19;
-            const double t75 = c1*t73 + s1*t72;
-            const double t76 = -c1*t72 + s1*t73;
-            const double t77 = -c1*t74;
-            const double t78 = -s1*t74;
-            const double t79 = -t1*t71 + t2*t70;
-            const double t80 = -t3*t71 + t4*t70;
-            const double t81 = c2*t70 - s2*t71;
-            const double t82 = -s1*t68 - t5*t69;
-            const double t83 = c1*t68 - t69*t7;
-            const double t84 = -s23*t69;
-            const double t85 = t6*t65 - t66*t9;
-            const double t86 = -t11*t66 + t65*t8;
-            const double t87 = c23*t65 - t13*t66;
-            const double t88 = -t22*w[7] + t23*w[6] - t33*w[13] + t34*w[12] - t46*w[19] + t48*w[18] - t58*w[25] + t59*w[24] - t75*w[31] + t76*w[30] - w[11] - w[17] - w[23] - w[29] - w[35] - w[5];
-            const double t89 = -c1*w[16] - c1*w[22] - c1*w[28] - c1*w[34] + s1*w[15] + s1*w[21] + s1*w[27] + s1*w[33];
-            const double t90 = c1*w[10] - s1*w[9] - t20*w[8] - t24*w[6] - t25*w[7] - t31*w[14] - t35*w[12] - t36*w[13] - t43*w[20] - t49*w[18] - t50*w[19] - t56*w[26] - t60*w[24] - t61*w[25] - t73*w[32] - t77*w[30] - t78*w[31] - t89;
-            const double t91 = -t37*w[12] - t38*w[13] - t39*w[14] - t51*w[18] - t52*w[19] - t53*w[20] - t62*w[24] - t63*w[25] - t64*w[26] - t79*w[30] - t80*w[31] - t81*w[32] - t89;
-            const double t92 = -c23*w[23] - c23*w[29] - c23*w[35] - t6*w[21] - t6*w[27] - t6*w[33] - t8*w[22] - t8*w[28] - t8*w[34] - t82*w[30] - t83*w[31] - t84*w[32];
-            const double t93 = -t10*w[27] - t10*w[33] - t12*w[28] - t12*w[34] - t14*w[29] - t14*w[35] - t85*w[30] - t86*w[31] - t87*w[32];
-            const double t94 = -t15*w[33] - t16*w[34] - t17*w[35];
-            tau[0] = t88;
-            tau[1] = t90;
-            tau[2] = t91;
-            tau[3] = t92;
-            tau[4] = t93;
-            tau[5] = t94;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_statics_virtual_work_core(q_all + 6 * (i0 + i), w_all + 36 * (i0 + i), params, tau_all + 6 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Inverse dynamics tau = M qdd + C qd + g (Newton-Euler).
  * 225 Mu + 178 Ad, 0 Div, 0 sqrt, 10 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_rnea(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
+static inline void puma560_rnea_core(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)qd;
     (void)qdd;
     (void)params;
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[1], q[2], q[3], q[4], q[5]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s2 = kg_sin[0];
-    const double c2 = kg_cos[0];
-    const double s3 = kg_sin[1];
-    const double c3 = kg_cos[1];
-    const double s4 = kg_sin[2];
-    const double c4 = kg_cos[2];
-    const double s5 = kg_sin[3];
-    const double c5 = kg_cos[3];
-    const double s6 = kg_sin[4];
-    const double c6 = kg_cos[4];
+    const double s2 = kg_sin[0 * ks];
+    const double c2 = kg_cos[0 * ks];
+    const double s3 = kg_sin[1 * ks];
+    const double c3 = kg_cos[1 * ks];
+    const double s4 = kg_sin[2 * ks];
+    const double c4 = kg_cos[2 * ks];
+    const double s5 = kg_sin[3 * ks];
+    const double c5 = kg_cos[3 * ks];
+    const double s6 = kg_sin[4 * ks];
+    const double c6 = kg_cos[4 * ks];
     const double t0 = 23.45*(params[1]*params[1]) - 12.66024*params[1];
     const double t1 = 0.19488*params[2];
     const double t2 = 6.05*(params[2]*params[2]);
@@ -4729,14 +2862,22 @@ void puma560_rnea(const double *restrict q, const double *restrict qd, const dou
     tau[5] = t136;
 }
 
+void puma560_rnea(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
+{
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[1], q[2], q[3], q[4], q[5]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_rnea_core(q, qd, qdd, params, tau, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_rnea_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict params, double *restrict tau_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)qdd_all;
-    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -4753,226 +2894,30 @@ void puma560_rnea_batch(size_t n, const double *restrict q_all, const double *re
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict qd = qd_all + 6 * (i0 + i);
-            const double *restrict qdd = qdd_all + 6 * (i0 + i);
-            double *restrict tau = tau_all + 6 * (i0 + i);
-            const double s2 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s3 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c3 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s6 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c6 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double t0 = 23.45*(params[1]*params[1]) - 12.66024*params[1];
-            const double t1 = 0.19488*params[2];
-            const double t2 = 6.05*(params[2]*params[2]);
-            const double t3 = -t1 + t2;
-            const double t4 = 6.05*(params[3]*params[3]) + 0.13536*params[3] + t0 + t3 + 4.092888726;
-            const double t5 = 23.45*params[1] - 6.33012;
-            const double t6 = -t0 - 2.696271256;
-            const double t7 = 0.03798072 - 0.1044*params[1];
-            const double t8 = -6.05*params[1]*params[3] - 4.02618*params[1] + 1.4401023;
-            const double t9 = t0 + 2.842524056;
-            const double t10 = 6.05*params[2];
-            const double t11 = t10 - 0.09744;
-            const double t12 = 1.25*params[4];
-            const double t13 = t12 + 0.35158;
-            const double t14 = 1.25*(params[4]*params[4]) + 0.03116*params[4];
-            const double t15 = t1 + t14 - t2 + 0.077137988;
-            const double t16 = -params[2]*t12 - 0.35158*params[2] + 0.0068208;
-            const double t17 = -0.06768*params[2] - params[3]*t10 + 0.09744*params[3] + 0.001373904;
-            const double t18 = -params[3]*t12 - 0.35158*params[3] - 0.0047376;
-            const double t19 = t14 + t3 + 0.113594052;
-            const double t20 = qdd[0]*t4;
-            const double t21 = 9.81*s2;
-            const double t22 = 9.81*c2;
-            const double t23 = qd[0]*s2;
-            const double t24 = c2*qd[0];
-            const double t25 = qdd[0]*s2;
-            const double t26 = c2*qdd[0];
-            const double t27 = qd[1]*t24 + t25;
-            const double t28 = qd[1]*t23;
-            const double t29 = t26 - t28;
-            const double t30 = (t24*t24);
-            const double t31 = (qd[1]*qd[1]);
-            const double t32 = t23*t24;
-            const double t33 = -t30 - t31;
-            const double t34 = qdd[1] + t32;
-            const double t35 = t28 - t29;
-            const double t36 = qd[1]*t8 + t23*t6 + t24*t7;
-            const double t37 = -0.023751*qd[1] + t23*t7;
-            const double t38 = qd[1]*t9 + t23*t8 - 0.023751*t24;
-            const double t39 = qdd[1]*t9 - 0.1044*t21 + t22*t5 + t23*t37 - t24*t36 + t27*t8 - 0.023751*t29;
-            const double t40 = -qd[1]*t37 + qdd[1]*t8 + t24*t38 + t27*t6 + t29*t7;
-            const double t41 = qd[1]*t36 - 0.023751*qdd[1] - t23*t38 + t27*t7;
-            const double t42 = params[1]*t33 + t21;
-            const double t43 = params[1]*t34 + t22;
-            const double t44 = c3*t42 + s3*t43;
-            const double t45 = c3*t43 - s3*t42;
-            const double t46 = params[1]*t35;
-            const double t47 = c3*t23 + s3*t24;
-            const double t48 = c3*t24 - s3*t23;
-            const double t49 = c3*t27 + s3*t29;
-            const double t50 = c3*t29 - s3*t27;
-            const double t51 = qd[1] + qd[2];
-            const double t52 = qd[2]*t48 + t49;
-            const double t53 = -qd[2]*t47 + t50;
-            const double t54 = qdd[1] + qdd[2];
-            const double t55 = (t47*t47);
-            const double t56 = (t48*t48);
-            const double t57 = (t51*t51);
-            const double t58 = t47*t48;
-            const double t59 = t47*t51;
-            const double t60 = t48*t51;
-            const double t61 = -t56 - t57;
-            const double t62 = -t54 + t58;
-            const double t63 = t53 + t59;
-            const double t64 = t54 + t58;
-            const double t65 = -t55 - t57;
-            const double t66 = -t52 + t60;
-            const double t67 = -t53 + t59;
-            const double t68 = t52 + t60;
-            const double t69 = -t55 - t56;
-            const double t70 = t11*t61 + t13*t62;
-            const double t71 = t11*t64 + t13*t65;
-            const double t72 = t11*t67 + t13*t68;
-            const double t73 = t15*t47 + t16*t48 + t17*t51;
-            const double t74 = t16*t47 + t18*t51;
-            const double t75 = t17*t47 + t18*t48 + t19*t51;
-            const double t76 = t13*t46 + t15*t52 + t16*t53 + t17*t54 + t48*t75 - t51*t74;
-            const double t77 = -t11*t46 + t16*t52 + t18*t54 - t47*t75 + t51*t73;
-            const double t78 = t11*t45 - t13*t44 + t17*t52 + t18*t53 + t19*t54 + t47*t74 - t48*t73;
-            const double t79 = params[2]*t61 + params[3]*t63 + t44;
-            const double t80 = params[2]*t67 + params[3]*t69 + t46;
-            const double t81 = c4*t79 - s4*t80;
-            const double t82 = -c4*t80 - s4*t79;
-            const double t83 = params[2]*t64 + params[3]*t66 + t45;
-            const double t84 = c4*t47 - s4*t51;
-            const double t85 = -c4*t51 - s4*t47;
-            const double t86 = c4*t52 - s4*t54;
-            const double t87 = -c4*t54 - s4*t52;
-            const double t88 = qd[3] + t48;
-            const double t89 = qd[3]*t85 + t86;
-            const double t90 = -qd[3]*t84 + t87;
-            const double t91 = qdd[3] + t53;
-            const double t92 = (t84*t84);
-            const double t93 = (t85*t85);
-            const double t94 = t84*t88;
-            const double t95 = t85*t88;
-            const double t96 = t90 + t94;
-            const double t97 = -t89 + t95;
-            const double t98 = -t92 - t93;
-            const double t99 = 0.0003*t84;
-            const double t100 = 0.0016*t88;
-            const double t101 = t100*t85 + 0.0003*t89;
-            const double t102 = -t100*t84 + t88*t99;
-            const double t103 = -t85*t99 + 0.0016*t91;
-            const double t104 = c5*(params[4]*t96 + t81) + s5*(params[4]*t98 + t83);
-            const double t105 = -params[4]*t97 - t82;
-            const double t106 = c5*t84 + s5*t88;
-            const double t107 = c5*t88 - s5*t84;
-            const double t108 = c5*t89 + s5*t91;
-            const double t109 = c5*t91 - s5*t89;
-            const double t110 = qd[4] - t85;
-            const double t111 = qd[4]*t107 + t108;
-            const double t112 = -qd[4]*t106 + t109;
-            const double t113 = qdd[4] - t90;
-            const double t114 = (t106*t106);
-            const double t115 = (t110*t110);
-            const double t116 = t106*t107;
-            const double t117 = t107*t110;
-            const double t118 = -t113 + t116;
-            const double t119 = -t114 - t115;
-            const double t120 = t111 + t117;
-            const double t121 = 0.00288*t118;
-            const double t122 = 0.00288*t119;
-            const double t123 = 0.00288*t120;
-            const double t124 = 0.00024216*t106;
-            const double t125 = 0.00064216*t110;
-            const double t126 = 0.00288*t105 + t107*t125 + 0.00024216*t111;
-            const double t127 = -0.00288*t104 - t107*t124 + 0.00064216*t113;
-            const double t128 = -t106*t125 + t110*t124;
-            const double t129 = c6*t106 - s6*t110;
-            const double t130 = -c6*t110 - s6*t106;
-            const double t131 = qd[5] + t107;
-            const double t132 = qdd[5] + t112;
-            const double t133 = 4e-05*t131;
-            const double t134 = t130*t133;
-            const double t135 = -t129*t133;
-            const double t136 = 4e-05*t132;
-            const double t137 = c6*t134 - s6*t135;
-            const double t138 = -c6*t135 - s6*t134;
-            const double t139 = t126 + t137;
-            const double t140 = t128 + t136;
-            const double t141 = t127 + t138;
-            const double t142 = c5*t121 - s5*t122;
-            const double t143 = c5*t122 + s5*t121;
-            const double t144 = c5*t139 + params[4]*t123 - s5*t140;
-            const double t145 = params[4]*t142 - t141;
-            const double t146 = c5*t140 + s5*t139;
-            const double t147 = t101 + t144;
-            const double t148 = t102 + t145;
-            const double t149 = t103 + t146;
-            const double t150 = c4*t142 + s4*t123;
-            const double t151 = c4*t123 - s4*t142;
-            const double t152 = c4*t147 - params[3]*t143 - s4*t148;
-            const double t153 = -params[2]*t151 + params[3]*t150 + t149;
-            const double t154 = -c4*t148 + params[2]*t143 - s4*t147;
-            const double t155 = t152 + t76;
-            const double t156 = t153 + t77;
-            const double t157 = t154 + t78;
-            const double t158 = t150 + t70;
-            const double t159 = t143 + t71;
-            const double t160 = t151 + t72;
-            const double t161 = c3*t159 + s3*t158;
-            const double t162 = c3*t156 - params[1]*t160 + s3*t155;
-            const double t163 = params[1]*t161 + t157;
-            const double t164 = c3*t155 - s3*t156;
-            const double t165 = t164 + t40;
-            const double t166 = t162 + t41;
-            const double t167 = t163 + t39;
-            const double t168 = c2*t166 + s2*t165;
-            const double t169 = t168 + t20;
-            tau[0] = t169;
-            tau[1] = t167;
-            tau[2] = t157;
-            tau[3] = t149;
-            tau[4] = t141;
-            tau[5] = t136;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_rnea_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), qdd_all + 6 * (i0 + i), params, tau_all + 6 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Gravity torques g(q).
  * 31 Mu + 15 Ad, 0 Div, 0 sqrt, 8 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_gravity(const double *restrict q, const double *restrict params, double *restrict g)
+static inline void puma560_gravity_core(const double *restrict q, const double *restrict params, double *restrict g, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)params;
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[1], q[2], q[3], q[4]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(4, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s2 = kg_sin[0];
-    const double c2 = kg_cos[0];
-    const double s3 = kg_sin[1];
-    const double c3 = kg_cos[1];
-    const double s4 = kg_sin[2];
-    const double c4 = kg_cos[2];
-    const double s5 = kg_sin[3];
-    const double c5 = kg_cos[3];
+    const double s2 = kg_sin[0 * ks];
+    const double c2 = kg_cos[0 * ks];
+    const double s3 = kg_sin[1 * ks];
+    const double c3 = kg_cos[1 * ks];
+    const double s4 = kg_sin[2 * ks];
+    const double c4 = kg_cos[2 * ks];
+    const double s5 = kg_sin[3 * ks];
+    const double c5 = kg_cos[3 * ks];
     const double t0 = 23.45*params[1] - 6.33012;
     const double t1 = 6.05*params[2] - 0.09744;
     const double t2 = 1.25*params[4] + 0.35158;
@@ -5004,12 +2949,22 @@ void puma560_gravity(const double *restrict q, const double *restrict params, do
     g[5] = 0.0;
 }
 
+void puma560_gravity(const double *restrict q, const double *restrict params, double *restrict g)
+{
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[1], q[2], q[3], q[4]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(4, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_gravity_core(q, params, g, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_gravity_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict g_all)
 {
-    (void)q_all;
-    (void)params;
     double kg_arg[4 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[4 * KINEGEN_BLOCK], kg_cos[4 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -5025,78 +2980,33 @@ void puma560_gravity_batch(size_t n, const double *restrict q_all, const double 
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict g = g_all + 6 * (i0 + i);
-            const double s2 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s3 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c3 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double t0 = 23.45*params[1] - 6.33012;
-            const double t1 = 6.05*params[2] - 0.09744;
-            const double t2 = 1.25*params[4] + 0.35158;
-            const double t3 = 9.81*s2;
-            const double t4 = 9.81*c2;
-            const double t5 = t0*t4 - 0.1044*t3;
-            const double t6 = c3*t3 + s3*t4;
-            const double t7 = c3*t4 - s3*t3;
-            const double t8 = t1*t7 - t2*t6;
-            const double t9 = c4*t6;
-            const double t10 = -s4*t6;
-            const double t11 = c5*t9 + s5*t7;
-            const double t12 = -0.00288*t10;
-            const double t13 = -0.00288*t11;
-            const double t14 = c5*t12;
-            const double t15 = s5*t12;
-            const double t16 = c4*t14 + s4*t13;
-            const double t17 = c4*t13 - s4*t14;
-            const double t18 = t17 + t8;
-            const double t19 = c3*t16 - s3*t15;
-            const double t20 = c3*t15 + s3*t16;
-            const double t21 = t18 + t5;
-            const double t22 = c2*t20 + s2*t19;
-            g[0] = t22;
-            g[1] = t21;
-            g[2] = t18;
-            g[3] = t15;
-            g[4] = t13;
-            g[5] = 0.0;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_gravity_core(q_all + 6 * (i0 + i), params, g_all + 6 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Coriolis and centrifugal torques C(q, qd) qd.
  * 207 Mu + 150 Ad, 0 Div, 0 sqrt, 10 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_coriolis(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict c)
+static inline void puma560_coriolis_core(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict c, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)qd;
     (void)params;
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[1], q[2], q[3], q[4], q[5]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s2 = kg_sin[0];
-    const double c2 = kg_cos[0];
-    const double s3 = kg_sin[1];
-    const double c3 = kg_cos[1];
-    const double s4 = kg_sin[2];
-    const double c4 = kg_cos[2];
-    const double s5 = kg_sin[3];
-    const double c5 = kg_cos[3];
-    const double s6 = kg_sin[4];
-    const double c6 = kg_cos[4];
+    const double s2 = kg_sin[0 * ks];
+    const double c2 = kg_cos[0 * ks];
+    const double s3 = kg_sin[1 * ks];
+    const double c3 = kg_cos[1 * ks];
+    const double s4 = kg_sin[2 * ks];
+    const double c4 = kg_cos[2 * ks];
+    const double s5 = kg_sin[3 * ks];
+    const double c5 = kg_cos[3 * ks];
+    const double s6 = kg_sin[4 * ks];
+    const double c6 = kg_cos[4 * ks];
     const double t0 = 23.45*(params[1]*params[1]) - 12.66024*params[1];
     const double t1 = -t0 - 2.696271256;
     const double t2 = 0.03798072 - 0.1044*params[1];
@@ -5258,13 +3168,22 @@ void puma560_coriolis(const double *restrict q, const double *restrict qd, const
     c[5] = t120;
 }
 
+void puma560_coriolis(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict c)
+{
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[1], q[2], q[3], q[4], q[5]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_coriolis_core(q, qd, params, c, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_coriolis_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict c_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -5281,208 +3200,30 @@ void puma560_coriolis_batch(size_t n, const double *restrict q_all, const double
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict qd = qd_all + 6 * (i0 + i);
-            double *restrict c = c_all + 6 * (i0 + i);
-            const double s2 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s3 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c3 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s6 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c6 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double t0 = 23.45*(params[1]*params[1]) - 12.66024*params[1];
-            const double t1 = -t0 - 2.696271256;
-            const double t2 = 0.03798072 - 0.1044*params[1];
-            const double t3 = -6.05*params[1]*params[3] - 4.02618*params[1] + 1.4401023;
-            const double t4 = t0 + 2.842524056;
-            const double t5 = 6.05*params[2];
-            const double t6 = t5 - 0.09744;
-            const double t7 = 1.25*params[4];
-            const double t8 = t7 + 0.35158;
-            const double t9 = 6.05*(params[2]*params[2]);
-            const double t10 = 0.19488*params[2];
-            const double t11 = 1.25*(params[4]*params[4]) + 0.03116*params[4];
-            const double t12 = t10 + t11 - t9 + 0.077137988;
-            const double t13 = -params[2]*t7 - 0.35158*params[2] + 0.0068208;
-            const double t14 = -0.06768*params[2] - params[3]*t5 + 0.09744*params[3] + 0.001373904;
-            const double t15 = -params[3]*t7 - 0.35158*params[3] - 0.0047376;
-            const double t16 = -t10 + t11 + t9 + 0.113594052;
-            const double t17 = qd[0]*s2;
-            const double t18 = c2*qd[0];
-            const double t19 = qd[1]*t18;
-            const double t20 = qd[1]*t17;
-            const double t21 = (t18*t18);
-            const double t22 = (qd[1]*qd[1]);
-            const double t23 = t17*t18;
-            const double t24 = -t21 - t22;
-            const double t25 = 2.0*t20;
-            const double t26 = qd[1]*t3 + t1*t17 + t18*t2;
-            const double t27 = -0.023751*qd[1] + t17*t2;
-            const double t28 = qd[1]*t4 + t17*t3 - 0.023751*t18;
-            const double t29 = -qd[1]*t27 + t1*t19 + t18*t28 - t2*t20;
-            const double t30 = qd[1]*t26 - t17*t28 + t19*t2;
-            const double t31 = t17*t27 - t18*t26 + t19*t3 + 0.023751*t20;
-            const double t32 = params[1]*t24;
-            const double t33 = params[1]*t23;
-            const double t34 = c3*t32 + s3*t33;
-            const double t35 = c3*t33 - s3*t32;
-            const double t36 = params[1]*t25;
-            const double t37 = c3*t17 + s3*t18;
-            const double t38 = c3*t18 - s3*t17;
-            const double t39 = c3*t19 - s3*t20;
-            const double t40 = -c3*t20 - s3*t19;
-            const double t41 = qd[1] + qd[2];
-            const double t42 = qd[2]*t38 + t39;
-            const double t43 = -qd[2]*t37 + t40;
-            const double t44 = (t37*t37);
-            const double t45 = (t38*t38);
-            const double t46 = (t41*t41);
-            const double t47 = t37*t38;
-            const double t48 = t37*t41;
-            const double t49 = t38*t41;
-            const double t50 = -t45 - t46;
-            const double t51 = t43 + t48;
-            const double t52 = -t44 - t46;
-            const double t53 = -t42 + t49;
-            const double t54 = -t43 + t48;
-            const double t55 = t42 + t49;
-            const double t56 = -t44 - t45;
-            const double t57 = t47*t8 + t50*t6;
-            const double t58 = t47*t6 + t52*t8;
-            const double t59 = t54*t6 + t55*t8;
-            const double t60 = t12*t37 + t13*t38 + t14*t41;
-            const double t61 = t13*t37 + t15*t41;
-            const double t62 = t14*t37 + t15*t38 + t16*t41;
-            const double t63 = t12*t42 + t13*t43 + t36*t8 + t38*t62 - t41*t61;
-            const double t64 = t13*t42 - t36*t6 - t37*t62 + t41*t60;
-            const double t65 = t14*t42 + t15*t43 - t34*t8 + t35*t6 + t37*t61 - t38*t60;
-            const double t66 = params[2]*t54 + params[3]*t56 + t36;
-            const double t67 = params[2]*t50 + params[3]*t51 + t34;
-            const double t68 = c4*t67 - s4*t66;
-            const double t69 = -c4*t66 - s4*t67;
-            const double t70 = params[2]*t47 + params[3]*t53 + t35;
-            const double t71 = c4*t37 - s4*t41;
-            const double t72 = -c4*t41 - s4*t37;
-            const double t73 = c4*t42;
-            const double t74 = -s4*t42;
-            const double t75 = qd[3] + t38;
-            const double t76 = qd[3]*t72 + t73;
-            const double t77 = -qd[3]*t71 + t74;
-            const double t78 = (t71*t71);
-            const double t79 = (t72*t72);
-            const double t80 = t71*t75;
-            const double t81 = t72*t75;
-            const double t82 = t77 + t80;
-            const double t83 = -t76 + t81;
-            const double t84 = -t78 - t79;
-            const double t85 = 0.0003*t71;
-            const double t86 = 0.0016*t75;
-            const double t87 = t72*t86 + 0.0003*t76;
-            const double t88 = -t71*t86 + t75*t85;
-            const double t89 = 0.0016*t43 - t72*t85;
-            const double t90 = c5*(params[4]*t82 + t68) + s5*(params[4]*t84 + t70);
-            const double t91 = -params[4]*t83 - t69;
-            const double t92 = c5*t71 + s5*t75;
-            const double t93 = c5*t75 - s5*t71;
-            const double t94 = c5*t76 + s5*t43;
-            const double t95 = c5*t43 - s5*t76;
-            const double t96 = qd[4] - t72;
-            const double t97 = qd[4]*t93 + t94;
-            const double t98 = -qd[4]*t92 + t95;
-            const double t99 = (t92*t92);
-            const double t100 = (t96*t96);
-            const double t101 = t92*t93;
-            const double t102 = t93*t96;
-            const double t103 = t101 + t77;
-            const double t104 = -t100 - t99;
-            const double t105 = t102 + t97;
-            const double t106 = 0.00288*t103;
-            const double t107 = 0.00288*t104;
-            const double t108 = 0.00288*t105;
-            const double t109 = 0.00024216*t92;
-            const double t110 = 0.00064216*t96;
-            const double t111 = t110*t93 + 0.00288*t91 + 0.00024216*t97;
-            const double t112 = -t109*t93 - 0.00064216*t77 - 0.00288*t90;
-            const double t113 = t109*t96 - t110*t92;
-            const double t114 = c6*t92 - s6*t96;
-            const double t115 = -c6*t96 - s6*t92;
-            const double t116 = qd[5] + t93;
-            const double t117 = 4e-05*t116;
-            const double t118 = t115*t117;
-            const double t119 = -t114*t117;
-            const double t120 = 4e-05*t98;
-            const double t121 = c6*t118 - s6*t119;
-            const double t122 = -c6*t119 - s6*t118;
-            const double t123 = t111 + t121;
-            const double t124 = t113 + t120;
-            const double t125 = t112 + t122;
-            const double t126 = c5*t106 - s5*t107;
-            const double t127 = c5*t107 + s5*t106;
-            const double t128 = c5*t123 + params[4]*t108 - s5*t124;
-            const double t129 = params[4]*t126 - t125;
-            const double t130 = c5*t124 + s5*t123;
-            const double t131 = t128 + t87;
-            const double t132 = t129 + t88;
-            const double t133 = t130 + t89;
-            const double t134 = c4*t126 + s4*t108;
-            const double t135 = c4*t108 - s4*t126;
-            const double t136 = c4*t131 - params[3]*t127 - s4*t132;
-            const double t137 = -params[2]*t135 + params[3]*t134 + t133;
-            const double t138 = -c4*t132 + params[2]*t127 - s4*t131;
-            const double t139 = t136 + t63;
-            const double t140 = t137 + t64;
-            const double t141 = t138 + t65;
-            const double t142 = t134 + t57;
-            const double t143 = t127 + t58;
-            const double t144 = t135 + t59;
-            const double t145 = c3*t143 + s3*t142;
-            const double t146 = c3*t140 - params[1]*t144 + s3*t139;
-            const double t147 = params[1]*t145 + t141;
-            const double t148 = c3*t139 - s3*t140;
-            const double t149 = t148 + t29;
-            const double t150 = t146 + t30;
-            const double t151 = t147 + t31;
-            const double t152 = c2*t150 + s2*t149;
-            c[0] = t152;
-            c[1] = t151;
-            c[2] = t141;
-            c[3] = t133;
-            c[4] = t125;
-            c[5] = t120;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_coriolis_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), params, c_all + 6 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Joint-space inertia matrix M(q) (composite rigid body).
  * 148 Mu + 99 Ad, 0 Div, 0 sqrt, 8 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_mass_matrix(const double *restrict q, const double *restrict params, double *restrict M)
+static inline void puma560_mass_matrix_core(const double *restrict q, const double *restrict params, double *restrict M, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)params;
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[1], q[2], q[3], q[4]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(4, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s2 = kg_sin[0];
-    const double c2 = kg_cos[0];
-    const double s3 = kg_sin[1];
-    const double c3 = kg_cos[1];
-    const double s4 = kg_sin[2];
-    const double c4 = kg_cos[2];
-    const double s5 = kg_sin[3];
-    const double c5 = kg_cos[3];
+    const double s2 = kg_sin[0 * ks];
+    const double c2 = kg_cos[0 * ks];
+    const double s3 = kg_sin[1 * ks];
+    const double c3 = kg_cos[1 * ks];
+    const double s4 = kg_sin[2 * ks];
+    const double c4 = kg_cos[2 * ks];
+    const double s5 = kg_sin[3 * ks];
+    const double c5 = kg_cos[3 * ks];
     const double t0 = 23.45*(params[1]*params[1]) - 12.66024*params[1];
     const double t1 = 0.19488*params[2];
     const double t2 = 6.05*(params[2]*params[2]);
@@ -5609,12 +3350,22 @@ void puma560_mass_matrix(const double *restrict q, const double *restrict params
     M[35] = 4e-05;
 }
 
+void puma560_mass_matrix(const double *restrict q, const double *restrict params, double *restrict M)
+{
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[1], q[2], q[3], q[4]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(4, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_mass_matrix_core(q, params, M, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_mass_matrix_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict M_all)
 {
-    (void)q_all;
-    (void)params;
     double kg_arg[4 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[4 * KINEGEN_BLOCK], kg_cos[4 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -5630,171 +3381,31 @@ void puma560_mass_matrix_batch(size_t n, const double *restrict q_all, const dou
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict M = M_all + 36 * (i0 + i);
-            const double s2 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s3 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c3 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double t0 = 23.45*(params[1]*params[1]) - 12.66024*params[1];
-            const double t1 = 0.19488*params[2];
-            const double t2 = 6.05*(params[2]*params[2]);
-            const double t3 = -t1 + t2;
-            const double t4 = 6.05*(params[3]*params[3]) + 0.13536*params[3] + t0 + t3 + 4.092888726;
-            const double t5 = -t0 - 2.696271256;
-            const double t6 = 0.03798072 - 0.1044*params[1];
-            const double t7 = -6.05*params[1]*params[3] - 4.02618*params[1] + 1.4401023;
-            const double t8 = t0 + 2.842524056;
-            const double t9 = 6.05*params[2];
-            const double t10 = t9 - 0.09744;
-            const double t11 = 1.25*params[4];
-            const double t12 = t11 + 0.35158;
-            const double t13 = 1.25*(params[4]*params[4]) + 0.03116*params[4];
-            const double t14 = t1 + t13 - t2 + 0.077137988;
-            const double t15 = -params[2]*t11 - 0.35158*params[2] + 0.0068208;
-            const double t16 = -0.06768*params[2] - params[3]*t9 + 0.09744*params[3] + 0.001373904;
-            const double t17 = -params[3]*t11 - 0.35158*params[3] - 0.0047376;
-            const double t18 = t13 + t3 + 0.113594052;
-            const double t19 = -0.00288*s5;
-            const double t20 = 0.00288*c5;
-            const double t21 = 2.0*params[4]*t20;
-            const double t22 = (c5*c5);
-            const double t23 = 4e-05*(s5*s5) + t21 + 0.00024216*t22 + 0.0003;
-            const double t24 = 0.00024216*(s5*s5) + 4e-05*t22 + 0.0016;
-            const double t25 = -4e-05*s5;
-            const double t26 = 0.00024216*c5*s5 + c5*t25 - params[4]*t19;
-            const double t27 = t21 + 0.00064216;
-            const double t28 = c4*t19;
-            const double t29 = -s4*t19;
-            const double t30 = t10 + t28;
-            const double t31 = t12 + t20;
-            const double t32 = 2.0*params[3]*t29;
-            const double t33 = (s4*s4);
-            const double t34 = (c4*c4)*t23 + t14 + t27*t33 + t32;
-            const double t35 = c4*t26;
-            const double t36 = -params[2]*t20 + t15 + t35;
-            const double t37 = 2.0*params[2]*t28;
-            const double t38 = t24 + t32 + t37;
-            const double t39 = -c4*s4*t23 + c4*s4*t27 - params[2]*t29 - params[3]*t28 + t16;
-            const double t40 = -s4*t26;
-            const double t41 = -params[3]*t20 + t17 + t40;
-            const double t42 = (c4*c4)*t27 + t18 + t23*t33 + t37;
-            const double t43 = c3*t30;
-            const double t44 = -s3*t31 + t43;
-            const double t45 = c3*t31 + s3*t30;
-            const double t46 = (c3*c3);
-            const double t47 = -c3*s3;
-            const double t48 = (s3*s3)*t38 + t34*t46 + 2.0*t36*t47 + t5;
-            const double t49 = s3*t36;
-            const double t50 = c3*s3*t34 - params[1]*t45 - s3*t49 + t36*t46 + t38*t47 + t6;
-            const double t51 = 2.0*params[1]*t44;
-            const double t52 = 2.0*c3*t49 + (s3*s3)*t34 + t38*t46 + t51;
-            const double t53 = c3*t39 - s3*t41;
-            const double t54 = -params[1]*t29 + t53 + t7;
-            const double t55 = c3*t41 + s3*t39;
-            const double t56 = t55 - 0.023751;
-            const double t57 = t42 + t51 + t8;
-            const double t58 = (c2*c2)*t52 + 2.0*c2*s2*t50 + (s2*s2)*t48 + t4;
-            const double t59 = 4e-05*c5;
-            const double t60 = c4*t25;
-            const double t61 = -s4*t25;
-            const double t62 = c3*t60 - s3*t59;
-            const double t63 = c3*t59 + s3*t60;
-            const double t64 = c2*t63 + s2*t62;
-            const double t65 = -0.00288*s5;
-            const double t66 = -params[4]*t20 - 0.00064216;
-            const double t67 = -c4*t20;
-            const double t68 = s4*t20;
-            const double t69 = -params[3]*t65 - s4*t66;
-            const double t70 = -c4*t66 + params[2]*t65;
-            const double t71 = -params[2]*t68 + params[3]*t67;
-            const double t72 = c3*t65 + s3*t67;
-            const double t73 = c3*t71 - params[1]*t68 + s3*t69;
-            const double t74 = params[1]*t72 + t70;
-            const double t75 = c3*t69 - s3*t71;
-            const double t76 = c2*t73 + s2*t75;
-            const double t77 = -c4*t19;
-            const double t78 = -params[2]*t77 + params[3]*t29 + t24;
-            const double t79 = s3*t29;
-            const double t80 = c3*t78 - params[1]*t77 + s3*t35;
-            const double t81 = params[1]*t79 + t40;
-            const double t82 = c3*t35 - s3*t78;
-            const double t83 = c2*t80 + s2*t82;
-            const double t84 = -s3*t31 + t43;
-            const double t85 = params[1]*t84 + t42;
-            const double t86 = c2*t55 + s2*t53;
-            const double t87 = c2*t56 + s2*t54;
-            M[0] = t58;
-            M[1] = t87;
-            M[2] = t86;
-            M[3] = t83;
-            M[4] = t76;
-            M[5] = t64;
-            M[6] = t87;
-            M[7] = t57;
-            M[8] = t85;
-            M[9] = t81;
-            M[10] = t74;
-            M[11] = t61;
-            M[12] = t86;
-            M[13] = t85;
-            M[14] = t42;
-            M[15] = t40;
-            M[16] = t70;
-            M[17] = t61;
-            M[18] = t83;
-            M[19] = t81;
-            M[20] = t40;
-            M[21] = t24;
-            M[22] = 0.0;
-            M[23] = t59;
-            M[24] = t76;
-            M[25] = t74;
-            M[26] = t70;
-            M[27] = 0.0;
-            M[28] = 0.00064216;
-            M[29] = 0.0;
-            M[30] = t64;
-            M[31] = t61;
-            M[32] = t61;
-            M[33] = t59;
-            M[34] = 0.0;
-            M[35] = 4e-05;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_mass_matrix_core(q_all + 6 * (i0 + i), params, M_all + 36 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Kinetic energy 1/2 sum v_k^T I_k v_k.
  * 114 Mu + 78 Ad, 0 Div, 0 sqrt, 8 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_kinetic_energy(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict T)
+static inline void puma560_kinetic_energy_core(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict T, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)qd;
     (void)params;
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[1], q[2], q[3], q[4]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(4, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s2 = kg_sin[0];
-    const double c2 = kg_cos[0];
-    const double s3 = kg_sin[1];
-    const double c3 = kg_cos[1];
-    const double s4 = kg_sin[2];
-    const double c4 = kg_cos[2];
-    const double s5 = kg_sin[3];
-    const double c5 = kg_cos[3];
+    const double s2 = kg_sin[0 * ks];
+    const double c2 = kg_cos[0 * ks];
+    const double s3 = kg_sin[1 * ks];
+    const double c3 = kg_cos[1 * ks];
+    const double s4 = kg_sin[2 * ks];
+    const double c4 = kg_cos[2 * ks];
+    const double s5 = kg_sin[3 * ks];
+    const double c5 = kg_cos[3 * ks];
     const double t0 = 23.45*(params[1]*params[1]) - 12.66024*params[1];
     const double t1 = 0.19488*params[2];
     const double t2 = 6.05*(params[2]*params[2]);
@@ -5849,13 +3460,22 @@ void puma560_kinetic_energy(const double *restrict q, const double *restrict qd,
     T[0] = t50;
 }
 
+void puma560_kinetic_energy(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict T)
+{
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[1], q[2], q[3], q[4]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(4, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_kinetic_energy_core(q, qd, params, T, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_kinetic_energy_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict T_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)params;
     double kg_arg[4 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[4 * KINEGEN_BLOCK], kg_cos[4 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -5871,103 +3491,34 @@ void puma560_kinetic_energy_batch(size_t n, const double *restrict q_all, const 
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict qd = qd_all + 6 * (i0 + i);
-            double *restrict T = T_all + 1 * (i0 + i);
-            const double s2 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s3 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c3 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double t0 = 23.45*(params[1]*params[1]) - 12.66024*params[1];
-            const double t1 = 0.19488*params[2];
-            const double t2 = 6.05*(params[2]*params[2]);
-            const double t3 = -t1 + t2;
-            const double t4 = 6.05*(params[3]*params[3]) + 0.13536*params[3] + t0 + t3 + 4.092888726;
-            const double t5 = -t0 - 2.696271256;
-            const double t6 = 0.03798072 - 0.1044*params[1];
-            const double t7 = -6.05*params[1]*params[3] - 4.02618*params[1] + 1.4401023;
-            const double t8 = t0 + 2.842524056;
-            const double t9 = 6.05*params[2];
-            const double t10 = t9 - 0.09744;
-            const double t11 = 1.25*params[4];
-            const double t12 = t11 + 0.35158;
-            const double t13 = 1.25*(params[4]*params[4]) + 0.03116*params[4];
-            const double t14 = t1 + t13 - t2 + 0.077137988;
-            const double t15 = -params[2]*t11 - 0.35158*params[2] + 0.0068208;
-            const double t16 = -0.06768*params[2] - params[3]*t9 + 0.09744*params[3] + 0.001373904;
-            const double t17 = -params[3]*t11 - 0.35158*params[3] - 0.0047376;
-            const double t18 = t13 + t3 + 0.113594052;
-            const double t19 = 0.5*(qd[0]*qd[0])*t4;
-            const double t20 = qd[0]*s2;
-            const double t21 = c2*qd[0];
-            const double t22 = 0.5*qd[1]*(qd[1]*t8 + t20*t7 - 0.023751*t21) + t19 + 0.5*t20*(qd[1]*t7 + t20*t5 + t21*t6) + 0.5*t21*(-0.023751*qd[1] + t20*t6);
-            const double t23 = c3*t20 + s3*t21;
-            const double t24 = c3*t21 - s3*t20;
-            const double t25 = params[1]*qd[1];
-            const double t26 = s3*t25;
-            const double t27 = c3*t25;
-            const double t28 = -params[1]*t21;
-            const double t29 = qd[1] + qd[2];
-            const double t30 = t12*t26;
-            const double t31 = t10*t27;
-            const double t32 = 0.5*t29;
-            const double t33 = t22 + 0.5*t23*(t12*t28 + t14*t23 + t15*t24 + t16*t29) + 0.5*t24*(-t10*t28 + t15*t23 + t17*t29) + 0.5*t28*(-t10*t24 + t12*t23) - t30*t32 + t31*t32 + t32*(t16*t23 + t17*t24 + t18*t29 - t30 + t31);
-            const double t34 = c4*t23 - s4*t29;
-            const double t35 = -c4*t29 - s4*t23;
-            const double t36 = params[3]*t24 + t26;
-            const double t37 = -params[2]*t24 + t28;
-            const double t38 = c4*t36 - s4*t37;
-            const double t39 = -c4*t37 - s4*t36;
-            const double t40 = params[2]*t29 - params[3]*t23 + t27;
-            const double t41 = qd[3] + t24;
-            const double t42 = t33 + 0.00015*(t34*t34) + 0.0008*(t41*t41);
-            const double t43 = c5*t34 + s5*t41;
-            const double t44 = c5*t41 - s5*t34;
-            const double t45 = c5*(params[4]*t35 + t38) + s5*t40;
-            const double t46 = params[4]*t34 - t39;
-            const double t47 = qd[4] - t35;
-            const double t48 = t42 + 0.00144*t43*t46 + 0.5*t43*(0.00024216*t43 + 0.00288*t46) - 0.00144*t45*t47 + 0.5*t47*(-0.00288*t45 + 0.00064216*t47);
-            const double t49 = qd[5] + t44;
-            const double t50 = t48 + 2e-05*(t49*t49);
-            T[0] = t50;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_kinetic_energy_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), params, T_all + 1 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Forward dynamics qdd = M^-1 (tau - C qd - g) by L D L^T (no inverse).
  * 449 Mu + 301 Ad, 6 Div, 0 sqrt, 10 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_forward_dynamics(const double *restrict q, const double *restrict qd, const double *restrict tau, const double *restrict params, double *restrict qdd)
+static inline void puma560_forward_dynamics_core(const double *restrict q, const double *restrict qd, const double *restrict tau, const double *restrict params, double *restrict qdd, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)qd;
     (void)tau;
     (void)params;
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[1], q[2], q[3], q[4], q[5]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s2 = kg_sin[0];
-    const double c2 = kg_cos[0];
-    const double s3 = kg_sin[1];
-    const double c3 = kg_cos[1];
-    const double s4 = kg_sin[2];
-    const double c4 = kg_cos[2];
-    const double s5 = kg_sin[3];
-    const double c5 = kg_cos[3];
-    const double s6 = kg_sin[4];
-    const double c6 = kg_cos[4];
+    const double s2 = kg_sin[0 * ks];
+    const double c2 = kg_cos[0 * ks];
+    const double s3 = kg_sin[1 * ks];
+    const double c3 = kg_cos[1 * ks];
+    const double s4 = kg_sin[2 * ks];
+    const double c4 = kg_cos[2 * ks];
+    const double s5 = kg_sin[3 * ks];
+    const double c5 = kg_cos[3 * ks];
+    const double s6 = kg_sin[4 * ks];
+    const double c6 = kg_cos[4 * ks];
     const double t0 = 23.45*params[1] - 6.33012;
     const double t1 = 23.45*(params[1]*params[1]) - 12.66024*params[1];
     const double t2 = -t1 - 2.696271256;
@@ -6247,14 +3798,22 @@ void puma560_forward_dynamics(const double *restrict q, const double *restrict q
     qdd[5] = t265;
 }
 
+void puma560_forward_dynamics(const double *restrict q, const double *restrict qd, const double *restrict tau, const double *restrict params, double *restrict qdd)
+{
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[1], q[2], q[3], q[4], q[5]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_forward_dynamics_core(q, qd, tau, params, qdd, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_forward_dynamics_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict tau_all, const double *restrict params, double *restrict qdd_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)tau_all;
-    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -6271,337 +3830,39 @@ void puma560_forward_dynamics_batch(size_t n, const double *restrict q_all, cons
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict qd = qd_all + 6 * (i0 + i);
-            const double *restrict tau = tau_all + 6 * (i0 + i);
-            double *restrict qdd = qdd_all + 6 * (i0 + i);
-            const double s2 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s3 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c3 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s6 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c6 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double t0 = 23.45*params[1] - 6.33012;
-            const double t1 = 23.45*(params[1]*params[1]) - 12.66024*params[1];
-            const double t2 = -t1 - 2.696271256;
-            const double t3 = 0.03798072 - 0.1044*params[1];
-            const double t4 = -6.05*params[1]*params[3] - 4.02618*params[1] + 1.4401023;
-            const double t5 = t1 + 2.842524056;
-            const double t6 = 6.05*params[2];
-            const double t7 = t6 - 0.09744;
-            const double t8 = 1.25*params[4];
-            const double t9 = t8 + 0.35158;
-            const double t10 = 6.05*(params[2]*params[2]);
-            const double t11 = 0.19488*params[2];
-            const double t12 = 1.25*(params[4]*params[4]) + 0.03116*params[4];
-            const double t13 = -t10 + t11 + t12 + 0.077137988;
-            const double t14 = -params[2]*t8 - 0.35158*params[2] + 0.0068208;
-            const double t15 = -0.06768*params[2] - params[3]*t6 + 0.09744*params[3] + 0.001373904;
-            const double t16 = -params[3]*t8 - 0.35158*params[3] - 0.0047376;
-            const double t17 = t10 - t11;
-            const double t18 = t12 + t17 + 0.113594052;
-            const double t19 = 9.81*s2;
-            const double t20 = 9.81*c2;
-            const double t21 = qd[0]*s2;
-            const double t22 = c2*qd[0];
-            const double t23 = qd[1]*t22;
-            const double t24 = qd[1]*t21;
-            const double t25 = (t22*t22);
-            const double t26 = (qd[1]*qd[1]);
-            const double t27 = t21*t22;
-            const double t28 = -t25 - t26;
-            const double t29 = 2.0*t24;
-            const double t30 = qd[1]*t4 + t2*t21 + t22*t3;
-            const double t31 = -0.023751*qd[1] + t21*t3;
-            const double t32 = qd[1]*t5 + t21*t4 - 0.023751*t22;
-            const double t33 = t0*t20 - 0.1044*t19 + t21*t31 - t22*t30 + t23*t4 + 0.023751*t24;
-            const double t34 = -qd[1]*t31 + t2*t23 + t22*t32 - t24*t3;
-            const double t35 = qd[1]*t30 - t21*t32 + t23*t3;
-            const double t36 = params[1]*t28 + t19;
-            const double t37 = params[1]*t27 + t20;
-            const double t38 = c3*t36 + s3*t37;
-            const double t39 = c3*t37 - s3*t36;
-            const double t40 = params[1]*t29;
-            const double t41 = c3*t21 + s3*t22;
-            const double t42 = c3*t22 - s3*t21;
-            const double t43 = c3*t23 - s3*t24;
-            const double t44 = -c3*t24 - s3*t23;
-            const double t45 = qd[1] + qd[2];
-            const double t46 = qd[2]*t42 + t43;
-            const double t47 = -qd[2]*t41 + t44;
-            const double t48 = (t41*t41);
-            const double t49 = (t42*t42);
-            const double t50 = (t45*t45);
-            const double t51 = t41*t42;
-            const double t52 = t41*t45;
-            const double t53 = t42*t45;
-            const double t54 = -t49 - t50;
-            const double t55 = t47 + t52;
-            const double t56 = -t48 - t50;
-            const double t57 = -t46 + t53;
-            const double t58 = -t47 + t52;
-            const double t59 = t46 + t53;
-            const double t60 = -t48 - t49;
-            const double t61 = t51*t9 + t54*t7;
-            const double t62 = t51*t7 + t56*t9;
-            const double t63 = t58*t7 + t59*t9;
-            const double t64 = t13*t41 + t14*t42 + t15*t45;
-            const double t65 = t14*t41 + t16*t45;
-            const double t66 = t15*t41 + t16*t42 + t18*t45;
-            const double t67 = t13*t46 + t14*t47 + t40*t9 + t42*t66 - t45*t65;
-            const double t68 = t14*t46 - t40*t7 - t41*t66 + t45*t64;
-            const double t69 = t15*t46 + t16*t47 - t38*t9 + t39*t7 + t41*t65 - t42*t64;
-            const double t70 = params[2]*t54 + params[3]*t55 + t38;
-            const double t71 = params[2]*t58 + params[3]*t60 + t40;
-            const double t72 = c4*t70 - s4*t71;
-            const double t73 = -c4*t71 - s4*t70;
-            const double t74 = params[2]*t51 + params[3]*t57 + t39;
-            const double t75 = c4*t41 - s4*t45;
-            const double t76 = -c4*t45 - s4*t41;
-            const double t77 = c4*t46;
-            const double t78 = -s4*t46;
-            const double t79 = qd[3] + t42;
-            const double t80 = qd[3]*t76 + t77;
-            const double t81 = -qd[3]*t75 + t78;
-            const double t82 = (t75*t75);
-            const double t83 = (t76*t76);
-            const double t84 = t75*t79;
-            const double t85 = t76*t79;
-            const double t86 = t81 + t84;
-            const double t87 = -t80 + t85;
-            const double t88 = -t82 - t83;
-            const double t89 = 0.0003*t75;
-            const double t90 = 0.0016*t79;
-            const double t91 = t76*t90 + 0.0003*t80;
-            const double t92 = -t75*t90 + t79*t89;
-            const double t93 = 0.0016*t47 - t76*t89;
-            const double t94 = c5*(params[4]*t86 + t72) + s5*(params[4]*t88 + t74);
-            const double t95 = -params[4]*t87 - t73;
-            const double t96 = c5*t75 + s5*t79;
-            const double t97 = c5*t79 - s5*t75;
-            const double t98 = c5*t80 + s5*t47;
-            const double t99 = c5*t47 - s5*t80;
-            const double t100 = qd[4] - t76;
-            const double t101 = qd[4]*t97 + t98;
-            const double t102 = -qd[4]*t96 + t99;
-            const double t103 = (t96*t96);
-            const double t104 = (t100*t100);
-            const double t105 = t96*t97;
-            const double t106 = t100*t97;
-            const double t107 = t105 + t81;
-            const double t108 = -t103 - t104;
-            const double t109 = t101 + t106;
-            const double t110 = 0.00288*t107;
-            const double t111 = 0.00288*t108;
-            const double t112 = 0.00288*t109;
-            const double t113 = 0.00024216*t96;
-            const double t114 = 0.00064216*t100;
-            const double t115 = 0.00024216*t101 + t114*t97 + 0.00288*t95;
-            const double t116 = -t113*t97 - 0.00064216*t81 - 0.00288*t94;
-            const double t117 = t100*t113 - t114*t96;
-            const double t118 = c6*t96 - s6*t100;
-            const double t119 = -c6*t100 - s6*t96;
-            const double t120 = qd[5] + t97;
-            const double t121 = 4e-05*t120;
-            const double t122 = t119*t121;
-            const double t123 = -t118*t121;
-            const double t124 = 4e-05*t102;
-            const double t125 = c6*t122 - s6*t123;
-            const double t126 = -c6*t123 - s6*t122;
-            const double t127 = t115 + t125;
-            const double t128 = t117 + t124;
-            const double t129 = t116 + t126;
-            const double t130 = c5*t110 - s5*t111;
-            const double t131 = c5*t111 + s5*t110;
-            const double t132 = c5*t127 + params[4]*t112 - s5*t128;
-            const double t133 = params[4]*t130 - t129;
-            const double t134 = c5*t128 + s5*t127;
-            const double t135 = t132 + t91;
-            const double t136 = t133 + t92;
-            const double t137 = t134 + t93;
-            const double t138 = c4*t130 + s4*t112;
-            const double t139 = c4*t112 - s4*t130;
-            const double t140 = c4*t135 - params[3]*t131 - s4*t136;
-            const double t141 = -params[2]*t139 + params[3]*t138 + t137;
-            const double t142 = -c4*t136 + params[2]*t131 - s4*t135;
-            const double t143 = t140 + t67;
-            const double t144 = t141 + t68;
-            const double t145 = t142 + t69;
-            const double t146 = t138 + t61;
-            const double t147 = t131 + t62;
-            const double t148 = t139 + t63;
-            const double t149 = c3*t147 + s3*t146;
-            const double t150 = c3*t144 - params[1]*t148 + s3*t143;
-            const double t151 = params[1]*t149 + t145;
-            const double t152 = c3*t143 - s3*t144;
-            const double t153 = t152 + t34;
-            const double t154 = t150 + t35;
-            const double t155 = t151 + t33;
-            const double t156 = c2*t154 + s2*t153;
-            const double t157 = 6.05*(params[3]*params[3]) + 0.13536*params[3] + t1 + t17 + 4.092888726;
-            const double t158 = -0.00288*s5;
-            const double t159 = 0.00288*c5;
-            const double t160 = 2.0*params[4]*t159;
-            const double t161 = (c5*c5);
-            const double t162 = 4e-05*(s5*s5) + t160 + 0.00024216*t161 + 0.0003;
-            const double t163 = 0.00024216*(s5*s5) + 4e-05*t161 + 0.0016;
-            const double t164 = -4e-05*s5;
-            const double t165 = 0.00024216*c5*s5 + c5*t164 - params[4]*t158;
-            const double t166 = t160 + 0.00064216;
-            const double t167 = c4*t158;
-            const double t168 = -s4*t158;
-            const double t169 = t167 + t7;
-            const double t170 = t159 + t9;
-            const double t171 = 2.0*params[3]*t168;
-            const double t172 = (s4*s4);
-            const double t173 = (c4*c4)*t162 + t13 + t166*t172 + t171;
-            const double t174 = c4*t165;
-            const double t175 = -params[2]*t159 + t14 + t174;
-            const double t176 = 2.0*params[2]*t167;
-            const double t177 = t163 + t171 + t176;
-            const double t178 = -c4*s4*t162 + c4*s4*t166 - params[2]*t168 - params[3]*t167 + t15;
-            const double t179 = -s4*t165;
-            const double t180 = -params[3]*t159 + t16 + t179;
-            const double t181 = (c4*c4)*t166 + t162*t172 + t176 + t18;
-            const double t182 = c3*t169;
-            const double t183 = -s3*t170 + t182;
-            const double t184 = c3*t170 + s3*t169;
-            const double t185 = (c3*c3);
-            const double t186 = -c3*s3;
-            const double t187 = (s3*s3)*t177 + t173*t185 + 2.0*t175*t186 + t2;
-            const double t188 = s3*t175;
-            const double t189 = c3*s3*t173 - params[1]*t184 - s3*t188 + t175*t185 + t177*t186 + t3;
-            const double t190 = 2.0*params[1]*t183;
-            const double t191 = 2.0*c3*t188 + (s3*s3)*t173 + t177*t185 + t190;
-            const double t192 = c3*t178 - s3*t180;
-            const double t193 = -params[1]*t168 + t192 + t4;
-            const double t194 = c3*t180 + s3*t178;
-            const double t195 = t194 - 0.023751;
-            const double t196 = t181 + t190 + t5;
-            const double t197 = (c2*c2)*t191 + 2.0*c2*s2*t189 + (s2*s2)*t187 + t157;
-            const double t198 = 4e-05*c5;
-            const double t199 = c4*t164;
-            const double t200 = -s4*t164;
-            const double t201 = c3*t199 - s3*t198;
-            const double t202 = c3*t198 + s3*t199;
-            const double t203 = c2*t202 + s2*t201;
-            const double t204 = -0.00288*s5;
-            const double t205 = -params[4]*t159 - 0.00064216;
-            const double t206 = -c4*t159;
-            const double t207 = s4*t159;
-            const double t208 = -params[3]*t204 - s4*t205;
-            const double t209 = -c4*t205 + params[2]*t204;
-            const double t210 = -params[2]*t207 + params[3]*t206;
-            const double t211 = c3*t204 + s3*t206;
-            const double t212 = c3*t210 - params[1]*t207 + s3*t208;
-            const double t213 = params[1]*t211 + t209;
-            const double t214 = c3*t208 - s3*t210;
-            const double t215 = c2*t212 + s2*t214;
-            const double t216 = -c4*t158;
-            const double t217 = -params[2]*t216 + params[3]*t168 + t163;
-            const double t218 = s3*t168;
-            const double t219 = c3*t217 - params[1]*t216 + s3*t174;
-            const double t220 = params[1]*t218 + t179;
-            const double t221 = c3*t174 - s3*t217;
-            const double t222 = c2*t219 + s2*t221;
-            const double t223 = -s3*t170 + t182;
-            const double t224 = params[1]*t223 + t181;
-            const double t225 = c2*t194 + s2*t192;
-            const double t226 = c2*t195 + s2*t193;
-            const double t227 = 1.0/(t197);
-            const double t228 = t226*t227;
-            const double t229 = t225*t227;
-            const double t230 = t222*t227;
-            const double t231 = t215*t227;
-            const double t232 = t203*t227;
-            const double t233 = t196 - t197*(t228*t228);
-            const double t234 = 1.0/(t233);
-            const double t235 = t197*t228;
-            const double t236 = t234*(t224 - t229*t235);
-            const double t237 = t234*(t220 - t230*t235);
-            const double t238 = t234*(t213 - t231*t235);
-            const double t239 = t234*(t200 - t232*t235);
-            const double t240 = t181 - t197*(t229*t229) - t233*(t236*t236);
-            const double t241 = 1.0/(t240);
-            const double t242 = t197*t229;
-            const double t243 = t233*t236;
-            const double t244 = t241*(t179 - t230*t242 - t237*t243);
-            const double t245 = t241*(t209 - t231*t242 - t238*t243);
-            const double t246 = t241*(t200 - t232*t242 - t239*t243);
-            const double t247 = t163 - t197*(t230*t230) - t233*(t237*t237) - t240*(t244*t244);
-            const double t248 = 1.0/(t247);
-            const double t249 = t197*t230;
-            const double t250 = t233*t237;
-            const double t251 = t240*t244;
-            const double t252 = t248*(-t231*t249 - t238*t250 - t245*t251);
-            const double t253 = t248*(t198 - t232*t249 - t239*t250 - t246*t251);
-            const double t254 = -t197*(t231*t231) - t233*(t238*t238) - t240*(t245*t245) - t247*(t252*t252) + 0.00064216;
-            const double t255 = 1.0/(t254);
-            const double t256 = t255*(-t197*t231*t232 - t233*t238*t239 - t240*t245*t246 - t247*t252*t253);
-            const double t257 = -t197*(t232*t232) - t233*(t239*t239) - t240*(t246*t246) - t247*(t253*t253) - t254*(t256*t256) + 4e-05;
-            const double t258 = 1.0/(t257);
-            const double t259 = -t156 + tau[0];
-            const double t260 = -t155 - t228*t259 + tau[1];
-            const double t261 = -t145 - t229*t259 - t236*t260 + tau[2];
-            const double t262 = -t137 - t230*t259 - t237*t260 - t244*t261 + tau[3];
-            const double t263 = -t129 - t231*t259 - t238*t260 - t245*t261 - t252*t262 + tau[4];
-            const double t264 = -t124 - t232*t259 - t239*t260 - t246*t261 - t253*t262 - t256*t263 + tau[5];
-            const double t265 = t258*t264;
-            const double t266 = t255*t263 - t256*t265;
-            const double t267 = t248*t262 - t252*t266 - t253*t265;
-            const double t268 = t241*t261 - t244*t267 - t245*t266 - t246*t265;
-            const double t269 = t234*t260 - t236*t268 - t237*t267 - t238*t266 - t239*t265;
-            const double t270 = t227*t259 - t228*t269 - t229*t268 - t230*t267 - t231*t266 - t232*t265;
-            qdd[0] = t270;
-            qdd[1] = t269;
-            qdd[2] = t268;
-            qdd[3] = t267;
-            qdd[4] = t266;
-            qdd[5] = t265;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_forward_dynamics_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), tau_all + 6 * (i0 + i), params, qdd_all + 6 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Inverse dynamics plus the tool wrench: rnea + J^T [F; M] (base frame).
  * 290 Mu + 218 Ad, 0 Div, 0 sqrt, 14 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_rnea_tool(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict f, const double *restrict params, double *restrict tau)
+static inline void puma560_rnea_tool_core(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict f, const double *restrict params, double *restrict tau, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)qd;
     (void)qdd;
     (void)f;
     (void)params;
-    const double t0 = q[1] + q[2];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4], q[2], q[5]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(7, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s2 = kg_sin[1];
-    const double c2 = kg_cos[1];
-    const double s23 = kg_sin[2];
-    const double c23 = kg_cos[2];
-    const double s4 = kg_sin[3];
-    const double c4 = kg_cos[3];
-    const double s5 = kg_sin[4];
-    const double c5 = kg_cos[4];
-    const double s3 = kg_sin[5];
-    const double c3 = kg_cos[5];
-    const double s6 = kg_sin[6];
-    const double c6 = kg_cos[6];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s2 = kg_sin[1 * ks];
+    const double c2 = kg_cos[1 * ks];
+    const double s23 = kg_sin[2 * ks];
+    const double c23 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
+    const double s3 = kg_sin[5 * ks];
+    const double c3 = kg_cos[5 * ks];
+    const double s6 = kg_sin[6 * ks];
+    const double c6 = kg_cos[6 * ks];
     const double t1 = c1*c2;
     const double t2 = -c1*s2;
     const double t3 = c2*s1;
@@ -6819,15 +4080,23 @@ void puma560_rnea_tool(const double *restrict q, const double *restrict qd, cons
     tau[5] = t209;
 }
 
+void puma560_rnea_tool(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict f, const double *restrict params, double *restrict tau)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4], q[2], q[5]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(7, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_rnea_tool_core(q, qd, qdd, f, params, tau, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_rnea_tool_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict f_all, const double *restrict params, double *restrict tau_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)qdd_all;
-    (void)f_all;
-    (void)params;
     double kg_arg[7 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[7 * KINEGEN_BLOCK], kg_cos[7 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -6847,277 +4116,36 @@ void puma560_rnea_tool_batch(size_t n, const double *restrict q_all, const doubl
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict qd = qd_all + 6 * (i0 + i);
-            const double *restrict qdd = qdd_all + 6 * (i0 + i);
-            const double *restrict f = f_all + 6 * (i0 + i);
-            double *restrict tau = tau_all + 6 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s2 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s23 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c23 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double s3 = kg_sin[5 * KINEGEN_BLOCK + i];
-            const double c3 = kg_cos[5 * KINEGEN_BLOCK + i];
-            const double s6 = kg_sin[6 * KINEGEN_BLOCK + i];
-            const double c6 = kg_cos[6 * KINEGEN_BLOCK + i];
-            const double t1 = c1*c2;
-            const double t2 = -c1*s2;
-            const double t3 = c2*s1;
-            const double t4 = -s1*s2;
-            const double t5 = c1*c23;
-            const double t6 = -c1*s23;
-            const double t7 = c23*s1;
-            const double t8 = -s1*s23;
-            const double t9 = c4*t5 - s1*s4;
-            const double t10 = c4*s1 + s4*t5;
-            const double t11 = c1*s4 + c4*t7;
-            const double t12 = -c1*c4 + s4*t7;
-            const double t13 = c4*s23;
-            const double t14 = s23*s4;
-            const double t15 = c5*t6 - s5*t9;
-            const double t16 = c5*t8 - s5*t11;
-            const double t17 = c23*c5 - s5*t13;
-            const double t18 = 23.45*(params[1]*params[1]) - 12.66024*params[1];
-            const double t19 = 0.19488*params[2];
-            const double t20 = 6.05*(params[2]*params[2]);
-            const double t21 = -t19 + t20;
-            const double t22 = 6.05*(params[3]*params[3]) + 0.13536*params[3] + t18 + t21 + 4.092888726;
-            const double t23 = 23.45*params[1] - 6.33012;
-            const double t24 = -t18 - 2.696271256;
-            const double t25 = 0.03798072 - 0.1044*params[1];
-            const double t26 = -6.05*params[1]*params[3] - 4.02618*params[1] + 1.4401023;
-            const double t27 = t18 + 2.842524056;
-            const double t28 = 6.05*params[2];
-            const double t29 = t28 - 0.09744;
-            const double t30 = 1.25*params[4];
-            const double t31 = t30 + 0.35158;
-            const double t32 = 1.25*(params[4]*params[4]) + 0.03116*params[4];
-            const double t33 = t19 - t20 + t32 + 0.077137988;
-            const double t34 = -params[2]*t30 - 0.35158*params[2] + 0.0068208;
-            const double t35 = -0.06768*params[2] - params[3]*t28 + 0.09744*params[3] + 0.001373904;
-            const double t36 = -params[3]*t30 - 0.35158*params[3] - 0.0047376;
-            const double t37 = t21 + t32 + 0.113594052;
-            const double t38 = qdd[0]*t22;
-            const double t39 = 9.81*s2;
-            const double t40 = 9.81*c2;
-            const double t41 = qd[0]*s2;
-            const double t42 = c2*qd[0];
-            const double t43 = qdd[0]*s2;
-            const double t44 = c2*qdd[0];
-            const double t45 = qd[1]*t42 + t43;
-            const double t46 = qd[1]*t41;
-            const double t47 = t44 - t46;
-            const double t48 = (t42*t42);
-            const double t49 = (qd[1]*qd[1]);
-            const double t50 = t41*t42;
-            const double t51 = -t48 - t49;
-            const double t52 = qdd[1] + t50;
-            const double t53 = t46 - t47;
-            const double t54 = qd[1]*t26 + t24*t41 + t25*t42;
-            const double t55 = -0.023751*qd[1] + t25*t41;
-            const double t56 = qd[1]*t27 + t26*t41 - 0.023751*t42;
-            const double t57 = qdd[1]*t27 + t23*t40 + t26*t45 - 0.1044*t39 + t41*t55 - t42*t54 - 0.023751*t47;
-            const double t58 = -qd[1]*t55 + qdd[1]*t26 + t24*t45 + t25*t47 + t42*t56;
-            const double t59 = qd[1]*t54 - 0.023751*qdd[1] + t25*t45 - t41*t56;
-            const double t60 = params[1]*t51 + t39;
-            const double t61 = params[1]*t52 + t40;
-            const double t62 = c3*t60 + s3*t61;
-            const double t63 = c3*t61 - s3*t60;
-            const double t64 = params[1]*t53;
-            const double t65 = c3*t41 + s3*t42;
-            const double t66 = c3*t42 - s3*t41;
-            const double t67 = c3*t45 + s3*t47;
-            const double t68 = c3*t47 - s3*t45;
-            const double t69 = qd[1] + qd[2];
-            const double t70 = qd[2]*t66 + t67;
-            const double t71 = -qd[2]*t65 + t68;
-            const double t72 = qdd[1] + qdd[2];
-            const double t73 = (t65*t65);
-            const double t74 = (t66*t66);
-            const double t75 = (t69*t69);
-            const double t76 = t65*t66;
-            const double t77 = t65*t69;
-            const double t78 = t66*t69;
-            const double t79 = -t74 - t75;
-            const double t80 = -t72 + t76;
-            const double t81 = t71 + t77;
-            const double t82 = t72 + t76;
-            const double t83 = -t73 - t75;
-            const double t84 = -t70 + t78;
-            const double t85 = -t71 + t77;
-            const double t86 = t70 + t78;
-            const double t87 = -t73 - t74;
-            const double t88 = t29*t79 + t31*t80;
-            const double t89 = t29*t82 + t31*t83;
-            const double t90 = t29*t85 + t31*t86;
-            const double t91 = t33*t65 + t34*t66 + t35*t69;
-            const double t92 = t34*t65 + t36*t69;
-            const double t93 = t35*t65 + t36*t66 + t37*t69;
-            const double t94 = t31*t64 + t33*t70 + t34*t71 + t35*t72 + t66*t93 - t69*t92;
-            const double t95 = -t29*t64 + t34*t70 + t36*t72 - t65*t93 + t69*t91;
-            const double t96 = t29*t63 - t31*t62 + t35*t70 + t36*t71 + t37*t72 + t65*t92 - t66*t91;
-            const double t97 = params[2]*t85 + params[3]*t87 + t64;
-            const double t98 = params[2]*t79 + params[3]*t81 + t62;
-            const double t99 = c4*t98 - s4*t97;
-            const double t100 = -c4*t97 - s4*t98;
-            const double t101 = params[2]*t82 + params[3]*t84 + t63;
-            const double t102 = c4*t65 - s4*t69;
-            const double t103 = -c4*t69 - s4*t65;
-            const double t104 = c4*t70 - s4*t72;
-            const double t105 = -c4*t72 - s4*t70;
-            const double t106 = qd[3] + t66;
-            const double t107 = qd[3]*t103 + t104;
-            const double t108 = -qd[3]*t102 + t105;
-            const double t109 = qdd[3] + t71;
-            const double t110 = (t102*t102);
-            const double t111 = (t103*t103);
-            const double t112 = t102*t106;
-            const double t113 = t103*t106;
-            const double t114 = t108 + t112;
-            const double t115 = -t107 + t113;
-            const double t116 = -t110 - t111;
-            const double t117 = 0.0003*t102;
-            const double t118 = 0.0016*t106;
-            const double t119 = t103*t118 + 0.0003*t107;
-            const double t120 = -t102*t118 + t106*t117;
-            const double t121 = -t103*t117 + 0.0016*t109;
-            const double t122 = c5*(params[4]*t114 + t99) + s5*(params[4]*t116 + t101);
-            const double t123 = -params[4]*t115 - t100;
-            const double t124 = c5*t102 + s5*t106;
-            const double t125 = c5*t106 - s5*t102;
-            const double t126 = c5*t107 + s5*t109;
-            const double t127 = c5*t109 - s5*t107;
-            const double t128 = qd[4] - t103;
-            const double t129 = qd[4]*t125 + t126;
-            const double t130 = -qd[4]*t124 + t127;
-            const double t131 = qdd[4] - t108;
-            const double t132 = (t124*t124);
-            const double t133 = (t128*t128);
-            const double t134 = t124*t125;
-            const double t135 = t125*t128;
-            const double t136 = -t131 + t134;
-            const double t137 = -t132 - t133;
-            const double t138 = t129 + t135;
-            const double t139 = 0.00288*t136;
-            const double t140 = 0.00288*t137;
-            const double t141 = 0.00288*t138;
-            const double t142 = 0.00024216*t124;
-            const double t143 = 0.00064216*t128;
-            const double t144 = 0.00288*t123 + t125*t143 + 0.00024216*t129;
-            const double t145 = -0.00288*t122 - t125*t142 + 0.00064216*t131;
-            const double t146 = -t124*t143 + t128*t142;
-            const double t147 = c6*t124 - s6*t128;
-            const double t148 = -c6*t128 - s6*t124;
-            const double t149 = qd[5] + t125;
-            const double t150 = qdd[5] + t130;
-            const double t151 = 4e-05*t149;
-            const double t152 = t148*t151;
-            const double t153 = -t147*t151;
-            const double t154 = 4e-05*t150;
-            const double t155 = c6*t152 - s6*t153;
-            const double t156 = -c6*t153 - s6*t152;
-            const double t157 = t144 + t155;
-            const double t158 = t146 + t154;
-            const double t159 = t145 + t156;
-            const double t160 = c5*t139 - s5*t140;
-            const double t161 = c5*t140 + s5*t139;
-            const double t162 = c5*t157 + params[4]*t141 - s5*t158;
-            const double t163 = params[4]*t160 - t159;
-            const double t164 = c5*t158 + s5*t157;
-            const double t165 = t119 + t162;
-            const double t166 = t120 + t163;
-            const double t167 = t121 + t164;
-            const double t168 = c4*t160 + s4*t141;
-            const double t169 = c4*t141 - s4*t160;
-            const double t170 = c4*t165 - params[3]*t161 - s4*t166;
-            const double t171 = -params[2]*t169 + params[3]*t168 + t167;
-            const double t172 = -c4*t166 + params[2]*t161 - s4*t165;
-            const double t173 = t170 + t94;
-            const double t174 = t171 + t95;
-            const double t175 = t172 + t96;
-            const double t176 = t168 + t88;
-            const double t177 = t161 + t89;
-            const double t178 = t169 + t90;
-            const double t179 = c3*t177 + s3*t176;
-            const double t180 = c3*t174 - params[1]*t178 + s3*t173;
-            const double t181 = params[1]*t179 + t175;
-            const double t182 = c3*t173 - s3*t174;
-            const double t183 = t182 + t58;
-            const double t184 = t180 + t59;
-            const double t185 = t181 + t57;
-            const double t186 = c2*t184 + s2*t183;
-            const double t187 = t186 + t38;
-            const double t188 = c3*params[2];
-            const double t189 = params[2]*s3;
-            const double t190 = -params[4]*s3 + t188;
-            const double t191 = c3*params[4] + t189;
-            const double t192 = c2*params[1];
-            const double t193 = params[1]*s2;
-            const double t194 = c2*t190 - s2*t191 + t192;
-            const double t195 = c2*t191 + s2*t190 + t193;
-            const double t196 = c1*t194 + params[3]*s1;
-            const double t197 = -c1*params[3] + s1*t194;
-            const double t198 = -c1*t195;
-            const double t199 = -s1*t195;
-            const double t200 = -t1*t191 + t190*t2;
-            const double t201 = t190*t4 - t191*t3;
-            const double t202 = c2*t190 - s2*t191;
-            const double t203 = -f[0]*t197 + f[1]*t196 + f[5] + t187;
-            const double t204 = -c1*f[4] + f[3]*s1;
-            const double t205 = f[0]*t198 + f[1]*t199 + f[2]*t194 + t185 + t204;
-            const double t206 = f[0]*t200 + f[1]*t201 + f[2]*t202 + t175 + t204;
-            const double t207 = c23*f[5] + f[3]*t6 + f[4]*t8 + t167;
-            const double t208 = f[3]*t10 + f[4]*t12 + f[5]*t14 + t159;
-            const double t209 = f[3]*t15 + f[4]*t16 + f[5]*t17 + t154;
-            tau[0] = t203;
-            tau[1] = t205;
-            tau[2] = t206;
-            tau[3] = t207;
-            tau[4] = t208;
-            tau[5] = t209;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_rnea_tool_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), qdd_all + 6 * (i0 + i), f_all + 6 * (i0 + i), params, tau_all + 6 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Inverse dynamics by action matrices (Legnani; PUMA report Section 4.1).
  * 808 Mu + 617 Ad, 0 Div, 0 sqrt, 12 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_rnea_action(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
+static inline void puma560_rnea_action_core(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)qd;
     (void)qdd;
     (void)params;
-    const double t0 = q[1] + q[2];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4], q[5]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s2 = kg_sin[1];
-    const double c2 = kg_cos[1];
-    const double s23 = kg_sin[2];
-    const double c23 = kg_cos[2];
-    const double s4 = kg_sin[3];
-    const double c4 = kg_cos[3];
-    const double s5 = kg_sin[4];
-    const double c5 = kg_cos[4];
-    const double s6 = kg_sin[5];
-    const double c6 = kg_cos[5];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s2 = kg_sin[1 * ks];
+    const double c2 = kg_cos[1 * ks];
+    const double s23 = kg_sin[2 * ks];
+    const double c23 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
+    const double s6 = kg_sin[5 * ks];
+    const double c6 = kg_cos[5 * ks];
     const double t1 = c2*params[1];
     const double t2 = params[1]*s2;
     const double t3 = c1*c2;
@@ -7521,14 +4549,23 @@ void puma560_rnea_action(const double *restrict q, const double *restrict qd, co
     tau[5] = t185;
 }
 
+void puma560_rnea_action(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4], q[5]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_rnea_action_core(q, qd, qdd, params, tau, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_rnea_action_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict params, double *restrict tau_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)qdd_all;
-    (void)params;
     double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -7547,453 +4584,30 @@ void puma560_rnea_action_batch(size_t n, const double *restrict q_all, const dou
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict qd = qd_all + 6 * (i0 + i);
-            const double *restrict qdd = qdd_all + 6 * (i0 + i);
-            double *restrict tau = tau_all + 6 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s2 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s23 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c23 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double s6 = kg_sin[5 * KINEGEN_BLOCK + i];
-            const double c6 = kg_cos[5 * KINEGEN_BLOCK + i];
-            const double t1 = c2*params[1];
-            const double t2 = params[1]*s2;
-            const double t3 = c1*c2;
-            const double t4 = -c1*s2;
-            const double t5 = c1*t1;
-            const double t6 = c2*s1;
-            const double t7 = -s1*s2;
-            const double t8 = s1*t1;
-            const double t9 = params[0] + t2;
-            const double t10 = c23*params[2] + t1;
-            const double t11 = params[2]*s23 + t2;
-            const double t12 = c1*c23;
-            const double t13 = -c1*s23;
-            const double t14 = c1*t10 + params[3]*s1;
-            const double t15 = c23*s1;
-            const double t16 = -s1*s23;
-            const double t17 = -c1*params[3] + s1*t10;
-            const double t18 = params[0] + t11;
-            const double t19 = c4*t12 - s1*s4;
-            const double t20 = c4*s1 + s4*t12;
-            const double t21 = params[4]*t13 + t14;
-            const double t22 = c1*s4 + c4*t15;
-            const double t23 = -c1*c4 + s4*t15;
-            const double t24 = params[4]*t16 + t17;
-            const double t25 = c4*s23;
-            const double t26 = s23*s4;
-            const double t27 = c23*params[4] + t18;
-            const double t28 = c5*t19 + s5*t13;
-            const double t29 = c5*t13 - s5*t19;
-            const double t30 = c5*t22 + s5*t16;
-            const double t31 = c5*t16 - s5*t22;
-            const double t32 = c23*s5 + c5*t25;
-            const double t33 = c23*c5 - s5*t25;
-            const double t34 = c6*t28 - s6*t20;
-            const double t35 = -c6*t20 - s6*t28;
-            const double t36 = c6*t30 - s6*t23;
-            const double t37 = -c6*t23 - s6*t30;
-            const double t38 = c6*t32 - s6*t26;
-            const double t39 = -c6*t26 - s6*t32;
-            const double t40 = c1*params[0];
-            const double t41 = params[0]*s1;
-            const double t42 = qd[1]*s1;
-            const double t43 = -c1*qd[1];
-            const double t44 = qd[1]*t40;
-            const double t45 = qd[1]*t41;
-            const double t46 = c1*t9;
-            const double t47 = s1*t9;
-            const double t48 = -c1*t5 - s1*t8;
-            const double t49 = qd[2]*s1 + t42;
-            const double t50 = -c1*qd[2] + t43;
-            const double t51 = qd[2]*t46 + t44;
-            const double t52 = qd[2]*t47 + t45;
-            const double t53 = qd[2]*t48;
-            const double t54 = c23*t17 - t16*t18;
-            const double t55 = -c23*t14 + t13*t18;
-            const double t56 = -t13*t17 + t14*t16;
-            const double t57 = qd[3]*t13 + t49;
-            const double t58 = qd[3]*t16 + t50;
-            const double t59 = c23*qd[3] + qd[0];
-            const double t60 = qd[3]*t54 + t51;
-            const double t61 = qd[3]*t55 + t52;
-            const double t62 = qd[3]*t56 + t53;
-            const double t63 = -t23*t27 + t24*t26;
-            const double t64 = t20*t27 - t21*t26;
-            const double t65 = -t20*t24 + t21*t23;
-            const double t66 = qd[4]*t20 + t57;
-            const double t67 = qd[4]*t23 + t58;
-            const double t68 = qd[4]*t26 + t59;
-            const double t69 = qd[4]*t63 + t60;
-            const double t70 = qd[4]*t64 + t61;
-            const double t71 = qd[4]*t65 + t62;
-            const double t72 = t24*t33 - t27*t31;
-            const double t73 = -t21*t33 + t27*t29;
-            const double t74 = t21*t31 - t24*t29;
-            const double t75 = qd[5]*t29 + t66;
-            const double t76 = qd[5]*t31 + t67;
-            const double t77 = qd[5]*t33 + t68;
-            const double t78 = qd[5]*t72 + t69;
-            const double t79 = qd[5]*t73 + t70;
-            const double t80 = qd[5]*t74 + t71;
-            const double t81 = c1*qd[0];
-            const double t82 = qd[0]*s1;
-            const double t83 = -qd[0]*t41;
-            const double t84 = qd[0]*t40;
-            const double t85 = -c1*t42 - s1*t43;
-            const double t86 = -c1*t44 - s1*t45 + t42*t47 - t43*t46;
-            const double t87 = -qd[0]*t47 + t43*t48;
-            const double t88 = qd[0]*t46 - t42*t48;
-            const double t89 = c23*t50 - qd[0]*t16;
-            const double t90 = -c23*t49 + qd[0]*t13;
-            const double t91 = -t13*t50 + t16*t49;
-            const double t92 = c23*t52 - qd[0]*t55 - t16*t53 + t50*t56;
-            const double t93 = -c23*t51 + qd[0]*t54 + t13*t53 - t49*t56;
-            const double t94 = -t13*t52 + t16*t51 + t49*t55 - t50*t54;
-            const double t95 = -t23*t59 + t26*t58;
-            const double t96 = t20*t59 - t26*t57;
-            const double t97 = -t20*t58 + t23*t57;
-            const double t98 = -t23*t62 + t26*t61 + t58*t65 - t59*t64;
-            const double t99 = t20*t62 - t26*t60 - t57*t65 + t59*t63;
-            const double t100 = -t20*t61 + t23*t60 + t57*t64 - t58*t63;
-            const double t101 = -t31*t68 + t33*t67;
-            const double t102 = t29*t68 - t33*t66;
-            const double t103 = -t29*t67 + t31*t66;
-            const double t104 = -t31*t71 + t33*t70 + t67*t74 - t68*t73;
-            const double t105 = t29*t71 - t33*t69 - t66*t74 + t68*t72;
-            const double t106 = -t29*t70 + t31*t69 + t66*t73 - t67*t72;
-            const double t107 = qd[1]*t81 + qdd[1]*s1;
-            const double t108 = -c1*qdd[1] + qd[1]*t82;
-            const double t109 = qd[1]*t83 + qdd[1]*t40;
-            const double t110 = qd[1]*t84 + qdd[1]*t41;
-            const double t111 = qd[2]*t81 + qdd[2]*s1 + t107;
-            const double t112 = -c1*qdd[2] + qd[2]*t82 + t108;
-            const double t113 = qd[2]*t85 + qdd[0];
-            const double t114 = qd[2]*t87 + qdd[2]*t46 + t109;
-            const double t115 = qd[2]*t88 + qdd[2]*t47 + t110;
-            const double t116 = qd[2]*t86 + qdd[2]*t48;
-            const double t117 = qd[3]*t89 + qdd[3]*t13 + t111;
-            const double t118 = qd[3]*t90 + qdd[3]*t16 + t112;
-            const double t119 = c23*qdd[3] + qd[3]*t91 + t113;
-            const double t120 = qd[3]*t92 + qdd[3]*t54 + t114;
-            const double t121 = qd[3]*t93 + qdd[3]*t55 + t115;
-            const double t122 = qd[3]*t94 + qdd[3]*t56 + t116;
-            const double t123 = qd[4]*t95 + qdd[4]*t20 + t117;
-            const double t124 = qd[4]*t96 + qdd[4]*t23 + t118;
-            const double t125 = qd[4]*t97 + qdd[4]*t26 + t119;
-            const double t126 = qd[4]*t98 + qdd[4]*t63 + t120;
-            const double t127 = qd[4]*t99 + qdd[4]*t64 + t121;
-            const double t128 = qd[4]*t100 + qdd[4]*t65 + t122;
-            const double t129 = qd[5]*t101 + qdd[5]*t29 + t123;
-            const double t130 = qd[5]*t102 + qdd[5]*t31 + t124;
-            const double t131 = qd[5]*t103 + qdd[5]*t33 + t125;
-            const double t132 = qd[5]*t104 + qdd[5]*t72 + t126;
-            const double t133 = qd[5]*t105 + qdd[5]*t73 + t127;
-            const double t134 = qd[5]*t106 + qdd[5]*t74 + t128;
-            const double t135 = -t131 + t75*t76;
-            const double t136 = t75*t77;
-            const double t137 = t130 + t136;
-            const double t138 = t132 + t76*t80 - t77*t79;
-            const double t139 = (t77*t77);
-            const double t140 = (t76*t76);
-            const double t141 = -t139 - t140;
-            const double t142 = t131 + t75*t76;
-            const double t143 = t76*t77;
-            const double t144 = -t129 + t143;
-            const double t145 = t133 - t75*t80 + t77*t78;
-            const double t146 = (t75*t75);
-            const double t147 = -t139 - t146;
-            const double t148 = -t130 + t136;
-            const double t149 = t129 + t143;
-            const double t150 = t134 + t75*t79 - t76*t78;
-            const double t151 = -t140 - t146;
-            const double t152 = 0.09*t21 + 0.00288*t29;
-            const double t153 = 0.00288*t21 + 0.00022216*t29;
-            const double t154 = t152*t21 + t153*t29 + 2e-05*(t34*t34) + 2e-05*(t35*t35);
-            const double t155 = 2e-05*t34;
-            const double t156 = 2e-05*t35;
-            const double t157 = t155*t36 + t156*t37;
-            const double t158 = t152*t24 + t153*t31 + t157;
-            const double t159 = t155*t38 + t156*t39;
-            const double t160 = t152*t27 + t153*t33 + t159;
-            const double t161 = 0.09*t24 + 0.00288*t31;
-            const double t162 = 0.00288*t24 + 0.00022216*t31;
-            const double t163 = t157 + t161*t21 + t162*t29;
-            const double t164 = t161*t24 + t162*t31 + 2e-05*(t36*t36) + 2e-05*(t37*t37);
-            const double t165 = 2e-05*t36*t38 + 2e-05*t37*t39;
-            const double t166 = t161*t27 + t162*t33 + t165;
-            const double t167 = 0.09*t27 + 0.00288*t33;
-            const double t168 = 0.00288*t27 + 0.00022216*t33;
-            const double t169 = t159 + t167*t21 + t168*t29;
-            const double t170 = t165 + t167*t24 + t168*t31;
-            const double t171 = t167*t27 + t168*t33 + 2e-05*(t38*t38) + 2e-05*(t39*t39);
-            const double t172 = -t150 - 9.81;
-            const double t173 = -t148*t154 - t149*t163 - t151*t169 + t152*t172;
-            const double t174 = -t148*t158 - t149*t164 - t151*t170 + t161*t172;
-            const double t175 = -t148*t152 - t149*t161 - 0.09*t150 - t151*t167 - 0.8829;
-            const double t176 = -t135*t164 - t137*t170 - t138*t161 - t141*t158;
-            const double t177 = -t135*t166 - t137*t171 - t138*t167 - t141*t160;
-            const double t178 = -t135*t161 - t137*t167 - 0.09*t138 - t141*t152;
-            const double t179 = -t142*t154 - t144*t169 - t145*t152 - t147*t163;
-            const double t180 = -t142*t160 - t144*t171 - t145*t167 - t147*t166;
-            const double t181 = -t142*t152 - t144*t167 - 0.09*t145 - t147*t161;
-            const double t182 = -t173 + t177;
-            const double t183 = -t176 + t179;
-            const double t184 = t174 - t180;
-            const double t185 = -t175*t74 - t178*t72 - t181*t73 - t182*t31 - t183*t33 - t184*t29;
-            const double t186 = -t125 + t66*t67;
-            const double t187 = t124 + t66*t68;
-            const double t188 = t126 + t67*t71 - t68*t70;
-            const double t189 = (t67*t67);
-            const double t190 = (t68*t68);
-            const double t191 = -t189 - t190;
-            const double t192 = t125 + t66*t67;
-            const double t193 = -t123 + t67*t68;
-            const double t194 = t127 - t66*t71 + t68*t69;
-            const double t195 = (t66*t66);
-            const double t196 = -t190 - t195;
-            const double t197 = -t124 + t66*t68;
-            const double t198 = t123 + t67*t68;
-            const double t199 = t128 + t66*t70 - t67*t69;
-            const double t200 = -t189 - t195;
-            const double t201 = (t20*t20);
-            const double t202 = 0.0001*t201 + 0.34*(t21*t21) + 0.0002*(t28*t28) + 0.0002*(t29*t29);
-            const double t203 = 0.34*t21;
-            const double t204 = 0.0001*t20;
-            const double t205 = 0.0002*t28;
-            const double t206 = 0.0002*t29;
-            const double t207 = t203*t24 + t204*t23 + t205*t30 + t206*t31;
-            const double t208 = (t23*t23);
-            const double t209 = 0.0001*t208 + 0.34*(t24*t24) + 0.0002*(t30*t30) + 0.0002*(t31*t31);
-            const double t210 = 0.34*t24;
-            const double t211 = t203*t27 + t204*t26 + t205*t32 + t206*t33;
-            const double t212 = t23*t26;
-            const double t213 = t210*t27 + 0.0001*t212 + 0.0002*t30*t32 + 0.0002*t31*t33;
-            const double t214 = (t26*t26);
-            const double t215 = 0.0001*t214 + 0.34*(t27*t27) + 0.0002*(t32*t32) + 0.0002*(t33*t33);
-            const double t216 = 0.34*t27;
-            const double t217 = -t199 - 9.81;
-            const double t218 = -t197*t202 - t198*t207 - t200*t211 + t203*t217;
-            const double t219 = -t197*t207 - t198*t209 - t200*t213 + t210*t217;
-            const double t220 = -t197*t203 - t198*t210 - 0.34*t199 - t200*t216 - 3.3354;
-            const double t221 = -t186*t209 - t187*t213 - t188*t210 - t191*t207;
-            const double t222 = -t186*t213 - t187*t215 - t188*t216 - t191*t211;
-            const double t223 = -t186*t210 - t187*t216 - 0.34*t188 - t191*t203;
-            const double t224 = -t192*t202 - t193*t211 - t194*t203 - t196*t207;
-            const double t225 = -t192*t211 - t193*t215 - t194*t216 - t196*t213;
-            const double t226 = -t192*t203 - t193*t216 - 0.34*t194 - t196*t210;
-            const double t227 = t182 - t218 + t222;
-            const double t228 = t178 + t223;
-            const double t229 = t183 - t221 + t224;
-            const double t230 = t181 + t226;
-            const double t231 = t184 + t219 - t225;
-            const double t232 = t175 + t220;
-            const double t233 = -t20*t231 - t227*t23 - t228*t63 - t229*t26 - t230*t64 - t232*t65;
-            const double t234 = -t119 + t57*t58;
-            const double t235 = t118 + t57*t59;
-            const double t236 = t120 + t58*t62 - t59*t61;
-            const double t237 = (t58*t58);
-            const double t238 = (t59*t59);
-            const double t239 = -t237 - t238;
-            const double t240 = t119 + t57*t58;
-            const double t241 = -t117 + t58*t59;
-            const double t242 = t121 - t57*t62 + t59*t60;
-            const double t243 = (t57*t57);
-            const double t244 = -t238 - t243;
-            const double t245 = -t118 + t57*t59;
-            const double t246 = t117 + t58*t59;
-            const double t247 = t122 + t57*t61 - t58*t60;
-            const double t248 = -t237 - t243;
-            const double t249 = 0.00144602*t13 + 0.01558*t21;
-            const double t250 = 0.01558*t13 + 0.82*t21;
-            const double t251 = t13*t249 + 0.00065*(t19*t19) + 0.00065*t201 + t21*t250;
-            const double t252 = 0.00065*t19;
-            const double t253 = 0.00065*t20;
-            const double t254 = t22*t252 + t23*t253;
-            const double t255 = t16*t249 + t24*t250 + t254;
-            const double t256 = t25*t252 + t253*t26;
-            const double t257 = c23*t249 + t250*t27 + t256;
-            const double t258 = 0.00144602*t16 + 0.01558*t24;
-            const double t259 = 0.01558*t16 + 0.82*t24;
-            const double t260 = t13*t258 + t21*t259 + t254;
-            const double t261 = t16*t258 + 0.00065*t208 + 0.00065*(t22*t22) + t24*t259;
-            const double t262 = 0.00065*t212 + 0.00065*t22*t25;
-            const double t263 = c23*t258 + t259*t27 + t262;
-            const double t264 = 0.00144602*c23 + 0.01558*t27;
-            const double t265 = 0.01558*c23 + 0.82*t27;
-            const double t266 = t13*t264 + t21*t265 + t256;
-            const double t267 = t16*t264 + t24*t265 + t262;
-            const double t268 = c23*t264 + 0.00065*t214 + 0.00065*(t25*t25) + t265*t27;
-            const double t269 = -t247 - 9.81;
-            const double t270 = -t245*t251 - t246*t260 - t248*t266 + t250*t269;
-            const double t271 = -t245*t255 - t246*t261 - t248*t267 + t259*t269;
-            const double t272 = -t245*t250 - t246*t259 - 0.82*t247 - t248*t265 - 8.0442;
-            const double t273 = -t234*t261 - t235*t267 - t236*t259 - t239*t255;
-            const double t274 = -t234*t263 - t235*t268 - t236*t265 - t239*t257;
-            const double t275 = -t234*t259 - t235*t265 - 0.82*t236 - t239*t250;
-            const double t276 = -t240*t251 - t241*t266 - t242*t250 - t244*t260;
-            const double t277 = -t240*t257 - t241*t268 - t242*t265 - t244*t263;
-            const double t278 = -t240*t250 - t241*t265 - 0.82*t242 - t244*t259;
-            const double t279 = t227 - t270 + t274;
-            const double t280 = t228 + t275;
-            const double t281 = t229 - t273 + t276;
-            const double t282 = t230 + t278;
-            const double t283 = t231 + t271 - t277;
-            const double t284 = t232 + t272;
-            const double t285 = -c23*t281 - t13*t283 - t16*t279 - t280*t54 - t282*t55 - t284*t56;
-            const double t286 = -t113 + t49*t50;
-            const double t287 = qd[0]*t49 + t112;
-            const double t288 = -qd[0]*t52 + t114 + t50*t53;
-            const double t289 = (t50*t50);
-            const double t290 = (qd[0]*qd[0]);
-            const double t291 = -t289 - t290;
-            const double t292 = t113 + t49*t50;
-            const double t293 = qd[0]*t50 - t111;
-            const double t294 = qd[0]*t51 + t115 - t49*t53;
-            const double t295 = (t49*t49);
-            const double t296 = -t290 - t295;
-            const double t297 = qd[0]*t49 - t112;
-            const double t298 = qd[0]*t50 + t111;
-            const double t299 = t116 + t49*t52 - t50*t51;
-            const double t300 = -t289 - t295;
-            const double t301 = -0.001373904*s1 + 0.018228032*t12 - 0.0068208*t13 - 0.09744*t14;
-            const double t302 = 0.0047376*s1 - 0.0068208*t12 + 0.09327*t13 + 0.336*t14;
-            const double t303 = 0.06768*s1 - 0.09744*t12 + 0.336*t13 + 4.8*t14;
-            const double t304 = 0.002795712*s1 + 0.001373904*t12 - 0.0047376*t13 - 0.06768*t14;
-            const double t305 = -s1*t304 + t12*t301 + t13*t302 + t14*t303;
-            const double t306 = c1*t304 + t15*t301 + t16*t302 + t17*t303;
-            const double t307 = c23*t302 + s23*t301 + t18*t303;
-            const double t308 = 0.001373904*c1 + 0.018228032*t15 - 0.0068208*t16 - 0.09744*t17;
-            const double t309 = -0.0047376*c1 - 0.0068208*t15 + 0.09327*t16 + 0.336*t17;
-            const double t310 = -0.06768*c1 - 0.09744*t15 + 0.336*t16 + 4.8*t17;
-            const double t311 = -0.002795712*c1 + 0.001373904*t15 - 0.0047376*t16 - 0.06768*t17;
-            const double t312 = -s1*t311 + t12*t308 + t13*t309 + t14*t310;
-            const double t313 = c1*t311 + t15*t308 + t16*t309 + t17*t310;
-            const double t314 = c23*t309 + s23*t308 + t18*t310;
-            const double t315 = -0.0068208*c23 + 0.018228032*s23 - 0.09744*t18;
-            const double t316 = 0.09327*c23 - 0.0068208*s23 + 0.336*t18;
-            const double t317 = 0.336*c23 - 0.09744*s23 + 4.8*t18;
-            const double t318 = -0.0047376*c23 + 0.001373904*s23 - 0.06768*t18;
-            const double t319 = -s1*t318 + t12*t315 + t13*t316 + t14*t317;
-            const double t320 = c1*t318 + t15*t315 + t16*t316 + t17*t317;
-            const double t321 = c23*t316 + s23*t315 + t18*t317;
-            const double t322 = -t299 - 9.81;
-            const double t323 = -t297*t305 - t298*t312 - t300*t319 + t303*t322;
-            const double t324 = -t297*t306 - t298*t313 - t300*t320 + t310*t322;
-            const double t325 = -t297*t303 - t298*t310 - 4.8*t299 - t300*t317 - 47.088;
-            const double t326 = -t286*t313 - t287*t320 - t288*t310 - t291*t306;
-            const double t327 = -t286*t314 - t287*t321 - t288*t317 - t291*t307;
-            const double t328 = -t286*t310 - t287*t317 - 4.8*t288 - t291*t303;
-            const double t329 = -t292*t305 - t293*t319 - t294*t303 - t296*t312;
-            const double t330 = -t292*t307 - t293*t321 - t294*t317 - t296*t314;
-            const double t331 = -t292*t303 - t293*t317 - 4.8*t294 - t296*t310;
-            const double t332 = t279 - t323 + t327;
-            const double t333 = t280 + t328;
-            const double t334 = t281 - t326 + t329;
-            const double t335 = t282 + t331;
-            const double t336 = t283 + t324 - t330;
-            const double t337 = t284 + t325;
-            const double t338 = c1*t332 - s1*t336 - t333*t46 - t335*t47 - t337*t48;
-            const double t339 = t42*t43;
-            const double t340 = -qdd[0] + t339;
-            const double t341 = qd[0]*t42 + t108;
-            const double t342 = -qd[0]*t45 + t109;
-            const double t343 = (t43*t43);
-            const double t344 = -t290 - t343;
-            const double t345 = qdd[0] + t339;
-            const double t346 = qd[0]*t43 - t107;
-            const double t347 = qd[0]*t44 + t110;
-            const double t348 = (t42*t42);
-            const double t349 = -t290 - t348;
-            const double t350 = qd[0]*t42 - t108;
-            const double t351 = qd[0]*t43 + t107;
-            const double t352 = -t343 - t348;
-            const double t353 = t42*t45 - t43*t44;
-            const double t354 = -1.4401023*s1 + 2.769397656*t3 - 0.03798072*t4 - 6.33012*t5;
-            const double t355 = 0.023751*s1 - 0.03798072*t3 + 0.0731264*t4 + 0.1044*t5;
-            const double t356 = 3.9585*s1 - 6.33012*t3 + 0.1044*t4 + 17.4*t5;
-            const double t357 = 0.95805875*s1 - 1.4401023*t3 + 0.023751*t4 + 3.9585*t5;
-            const double t358 = s1*t357 + t3*t354 + t355*t4 + t356*t5;
-            const double t359 = -c1*t357 + t354*t6 + t355*t7 + t356*t8;
-            const double t360 = c2*t355 + s2*t354 + t356*t9;
-            const double t361 = 1.4401023*c1 + 2.769397656*t6 - 0.03798072*t7 - 6.33012*t8;
-            const double t362 = -0.023751*c1 - 0.03798072*t6 + 0.0731264*t7 + 0.1044*t8;
-            const double t363 = -3.9585*c1 - 6.33012*t6 + 0.1044*t7 + 17.4*t8;
-            const double t364 = -0.95805875*c1 - 1.4401023*t6 + 0.023751*t7 + 3.9585*t8;
-            const double t365 = s1*t364 + t3*t361 + t362*t4 + t363*t5;
-            const double t366 = -c1*t364 + t361*t6 + t362*t7 + t363*t8;
-            const double t367 = c2*t362 + s2*t361 + t363*t9;
-            const double t368 = -0.03798072*c2 + 2.769397656*s2 - 6.33012*t9;
-            const double t369 = 0.0731264*c2 - 0.03798072*s2 + 0.1044*t9;
-            const double t370 = 0.1044*c2 - 6.33012*s2 + 17.4*t9;
-            const double t371 = 0.023751*c2 - 1.4401023*s2 + 3.9585*t9;
-            const double t372 = s1*t371 + t3*t368 + t369*t4 + t370*t5;
-            const double t373 = -c1*t371 + t368*t6 + t369*t7 + t370*t8;
-            const double t374 = c2*t369 + s2*t368 + t370*t9;
-            const double t375 = -t353 - 9.81;
-            const double t376 = -t350*t358 - t351*t365 - t352*t372 + t356*t375;
-            const double t377 = -t350*t359 - t351*t366 - t352*t373 + t363*t375;
-            const double t378 = -t340*t366 - t341*t373 - t342*t363 - t344*t359;
-            const double t379 = -t340*t367 - t341*t374 - t342*t370 - t344*t360;
-            const double t380 = -t340*t363 - t341*t370 - 17.4*t342 - t344*t356;
-            const double t381 = -t345*t358 - t346*t372 - t347*t356 - t349*t365;
-            const double t382 = -t345*t360 - t346*t374 - t347*t370 - t349*t367;
-            const double t383 = -t345*t356 - t346*t370 - 17.4*t347 - t349*t363;
-            const double t384 = t332 - t376 + t379;
-            const double t385 = t333 + t380;
-            const double t386 = t334 - t378 + t381;
-            const double t387 = t335 + t383;
-            const double t388 = t336 + t377 - t382;
-            const double t389 = c1*t384 - s1*t388 - t385*t40 - t387*t41;
-            const double t390 = 0.175*(s1*s1);
-            const double t391 = 0.175*(c1*c1) + t390;
-            const double t392 = 0.175*(c1*c1) + t390;
-            const double t393 = qdd[0]*t392;
-            const double t394 = -qdd[0]*t391;
-            const double t395 = t386 - t393 + t394;
-            tau[0] = -t395;
-            tau[1] = t389;
-            tau[2] = t338;
-            tau[3] = t285;
-            tau[4] = t233;
-            tau[5] = t185;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_rnea_action_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), qdd_all + 6 * (i0 + i), params, tau_all + 6 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Equivalent joint inertia: axial inertia of links i..N (diag M).
  * 78 Mu + 56 Ad, 0 Div, 0 sqrt, 8 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_equivalent_inertia(const double *restrict q, const double *restrict params, double *restrict J)
+static inline void puma560_equivalent_inertia_core(const double *restrict q, const double *restrict params, double *restrict J, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)params;
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[1], q[2], q[3], q[4]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(4, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s2 = kg_sin[0];
-    const double c2 = kg_cos[0];
-    const double s3 = kg_sin[1];
-    const double c3 = kg_cos[1];
-    const double s4 = kg_sin[2];
-    const double c4 = kg_cos[2];
-    const double s5 = kg_sin[3];
-    const double c5 = kg_cos[3];
+    const double s2 = kg_sin[0 * ks];
+    const double c2 = kg_cos[0 * ks];
+    const double s3 = kg_sin[1 * ks];
+    const double c3 = kg_cos[1 * ks];
+    const double s4 = kg_sin[2 * ks];
+    const double c4 = kg_cos[2 * ks];
+    const double s5 = kg_sin[3 * ks];
+    const double c5 = kg_cos[3 * ks];
     const double t0 = 23.45*(params[1]*params[1]) - 12.66024*params[1];
     const double t1 = 0.19488*params[2];
     const double t2 = 6.05*(params[2]*params[2]);
@@ -8047,12 +4661,22 @@ void puma560_equivalent_inertia(const double *restrict q, const double *restrict
     J[5] = 4e-05;
 }
 
+void puma560_equivalent_inertia(const double *restrict q, const double *restrict params, double *restrict J)
+{
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[1], q[2], q[3], q[4]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(4, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_equivalent_inertia_core(q, params, J, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_equivalent_inertia_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict J_all)
 {
-    (void)q_all;
-    (void)params;
     double kg_arg[4 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[4 * KINEGEN_BLOCK], kg_cos[4 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -8068,100 +4692,33 @@ void puma560_equivalent_inertia_batch(size_t n, const double *restrict q_all, co
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict J = J_all + 6 * (i0 + i);
-            const double s2 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s3 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c3 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double t0 = 23.45*(params[1]*params[1]) - 12.66024*params[1];
-            const double t1 = 0.19488*params[2];
-            const double t2 = 6.05*(params[2]*params[2]);
-            const double t3 = -t1 + t2;
-            const double t4 = 6.05*(params[3]*params[3]) + 0.13536*params[3] + t0 + t3 + 4.092888726;
-            const double t5 = -t0 - 2.696271256;
-            const double t6 = 0.03798072 - 0.1044*params[1];
-            const double t7 = t0 + 2.842524056;
-            const double t8 = 6.05*params[2] - 0.09744;
-            const double t9 = 1.25*params[4];
-            const double t10 = t9 + 0.35158;
-            const double t11 = 1.25*(params[4]*params[4]) + 0.03116*params[4];
-            const double t12 = t1 + t11 - t2 + 0.077137988;
-            const double t13 = -params[2]*t9 - 0.35158*params[2] + 0.0068208;
-            const double t14 = t11 + t3 + 0.113594052;
-            const double t15 = -0.00288*s5;
-            const double t16 = 0.00288*c5;
-            const double t17 = 2.0*params[4]*t16;
-            const double t18 = (c5*c5);
-            const double t19 = 4e-05*(s5*s5) + t17 + 0.00024216*t18 + 0.0003;
-            const double t20 = 0.00024216*(s5*s5) + 4e-05*t18 + 0.0016;
-            const double t21 = 0.00020216*c5*s5 - params[4]*t15;
-            const double t22 = t17 + 0.00064216;
-            const double t23 = c4*t15;
-            const double t24 = -s4*t15;
-            const double t25 = t23 + t8;
-            const double t26 = t10 + t16;
-            const double t27 = 2.0*params[3]*t24;
-            const double t28 = (s4*s4);
-            const double t29 = (c4*c4)*t19 + t12 + t22*t28 + t27;
-            const double t30 = c4*t21 - params[2]*t16 + t13;
-            const double t31 = 2.0*params[2]*t23;
-            const double t32 = t20 + t27 + t31;
-            const double t33 = (c4*c4)*t22 + t14 + t19*t28 + t31;
-            const double t34 = c3*t25 - s3*t26;
-            const double t35 = c3*t26 + s3*t25;
-            const double t36 = (c3*c3);
-            const double t37 = -c3*s3;
-            const double t38 = (s3*s3)*t32 + t29*t36 + 2.0*t30*t37 + t5;
-            const double t39 = s3*t30;
-            const double t40 = c3*s3*t29 - params[1]*t35 - s3*t39 + t30*t36 + t32*t37 + t6;
-            const double t41 = 2.0*params[1]*t34;
-            const double t42 = 2.0*c3*t39 + (s3*s3)*t29 + t32*t36 + t41;
-            const double t43 = t33 + t41 + t7;
-            const double t44 = (c2*c2)*t42 + 2.0*c2*s2*t40 + (s2*s2)*t38 + t4;
-            J[0] = t44;
-            J[1] = t43;
-            J[2] = t33;
-            J[3] = t20;
-            J[4] = 0.00064216;
-            J[5] = 4e-05;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_equivalent_inertia_core(q_all + 6 * (i0 + i), params, J_all + 6 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Kinetic energy of every link, 1/2 v_k^T I_k v_k.
  * 166 Mu + 99 Ad, 0 Div, 0 sqrt, 10 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_link_kinetic_energy(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict T)
+static inline void puma560_link_kinetic_energy_core(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict T, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)qd;
     (void)params;
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[1], q[2], q[3], q[4], q[5]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s2 = kg_sin[0];
-    const double c2 = kg_cos[0];
-    const double s3 = kg_sin[1];
-    const double c3 = kg_cos[1];
-    const double s4 = kg_sin[2];
-    const double c4 = kg_cos[2];
-    const double s5 = kg_sin[3];
-    const double c5 = kg_cos[3];
-    const double s6 = kg_sin[4];
-    const double c6 = kg_cos[4];
+    const double s2 = kg_sin[0 * ks];
+    const double c2 = kg_cos[0 * ks];
+    const double s3 = kg_sin[1 * ks];
+    const double c3 = kg_cos[1 * ks];
+    const double s4 = kg_sin[2 * ks];
+    const double c4 = kg_cos[2 * ks];
+    const double s5 = kg_sin[3 * ks];
+    const double c5 = kg_cos[3 * ks];
+    const double s6 = kg_sin[4 * ks];
+    const double c6 = kg_cos[4 * ks];
     const double t0 = 17.4*(params[1]*params[1]) - 12.66024*params[1];
     const double t1 = t0 + 3.727456406;
     const double t2 = 0.03798072 - 0.1044*params[1];
@@ -8224,13 +4781,22 @@ void puma560_link_kinetic_energy(const double *restrict q, const double *restric
     T[5] = t53;
 }
 
+void puma560_link_kinetic_energy(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict T)
+{
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[1], q[2], q[3], q[4], q[5]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_link_kinetic_energy_core(q, qd, params, T, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_link_kinetic_energy_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict T_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -8247,89 +4813,17 @@ void puma560_link_kinetic_energy_batch(size_t n, const double *restrict q_all, c
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict qd = qd_all + 6 * (i0 + i);
-            double *restrict T = T_all + 6 * (i0 + i);
-            const double s2 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s3 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c3 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s6 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c6 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double t0 = 17.4*(params[1]*params[1]) - 12.66024*params[1];
-            const double t1 = t0 + 3.727456406;
-            const double t2 = 0.03798072 - 0.1044*params[1];
-            const double t3 = t0 + 2.842524056;
-            const double t4 = 1.4401023 - 3.9585*params[1];
-            const double t5 = 4.8*params[2];
-            const double t6 = t5 - 0.09744;
-            const double t7 = 4.8*params[3] + 0.06768;
-            const double t8 = 4.8*(params[3]*params[3]) + 0.13536*params[3];
-            const double t9 = t8 + 0.090474288;
-            const double t10 = 4.8*(params[2]*params[2]) - 0.19488*params[2];
-            const double t11 = t10 + t8 + 0.01543232;
-            const double t12 = 0.0068208 - 0.336*params[2];
-            const double t13 = t10 + 0.111498032;
-            const double t14 = -0.06768*params[2] - params[3]*t5 + 0.09744*params[3] + 0.001373904;
-            const double t15 = -0.336*params[3] - 0.0047376;
-            const double t16 = 0.82*params[4] + 0.01558;
-            const double t17 = 0.82*(params[4]*params[4]) + 0.03116*params[4] + 0.00209602;
-            const double t18 = 0.175*(qd[0]*qd[0]);
-            const double t19 = qd[0]*s2;
-            const double t20 = c2*qd[0];
-            const double t21 = 0.5*qd[1]*(qd[1]*t3 + t19*t4 - 0.023751*t20) + 0.5*t19*(qd[1]*t4 + 1.03118515*t19 + t2*t20) + 0.5*t20*(-0.023751*qd[1] + t1*t20 + t19*t2);
-            const double t22 = c3*t19 + s3*t20;
-            const double t23 = c3*t20 - s3*t19;
-            const double t24 = params[1]*qd[1];
-            const double t25 = s3*t24;
-            const double t26 = c3*t24;
-            const double t27 = -params[1]*t20;
-            const double t28 = qd[1] + qd[2];
-            const double t29 = 0.5*t22*(t12*t23 + t14*t28 + t22*t9 - t26*t7 + 0.336*t27) + 0.5*t23*(t11*t23 + t12*t22 + t15*t28 + t25*t7 - t27*t6) + 0.5*t25*(t23*t7 + 4.8*t25 - 0.336*t28) + 0.5*t26*(-t22*t7 + 4.8*t26 + t28*t6) + 0.5*t27*(0.336*t22 - t23*t6 + 4.8*t27) + 0.5*t28*(t13*t28 + t14*t22 + t15*t23 - 0.336*t25 + t26*t6);
-            const double t30 = c4*t22 - s4*t28;
-            const double t31 = -c4*t28 - s4*t22;
-            const double t32 = params[3]*t23 + t25;
-            const double t33 = -params[2]*t23 + t27;
-            const double t34 = c4*t32 - s4*t33;
-            const double t35 = -c4*t33 - s4*t32;
-            const double t36 = params[2]*t28 - params[3]*t22 + t26;
-            const double t37 = qd[3] + t23;
-            const double t38 = 0.5*t30*(-t16*t35 + t17*t30) + 0.5*t31*(t16*t34 + t17*t31) + 0.5*t34*(t16*t31 + 0.82*t34) + 0.5*t35*(-t16*t30 + 0.82*t35) + 0.41*(t36*t36) + 0.00065*(t37*t37);
-            const double t39 = c5*t30 + s5*t37;
-            const double t40 = c5*t37 - s5*t30;
-            const double t41 = params[4]*t31 + t34;
-            const double t42 = c5*t41 + s5*t36;
-            const double t43 = c5*t36 - s5*t41;
-            const double t44 = params[4]*t30 - t35;
-            const double t45 = qd[4] - t31;
-            const double t46 = (t43*t43);
-            const double t47 = 0.00015*(t39*t39) + 0.00015*(t40*t40) + 0.17*(t42*t42) + 0.17*(t44*t44) + 0.0002*(t45*t45) + 0.17*t46;
-            const double t48 = c6*t39 - s6*t45;
-            const double t49 = -c6*t45 - s6*t39;
-            const double t50 = c6*t42 - s6*t44;
-            const double t51 = -c6*t44 - s6*t42;
-            const double t52 = qd[5] + t40;
-            const double t53 = 0.045*t46 + 0.5*t48*(0.00024216*t48 - 0.00288*t51) + 0.5*t49*(0.00024216*t49 + 0.00288*t50) + 0.5*t50*(0.00288*t49 + 0.09*t50) + 0.5*t51*(-0.00288*t48 + 0.09*t51) + 2e-05*(t52*t52);
-            T[0] = t18;
-            T[1] = t21;
-            T[2] = t29;
-            T[3] = t38;
-            T[4] = t47;
-            T[5] = t53;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_link_kinetic_energy_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), params, T_all + 6 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Drive torques G^2 Jm qdd + G^2 B qd + G Tc(sign(G qd)).
  * 30 Mu + 18 Ad, 0 Div, 0 sqrt, 6 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_drive_torques(const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
+static inline void puma560_drive_torques_core(const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
 {
     (void)qd;
     (void)qdd;
@@ -8354,69 +4848,45 @@ void puma560_drive_torques(const double *restrict qd, const double *restrict qdd
     tau[5] = t11;
 }
 
+void puma560_drive_torques(const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
+{
+    puma560_drive_torques_core(qd, qdd, params, tau);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_drive_torques_batch(size_t n, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict params, double *restrict tau_all)
 {
-    (void)qd_all;
-    (void)qdd_all;
-    (void)params;
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict qd = qd_all + 6 * (i0 + i);
-            const double *restrict qdd = qdd_all + 6 * (i0 + i);
-            double *restrict tau = tau_all + 6 * (i0 + i);
-            const double t0 = ((double)((qd[0]) > 0.0) - (double)((qd[0]) < 0.0));
-            const double t1 = 5.8018217679508*qd[0] + 0.784029968642*qdd[0] + 1.252222*(t0*t0) + 25.9836065*t0;
-            const double t2 = ((double)((qd[1]) > 0.0) - (double)((qd[1]) < 0.0));
-            const double t3 = 9.496868641825*qd[1] + 2.324814845*qdd[1] + 2.9649125*(t2*t2) + 10.6197775*t2;
-            const double t4 = ((double)((qd[2]) > 0.0) - (double)((qd[2]) < 0.0));
-            const double t5 = 3.9804259903722*qd[2] + 0.576873331938*qdd[2] - 0.72503505*(t4*t4) + 6.36419655*t4;
-            const double t6 = ((double)((qd[3]) > 0.0) - (double)((qd[3]) < 0.0));
-            const double t7 = 0.411645229697152*qd[3] + 0.19079062612368*qdd[3] - 0.21670374*(t6*t6) + 1.06831142*t6;
-            const double t8 = ((double)((qd[4]) > 0.0) - (double)((qd[4]) < 0.0));
-            const double t9 = 0.4272830209354*qd[4] + 0.170706291657*qdd[4] - 0.18843826*(t8*t8) + 0.85444524*t8;
-            const double t10 = ((double)((qd[5]) > 0.0) - (double)((qd[5]) < 0.0));
-            const double t11 = 0.2158232532732*qd[5] + 0.194064505668*qdd[5] - 0.25076322*(t10*t10) + 0.55443978*t10;
-            tau[0] = t1;
-            tau[1] = t3;
-            tau[2] = t5;
-            tau[3] = t7;
-            tau[4] = t9;
-            tau[5] = t11;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_drive_torques_core(qd_all + 6 * (i0 + i), qdd_all + 6 * (i0 + i), params, tau_all + 6 * (i0 + i));
     }
 }
 
 /* Inverse dynamics with drive terms: rnea + rotor inertia + friction.
  * 255 Mu + 202 Ad, 0 Div, 0 sqrt, 16 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_actuator_torques(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
+static inline void puma560_actuator_torques_core(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)qd;
     (void)qdd;
     (void)params;
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[1], q[2], q[3], q[4], q[5]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s2 = kg_sin[0];
-    const double c2 = kg_cos[0];
-    const double s3 = kg_sin[1];
-    const double c3 = kg_cos[1];
-    const double s4 = kg_sin[2];
-    const double c4 = kg_cos[2];
-    const double s5 = kg_sin[3];
-    const double c5 = kg_cos[3];
-    const double s6 = kg_sin[4];
-    const double c6 = kg_cos[4];
+    const double s2 = kg_sin[0 * ks];
+    const double c2 = kg_cos[0 * ks];
+    const double s3 = kg_sin[1 * ks];
+    const double c3 = kg_cos[1 * ks];
+    const double s4 = kg_sin[2 * ks];
+    const double c4 = kg_cos[2 * ks];
+    const double s5 = kg_sin[3 * ks];
+    const double c5 = kg_cos[3 * ks];
+    const double s6 = kg_sin[4 * ks];
+    const double c6 = kg_cos[4 * ks];
     const double t0 = 23.45*(params[1]*params[1]) - 12.66024*params[1];
     const double t1 = 0.19488*params[2];
     const double t2 = 6.05*(params[2]*params[2]);
@@ -8607,14 +5077,22 @@ void puma560_actuator_torques(const double *restrict q, const double *restrict q
     tau[5] = t181;
 }
 
+void puma560_actuator_torques(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
+{
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[1], q[2], q[3], q[4], q[5]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_actuator_torques_core(q, qd, qdd, params, tau, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_actuator_torques_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict params, double *restrict tau_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)qdd_all;
-    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -8631,210 +5109,7 @@ void puma560_actuator_torques_batch(size_t n, const double *restrict q_all, cons
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict qd = qd_all + 6 * (i0 + i);
-            const double *restrict qdd = qdd_all + 6 * (i0 + i);
-            double *restrict tau = tau_all + 6 * (i0 + i);
-            const double s2 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s3 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c3 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s6 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c6 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double t0 = 23.45*(params[1]*params[1]) - 12.66024*params[1];
-            const double t1 = 0.19488*params[2];
-            const double t2 = 6.05*(params[2]*params[2]);
-            const double t3 = -t1 + t2;
-            const double t4 = 6.05*(params[3]*params[3]) + 0.13536*params[3] + t0 + t3 + 4.092888726;
-            const double t5 = 23.45*params[1] - 6.33012;
-            const double t6 = -t0 - 2.696271256;
-            const double t7 = 0.03798072 - 0.1044*params[1];
-            const double t8 = -6.05*params[1]*params[3] - 4.02618*params[1] + 1.4401023;
-            const double t9 = t0 + 2.842524056;
-            const double t10 = 6.05*params[2];
-            const double t11 = t10 - 0.09744;
-            const double t12 = 1.25*params[4];
-            const double t13 = t12 + 0.35158;
-            const double t14 = 1.25*(params[4]*params[4]) + 0.03116*params[4];
-            const double t15 = t1 + t14 - t2 + 0.077137988;
-            const double t16 = -params[2]*t12 - 0.35158*params[2] + 0.0068208;
-            const double t17 = -0.06768*params[2] - params[3]*t10 + 0.09744*params[3] + 0.001373904;
-            const double t18 = -params[3]*t12 - 0.35158*params[3] - 0.0047376;
-            const double t19 = t14 + t3 + 0.113594052;
-            const double t20 = qdd[0]*t4;
-            const double t21 = 9.81*s2;
-            const double t22 = 9.81*c2;
-            const double t23 = qd[0]*s2;
-            const double t24 = c2*qd[0];
-            const double t25 = qdd[0]*s2;
-            const double t26 = c2*qdd[0];
-            const double t27 = qd[1]*t24 + t25;
-            const double t28 = qd[1]*t23;
-            const double t29 = t26 - t28;
-            const double t30 = (t24*t24);
-            const double t31 = (qd[1]*qd[1]);
-            const double t32 = t23*t24;
-            const double t33 = -t30 - t31;
-            const double t34 = qdd[1] + t32;
-            const double t35 = t28 - t29;
-            const double t36 = qd[1]*t8 + t23*t6 + t24*t7;
-            const double t37 = -0.023751*qd[1] + t23*t7;
-            const double t38 = qd[1]*t9 + t23*t8 - 0.023751*t24;
-            const double t39 = qdd[1]*t9 - 0.1044*t21 + t22*t5 + t23*t37 - t24*t36 + t27*t8 - 0.023751*t29;
-            const double t40 = -qd[1]*t37 + qdd[1]*t8 + t24*t38 + t27*t6 + t29*t7;
-            const double t41 = qd[1]*t36 - 0.023751*qdd[1] - t23*t38 + t27*t7;
-            const double t42 = params[1]*t33 + t21;
-            const double t43 = params[1]*t34 + t22;
-            const double t44 = c3*t42 + s3*t43;
-            const double t45 = c3*t43 - s3*t42;
-            const double t46 = params[1]*t35;
-            const double t47 = c3*t23 + s3*t24;
-            const double t48 = c3*t24 - s3*t23;
-            const double t49 = c3*t27 + s3*t29;
-            const double t50 = c3*t29 - s3*t27;
-            const double t51 = qd[1] + qd[2];
-            const double t52 = qd[2]*t48 + t49;
-            const double t53 = -qd[2]*t47 + t50;
-            const double t54 = qdd[1] + qdd[2];
-            const double t55 = (t47*t47);
-            const double t56 = (t48*t48);
-            const double t57 = (t51*t51);
-            const double t58 = t47*t48;
-            const double t59 = t47*t51;
-            const double t60 = t48*t51;
-            const double t61 = -t56 - t57;
-            const double t62 = -t54 + t58;
-            const double t63 = t53 + t59;
-            const double t64 = t54 + t58;
-            const double t65 = -t55 - t57;
-            const double t66 = -t52 + t60;
-            const double t67 = -t53 + t59;
-            const double t68 = t52 + t60;
-            const double t69 = -t55 - t56;
-            const double t70 = t11*t61 + t13*t62;
-            const double t71 = t11*t64 + t13*t65;
-            const double t72 = t11*t67 + t13*t68;
-            const double t73 = t15*t47 + t16*t48 + t17*t51;
-            const double t74 = t16*t47 + t18*t51;
-            const double t75 = t17*t47 + t18*t48 + t19*t51;
-            const double t76 = t13*t46 + t15*t52 + t16*t53 + t17*t54 + t48*t75 - t51*t74;
-            const double t77 = -t11*t46 + t16*t52 + t18*t54 - t47*t75 + t51*t73;
-            const double t78 = t11*t45 - t13*t44 + t17*t52 + t18*t53 + t19*t54 + t47*t74 - t48*t73;
-            const double t79 = params[2]*t61 + params[3]*t63 + t44;
-            const double t80 = params[2]*t67 + params[3]*t69 + t46;
-            const double t81 = c4*t79 - s4*t80;
-            const double t82 = -c4*t80 - s4*t79;
-            const double t83 = params[2]*t64 + params[3]*t66 + t45;
-            const double t84 = c4*t47 - s4*t51;
-            const double t85 = -c4*t51 - s4*t47;
-            const double t86 = c4*t52 - s4*t54;
-            const double t87 = -c4*t54 - s4*t52;
-            const double t88 = qd[3] + t48;
-            const double t89 = qd[3]*t85 + t86;
-            const double t90 = -qd[3]*t84 + t87;
-            const double t91 = qdd[3] + t53;
-            const double t92 = (t84*t84);
-            const double t93 = (t85*t85);
-            const double t94 = t84*t88;
-            const double t95 = t85*t88;
-            const double t96 = t90 + t94;
-            const double t97 = -t89 + t95;
-            const double t98 = -t92 - t93;
-            const double t99 = 0.0003*t84;
-            const double t100 = 0.0016*t88;
-            const double t101 = t100*t85 + 0.0003*t89;
-            const double t102 = -t100*t84 + t88*t99;
-            const double t103 = -t85*t99 + 0.0016*t91;
-            const double t104 = c5*(params[4]*t96 + t81) + s5*(params[4]*t98 + t83);
-            const double t105 = -params[4]*t97 - t82;
-            const double t106 = c5*t84 + s5*t88;
-            const double t107 = c5*t88 - s5*t84;
-            const double t108 = c5*t89 + s5*t91;
-            const double t109 = c5*t91 - s5*t89;
-            const double t110 = qd[4] - t85;
-            const double t111 = qd[4]*t107 + t108;
-            const double t112 = -qd[4]*t106 + t109;
-            const double t113 = qdd[4] - t90;
-            const double t114 = (t106*t106);
-            const double t115 = (t110*t110);
-            const double t116 = t106*t107;
-            const double t117 = t107*t110;
-            const double t118 = -t113 + t116;
-            const double t119 = -t114 - t115;
-            const double t120 = t111 + t117;
-            const double t121 = 0.00288*t118;
-            const double t122 = 0.00288*t119;
-            const double t123 = 0.00288*t120;
-            const double t124 = 0.00024216*t106;
-            const double t125 = 0.00064216*t110;
-            const double t126 = 0.00288*t105 + t107*t125 + 0.00024216*t111;
-            const double t127 = -0.00288*t104 - t107*t124 + 0.00064216*t113;
-            const double t128 = -t106*t125 + t110*t124;
-            const double t129 = c6*t106 - s6*t110;
-            const double t130 = -c6*t110 - s6*t106;
-            const double t131 = qd[5] + t107;
-            const double t132 = qdd[5] + t112;
-            const double t133 = 4e-05*t131;
-            const double t134 = t130*t133;
-            const double t135 = -t129*t133;
-            const double t136 = 4e-05*t132;
-            const double t137 = c6*t134 - s6*t135;
-            const double t138 = -c6*t135 - s6*t134;
-            const double t139 = t126 + t137;
-            const double t140 = t128 + t136;
-            const double t141 = t127 + t138;
-            const double t142 = c5*t121 - s5*t122;
-            const double t143 = c5*t122 + s5*t121;
-            const double t144 = c5*t139 + params[4]*t123 - s5*t140;
-            const double t145 = params[4]*t142 - t141;
-            const double t146 = c5*t140 + s5*t139;
-            const double t147 = t101 + t144;
-            const double t148 = t102 + t145;
-            const double t149 = t103 + t146;
-            const double t150 = c4*t142 + s4*t123;
-            const double t151 = c4*t123 - s4*t142;
-            const double t152 = c4*t147 - params[3]*t143 - s4*t148;
-            const double t153 = -params[2]*t151 + params[3]*t150 + t149;
-            const double t154 = -c4*t148 + params[2]*t143 - s4*t147;
-            const double t155 = t152 + t76;
-            const double t156 = t153 + t77;
-            const double t157 = t154 + t78;
-            const double t158 = t150 + t70;
-            const double t159 = t143 + t71;
-            const double t160 = t151 + t72;
-            const double t161 = c3*t159 + s3*t158;
-            const double t162 = c3*t156 - params[1]*t160 + s3*t155;
-            const double t163 = params[1]*t161 + t157;
-            const double t164 = c3*t155 - s3*t156;
-            const double t165 = t164 + t40;
-            const double t166 = t162 + t41;
-            const double t167 = t163 + t39;
-            const double t168 = c2*t166 + s2*t165;
-            const double t169 = t168 + t20;
-            const double t170 = ((double)((qd[0]) > 0.0) - (double)((qd[0]) < 0.0));
-            const double t171 = 5.8018217679508*qd[0] + 0.784029968642*qdd[0] + t169 + 1.252222*(t170*t170) + 25.9836065*t170;
-            const double t172 = ((double)((qd[1]) > 0.0) - (double)((qd[1]) < 0.0));
-            const double t173 = 9.496868641825*qd[1] + 2.324814845*qdd[1] + t167 + 2.9649125*(t172*t172) + 10.6197775*t172;
-            const double t174 = ((double)((qd[2]) > 0.0) - (double)((qd[2]) < 0.0));
-            const double t175 = 3.9804259903722*qd[2] + 0.576873331938*qdd[2] + t157 - 0.72503505*(t174*t174) + 6.36419655*t174;
-            const double t176 = ((double)((qd[3]) > 0.0) - (double)((qd[3]) < 0.0));
-            const double t177 = 0.411645229697152*qd[3] + 0.19079062612368*qdd[3] + t149 - 0.21670374*(t176*t176) + 1.06831142*t176;
-            const double t178 = ((double)((qd[4]) > 0.0) - (double)((qd[4]) < 0.0));
-            const double t179 = 0.4272830209354*qd[4] + 0.170706291657*qdd[4] + t141 - 0.18843826*(t178*t178) + 0.85444524*t178;
-            const double t180 = ((double)((qd[5]) > 0.0) - (double)((qd[5]) < 0.0));
-            const double t181 = 0.2158232532732*qd[5] + 0.194064505668*qdd[5] + t136 - 0.25076322*(t180*t180) + 0.55443978*t180;
-            tau[0] = t171;
-            tau[1] = t173;
-            tau[2] = t175;
-            tau[3] = t177;
-            tau[4] = t179;
-            tau[5] = t181;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_actuator_torques_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), qdd_all + 6 * (i0 + i), params, tau_all + 6 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }

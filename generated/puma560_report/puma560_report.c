@@ -43,33 +43,27 @@ __attribute__((simd("notinbranch"), const, nothrow)) double cos(double);
 
 /* Tool pose T = base A_1 ... A_N tool (4x4 homogeneous).
  * 46 Mu + 25 Ad, 0 Div, 0 sqrt, 12 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_report_fk(const double *restrict q, const double *restrict params, double *restrict T)
+static inline void puma560_report_fk_core(const double *restrict q, const double *restrict params, double *restrict T, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)params;
-    const double t0 = q[1] + q[2];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], t0, q[1], q[3], q[4], q[5]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s23 = kg_sin[1];
-    const double c23 = kg_cos[1];
-    const double s2 = kg_sin[2];
-    const double c2 = kg_cos[2];
-    const double s4 = kg_sin[3];
-    const double c4 = kg_cos[3];
-    const double s5 = kg_sin[4];
-    const double c5 = kg_cos[4];
-    const double s6 = kg_sin[5];
-    const double c6 = kg_cos[5];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s23 = kg_sin[1 * ks];
+    const double c23 = kg_cos[1 * ks];
+    const double s2 = kg_sin[2 * ks];
+    const double c2 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
+    const double s6 = kg_sin[5 * ks];
+    const double c6 = kg_cos[5 * ks];
     const double t1 = -c2*params[1] - c23*params[2];
     const double t2 = -params[1]*s2 - params[2]*s23;
     const double t3 = c5*c6;
@@ -118,12 +112,23 @@ void puma560_report_fk(const double *restrict q, const double *restrict params, 
     T[15] = 1.0;
 }
 
+void puma560_report_fk(const double *restrict q, const double *restrict params, double *restrict T)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0, q[1], q[3], q[4], q[5]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_report_fk_core(q, params, T, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_report_fk_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict T_all)
 {
-    (void)q_all;
-    (void)params;
     double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -142,101 +147,34 @@ void puma560_report_fk_batch(size_t n, const double *restrict q_all, const doubl
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict T = T_all + 16 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s23 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c23 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s2 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double s6 = kg_sin[5 * KINEGEN_BLOCK + i];
-            const double c6 = kg_cos[5 * KINEGEN_BLOCK + i];
-            const double t1 = -c2*params[1] - c23*params[2];
-            const double t2 = -params[1]*s2 - params[2]*s23;
-            const double t3 = c5*c6;
-            const double t4 = -params[5]*s5;
-            const double t5 = c6*s5;
-            const double t6 = c5*params[5];
-            const double t7 = c4*t3 - s4*s6;
-            const double t8 = -c4*s5;
-            const double t9 = c4*t4;
-            const double t10 = c4*s6 + s4*t3;
-            const double t11 = -s4*s5;
-            const double t12 = s4*t4;
-            const double t13 = params[4] + t6;
-            const double t14 = c23*t7 + s23*t5;
-            const double t15 = c23*t8 + c5*s23;
-            const double t16 = c23*t9 + s23*t13 + t1;
-            const double t17 = -c23*t5 + s23*t7;
-            const double t18 = -c23*c5 + s23*t8;
-            const double t19 = -c23*t13 + s23*t9 + t2;
-            const double t20 = params[3] + t12;
-            const double t21 = -c1*t14 - s1*t10;
-            const double t22 = -c1*t15 - s1*t11;
-            const double t23 = -c1*t16 - s1*t20;
-            const double t24 = c1*t10 - s1*t14;
-            const double t25 = c1*t11 - s1*t15;
-            const double t26 = c1*t20 - s1*t16;
-            const double t27 = params[0] + t19;
-            const double t28 = -t17*t25 + t18*t24;
-            const double t29 = t17*t22 - t18*t21;
-            const double t30 = t21*t25 - t22*t24;
-            T[0] = t28;
-            T[1] = t21;
-            T[2] = t22;
-            T[3] = t23;
-            T[4] = t29;
-            T[5] = t24;
-            T[6] = t25;
-            T[7] = t26;
-            T[8] = t30;
-            T[9] = t17;
-            T[10] = t18;
-            T[11] = t27;
-            T[12] = 0.0;
-            T[13] = 0.0;
-            T[14] = 0.0;
-            T[15] = 1.0;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_report_fk_core(q_all + 6 * (i0 + i), params, T_all + 16 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* All link transforms T_k = T_{k-1} A_k, k = 1..N, in the base frame.
  * 55 Mu + 26 Ad, 0 Div, 0 sqrt, 12 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_report_link_transforms(const double *restrict q, const double *restrict params, double *restrict T)
+static inline void puma560_report_link_transforms_core(const double *restrict q, const double *restrict params, double *restrict T, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)params;
-    const double t0 = q[1] + q[2];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4], q[5]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s2 = kg_sin[1];
-    const double c2 = kg_cos[1];
-    const double s23 = kg_sin[2];
-    const double c23 = kg_cos[2];
-    const double s4 = kg_sin[3];
-    const double c4 = kg_cos[3];
-    const double s5 = kg_sin[4];
-    const double c5 = kg_cos[4];
-    const double s6 = kg_sin[5];
-    const double c6 = kg_cos[5];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s2 = kg_sin[1 * ks];
+    const double c2 = kg_cos[1 * ks];
+    const double s23 = kg_sin[2 * ks];
+    const double c23 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
+    const double s6 = kg_sin[5 * ks];
+    const double c6 = kg_cos[5 * ks];
     const double t1 = c2*params[1];
     const double t2 = params[1]*s2;
     const double t3 = -c1*c2;
@@ -374,12 +312,23 @@ void puma560_report_link_transforms(const double *restrict q, const double *rest
     T[95] = 1.0;
 }
 
+void puma560_report_link_transforms(const double *restrict q, const double *restrict params, double *restrict T)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4], q[5]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_report_link_transforms_core(q, params, T, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_report_link_transforms_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict T_all)
 {
-    (void)q_all;
-    (void)params;
     double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -398,188 +347,32 @@ void puma560_report_link_transforms_batch(size_t n, const double *restrict q_all
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict T = T_all + 96 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s2 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s23 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c23 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double s6 = kg_sin[5 * KINEGEN_BLOCK + i];
-            const double c6 = kg_cos[5 * KINEGEN_BLOCK + i];
-            const double t1 = c2*params[1];
-            const double t2 = params[1]*s2;
-            const double t3 = -c1*c2;
-            const double t4 = c1*s2;
-            const double t5 = c1*t1;
-            const double t6 = -c2*s1;
-            const double t7 = s1*s2;
-            const double t8 = s1*t1;
-            const double t9 = params[0] - t2;
-            const double t10 = -c23*params[2] - t1;
-            const double t11 = -params[2]*s23 - t2;
-            const double t12 = -c1*c23;
-            const double t13 = -c1*s23;
-            const double t14 = -c1*t10 - params[3]*s1;
-            const double t15 = -c23*s1;
-            const double t16 = -s1*s23;
-            const double t17 = c1*params[3] - s1*t10;
-            const double t18 = params[0] + t11;
-            const double t19 = c4*t12 - s1*s4;
-            const double t20 = c4*s1 + s4*t12;
-            const double t21 = params[4]*t13 + t14;
-            const double t22 = c1*s4 + c4*t15;
-            const double t23 = -c1*c4 + s4*t15;
-            const double t24 = params[4]*t16 + t17;
-            const double t25 = c4*s23;
-            const double t26 = s23*s4;
-            const double t27 = -c23*params[4] + t18;
-            const double t28 = -c5*t19 - s5*t13;
-            const double t29 = c5*t13 - s5*t19;
-            const double t30 = -c5*t22 - s5*t16;
-            const double t31 = c5*t16 - s5*t22;
-            const double t32 = c23*s5 - c5*t25;
-            const double t33 = -c23*c5 - s5*t25;
-            const double t34 = c6*t28 + s6*t20;
-            const double t35 = c6*t20 - s6*t28;
-            const double t36 = c6*t30 + s6*t23;
-            const double t37 = c6*t23 - s6*t30;
-            const double t38 = c6*t32 + s6*t26;
-            const double t39 = c6*t26 - s6*t32;
-            T[0] = -c1;
-            T[1] = 0.0;
-            T[2] = -s1;
-            T[3] = 0.0;
-            T[4] = -s1;
-            T[5] = 0.0;
-            T[6] = c1;
-            T[7] = 0.0;
-            T[8] = 0.0;
-            T[9] = 1.0;
-            T[10] = 0.0;
-            T[11] = params[0];
-            T[12] = 0.0;
-            T[13] = 0.0;
-            T[14] = 0.0;
-            T[15] = 1.0;
-            T[16] = t3;
-            T[17] = t4;
-            T[18] = -s1;
-            T[19] = t5;
-            T[20] = t6;
-            T[21] = t7;
-            T[22] = c1;
-            T[23] = t8;
-            T[24] = s2;
-            T[25] = c2;
-            T[26] = 0.0;
-            T[27] = t9;
-            T[28] = 0.0;
-            T[29] = 0.0;
-            T[30] = 0.0;
-            T[31] = 1.0;
-            T[32] = t12;
-            T[33] = -s1;
-            T[34] = t13;
-            T[35] = t14;
-            T[36] = t15;
-            T[37] = c1;
-            T[38] = t16;
-            T[39] = t17;
-            T[40] = s23;
-            T[41] = 0.0;
-            T[42] = -c23;
-            T[43] = t18;
-            T[44] = 0.0;
-            T[45] = 0.0;
-            T[46] = 0.0;
-            T[47] = 1.0;
-            T[48] = t19;
-            T[49] = t13;
-            T[50] = t20;
-            T[51] = t21;
-            T[52] = t22;
-            T[53] = t16;
-            T[54] = t23;
-            T[55] = t24;
-            T[56] = t25;
-            T[57] = -c23;
-            T[58] = t26;
-            T[59] = t27;
-            T[60] = 0.0;
-            T[61] = 0.0;
-            T[62] = 0.0;
-            T[63] = 1.0;
-            T[64] = t28;
-            T[65] = t20;
-            T[66] = t29;
-            T[67] = t21;
-            T[68] = t30;
-            T[69] = t23;
-            T[70] = t31;
-            T[71] = t24;
-            T[72] = t32;
-            T[73] = t26;
-            T[74] = t33;
-            T[75] = t27;
-            T[76] = 0.0;
-            T[77] = 0.0;
-            T[78] = 0.0;
-            T[79] = 1.0;
-            T[80] = t34;
-            T[81] = t35;
-            T[82] = t29;
-            T[83] = t21;
-            T[84] = t36;
-            T[85] = t37;
-            T[86] = t31;
-            T[87] = t24;
-            T[88] = t38;
-            T[89] = t39;
-            T[90] = t33;
-            T[91] = t27;
-            T[92] = 0.0;
-            T[93] = 0.0;
-            T[94] = 0.0;
-            T[95] = 1.0;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_report_link_transforms_core(q_all + 6 * (i0 + i), params, T_all + 96 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Star matrices Q*_k = T Q_k T^-1 through their dual vectors (Rosa & Paul eq. 36A, 98).
  * 57 Mu + 27 Ad, 0 Div, 0 sqrt, 10 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_report_star_matrices(const double *restrict q, const double *restrict params, double *restrict Qs)
+static inline void puma560_report_star_matrices_core(const double *restrict q, const double *restrict params, double *restrict Qs, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)params;
-    const double t0 = q[1] + q[2];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s2 = kg_sin[1];
-    const double c2 = kg_cos[1];
-    const double s23 = kg_sin[2];
-    const double c23 = kg_cos[2];
-    const double s4 = kg_sin[3];
-    const double c4 = kg_cos[3];
-    const double s5 = kg_sin[4];
-    const double c5 = kg_cos[4];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s2 = kg_sin[1 * ks];
+    const double c2 = kg_cos[1 * ks];
+    const double s23 = kg_sin[2 * ks];
+    const double c23 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
     const double t1 = c2*params[1];
     const double t2 = params[1]*s2;
     const double t3 = c1*t1;
@@ -718,12 +511,23 @@ void puma560_report_star_matrices(const double *restrict q, const double *restri
     Qs[95] = 0.0;
 }
 
+void puma560_report_star_matrices(const double *restrict q, const double *restrict params, double *restrict Qs)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_report_star_matrices_core(q, params, Qs, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_report_star_matrices_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict Qs_all)
 {
-    (void)q_all;
-    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -741,188 +545,33 @@ void puma560_report_star_matrices_batch(size_t n, const double *restrict q_all, 
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict Qs = Qs_all + 96 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s2 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s23 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c23 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double t1 = c2*params[1];
-            const double t2 = params[1]*s2;
-            const double t3 = c1*t1;
-            const double t4 = s1*t1;
-            const double t5 = params[0] - t2;
-            const double t6 = -c23*params[2] - t1;
-            const double t7 = -params[2]*s23 - t2;
-            const double t8 = -c1*c23;
-            const double t9 = -c1*s23;
-            const double t10 = -c1*t6 - params[3]*s1;
-            const double t11 = -c23*s1;
-            const double t12 = -s1*s23;
-            const double t13 = c1*params[3] - s1*t6;
-            const double t14 = params[0] + t7;
-            const double t15 = c4*t8 - s1*s4;
-            const double t16 = c4*s1 + s4*t8;
-            const double t17 = params[4]*t9 + t10;
-            const double t18 = c1*s4 + c4*t11;
-            const double t19 = -c1*c4 + s4*t11;
-            const double t20 = params[4]*t12 + t13;
-            const double t21 = c4*s23;
-            const double t22 = s23*s4;
-            const double t23 = -c23*params[4] + t14;
-            const double t24 = c5*t9 - s5*t15;
-            const double t25 = c5*t12 - s5*t18;
-            const double t26 = -c23*c5 - s5*t21;
-            const double t27 = -c1*params[0];
-            const double t28 = -params[0]*s1;
-            const double t29 = -c1*t5;
-            const double t30 = -s1*t5;
-            const double t31 = c1*t3 + s1*t4;
-            const double t32 = -c23*t13 - t12*t14;
-            const double t33 = c23*t10 + t14*t9;
-            const double t34 = t10*t12 - t13*t9;
-            const double t35 = -t19*t23 + t20*t22;
-            const double t36 = t16*t23 - t17*t22;
-            const double t37 = -t16*t20 + t17*t19;
-            const double t38 = t20*t26 - t23*t25;
-            const double t39 = -t17*t26 + t23*t24;
-            const double t40 = t17*t25 - t20*t24;
-            Qs[0] = 0.0;
-            Qs[1] = -1.0;
-            Qs[2] = 0.0;
-            Qs[3] = 0.0;
-            Qs[4] = 1.0;
-            Qs[5] = 0.0;
-            Qs[6] = 0.0;
-            Qs[7] = 0.0;
-            Qs[8] = 0.0;
-            Qs[9] = 0.0;
-            Qs[10] = 0.0;
-            Qs[11] = 0.0;
-            Qs[12] = 0.0;
-            Qs[13] = 0.0;
-            Qs[14] = 0.0;
-            Qs[15] = 0.0;
-            Qs[16] = 0.0;
-            Qs[17] = 0.0;
-            Qs[18] = c1;
-            Qs[19] = t27;
-            Qs[20] = 0.0;
-            Qs[21] = 0.0;
-            Qs[22] = s1;
-            Qs[23] = t28;
-            Qs[24] = -c1;
-            Qs[25] = -s1;
-            Qs[26] = 0.0;
-            Qs[27] = 0.0;
-            Qs[28] = 0.0;
-            Qs[29] = 0.0;
-            Qs[30] = 0.0;
-            Qs[31] = 0.0;
-            Qs[32] = 0.0;
-            Qs[33] = 0.0;
-            Qs[34] = c1;
-            Qs[35] = t29;
-            Qs[36] = 0.0;
-            Qs[37] = 0.0;
-            Qs[38] = s1;
-            Qs[39] = t30;
-            Qs[40] = -c1;
-            Qs[41] = -s1;
-            Qs[42] = 0.0;
-            Qs[43] = t31;
-            Qs[44] = 0.0;
-            Qs[45] = 0.0;
-            Qs[46] = 0.0;
-            Qs[47] = 0.0;
-            Qs[48] = 0.0;
-            Qs[49] = c23;
-            Qs[50] = t12;
-            Qs[51] = t32;
-            Qs[52] = -c23;
-            Qs[53] = 0.0;
-            Qs[54] = -t9;
-            Qs[55] = t33;
-            Qs[56] = -t12;
-            Qs[57] = t9;
-            Qs[58] = 0.0;
-            Qs[59] = t34;
-            Qs[60] = 0.0;
-            Qs[61] = 0.0;
-            Qs[62] = 0.0;
-            Qs[63] = 0.0;
-            Qs[64] = 0.0;
-            Qs[65] = -t22;
-            Qs[66] = t19;
-            Qs[67] = t35;
-            Qs[68] = t22;
-            Qs[69] = 0.0;
-            Qs[70] = -t16;
-            Qs[71] = t36;
-            Qs[72] = -t19;
-            Qs[73] = t16;
-            Qs[74] = 0.0;
-            Qs[75] = t37;
-            Qs[76] = 0.0;
-            Qs[77] = 0.0;
-            Qs[78] = 0.0;
-            Qs[79] = 0.0;
-            Qs[80] = 0.0;
-            Qs[81] = -t26;
-            Qs[82] = t25;
-            Qs[83] = t38;
-            Qs[84] = t26;
-            Qs[85] = 0.0;
-            Qs[86] = -t24;
-            Qs[87] = t39;
-            Qs[88] = -t25;
-            Qs[89] = t24;
-            Qs[90] = 0.0;
-            Qs[91] = t40;
-            Qs[92] = 0.0;
-            Qs[93] = 0.0;
-            Qs[94] = 0.0;
-            Qs[95] = 0.0;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_report_star_matrices_core(q_all + 6 * (i0 + i), params, Qs_all + 96 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Star-matrix rates Qdot*_k = D_{k-1} Q*_k - Q*_k D_{k-1} (Rosa & Paul eq. 63).
  * 146 Mu + 85 Ad, 0 Div, 0 sqrt, 10 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_report_star_rates(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict Qsd)
+static inline void puma560_report_star_rates_core(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict Qsd, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)qd;
     (void)params;
-    const double t0 = q[1] + q[2];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s2 = kg_sin[1];
-    const double c2 = kg_cos[1];
-    const double s23 = kg_sin[2];
-    const double c23 = kg_cos[2];
-    const double s4 = kg_sin[3];
-    const double c4 = kg_cos[3];
-    const double s5 = kg_sin[4];
-    const double c5 = kg_cos[4];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s2 = kg_sin[1 * ks];
+    const double c2 = kg_cos[1 * ks];
+    const double s23 = kg_sin[2 * ks];
+    const double c23 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
     const double t1 = c2*params[1];
     const double t2 = params[1]*s2;
     const double t3 = c1*t1;
@@ -1108,13 +757,23 @@ void puma560_report_star_rates(const double *restrict q, const double *restrict 
     Qsd[95] = 0.0;
 }
 
+void puma560_report_star_rates(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict Qsd)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_report_star_rates_core(q, qd, params, Qsd, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_report_star_rates_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict Qsd_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -1132,237 +791,34 @@ void puma560_report_star_rates_batch(size_t n, const double *restrict q_all, con
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict qd = qd_all + 6 * (i0 + i);
-            double *restrict Qsd = Qsd_all + 96 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s2 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s23 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c23 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double t1 = c2*params[1];
-            const double t2 = params[1]*s2;
-            const double t3 = c1*t1;
-            const double t4 = s1*t1;
-            const double t5 = params[0] - t2;
-            const double t6 = -c23*params[2] - t1;
-            const double t7 = -params[2]*s23 - t2;
-            const double t8 = -c1*c23;
-            const double t9 = -c1*s23;
-            const double t10 = -c1*t6 - params[3]*s1;
-            const double t11 = -c23*s1;
-            const double t12 = -s1*s23;
-            const double t13 = c1*params[3] - s1*t6;
-            const double t14 = params[0] + t7;
-            const double t15 = c4*t8 - s1*s4;
-            const double t16 = c4*s1 + s4*t8;
-            const double t17 = params[4]*t9 + t10;
-            const double t18 = c1*s4 + c4*t11;
-            const double t19 = -c1*c4 + s4*t11;
-            const double t20 = params[4]*t12 + t13;
-            const double t21 = c4*s23;
-            const double t22 = s23*s4;
-            const double t23 = -c23*params[4] + t14;
-            const double t24 = c5*t9 - s5*t15;
-            const double t25 = c5*t12 - s5*t18;
-            const double t26 = -c23*c5 - s5*t21;
-            const double t27 = -c1*params[0];
-            const double t28 = -params[0]*s1;
-            const double t29 = -qd[1]*s1;
-            const double t30 = c1*qd[1];
-            const double t31 = qd[1]*t27;
-            const double t32 = qd[1]*t28;
-            const double t33 = -c1*t5;
-            const double t34 = -s1*t5;
-            const double t35 = c1*t3 + s1*t4;
-            const double t36 = -qd[2]*s1 + t29;
-            const double t37 = c1*qd[2] + t30;
-            const double t38 = qd[2]*t33 + t31;
-            const double t39 = qd[2]*t34 + t32;
-            const double t40 = qd[2]*t35;
-            const double t41 = -c23*t13 - t12*t14;
-            const double t42 = c23*t10 + t14*t9;
-            const double t43 = t10*t12 - t13*t9;
-            const double t44 = qd[3]*t9 + t36;
-            const double t45 = qd[3]*t12 + t37;
-            const double t46 = -c23*qd[3] + qd[0];
-            const double t47 = qd[3]*t41 + t38;
-            const double t48 = qd[3]*t42 + t39;
-            const double t49 = qd[3]*t43 + t40;
-            const double t50 = -t19*t23 + t20*t22;
-            const double t51 = t16*t23 - t17*t22;
-            const double t52 = -t16*t20 + t17*t19;
-            const double t53 = qd[4]*t16 + t44;
-            const double t54 = qd[4]*t19 + t45;
-            const double t55 = qd[4]*t22 + t46;
-            const double t56 = qd[4]*t50 + t47;
-            const double t57 = qd[4]*t51 + t48;
-            const double t58 = qd[4]*t52 + t49;
-            const double t59 = t20*t26 - t23*t25;
-            const double t60 = -t17*t26 + t23*t24;
-            const double t61 = t17*t25 - t20*t24;
-            const double t62 = -c1*qd[0];
-            const double t63 = -qd[0]*s1;
-            const double t64 = -qd[0]*t28;
-            const double t65 = qd[0]*t27;
-            const double t66 = c1*t29 + s1*t30;
-            const double t67 = c1*t31 + s1*t32 + t29*t34 - t30*t33;
-            const double t68 = -qd[0]*t34 + t30*t35;
-            const double t69 = qd[0]*t33 - t29*t35;
-            const double t70 = -c23*t37 - qd[0]*t12;
-            const double t71 = c23*t36 + qd[0]*t9;
-            const double t72 = t12*t36 - t37*t9;
-            const double t73 = -c23*t39 - qd[0]*t42 - t12*t40 + t37*t43;
-            const double t74 = c23*t38 + qd[0]*t41 - t36*t43 + t40*t9;
-            const double t75 = t12*t38 + t36*t42 - t37*t41 - t39*t9;
-            const double t76 = -t19*t46 + t22*t45;
-            const double t77 = t16*t46 - t22*t44;
-            const double t78 = -t16*t45 + t19*t44;
-            const double t79 = -t19*t49 + t22*t48 + t45*t52 - t46*t51;
-            const double t80 = t16*t49 - t22*t47 - t44*t52 + t46*t50;
-            const double t81 = -t16*t48 + t19*t47 + t44*t51 - t45*t50;
-            const double t82 = -t25*t55 + t26*t54;
-            const double t83 = t24*t55 - t26*t53;
-            const double t84 = -t24*t54 + t25*t53;
-            const double t85 = -t25*t58 + t26*t57 + t54*t61 - t55*t60;
-            const double t86 = t24*t58 - t26*t56 - t53*t61 + t55*t59;
-            const double t87 = -t24*t57 + t25*t56 + t53*t60 - t54*t59;
-            Qsd[0] = 0.0;
-            Qsd[1] = 0.0;
-            Qsd[2] = 0.0;
-            Qsd[3] = 0.0;
-            Qsd[4] = 0.0;
-            Qsd[5] = 0.0;
-            Qsd[6] = 0.0;
-            Qsd[7] = 0.0;
-            Qsd[8] = 0.0;
-            Qsd[9] = 0.0;
-            Qsd[10] = 0.0;
-            Qsd[11] = 0.0;
-            Qsd[12] = 0.0;
-            Qsd[13] = 0.0;
-            Qsd[14] = 0.0;
-            Qsd[15] = 0.0;
-            Qsd[16] = 0.0;
-            Qsd[17] = 0.0;
-            Qsd[18] = t63;
-            Qsd[19] = t64;
-            Qsd[20] = 0.0;
-            Qsd[21] = 0.0;
-            Qsd[22] = -t62;
-            Qsd[23] = t65;
-            Qsd[24] = -t63;
-            Qsd[25] = t62;
-            Qsd[26] = 0.0;
-            Qsd[27] = 0.0;
-            Qsd[28] = 0.0;
-            Qsd[29] = 0.0;
-            Qsd[30] = 0.0;
-            Qsd[31] = 0.0;
-            Qsd[32] = 0.0;
-            Qsd[33] = -t66;
-            Qsd[34] = t63;
-            Qsd[35] = t68;
-            Qsd[36] = t66;
-            Qsd[37] = 0.0;
-            Qsd[38] = -t62;
-            Qsd[39] = t69;
-            Qsd[40] = -t63;
-            Qsd[41] = t62;
-            Qsd[42] = 0.0;
-            Qsd[43] = t67;
-            Qsd[44] = 0.0;
-            Qsd[45] = 0.0;
-            Qsd[46] = 0.0;
-            Qsd[47] = 0.0;
-            Qsd[48] = 0.0;
-            Qsd[49] = -t72;
-            Qsd[50] = t71;
-            Qsd[51] = t73;
-            Qsd[52] = t72;
-            Qsd[53] = 0.0;
-            Qsd[54] = -t70;
-            Qsd[55] = t74;
-            Qsd[56] = -t71;
-            Qsd[57] = t70;
-            Qsd[58] = 0.0;
-            Qsd[59] = t75;
-            Qsd[60] = 0.0;
-            Qsd[61] = 0.0;
-            Qsd[62] = 0.0;
-            Qsd[63] = 0.0;
-            Qsd[64] = 0.0;
-            Qsd[65] = -t78;
-            Qsd[66] = t77;
-            Qsd[67] = t79;
-            Qsd[68] = t78;
-            Qsd[69] = 0.0;
-            Qsd[70] = -t76;
-            Qsd[71] = t80;
-            Qsd[72] = -t77;
-            Qsd[73] = t76;
-            Qsd[74] = 0.0;
-            Qsd[75] = t81;
-            Qsd[76] = 0.0;
-            Qsd[77] = 0.0;
-            Qsd[78] = 0.0;
-            Qsd[79] = 0.0;
-            Qsd[80] = 0.0;
-            Qsd[81] = -t84;
-            Qsd[82] = t83;
-            Qsd[83] = t85;
-            Qsd[84] = t84;
-            Qsd[85] = 0.0;
-            Qsd[86] = -t82;
-            Qsd[87] = t86;
-            Qsd[88] = -t83;
-            Qsd[89] = t82;
-            Qsd[90] = 0.0;
-            Qsd[91] = t87;
-            Qsd[92] = 0.0;
-            Qsd[93] = 0.0;
-            Qsd[94] = 0.0;
-            Qsd[95] = 0.0;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_report_star_rates_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), params, Qsd_all + 96 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Manipulator Jacobian at the tool point, rows [v; omega], base frame (eq. 53).
  * 63 Mu + 28 Ad, 0 Div, 0 sqrt, 12 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_report_jacobian(const double *restrict q, const double *restrict params, double *restrict J)
+static inline void puma560_report_jacobian_core(const double *restrict q, const double *restrict params, double *restrict J, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)params;
-    const double t0 = q[1] + q[2];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4], q[2]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s2 = kg_sin[1];
-    const double c2 = kg_cos[1];
-    const double s23 = kg_sin[2];
-    const double c23 = kg_cos[2];
-    const double s4 = kg_sin[3];
-    const double c4 = kg_cos[3];
-    const double s5 = kg_sin[4];
-    const double c5 = kg_cos[4];
-    const double s3 = kg_sin[5];
-    const double c3 = kg_cos[5];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s2 = kg_sin[1 * ks];
+    const double c2 = kg_cos[1 * ks];
+    const double s23 = kg_sin[2 * ks];
+    const double c23 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
+    const double s3 = kg_sin[5 * ks];
+    const double c3 = kg_cos[5 * ks];
     const double t1 = -c1*c2;
     const double t2 = c1*s2;
     const double t3 = -c2*s1;
@@ -1445,12 +901,23 @@ void puma560_report_jacobian(const double *restrict q, const double *restrict pa
     J[35] = t17;
 }
 
+void puma560_report_jacobian(const double *restrict q, const double *restrict params, double *restrict J)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4], q[2]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_report_jacobian_core(q, params, J, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_report_jacobian_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict J_all)
 {
-    (void)q_all;
-    (void)params;
     double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -1469,133 +936,32 @@ void puma560_report_jacobian_batch(size_t n, const double *restrict q_all, const
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict J = J_all + 36 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s2 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s23 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c23 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double s3 = kg_sin[5 * KINEGEN_BLOCK + i];
-            const double c3 = kg_cos[5 * KINEGEN_BLOCK + i];
-            const double t1 = -c1*c2;
-            const double t2 = c1*s2;
-            const double t3 = -c2*s1;
-            const double t4 = s1*s2;
-            const double t5 = -c1*c23;
-            const double t6 = -c1*s23;
-            const double t7 = -c23*s1;
-            const double t8 = -s1*s23;
-            const double t9 = c4*t5 - s1*s4;
-            const double t10 = c4*s1 + s4*t5;
-            const double t11 = c1*s4 + c4*t7;
-            const double t12 = -c1*c4 + s4*t7;
-            const double t13 = c4*s23;
-            const double t14 = s23*s4;
-            const double t15 = c5*t6 - s5*t9;
-            const double t16 = c5*t8 - s5*t11;
-            const double t17 = -c23*c5 - s5*t13;
-            const double t18 = -params[5]*s5;
-            const double t19 = c5*params[5];
-            const double t20 = params[4] + t19;
-            const double t21 = c4*t18;
-            const double t22 = s4*t18;
-            const double t23 = -c3*params[2];
-            const double t24 = -params[2]*s3;
-            const double t25 = c3*t21 + s3*t20 + t23;
-            const double t26 = -c3*t20 + s3*t21 + t24;
-            const double t27 = params[3] + t22;
-            const double t28 = -c2*params[1];
-            const double t29 = -params[1]*s2;
-            const double t30 = c2*t25 - s2*t26 + t28;
-            const double t31 = c2*t26 + s2*t25 + t29;
-            const double t32 = -c1*t30 - s1*t27;
-            const double t33 = c1*t27 - s1*t30;
-            const double t34 = c1*t31;
-            const double t35 = s1*t31;
-            const double t36 = -t1*t26 + t2*t25;
-            const double t37 = t25*t4 - t26*t3;
-            const double t38 = c2*t25 - s2*t26;
-            const double t39 = -s1*t21 - t22*t5;
-            const double t40 = c1*t21 - t22*t7;
-            const double t41 = -s23*t22;
-            const double t42 = t18*t6 - t19*t9;
-            const double t43 = -t11*t19 + t18*t8;
-            const double t44 = -c23*t18 - t13*t19;
-            J[0] = -t33;
-            J[1] = t34;
-            J[2] = t36;
-            J[3] = t39;
-            J[4] = t42;
-            J[5] = 0.0;
-            J[6] = t32;
-            J[7] = t35;
-            J[8] = t37;
-            J[9] = t40;
-            J[10] = t43;
-            J[11] = 0.0;
-            J[12] = 0.0;
-            J[13] = t30;
-            J[14] = t38;
-            J[15] = t41;
-            J[16] = t44;
-            J[17] = 0.0;
-            J[18] = 0.0;
-            J[19] = -s1;
-            J[20] = -s1;
-            J[21] = t6;
-            J[22] = t10;
-            J[23] = t15;
-            J[24] = 0.0;
-            J[25] = c1;
-            J[26] = c1;
-            J[27] = t8;
-            J[28] = t12;
-            J[29] = t16;
-            J[30] = 1.0;
-            J[31] = 0.0;
-            J[32] = 0.0;
-            J[33] = -c23;
-            J[34] = t14;
-            J[35] = t17;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_report_jacobian_core(q_all + 6 * (i0 + i), params, J_all + 36 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Member Jacobians [U_m; W_m] of each link frame origin (eqs. 40, 51, 53).
  * 65 Mu + 50 Ad, 0 Div, 0 sqrt, 10 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_report_link_jacobians(const double *restrict q, const double *restrict params, double *restrict J)
+static inline void puma560_report_link_jacobians_core(const double *restrict q, const double *restrict params, double *restrict J, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)params;
-    const double t0 = q[1] + q[2];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s2 = kg_sin[1];
-    const double c2 = kg_cos[1];
-    const double s23 = kg_sin[2];
-    const double c23 = kg_cos[2];
-    const double s4 = kg_sin[3];
-    const double c4 = kg_cos[3];
-    const double s5 = kg_sin[4];
-    const double c5 = kg_cos[4];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s2 = kg_sin[1 * ks];
+    const double c2 = kg_cos[1 * ks];
+    const double s23 = kg_sin[2 * ks];
+    const double c23 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
     const double t1 = c2*params[1];
     const double t2 = params[1]*s2;
     const double t3 = c1*t1;
@@ -1881,12 +1247,23 @@ void puma560_report_link_jacobians(const double *restrict q, const double *restr
     J[215] = t26;
 }
 
+void puma560_report_link_jacobians(const double *restrict q, const double *restrict params, double *restrict J)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_report_link_jacobians_core(q, params, J, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_report_link_jacobians_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict J_all)
 {
-    (void)q_all;
-    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -1904,335 +1281,33 @@ void puma560_report_link_jacobians_batch(size_t n, const double *restrict q_all,
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict J = J_all + 216 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s2 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s23 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c23 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double t1 = c2*params[1];
-            const double t2 = params[1]*s2;
-            const double t3 = c1*t1;
-            const double t4 = s1*t1;
-            const double t5 = params[0] - t2;
-            const double t6 = -c23*params[2] - t1;
-            const double t7 = -params[2]*s23 - t2;
-            const double t8 = -c1*c23;
-            const double t9 = -c1*s23;
-            const double t10 = -c1*t6 - params[3]*s1;
-            const double t11 = -c23*s1;
-            const double t12 = -s1*s23;
-            const double t13 = c1*params[3] - s1*t6;
-            const double t14 = params[0] + t7;
-            const double t15 = c4*t8 - s1*s4;
-            const double t16 = c4*s1 + s4*t8;
-            const double t17 = params[4]*t9 + t10;
-            const double t18 = c1*s4 + c4*t11;
-            const double t19 = -c1*c4 + s4*t11;
-            const double t20 = params[4]*t12 + t13;
-            const double t21 = c4*s23;
-            const double t22 = s23*s4;
-            const double t23 = -c23*params[4] + t14;
-            const double t24 = c5*t9 - s5*t15;
-            const double t25 = c5*t12 - s5*t18;
-            const double t26 = -c23*c5 - s5*t21;
-            const double t27 = -c1*params[0];
-            const double t28 = -params[0]*s1;
-            const double t29 = c1*t5;
-            const double t30 = t27 + t29;
-            const double t31 = -s1*t5;
-            const double t32 = t28 - t31;
-            const double t33 = c1*t3 + s1*t4;
-            const double t34 = c1*t14;
-            const double t35 = t27 + t34;
-            const double t36 = -s1*t14;
-            const double t37 = t28 - t36;
-            const double t38 = -c1*t10 - s1*t13;
-            const double t39 = -t29 + t34;
-            const double t40 = t31 - t36;
-            const double t41 = t33 + t38;
-            const double t42 = c1*t23;
-            const double t43 = t27 + t42;
-            const double t44 = -s1*t23;
-            const double t45 = t28 - t44;
-            const double t46 = -c1*t17 - s1*t20;
-            const double t47 = -t29 + t42;
-            const double t48 = t31 - t44;
-            const double t49 = t33 + t46;
-            const double t50 = -c23*t13 - t12*t14;
-            const double t51 = c23*t10 + t14*t9;
-            const double t52 = t10*t12 - t13*t9;
-            const double t53 = c23*t20 + t12*t23 + t50;
-            const double t54 = -c23*t17 - t23*t9 + t51;
-            const double t55 = -t12*t17 + t20*t9 + t52;
-            const double t56 = t16*t23;
-            const double t57 = t17*t22;
-            const double t58 = t56 - t57;
-            const double t59 = -t56 + t57 + t58;
-            const double t60 = t20*t26;
-            const double t61 = t23*t25;
-            const double t62 = t60 - t61;
-            const double t63 = t17*t25;
-            const double t64 = t20*t24;
-            const double t65 = t63 - t64;
-            const double t66 = -t60 + t61 + t62;
-            const double t67 = -t63 + t64 + t65;
-            J[0] = 0.0;
-            J[1] = 0.0;
-            J[2] = 0.0;
-            J[3] = 0.0;
-            J[4] = 0.0;
-            J[5] = 0.0;
-            J[6] = 0.0;
-            J[7] = 0.0;
-            J[8] = 0.0;
-            J[9] = 0.0;
-            J[10] = 0.0;
-            J[11] = 0.0;
-            J[12] = 0.0;
-            J[13] = 0.0;
-            J[14] = 0.0;
-            J[15] = 0.0;
-            J[16] = 0.0;
-            J[17] = 0.0;
-            J[18] = 0.0;
-            J[19] = 0.0;
-            J[20] = 0.0;
-            J[21] = 0.0;
-            J[22] = 0.0;
-            J[23] = 0.0;
-            J[24] = 0.0;
-            J[25] = 0.0;
-            J[26] = 0.0;
-            J[27] = 0.0;
-            J[28] = 0.0;
-            J[29] = 0.0;
-            J[30] = 1.0;
-            J[31] = 0.0;
-            J[32] = 0.0;
-            J[33] = 0.0;
-            J[34] = 0.0;
-            J[35] = 0.0;
-            J[36] = -t4;
-            J[37] = t30;
-            J[38] = 0.0;
-            J[39] = 0.0;
-            J[40] = 0.0;
-            J[41] = 0.0;
-            J[42] = t3;
-            J[43] = t32;
-            J[44] = 0.0;
-            J[45] = 0.0;
-            J[46] = 0.0;
-            J[47] = 0.0;
-            J[48] = 0.0;
-            J[49] = -t33;
-            J[50] = 0.0;
-            J[51] = 0.0;
-            J[52] = 0.0;
-            J[53] = 0.0;
-            J[54] = 0.0;
-            J[55] = -s1;
-            J[56] = 0.0;
-            J[57] = 0.0;
-            J[58] = 0.0;
-            J[59] = 0.0;
-            J[60] = 0.0;
-            J[61] = c1;
-            J[62] = 0.0;
-            J[63] = 0.0;
-            J[64] = 0.0;
-            J[65] = 0.0;
-            J[66] = 1.0;
-            J[67] = 0.0;
-            J[68] = 0.0;
-            J[69] = 0.0;
-            J[70] = 0.0;
-            J[71] = 0.0;
-            J[72] = -t13;
-            J[73] = t35;
-            J[74] = t39;
-            J[75] = 0.0;
-            J[76] = 0.0;
-            J[77] = 0.0;
-            J[78] = t10;
-            J[79] = t37;
-            J[80] = t40;
-            J[81] = 0.0;
-            J[82] = 0.0;
-            J[83] = 0.0;
-            J[84] = 0.0;
-            J[85] = t38;
-            J[86] = t41;
-            J[87] = 0.0;
-            J[88] = 0.0;
-            J[89] = 0.0;
-            J[90] = 0.0;
-            J[91] = -s1;
-            J[92] = -s1;
-            J[93] = 0.0;
-            J[94] = 0.0;
-            J[95] = 0.0;
-            J[96] = 0.0;
-            J[97] = c1;
-            J[98] = c1;
-            J[99] = 0.0;
-            J[100] = 0.0;
-            J[101] = 0.0;
-            J[102] = 1.0;
-            J[103] = 0.0;
-            J[104] = 0.0;
-            J[105] = 0.0;
-            J[106] = 0.0;
-            J[107] = 0.0;
-            J[108] = -t20;
-            J[109] = t43;
-            J[110] = t47;
-            J[111] = t53;
-            J[112] = 0.0;
-            J[113] = 0.0;
-            J[114] = t17;
-            J[115] = t45;
-            J[116] = t48;
-            J[117] = t54;
-            J[118] = 0.0;
-            J[119] = 0.0;
-            J[120] = 0.0;
-            J[121] = t46;
-            J[122] = t49;
-            J[123] = t55;
-            J[124] = 0.0;
-            J[125] = 0.0;
-            J[126] = 0.0;
-            J[127] = -s1;
-            J[128] = -s1;
-            J[129] = t9;
-            J[130] = 0.0;
-            J[131] = 0.0;
-            J[132] = 0.0;
-            J[133] = c1;
-            J[134] = c1;
-            J[135] = t12;
-            J[136] = 0.0;
-            J[137] = 0.0;
-            J[138] = 1.0;
-            J[139] = 0.0;
-            J[140] = 0.0;
-            J[141] = -c23;
-            J[142] = 0.0;
-            J[143] = 0.0;
-            J[144] = -t20;
-            J[145] = t43;
-            J[146] = t47;
-            J[147] = t53;
-            J[148] = 0.0;
-            J[149] = 0.0;
-            J[150] = t17;
-            J[151] = t45;
-            J[152] = t48;
-            J[153] = t54;
-            J[154] = t59;
-            J[155] = 0.0;
-            J[156] = 0.0;
-            J[157] = t46;
-            J[158] = t49;
-            J[159] = t55;
-            J[160] = 0.0;
-            J[161] = 0.0;
-            J[162] = 0.0;
-            J[163] = -s1;
-            J[164] = -s1;
-            J[165] = t9;
-            J[166] = t16;
-            J[167] = 0.0;
-            J[168] = 0.0;
-            J[169] = c1;
-            J[170] = c1;
-            J[171] = t12;
-            J[172] = t19;
-            J[173] = 0.0;
-            J[174] = 1.0;
-            J[175] = 0.0;
-            J[176] = 0.0;
-            J[177] = -c23;
-            J[178] = t22;
-            J[179] = 0.0;
-            J[180] = -t20;
-            J[181] = t43;
-            J[182] = t47;
-            J[183] = t53;
-            J[184] = 0.0;
-            J[185] = t66;
-            J[186] = t17;
-            J[187] = t45;
-            J[188] = t48;
-            J[189] = t54;
-            J[190] = t59;
-            J[191] = 0.0;
-            J[192] = 0.0;
-            J[193] = t46;
-            J[194] = t49;
-            J[195] = t55;
-            J[196] = 0.0;
-            J[197] = t67;
-            J[198] = 0.0;
-            J[199] = -s1;
-            J[200] = -s1;
-            J[201] = t9;
-            J[202] = t16;
-            J[203] = t24;
-            J[204] = 0.0;
-            J[205] = c1;
-            J[206] = c1;
-            J[207] = t12;
-            J[208] = t19;
-            J[209] = t25;
-            J[210] = 1.0;
-            J[211] = 0.0;
-            J[212] = 0.0;
-            J[213] = -c23;
-            J[214] = t22;
-            J[215] = t26;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_report_link_jacobians_core(q_all + 6 * (i0 + i), params, J_all + 216 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Link frame velocities [v of the origin; omega] in the base frame, (N, 6) (eq. 39).
  * 114 Mu + 78 Ad, 0 Div, 0 sqrt, 10 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_report_link_velocities(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict v)
+static inline void puma560_report_link_velocities_core(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict v, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)qd;
     (void)params;
-    const double t0 = q[1] + q[2];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s2 = kg_sin[1];
-    const double c2 = kg_cos[1];
-    const double s23 = kg_sin[2];
-    const double c23 = kg_cos[2];
-    const double s4 = kg_sin[3];
-    const double c4 = kg_cos[3];
-    const double s5 = kg_sin[4];
-    const double c5 = kg_cos[4];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s2 = kg_sin[1 * ks];
+    const double c2 = kg_cos[1 * ks];
+    const double s23 = kg_sin[2 * ks];
+    const double c23 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
     const double t1 = c2*params[1];
     const double t2 = params[1]*s2;
     const double t3 = c1*t1;
@@ -2353,13 +1428,23 @@ void puma560_report_link_velocities(const double *restrict q, const double *rest
     v[35] = t64;
 }
 
+void puma560_report_link_velocities(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict v)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_report_link_velocities_core(q, qd, params, v, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_report_link_velocities_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict v_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -2377,172 +1462,34 @@ void puma560_report_link_velocities_batch(size_t n, const double *restrict q_all
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict qd = qd_all + 6 * (i0 + i);
-            double *restrict v = v_all + 36 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s2 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s23 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c23 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double t1 = c2*params[1];
-            const double t2 = params[1]*s2;
-            const double t3 = c1*t1;
-            const double t4 = s1*t1;
-            const double t5 = params[0] - t2;
-            const double t6 = -c23*params[2] - t1;
-            const double t7 = -params[2]*s23 - t2;
-            const double t8 = -c1*c23;
-            const double t9 = -c1*s23;
-            const double t10 = -c1*t6 - params[3]*s1;
-            const double t11 = -c23*s1;
-            const double t12 = -s1*s23;
-            const double t13 = c1*params[3] - s1*t6;
-            const double t14 = params[0] + t7;
-            const double t15 = c4*t8 - s1*s4;
-            const double t16 = c4*s1 + s4*t8;
-            const double t17 = params[4]*t9 + t10;
-            const double t18 = c1*s4 + c4*t11;
-            const double t19 = -c1*c4 + s4*t11;
-            const double t20 = params[4]*t12 + t13;
-            const double t21 = c4*s23;
-            const double t22 = s23*s4;
-            const double t23 = -c23*params[4] + t14;
-            const double t24 = c5*t9 - s5*t15;
-            const double t25 = c5*t12 - s5*t18;
-            const double t26 = -c23*c5 - s5*t21;
-            const double t27 = -c1*params[0];
-            const double t28 = -params[0]*s1;
-            const double t29 = -qd[1]*s1;
-            const double t30 = c1*qd[1];
-            const double t31 = qd[1]*t27;
-            const double t32 = qd[1]*t28;
-            const double t33 = -c1*t5;
-            const double t34 = -s1*t5;
-            const double t35 = c1*t3 + s1*t4;
-            const double t36 = -qd[2]*s1 + t29;
-            const double t37 = c1*qd[2] + t30;
-            const double t38 = qd[2]*t33 + t31;
-            const double t39 = qd[2]*t34 + t32;
-            const double t40 = qd[2]*t35;
-            const double t41 = -c23*t13 - t12*t14;
-            const double t42 = c23*t10 + t14*t9;
-            const double t43 = t10*t12 - t13*t9;
-            const double t44 = qd[3]*t9 + t36;
-            const double t45 = qd[3]*t12 + t37;
-            const double t46 = -c23*qd[3] + qd[0];
-            const double t47 = qd[3]*t41 + t38;
-            const double t48 = qd[3]*t42 + t39;
-            const double t49 = qd[3]*t43 + t40;
-            const double t50 = -t19*t23 + t20*t22;
-            const double t51 = t16*t23 - t17*t22;
-            const double t52 = -t16*t20 + t17*t19;
-            const double t53 = qd[4]*t16 + t44;
-            const double t54 = qd[4]*t19 + t45;
-            const double t55 = qd[4]*t22 + t46;
-            const double t56 = qd[4]*t50 + t47;
-            const double t57 = qd[4]*t51 + t48;
-            const double t58 = qd[4]*t52 + t49;
-            const double t59 = t20*t26 - t23*t25;
-            const double t60 = -t17*t26 + t23*t24;
-            const double t61 = t17*t25 - t20*t24;
-            const double t62 = qd[5]*t24 + t53;
-            const double t63 = qd[5]*t25 + t54;
-            const double t64 = qd[5]*t26 + t55;
-            const double t65 = qd[5]*t59 + t56;
-            const double t66 = qd[5]*t60 + t57;
-            const double t67 = qd[5]*t61 + t58;
-            const double t68 = -qd[0]*t4 + t30*t5 + t31;
-            const double t69 = qd[0]*t3 - t29*t5 + t32;
-            const double t70 = t29*t4 - t3*t30;
-            const double t71 = -qd[0]*t13 + t14*t37 + t38;
-            const double t72 = qd[0]*t10 - t14*t36 + t39;
-            const double t73 = -t10*t37 + t13*t36 + t40;
-            const double t74 = -t20*t46 + t23*t45 + t47;
-            const double t75 = t17*t46 - t23*t44 + t48;
-            const double t76 = -t17*t45 + t20*t44 + t49;
-            const double t77 = -t20*t55 + t23*t54 + t56;
-            const double t78 = t17*t55 - t23*t53 + t57;
-            const double t79 = -t17*t54 + t20*t53 + t58;
-            const double t80 = -t20*t64 + t23*t63 + t65;
-            const double t81 = t17*t64 - t23*t62 + t66;
-            const double t82 = -t17*t63 + t20*t62 + t67;
-            v[0] = 0.0;
-            v[1] = 0.0;
-            v[2] = 0.0;
-            v[3] = 0.0;
-            v[4] = 0.0;
-            v[5] = qd[0];
-            v[6] = t68;
-            v[7] = t69;
-            v[8] = t70;
-            v[9] = t29;
-            v[10] = t30;
-            v[11] = qd[0];
-            v[12] = t71;
-            v[13] = t72;
-            v[14] = t73;
-            v[15] = t36;
-            v[16] = t37;
-            v[17] = qd[0];
-            v[18] = t74;
-            v[19] = t75;
-            v[20] = t76;
-            v[21] = t44;
-            v[22] = t45;
-            v[23] = t46;
-            v[24] = t77;
-            v[25] = t78;
-            v[26] = t79;
-            v[27] = t53;
-            v[28] = t54;
-            v[29] = t55;
-            v[30] = t80;
-            v[31] = t81;
-            v[32] = t82;
-            v[33] = t62;
-            v[34] = t63;
-            v[35] = t64;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_report_link_velocities_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), params, v_all + 36 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Link frame accelerations [a of the origin; alpha] in the base frame, (N, 6) (eq. 54).
  * 297 Mu + 229 Ad, 0 Div, 0 sqrt, 10 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_report_link_accelerations(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict va)
+static inline void puma560_report_link_accelerations_core(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict va, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)qd;
     (void)qdd;
     (void)params;
-    const double t0 = q[1] + q[2];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s2 = kg_sin[1];
-    const double c2 = kg_cos[1];
-    const double s23 = kg_sin[2];
-    const double c23 = kg_cos[2];
-    const double s4 = kg_sin[3];
-    const double c4 = kg_cos[3];
-    const double s5 = kg_sin[4];
-    const double c5 = kg_cos[4];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s2 = kg_sin[1 * ks];
+    const double c2 = kg_cos[1 * ks];
+    const double s23 = kg_sin[2 * ks];
+    const double c23 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
     const double t1 = c2*params[1];
     const double t2 = params[1]*s2;
     const double t3 = c1*t1;
@@ -2732,14 +1679,23 @@ void puma560_report_link_accelerations(const double *restrict q, const double *r
     va[35] = t118;
 }
 
+void puma560_report_link_accelerations(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict va)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_report_link_accelerations_core(q, qd, qdd, params, va, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_report_link_accelerations_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict params, double *restrict va_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)qdd_all;
-    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -2757,241 +1713,33 @@ void puma560_report_link_accelerations_batch(size_t n, const double *restrict q_
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict qd = qd_all + 6 * (i0 + i);
-            const double *restrict qdd = qdd_all + 6 * (i0 + i);
-            double *restrict va = va_all + 36 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s2 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s23 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c23 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double t1 = c2*params[1];
-            const double t2 = params[1]*s2;
-            const double t3 = c1*t1;
-            const double t4 = s1*t1;
-            const double t5 = params[0] - t2;
-            const double t6 = -c23*params[2] - t1;
-            const double t7 = -params[2]*s23 - t2;
-            const double t8 = -c1*c23;
-            const double t9 = -c1*s23;
-            const double t10 = -c1*t6 - params[3]*s1;
-            const double t11 = -c23*s1;
-            const double t12 = -s1*s23;
-            const double t13 = c1*params[3] - s1*t6;
-            const double t14 = params[0] + t7;
-            const double t15 = c4*t8 - s1*s4;
-            const double t16 = c4*s1 + s4*t8;
-            const double t17 = params[4]*t9 + t10;
-            const double t18 = c1*s4 + c4*t11;
-            const double t19 = -c1*c4 + s4*t11;
-            const double t20 = params[4]*t12 + t13;
-            const double t21 = c4*s23;
-            const double t22 = s23*s4;
-            const double t23 = -c23*params[4] + t14;
-            const double t24 = c5*t9 - s5*t15;
-            const double t25 = c5*t12 - s5*t18;
-            const double t26 = -c23*c5 - s5*t21;
-            const double t27 = -c1*params[0];
-            const double t28 = -params[0]*s1;
-            const double t29 = -qd[1]*s1;
-            const double t30 = c1*qd[1];
-            const double t31 = qd[1]*t27;
-            const double t32 = qd[1]*t28;
-            const double t33 = -c1*t5;
-            const double t34 = -s1*t5;
-            const double t35 = c1*t3 + s1*t4;
-            const double t36 = -qd[2]*s1 + t29;
-            const double t37 = c1*qd[2] + t30;
-            const double t38 = qd[2]*t33 + t31;
-            const double t39 = qd[2]*t34 + t32;
-            const double t40 = qd[2]*t35;
-            const double t41 = -c23*t13 - t12*t14;
-            const double t42 = c23*t10 + t14*t9;
-            const double t43 = t10*t12 - t13*t9;
-            const double t44 = qd[3]*t9 + t36;
-            const double t45 = qd[3]*t12 + t37;
-            const double t46 = -c23*qd[3] + qd[0];
-            const double t47 = qd[3]*t41 + t38;
-            const double t48 = qd[3]*t42 + t39;
-            const double t49 = qd[3]*t43 + t40;
-            const double t50 = -t19*t23 + t20*t22;
-            const double t51 = t16*t23 - t17*t22;
-            const double t52 = -t16*t20 + t17*t19;
-            const double t53 = qd[4]*t16 + t44;
-            const double t54 = qd[4]*t19 + t45;
-            const double t55 = qd[4]*t22 + t46;
-            const double t56 = qd[4]*t50 + t47;
-            const double t57 = qd[4]*t51 + t48;
-            const double t58 = qd[4]*t52 + t49;
-            const double t59 = t20*t26 - t23*t25;
-            const double t60 = -t17*t26 + t23*t24;
-            const double t61 = t17*t25 - t20*t24;
-            const double t62 = qd[5]*t24 + t53;
-            const double t63 = qd[5]*t25 + t54;
-            const double t64 = qd[5]*t26 + t55;
-            const double t65 = qd[5]*t59 + t56;
-            const double t66 = qd[5]*t60 + t57;
-            const double t67 = qd[5]*t61 + t58;
-            const double t68 = -c1*qd[0];
-            const double t69 = -qd[0]*s1;
-            const double t70 = -qd[0]*t28;
-            const double t71 = qd[0]*t27;
-            const double t72 = c1*t29 + s1*t30;
-            const double t73 = c1*t31 + s1*t32 + t29*t34 - t30*t33;
-            const double t74 = -qd[0]*t34 + t30*t35;
-            const double t75 = qd[0]*t33 - t29*t35;
-            const double t76 = -c23*t37 - qd[0]*t12;
-            const double t77 = c23*t36 + qd[0]*t9;
-            const double t78 = t12*t36 - t37*t9;
-            const double t79 = -c23*t39 - qd[0]*t42 - t12*t40 + t37*t43;
-            const double t80 = c23*t38 + qd[0]*t41 - t36*t43 + t40*t9;
-            const double t81 = t12*t38 + t36*t42 - t37*t41 - t39*t9;
-            const double t82 = -t19*t46 + t22*t45;
-            const double t83 = t16*t46 - t22*t44;
-            const double t84 = -t16*t45 + t19*t44;
-            const double t85 = -t19*t49 + t22*t48 + t45*t52 - t46*t51;
-            const double t86 = t16*t49 - t22*t47 - t44*t52 + t46*t50;
-            const double t87 = -t16*t48 + t19*t47 + t44*t51 - t45*t50;
-            const double t88 = -t25*t55 + t26*t54;
-            const double t89 = t24*t55 - t26*t53;
-            const double t90 = -t24*t54 + t25*t53;
-            const double t91 = -t25*t58 + t26*t57 + t54*t61 - t55*t60;
-            const double t92 = t24*t58 - t26*t56 - t53*t61 + t55*t59;
-            const double t93 = -t24*t57 + t25*t56 + t53*t60 - t54*t59;
-            const double t94 = qd[1]*t68 - qdd[1]*s1;
-            const double t95 = c1*qdd[1] + qd[1]*t69;
-            const double t96 = qd[1]*t70 + qdd[1]*t27;
-            const double t97 = qd[1]*t71 + qdd[1]*t28;
-            const double t98 = qd[2]*t68 - qdd[2]*s1 + t94;
-            const double t99 = c1*qdd[2] + qd[2]*t69 + t95;
-            const double t100 = qd[2]*t72 + qdd[0];
-            const double t101 = qd[2]*t74 + qdd[2]*t33 + t96;
-            const double t102 = qd[2]*t75 + qdd[2]*t34 + t97;
-            const double t103 = qd[2]*t73 + qdd[2]*t35;
-            const double t104 = qd[3]*t76 + qdd[3]*t9 + t98;
-            const double t105 = qd[3]*t77 + qdd[3]*t12 + t99;
-            const double t106 = -c23*qdd[3] + qd[3]*t78 + t100;
-            const double t107 = qd[3]*t79 + qdd[3]*t41 + t101;
-            const double t108 = qd[3]*t80 + qdd[3]*t42 + t102;
-            const double t109 = qd[3]*t81 + qdd[3]*t43 + t103;
-            const double t110 = qd[4]*t82 + qdd[4]*t16 + t104;
-            const double t111 = qd[4]*t83 + qdd[4]*t19 + t105;
-            const double t112 = qd[4]*t84 + qdd[4]*t22 + t106;
-            const double t113 = qd[4]*t85 + qdd[4]*t50 + t107;
-            const double t114 = qd[4]*t86 + qdd[4]*t51 + t108;
-            const double t115 = qd[4]*t87 + qdd[4]*t52 + t109;
-            const double t116 = qd[5]*t88 + qdd[5]*t24 + t110;
-            const double t117 = qd[5]*t89 + qdd[5]*t25 + t111;
-            const double t118 = qd[5]*t90 + qdd[5]*t26 + t112;
-            const double t119 = qd[5]*t91 + qdd[5]*t59 + t113;
-            const double t120 = qd[5]*t92 + qdd[5]*t60 + t114;
-            const double t121 = qd[5]*t93 + qdd[5]*t61 + t115;
-            const double t122 = -qd[0]*t4 + t30*t5 + t31;
-            const double t123 = qd[0]*t3 - t29*t5 + t32;
-            const double t124 = t29*t4 - t3*t30;
-            const double t125 = -qd[0]*t123 - qdd[0]*t4 + t124*t30 + t5*t95 + t96;
-            const double t126 = qd[0]*t122 + qdd[0]*t3 - t124*t29 - t5*t94 + t97;
-            const double t127 = -t122*t30 + t123*t29 - t3*t95 + t4*t94;
-            const double t128 = -qd[0]*t13 + t14*t37 + t38;
-            const double t129 = qd[0]*t10 - t14*t36 + t39;
-            const double t130 = -t10*t37 + t13*t36 + t40;
-            const double t131 = -qd[0]*t129 - t100*t13 + t101 + t130*t37 + t14*t99;
-            const double t132 = qd[0]*t128 + t10*t100 + t102 - t130*t36 - t14*t98;
-            const double t133 = -t10*t99 + t103 - t128*t37 + t129*t36 + t13*t98;
-            const double t134 = -t20*t46 + t23*t45 + t47;
-            const double t135 = t17*t46 - t23*t44 + t48;
-            const double t136 = -t17*t45 + t20*t44 + t49;
-            const double t137 = t105*t23 - t106*t20 + t107 - t135*t46 + t136*t45;
-            const double t138 = -t104*t23 + t106*t17 + t108 + t134*t46 - t136*t44;
-            const double t139 = t104*t20 - t105*t17 + t109 - t134*t45 + t135*t44;
-            const double t140 = -t20*t55 + t23*t54 + t56;
-            const double t141 = t17*t55 - t23*t53 + t57;
-            const double t142 = -t17*t54 + t20*t53 + t58;
-            const double t143 = t111*t23 - t112*t20 + t113 - t141*t55 + t142*t54;
-            const double t144 = -t110*t23 + t112*t17 + t114 + t140*t55 - t142*t53;
-            const double t145 = t110*t20 - t111*t17 + t115 - t140*t54 + t141*t53;
-            const double t146 = -t20*t64 + t23*t63 + t65;
-            const double t147 = t17*t64 - t23*t62 + t66;
-            const double t148 = -t17*t63 + t20*t62 + t67;
-            const double t149 = t117*t23 - t118*t20 + t119 - t147*t64 + t148*t63;
-            const double t150 = -t116*t23 + t118*t17 + t120 + t146*t64 - t148*t62;
-            const double t151 = t116*t20 - t117*t17 + t121 - t146*t63 + t147*t62;
-            va[0] = 0.0;
-            va[1] = 0.0;
-            va[2] = 0.0;
-            va[3] = 0.0;
-            va[4] = 0.0;
-            va[5] = qdd[0];
-            va[6] = t125;
-            va[7] = t126;
-            va[8] = t127;
-            va[9] = t94;
-            va[10] = t95;
-            va[11] = qdd[0];
-            va[12] = t131;
-            va[13] = t132;
-            va[14] = t133;
-            va[15] = t98;
-            va[16] = t99;
-            va[17] = t100;
-            va[18] = t137;
-            va[19] = t138;
-            va[20] = t139;
-            va[21] = t104;
-            va[22] = t105;
-            va[23] = t106;
-            va[24] = t143;
-            va[25] = t144;
-            va[26] = t145;
-            va[27] = t110;
-            va[28] = t111;
-            va[29] = t112;
-            va[30] = t149;
-            va[31] = t150;
-            va[32] = t151;
-            va[33] = t116;
-            va[34] = t117;
-            va[35] = t118;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_report_link_accelerations_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), qdd_all + 6 * (i0 + i), params, va_all + 36 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Static actuator torques for wrenches [F; M] at each link COM (eqs. 72-78).
  * 114 Mu + 103 Ad, 0 Div, 0 sqrt, 10 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_report_statics(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau)
+static inline void puma560_report_statics_core(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)w;
     (void)params;
-    const double t0 = q[1] + q[2];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s2 = kg_sin[1];
-    const double c2 = kg_cos[1];
-    const double s23 = kg_sin[2];
-    const double c23 = kg_cos[2];
-    const double s4 = kg_sin[3];
-    const double c4 = kg_cos[3];
-    const double s5 = kg_sin[4];
-    const double c5 = kg_cos[4];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s2 = kg_sin[1 * ks];
+    const double c2 = kg_cos[1 * ks];
+    const double s23 = kg_sin[2 * ks];
+    const double c23 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
     const double t1 = c2*params[1];
     const double t2 = params[1]*s2;
     const double t3 = c1*t1;
@@ -3072,13 +1820,23 @@ void puma560_report_statics(const double *restrict q, const double *restrict w, 
     tau[5] = t33;
 }
 
+void puma560_report_statics(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_report_statics_core(q, w, params, tau, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_report_statics_batch(size_t n, const double *restrict q_all, const double *restrict w_all, const double *restrict params, double *restrict tau_all)
 {
-    (void)q_all;
-    (void)w_all;
-    (void)params;
     double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -3096,133 +1854,35 @@ void puma560_report_statics_batch(size_t n, const double *restrict q_all, const 
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict w = w_all + 36 * (i0 + i);
-            double *restrict tau = tau_all + 6 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s2 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s23 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c23 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double t1 = c2*params[1];
-            const double t2 = params[1]*s2;
-            const double t3 = c1*t1;
-            const double t4 = s1*t1;
-            const double t5 = params[0] - t2;
-            const double t6 = -c23*params[2] - t1;
-            const double t7 = -params[2]*s23 - t2;
-            const double t8 = -c1*c23;
-            const double t9 = -c1*s23;
-            const double t10 = -c1*t6 - params[3]*s1;
-            const double t11 = -c23*s1;
-            const double t12 = -s1*s23;
-            const double t13 = c1*params[3] - s1*t6;
-            const double t14 = params[0] + t7;
-            const double t15 = c4*t8 - s1*s4;
-            const double t16 = c4*s1 + s4*t8;
-            const double t17 = params[4]*t9 + t10;
-            const double t18 = c1*s4 + c4*t11;
-            const double t19 = -c1*c4 + s4*t11;
-            const double t20 = params[4]*t12 + t13;
-            const double t21 = c4*s23;
-            const double t22 = s23*s4;
-            const double t23 = -c23*params[4] + t14;
-            const double t24 = c5*t9 - s5*t15;
-            const double t25 = c5*t12 - s5*t18;
-            const double t26 = -c23*c5 - s5*t21;
-            const double t27 = t20*w[32] - t23*w[31] + w[33];
-            const double t28 = -t17*w[32] + t23*w[30] + w[34];
-            const double t29 = t17*w[31] - t20*w[30] + w[35];
-            const double t30 = t20*t26 - t23*t25;
-            const double t31 = -t17*t26 + t23*t24;
-            const double t32 = t17*t25 - t20*t24;
-            const double t33 = -t24*t27 - t25*t28 - t26*t29 - t30*w[30] - t31*w[31] - t32*w[32];
-            const double t34 = w[24] + w[30];
-            const double t35 = w[25] + w[31];
-            const double t36 = w[26] + w[32];
-            const double t37 = t20*w[26] - t23*w[25] + t27 + w[27];
-            const double t38 = -t17*w[26] + t23*w[24] + t28 + w[28];
-            const double t39 = t17*w[25] - t20*w[24] + t29 + w[29];
-            const double t40 = -t19*t23 + t20*t22;
-            const double t41 = t16*t23 - t17*t22;
-            const double t42 = -t16*t20 + t17*t19;
-            const double t43 = -t16*t37 - t19*t38 - t22*t39 - t34*t40 - t35*t41 - t36*t42;
-            const double t44 = t34 + w[18];
-            const double t45 = t35 + w[19];
-            const double t46 = t36 + w[20];
-            const double t47 = t20*w[20] - t23*w[19] + t37 + w[21];
-            const double t48 = -t17*w[20] + t23*w[18] + t38 + w[22];
-            const double t49 = t17*w[19] - t20*w[18] + t39 + w[23];
-            const double t50 = -c23*t13 - t12*t14;
-            const double t51 = c23*t10 + t14*t9;
-            const double t52 = t10*t12 - t13*t9;
-            const double t53 = c23*t49 - t12*t48 - t44*t50 - t45*t51 - t46*t52 - t47*t9;
-            const double t54 = t44 + w[12];
-            const double t55 = t45 + w[13];
-            const double t56 = t46 + w[14];
-            const double t57 = t13*w[14] - t14*w[13] + t47 + w[15];
-            const double t58 = -t10*w[14] + t14*w[12] + t48 + w[16];
-            const double t59 = t10*w[13] - t13*w[12] + t49 + w[17];
-            const double t60 = -c1*t5;
-            const double t61 = -s1*t5;
-            const double t62 = c1*t3 + s1*t4;
-            const double t63 = -c1*t58 + s1*t57 - t54*t60 - t55*t61 - t56*t62;
-            const double t64 = t54 + w[6];
-            const double t65 = t55 + w[7];
-            const double t66 = t4*w[8] - t5*w[7] + t57 + w[9];
-            const double t67 = -t3*w[8] + t5*w[6] + t58 + w[10];
-            const double t68 = t3*w[7] - t4*w[6] + t59 + w[11];
-            const double t69 = -c1*params[0];
-            const double t70 = -params[0]*s1;
-            const double t71 = -c1*t67 + s1*t66 - t64*t69 - t65*t70;
-            const double t72 = t68 + w[5];
-            tau[0] = -t72;
-            tau[1] = t71;
-            tau[2] = t63;
-            tau[3] = t53;
-            tau[4] = t43;
-            tau[5] = t33;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_report_statics_core(q_all + 6 * (i0 + i), w_all + 36 * (i0 + i), params, tau_all + 6 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Static actuator torques by virtual work, -sum J_n^T [F_n; M_n] (eq. 89).
  * 157 Mu + 112 Ad, 0 Div, 0 sqrt, 12 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_report_statics_virtual_work(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau)
+static inline void puma560_report_statics_virtual_work_core(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)w;
     (void)params;
-    const double t0 = q[1] + q[2];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4], q[2]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s2 = kg_sin[1];
-    const double c2 = kg_cos[1];
-    const double s23 = kg_sin[2];
-    const double c23 = kg_cos[2];
-    const double s4 = kg_sin[3];
-    const double c4 = kg_cos[3];
-    const double s5 = kg_sin[4];
-    const double c5 = kg_cos[4];
-    const double s3 = kg_sin[5];
-    const double c3 = kg_cos[5];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s2 = kg_sin[1 * ks];
+    const double c2 = kg_cos[1 * ks];
+    const double s23 = kg_sin[2 * ks];
+    const double c23 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
+    const double s3 = kg_sin[5 * ks];
+    const double c3 = kg_cos[5 * ks];
     const double t1 = -c1*c2;
     const double t2 = c1*s2;
     const double t3 = -c2*s1;
@@ -3303,13 +1963,23 @@ void puma560_report_statics_virtual_work(const double *restrict q, const double 
     tau[5] = t72;
 }
 
+void puma560_report_statics_virtual_work(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4], q[2]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_report_statics_virtual_work_core(q, w, params, tau, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_report_statics_virtual_work_batch(size_t n, const double *restrict q_all, const double *restrict w_all, const double *restrict params, double *restrict tau_all)
 {
-    (void)q_all;
-    (void)w_all;
-    (void)params;
     double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -3328,109 +1998,17 @@ void puma560_report_statics_virtual_work_batch(size_t n, const double *restrict 
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict w = w_all + 36 * (i0 + i);
-            double *restrict tau = tau_all + 6 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s2 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s23 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c23 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double s3 = kg_sin[5 * KINEGEN_BLOCK + i];
-            const double c3 = kg_cos[5 * KINEGEN_BLOCK + i];
-            const double t1 = -c1*c2;
-            const double t2 = c1*s2;
-            const double t3 = -c2*s1;
-            const double t4 = s1*s2;
-            const double t5 = -c1*c23;
-            const double t6 = -c1*s23;
-            const double t7 = -c23*s1;
-            const double t8 = -s1*s23;
-            const double t9 = c4*t5 - s1*s4;
-            const double t10 = c4*s1 + s4*t5;
-            const double t11 = c1*s4 + c4*t7;
-            const double t12 = -c1*c4 + s4*t7;
-            const double t13 = c4*s23;
-            const double t14 = s23*s4;
-            const double t15 = c5*t6 - s5*t9;
-            const double t16 = c5*t8 - s5*t11;
-            const double t17 = -c23*c5 - s5*t13;
-            const double t18 = -c2*params[1];
-            const double t19 = -params[1]*s2;
-            const double t20 = -c1*t18;
-            const double t21 = -s1*t18;
-            const double t22 = c1*t19;
-            const double t23 = s1*t19;
-            const double t24 = -c3*params[2];
-            const double t25 = -params[2]*s3;
-            const double t26 = c2*t24 - s2*t25 + t18;
-            const double t27 = c2*t25 + s2*t24 + t19;
-            const double t28 = -params[3]*s1;
-            const double t29 = -c1*t26 + t28;
-            const double t30 = c1*params[3];
-            const double t31 = -s1*t26 + t30;
-            const double t32 = c1*t27;
-            const double t33 = s1*t27;
-            const double t34 = -t1*t25 + t2*t24;
-            const double t35 = t24*t4 - t25*t3;
-            const double t36 = c2*t24 - s2*t25;
-            const double t37 = params[4]*s3 + t24;
-            const double t38 = -c3*params[4] + t25;
-            const double t39 = c2*t37 - s2*t38 + t18;
-            const double t40 = c2*t38 + s2*t37 + t19;
-            const double t41 = -c1*t39 + t28;
-            const double t42 = -s1*t39 + t30;
-            const double t43 = c1*t40;
-            const double t44 = s1*t40;
-            const double t45 = -t1*t38 + t2*t37;
-            const double t46 = -t3*t38 + t37*t4;
-            const double t47 = c2*t37 - s2*t38;
-            const double t48 = c2*t37 - s2*t38 + t18;
-            const double t49 = c2*t38 + s2*t37 + t19;
-            const double t50 = -c1*t48 + t28;
-            const double t51 = -s1*t48 + t30;
-            const double t52 = c1*t49;
-            const double t53 = s1*t49;
-            const double t54 = -t1*t38 + t2*t37;
-            const double t55 = -t3*t38 + t37*t4;
-            const double t56 = c2*t37 - s2*t38;
-            const double t57 = c2*t37 - s2*t38 + t18;
-            const double t58 = c2*t38 + s2*t37 + t19;
-            const double t59 = -c1*t57 + t28;
-            const double t60 = -s1*t57 + t30;
-            const double t61 = c1*t58;
-            const double t62 = s1*t58;
-            const double t63 = -t1*t38 + t2*t37;
-            const double t64 = -t3*t38 + t37*t4;
-            const double t65 = c2*t37 - s2*t38;
-            const double t66 = -t20*w[7] + t21*w[6] - t29*w[13] + t31*w[12] - t41*w[19] + t42*w[18] - t50*w[25] + t51*w[24] - t59*w[31] + t60*w[30] - w[11] - w[17] - w[23] - w[29] - w[35] - w[5];
-            const double t67 = c1*w[16] + c1*w[22] + c1*w[28] + c1*w[34] - s1*w[15] - s1*w[21] - s1*w[27] - s1*w[33];
-            const double t68 = -c1*w[10] + s1*w[9] - t18*w[8] - t22*w[6] - t23*w[7] - t26*w[14] - t32*w[12] - t33*w[13] - t39*w[20] - t43*w[18] - t44*w[19] - t48*w[26] - t52*w[24] - t53*w[25] - t57*w[32] - t61*w[30] - t62*w[31] - t67;
-            const double t69 = -t34*w[12] - t35*w[13] - t36*w[14] - t45*w[18] - t46*w[19] - t47*w[20] - t54*w[24] - t55*w[25] - t56*w[26] - t63*w[30] - t64*w[31] - t65*w[32] - t67;
-            const double t70 = c23*w[23] + c23*w[29] + c23*w[35] - t6*w[21] - t6*w[27] - t6*w[33] - t8*w[22] - t8*w[28] - t8*w[34];
-            const double t71 = -t10*w[27] - t10*w[33] - t12*w[28] - t12*w[34] - t14*w[29] - t14*w[35];
-            const double t72 = -t15*w[33] - t16*w[34] - t17*w[35];
-            tau[0] = t66;
-            tau[1] = t68;
-            tau[2] = t69;
-            tau[3] = t70;
-            tau[4] = t71;
-            tau[5] = t72;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_report_statics_virtual_work_core(q_all + 6 * (i0 + i), w_all + 36 * (i0 + i), params, tau_all + 6 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Inverse dynamics tau = M qdd + C qd + g (Newton-Euler).
  * 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_report_rnea(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
+static inline void puma560_report_rnea_core(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
 {
     (void)q;
     (void)qd;
@@ -3444,32 +2022,28 @@ void puma560_report_rnea(const double *restrict q, const double *restrict qd, co
     tau[5] = 0.0;
 }
 
+void puma560_report_rnea(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
+{
+    puma560_report_rnea_core(q, qd, qdd, params, tau);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_report_rnea_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict params, double *restrict tau_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)qdd_all;
-    (void)params;
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict tau = tau_all + 6 * (i0 + i);
-            tau[0] = 0.0;
-            tau[1] = 0.0;
-            tau[2] = 0.0;
-            tau[3] = 0.0;
-            tau[4] = 0.0;
-            tau[5] = 0.0;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_report_rnea_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), qdd_all + 6 * (i0 + i), params, tau_all + 6 * (i0 + i));
     }
 }
 
 /* Gravity torques g(q).
  * 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_report_gravity(const double *restrict q, const double *restrict params, double *restrict g)
+static inline void puma560_report_gravity_core(const double *restrict q, const double *restrict params, double *restrict g)
 {
     (void)q;
     (void)params;
@@ -3481,30 +2055,28 @@ void puma560_report_gravity(const double *restrict q, const double *restrict par
     g[5] = 0.0;
 }
 
+void puma560_report_gravity(const double *restrict q, const double *restrict params, double *restrict g)
+{
+    puma560_report_gravity_core(q, params, g);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_report_gravity_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict g_all)
 {
-    (void)q_all;
-    (void)params;
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict g = g_all + 6 * (i0 + i);
-            g[0] = 0.0;
-            g[1] = 0.0;
-            g[2] = 0.0;
-            g[3] = 0.0;
-            g[4] = 0.0;
-            g[5] = 0.0;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_report_gravity_core(q_all + 6 * (i0 + i), params, g_all + 6 * (i0 + i));
     }
 }
 
 /* Coriolis and centrifugal torques C(q, qd) qd.
  * 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_report_coriolis(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict c)
+static inline void puma560_report_coriolis_core(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict c)
 {
     (void)q;
     (void)qd;
@@ -3517,31 +2089,28 @@ void puma560_report_coriolis(const double *restrict q, const double *restrict qd
     c[5] = 0.0;
 }
 
+void puma560_report_coriolis(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict c)
+{
+    puma560_report_coriolis_core(q, qd, params, c);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_report_coriolis_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict c_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)params;
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict c = c_all + 6 * (i0 + i);
-            c[0] = 0.0;
-            c[1] = 0.0;
-            c[2] = 0.0;
-            c[3] = 0.0;
-            c[4] = 0.0;
-            c[5] = 0.0;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_report_coriolis_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), params, c_all + 6 * (i0 + i));
     }
 }
 
 /* Joint-space inertia matrix M(q) (composite rigid body).
  * 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_report_mass_matrix(const double *restrict q, const double *restrict params, double *restrict M)
+static inline void puma560_report_mass_matrix_core(const double *restrict q, const double *restrict params, double *restrict M)
 {
     (void)q;
     (void)params;
@@ -3583,60 +2152,28 @@ void puma560_report_mass_matrix(const double *restrict q, const double *restrict
     M[35] = 0.0;
 }
 
+void puma560_report_mass_matrix(const double *restrict q, const double *restrict params, double *restrict M)
+{
+    puma560_report_mass_matrix_core(q, params, M);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_report_mass_matrix_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict M_all)
 {
-    (void)q_all;
-    (void)params;
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict M = M_all + 36 * (i0 + i);
-            M[0] = 0.0;
-            M[1] = 0.0;
-            M[2] = 0.0;
-            M[3] = 0.0;
-            M[4] = 0.0;
-            M[5] = 0.0;
-            M[6] = 0.0;
-            M[7] = 0.0;
-            M[8] = 0.0;
-            M[9] = 0.0;
-            M[10] = 0.0;
-            M[11] = 0.0;
-            M[12] = 0.0;
-            M[13] = 0.0;
-            M[14] = 0.0;
-            M[15] = 0.0;
-            M[16] = 0.0;
-            M[17] = 0.0;
-            M[18] = 0.0;
-            M[19] = 0.0;
-            M[20] = 0.0;
-            M[21] = 0.0;
-            M[22] = 0.0;
-            M[23] = 0.0;
-            M[24] = 0.0;
-            M[25] = 0.0;
-            M[26] = 0.0;
-            M[27] = 0.0;
-            M[28] = 0.0;
-            M[29] = 0.0;
-            M[30] = 0.0;
-            M[31] = 0.0;
-            M[32] = 0.0;
-            M[33] = 0.0;
-            M[34] = 0.0;
-            M[35] = 0.0;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_report_mass_matrix_core(q_all + 6 * (i0 + i), params, M_all + 36 * (i0 + i));
     }
 }
 
 /* Kinetic energy 1/2 sum v_k^T I_k v_k.
  * 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_report_kinetic_energy(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict T)
+static inline void puma560_report_kinetic_energy_core(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict T)
 {
     (void)q;
     (void)qd;
@@ -3644,54 +2181,48 @@ void puma560_report_kinetic_energy(const double *restrict q, const double *restr
     T[0] = 0.0;
 }
 
+void puma560_report_kinetic_energy(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict T)
+{
+    puma560_report_kinetic_energy_core(q, qd, params, T);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_report_kinetic_energy_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict T_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)params;
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict T = T_all + 1 * (i0 + i);
-            T[0] = 0.0;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_report_kinetic_energy_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), params, T_all + 1 * (i0 + i));
     }
 }
 
 /* Inverse dynamics plus the tool wrench: rnea + J^T [F; M] (base frame).
  * 88 Mu + 49 Ad, 0 Div, 0 sqrt, 12 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_report_rnea_tool(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict f, const double *restrict params, double *restrict tau)
+static inline void puma560_report_rnea_tool_core(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict f, const double *restrict params, double *restrict tau, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
     (void)qd;
     (void)qdd;
     (void)f;
     (void)params;
-    const double t0 = q[1] + q[2];
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4], q[2]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
     (void)kg_sin;
     (void)kg_cos;
-    const double s1 = kg_sin[0];
-    const double c1 = kg_cos[0];
-    const double s2 = kg_sin[1];
-    const double c2 = kg_cos[1];
-    const double s23 = kg_sin[2];
-    const double c23 = kg_cos[2];
-    const double s4 = kg_sin[3];
-    const double c4 = kg_cos[3];
-    const double s5 = kg_sin[4];
-    const double c5 = kg_cos[4];
-    const double s3 = kg_sin[5];
-    const double c3 = kg_cos[5];
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s2 = kg_sin[1 * ks];
+    const double c2 = kg_cos[1 * ks];
+    const double s23 = kg_sin[2 * ks];
+    const double c23 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
+    const double s3 = kg_sin[5 * ks];
+    const double c3 = kg_cos[5 * ks];
     const double t1 = -c1*c2;
     const double t2 = c1*s2;
     const double t3 = -c2*s1;
@@ -3751,15 +2282,23 @@ void puma560_report_rnea_tool(const double *restrict q, const double *restrict q
     tau[5] = t51;
 }
 
+void puma560_report_rnea_tool(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict f, const double *restrict params, double *restrict tau)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4], q[2]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_report_rnea_tool_core(q, qd, qdd, f, params, tau, kg_sin, kg_cos, 1);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_report_rnea_tool_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict f_all, const double *restrict params, double *restrict tau_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)qdd_all;
-    (void)f_all;
-    (void)params;
     double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
@@ -3778,88 +2317,17 @@ void puma560_report_rnea_tool_batch(size_t n, const double *restrict q_all, cons
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
-        (void)kg_sin;
-        (void)kg_cos;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict f = f_all + 6 * (i0 + i);
-            double *restrict tau = tau_all + 6 * (i0 + i);
-            const double s1 = kg_sin[0 * KINEGEN_BLOCK + i];
-            const double c1 = kg_cos[0 * KINEGEN_BLOCK + i];
-            const double s2 = kg_sin[1 * KINEGEN_BLOCK + i];
-            const double c2 = kg_cos[1 * KINEGEN_BLOCK + i];
-            const double s23 = kg_sin[2 * KINEGEN_BLOCK + i];
-            const double c23 = kg_cos[2 * KINEGEN_BLOCK + i];
-            const double s4 = kg_sin[3 * KINEGEN_BLOCK + i];
-            const double c4 = kg_cos[3 * KINEGEN_BLOCK + i];
-            const double s5 = kg_sin[4 * KINEGEN_BLOCK + i];
-            const double c5 = kg_cos[4 * KINEGEN_BLOCK + i];
-            const double s3 = kg_sin[5 * KINEGEN_BLOCK + i];
-            const double c3 = kg_cos[5 * KINEGEN_BLOCK + i];
-            const double t1 = -c1*c2;
-            const double t2 = c1*s2;
-            const double t3 = -c2*s1;
-            const double t4 = s1*s2;
-            const double t5 = -c1*c23;
-            const double t6 = -c1*s23;
-            const double t7 = -c23*s1;
-            const double t8 = -s1*s23;
-            const double t9 = c4*t5 - s1*s4;
-            const double t10 = c4*s1 + s4*t5;
-            const double t11 = c1*s4 + c4*t7;
-            const double t12 = -c1*c4 + s4*t7;
-            const double t13 = c4*s23;
-            const double t14 = s23*s4;
-            const double t15 = c5*t6 - s5*t9;
-            const double t16 = c5*t8 - s5*t11;
-            const double t17 = -c23*c5 - s5*t13;
-            const double t18 = -params[5]*s5;
-            const double t19 = c5*params[5];
-            const double t20 = params[4] + t19;
-            const double t21 = c4*t18;
-            const double t22 = s4*t18;
-            const double t23 = -c3*params[2];
-            const double t24 = -params[2]*s3;
-            const double t25 = c3*t21 + s3*t20 + t23;
-            const double t26 = -c3*t20 + s3*t21 + t24;
-            const double t27 = params[3] + t22;
-            const double t28 = -c2*params[1];
-            const double t29 = -params[1]*s2;
-            const double t30 = c2*t25 - s2*t26 + t28;
-            const double t31 = c2*t26 + s2*t25 + t29;
-            const double t32 = -c1*t30 - s1*t27;
-            const double t33 = c1*t27 - s1*t30;
-            const double t34 = c1*t31;
-            const double t35 = s1*t31;
-            const double t36 = -t1*t26 + t2*t25;
-            const double t37 = t25*t4 - t26*t3;
-            const double t38 = c2*t25 - s2*t26;
-            const double t39 = -s1*t21 - t22*t5;
-            const double t40 = c1*t21 - t22*t7;
-            const double t41 = -s23*t22;
-            const double t42 = t18*t6 - t19*t9;
-            const double t43 = -t11*t19 + t18*t8;
-            const double t44 = -c23*t18 - t13*t19;
-            const double t45 = -f[0]*t33 + f[1]*t32 + f[5];
-            const double t46 = c1*f[4] - f[3]*s1;
-            const double t47 = f[0]*t34 + f[1]*t35 + f[2]*t30 + t46;
-            const double t48 = f[0]*t36 + f[1]*t37 + f[2]*t38 + t46;
-            const double t49 = -c23*f[5] + f[0]*t39 + f[1]*t40 + f[2]*t41 + f[3]*t6 + f[4]*t8;
-            const double t50 = f[0]*t42 + f[1]*t43 + f[2]*t44 + f[3]*t10 + f[4]*t12 + f[5]*t14;
-            const double t51 = f[3]*t15 + f[4]*t16 + f[5]*t17;
-            tau[0] = t45;
-            tau[1] = t47;
-            tau[2] = t48;
-            tau[3] = t49;
-            tau[4] = t50;
-            tau[5] = t51;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_report_rnea_tool_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), qdd_all + 6 * (i0 + i), f_all + 6 * (i0 + i), params, tau_all + 6 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
 /* Inverse dynamics by action matrices (Legnani; PUMA report Section 4.1).
  * 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_report_rnea_action(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
+static inline void puma560_report_rnea_action_core(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
 {
     (void)q;
     (void)qd;
@@ -3873,32 +2341,28 @@ void puma560_report_rnea_action(const double *restrict q, const double *restrict
     tau[5] = 0.0;
 }
 
+void puma560_report_rnea_action(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
+{
+    puma560_report_rnea_action_core(q, qd, qdd, params, tau);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_report_rnea_action_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict params, double *restrict tau_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)qdd_all;
-    (void)params;
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict tau = tau_all + 6 * (i0 + i);
-            tau[0] = 0.0;
-            tau[1] = 0.0;
-            tau[2] = 0.0;
-            tau[3] = 0.0;
-            tau[4] = 0.0;
-            tau[5] = 0.0;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_report_rnea_action_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), qdd_all + 6 * (i0 + i), params, tau_all + 6 * (i0 + i));
     }
 }
 
 /* Equivalent joint inertia: axial inertia of links i..N (diag M).
  * 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_report_equivalent_inertia(const double *restrict q, const double *restrict params, double *restrict J)
+static inline void puma560_report_equivalent_inertia_core(const double *restrict q, const double *restrict params, double *restrict J)
 {
     (void)q;
     (void)params;
@@ -3910,30 +2374,28 @@ void puma560_report_equivalent_inertia(const double *restrict q, const double *r
     J[5] = 0.0;
 }
 
+void puma560_report_equivalent_inertia(const double *restrict q, const double *restrict params, double *restrict J)
+{
+    puma560_report_equivalent_inertia_core(q, params, J);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_report_equivalent_inertia_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict J_all)
 {
-    (void)q_all;
-    (void)params;
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict J = J_all + 6 * (i0 + i);
-            J[0] = 0.0;
-            J[1] = 0.0;
-            J[2] = 0.0;
-            J[3] = 0.0;
-            J[4] = 0.0;
-            J[5] = 0.0;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_report_equivalent_inertia_core(q_all + 6 * (i0 + i), params, J_all + 6 * (i0 + i));
     }
 }
 
 /* Kinetic energy of every link, 1/2 v_k^T I_k v_k.
  * 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-void puma560_report_link_kinetic_energy(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict T)
+static inline void puma560_report_link_kinetic_energy_core(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict T)
 {
     (void)q;
     (void)qd;
@@ -3946,23 +2408,18 @@ void puma560_report_link_kinetic_energy(const double *restrict q, const double *
     T[5] = 0.0;
 }
 
+void puma560_report_link_kinetic_energy(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict T)
+{
+    puma560_report_link_kinetic_energy_core(q, qd, params, T);
+}
+
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void puma560_report_link_kinetic_energy_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict T_all)
 {
-    (void)q_all;
-    (void)qd_all;
-    (void)params;
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
-        for (size_t i = 0; i < m; ++i) {
-            double *restrict T = T_all + 6 * (i0 + i);
-            T[0] = 0.0;
-            T[1] = 0.0;
-            T[2] = 0.0;
-            T[3] = 0.0;
-            T[4] = 0.0;
-            T[5] = 0.0;
-        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_report_link_kinetic_energy_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), params, T_all + 6 * (i0 + i));
     }
 }

@@ -42,30 +42,17 @@ class KernelView:
         return tuple((n, e) for n, e in self.pre if n in self.pre_used_later)
 
     @property
-    def without_pre(self) -> "KernelView":
-        """The same kernel with its trig-argument assignments left out (already emitted)."""
-        return replace(self, pre=())
-
-    @property
     def for_block(self) -> "KernelView":
-        """The kernel as the second loop of a batch sees it: only the pre assignments still read."""
+        """The kernel as its shared core sees it: only the pre assignments still read after sin/cos."""
         return replace(self, pre=self.pre_later)
 
     @staticmethod
-    def sin_one(j: int) -> str:
-        return f"kg_sin[{j}]"
+    def sin_core(j: int) -> str:
+        return f"kg_sin[{j} * ks]"
 
     @staticmethod
-    def cos_one(j: int) -> str:
-        return f"kg_cos[{j}]"
-
-    @staticmethod
-    def sin_block(j: int) -> str:
-        return f"kg_sin[{j} * KINEGEN_BLOCK + i]"
-
-    @staticmethod
-    def cos_block(j: int) -> str:
-        return f"kg_cos[{j} * KINEGEN_BLOCK + i]"
+    def cos_core(j: int) -> str:
+        return f"kg_cos[{j} * ks]"
 
     @property
     def trig_width(self) -> int:
