@@ -14,6 +14,7 @@
  *   handbook6r_link_accelerations    266 Mu + 204 Ad, 0 Div, 0 sqrt, 10 calls
  *   handbook6r_statics               103 Mu + 92 Ad, 0 Div, 0 sqrt, 10 calls
  *   handbook6r_statics_virtual_work  116 Mu + 103 Ad, 0 Div, 0 sqrt, 10 calls
+ *   handbook6r_jacobian_det          8 Mu + 4 Ad, 0 Div, 0 sqrt, 6 calls
  *   handbook6r_rnea                  0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   handbook6r_gravity               0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   handbook6r_coriolis              0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
@@ -72,6 +73,10 @@ void handbook6r_statics_batch(size_t n, const double *q, const double *w, const 
 /* Static actuator torques by virtual work, -sum J_n^T [F_n; M_n] (eq. 89). q[6] w[36] params[4] -> tau[6]; batch: samples contiguous, params shared. */
 void handbook6r_statics_virtual_work(const double *q, const double *w, const double *params, double *tau);
 void handbook6r_statics_virtual_work_batch(size_t n, const double *q, const double *w, const double *params, double *tau);
+
+/* Determinant of the manipulator Jacobian, factored. q[6] params[4] -> det[1]; batch: samples contiguous, params shared. */
+void handbook6r_jacobian_det(const double *q, const double *params, double *det);
+void handbook6r_jacobian_det_batch(size_t n, const double *q, const double *params, double *det);
 
 /* Inverse dynamics tau = M qdd + C qd + g (Newton-Euler). q[6] qd[6] qdd[6] params[4] -> tau[6]; batch: samples contiguous, params shared. */
 void handbook6r_rnea(const double *q, const double *qd, const double *qdd, const double *params, double *tau);

@@ -14,6 +14,7 @@
 #   handbook6r_link_accelerations    266 Mu + 204 Ad, 0 Div, 0 sqrt, 10 calls
 #   handbook6r_statics               103 Mu + 92 Ad, 0 Div, 0 sqrt, 10 calls
 #   handbook6r_statics_virtual_work  116 Mu + 103 Ad, 0 Div, 0 sqrt, 10 calls
+#   handbook6r_jacobian_det          8 Mu + 4 Ad, 0 Div, 0 sqrt, 6 calls
 #   handbook6r_rnea                  0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
 #   handbook6r_gravity               0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
 #   handbook6r_coriolis              0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
@@ -1402,6 +1403,23 @@ def statics_virtual_work(q, w, params):
     tau[..., 4] = t55
     tau[..., 5] = t56
     return tau
+
+
+def jacobian_det(q, params):
+    """Determinant of the manipulator Jacobian, factored. 8 Mu + 4 Ad, 0 Div, 0 sqrt, 6 calls."""
+    s3 = sin(q[..., 2])
+    c3 = cos(q[..., 2])
+    t0 = q[..., 1] + q[..., 2]
+    s23 = sin(t0)
+    c2 = cos(q[..., 1])
+    c23 = cos(t0)
+    s5 = sin(q[..., 4])
+    t1 = c3*params[3] + params[2]*s3
+    t2 = c2*params[0] + c23*params[2] - params[3]*s23
+    t3 = -params[0]*s5*t1*t2
+    det = np.empty(q.shape[:-1] + (1,))
+    det[..., 0] = t3
+    return det
 
 
 def rnea(q, qd, qdd, params):

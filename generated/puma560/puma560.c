@@ -18,6 +18,7 @@
  *   puma560_point_accelerations   246 Mu + 180 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_statics               140 Mu + 125 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_statics_virtual_work  198 Mu + 143 Ad, 0 Div, 0 sqrt, 12 calls
+ *   puma560_jacobian_det          8 Mu + 4 Ad, 0 Div, 0 sqrt, 6 calls
  *   puma560_rnea                  225 Mu + 178 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_gravity               31 Mu + 15 Ad, 0 Div, 0 sqrt, 8 calls
  *   puma560_coriolis              207 Mu + 150 Ad, 0 Div, 0 sqrt, 10 calls
@@ -2658,6 +2659,67 @@ void puma560_statics_virtual_work_batch(size_t n, const double *restrict q_all, 
         }
         for (size_t i = 0; i < m; ++i)
             puma560_statics_virtual_work_core(q_all + 6 * (i0 + i), w_all + 36 * (i0 + i), params, tau_all + 6 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
+    }
+}
+
+/* Determinant of the manipulator Jacobian, factored.
+ * 8 Mu + 4 Ad, 0 Div, 0 sqrt, 6 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
+ */
+static inline void puma560_jacobian_det_core(const double *restrict q, const double *restrict params, double *restrict det, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
+{
+    (void)q;
+    (void)params;
+    (void)kg_sin;
+    (void)kg_cos;
+    const double s3 = kg_sin[0 * ks];
+    const double c3 = kg_cos[0 * ks];
+    const double s23 = kg_sin[1 * ks];
+    const double c23 = kg_cos[1 * ks];
+    const double c2 = kg_cos[2 * ks];
+    const double s5 = kg_sin[3 * ks];
+    const double t1 = c3*params[4] + params[2]*s3;
+    const double t2 = c2*params[1] + c23*params[2] - params[4]*s23;
+    const double t3 = params[1]*s5*t1*t2;
+    det[0] = t3;
+}
+
+void puma560_jacobian_det(const double *restrict q, const double *restrict params, double *restrict det)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[2], t0, q[1], q[4]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(4, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_jacobian_det_core(q, params, det, kg_sin, kg_cos, 1);
+}
+
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void puma560_jacobian_det_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict det_all)
+{
+    double kg_arg[4 * KINEGEN_BLOCK] = {0.0};
+    double kg_sin[4 * KINEGEN_BLOCK], kg_cos[4 * KINEGEN_BLOCK];
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict q = q_all + 6 * (i0 + i);
+            const double t0 = q[1] + q[2];
+            kg_arg[0 * KINEGEN_BLOCK + i] = q[2];
+            kg_arg[1 * KINEGEN_BLOCK + i] = t0;
+            kg_arg[2 * KINEGEN_BLOCK + i] = q[1];
+            kg_arg[3 * KINEGEN_BLOCK + i] = q[4];
+        }
+        for (size_t j = 0; j < 4 * KINEGEN_BLOCK; ++j) {
+            kg_sin[j] = sin(kg_arg[j]);
+            kg_cos[j] = cos(kg_arg[j]);
+        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_jacobian_det_core(q_all + 6 * (i0 + i), params, det_all + 1 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 

@@ -18,6 +18,7 @@
  *   puma560_point_accelerations   246 Mu + 180 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_statics               140 Mu + 125 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_statics_virtual_work  198 Mu + 143 Ad, 0 Div, 0 sqrt, 12 calls
+ *   puma560_jacobian_det          8 Mu + 4 Ad, 0 Div, 0 sqrt, 6 calls
  *   puma560_rnea                  225 Mu + 178 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_gravity               31 Mu + 15 Ad, 0 Div, 0 sqrt, 8 calls
  *   puma560_coriolis              207 Mu + 150 Ad, 0 Div, 0 sqrt, 10 calls
@@ -94,6 +95,10 @@ void puma560_statics_batch(size_t n, const double *q, const double *w, const dou
 /* Static actuator torques by virtual work, -sum J_n^T [F_n; M_n] (eq. 89). q[6] w[36] params[5] -> tau[6]; batch: samples contiguous, params shared. */
 void puma560_statics_virtual_work(const double *q, const double *w, const double *params, double *tau);
 void puma560_statics_virtual_work_batch(size_t n, const double *q, const double *w, const double *params, double *tau);
+
+/* Determinant of the manipulator Jacobian, factored. q[6] params[5] -> det[1]; batch: samples contiguous, params shared. */
+void puma560_jacobian_det(const double *q, const double *params, double *det);
+void puma560_jacobian_det_batch(size_t n, const double *q, const double *params, double *det);
 
 /* Inverse dynamics tau = M qdd + C qd + g (Newton-Euler). q[6] qd[6] qdd[6] params[5] -> tau[6]; batch: samples contiguous, params shared. */
 void puma560_rnea(const double *q, const double *qd, const double *qdd, const double *params, double *tau);

@@ -14,6 +14,7 @@
  *   puma560_report_link_accelerations    297 Mu + 229 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_report_statics               114 Mu + 103 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_report_statics_virtual_work  157 Mu + 112 Ad, 0 Div, 0 sqrt, 12 calls
+ *   puma560_report_jacobian_det          8 Mu + 4 Ad, 0 Div, 0 sqrt, 6 calls
  *   puma560_report_rnea                  0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   puma560_report_gravity               0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   puma560_report_coriolis              0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
@@ -72,6 +73,10 @@ void puma560_report_statics_batch(size_t n, const double *q, const double *w, co
 /* Static actuator torques by virtual work, -sum J_n^T [F_n; M_n] (eq. 89). q[6] w[36] params[6] -> tau[6]; batch: samples contiguous, params shared. */
 void puma560_report_statics_virtual_work(const double *q, const double *w, const double *params, double *tau);
 void puma560_report_statics_virtual_work_batch(size_t n, const double *q, const double *w, const double *params, double *tau);
+
+/* Determinant of the manipulator Jacobian, factored. q[6] params[6] -> det[1]; batch: samples contiguous, params shared. */
+void puma560_report_jacobian_det(const double *q, const double *params, double *det);
+void puma560_report_jacobian_det_batch(size_t n, const double *q, const double *params, double *det);
 
 /* Inverse dynamics tau = M qdd + C qd + g (Newton-Euler). q[6] qd[6] qdd[6] params[6] -> tau[6]; batch: samples contiguous, params shared. */
 void puma560_report_rnea(const double *q, const double *qd, const double *qdd, const double *params, double *tau);

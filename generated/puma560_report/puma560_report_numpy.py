@@ -14,6 +14,7 @@
 #   puma560_report_link_accelerations    297 Mu + 229 Ad, 0 Div, 0 sqrt, 10 calls
 #   puma560_report_statics               114 Mu + 103 Ad, 0 Div, 0 sqrt, 10 calls
 #   puma560_report_statics_virtual_work  157 Mu + 112 Ad, 0 Div, 0 sqrt, 12 calls
+#   puma560_report_jacobian_det          8 Mu + 4 Ad, 0 Div, 0 sqrt, 6 calls
 #   puma560_report_rnea                  0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
 #   puma560_report_gravity               0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
 #   puma560_report_coriolis              0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
@@ -1530,6 +1531,23 @@ def statics_virtual_work(q, w, params):
     tau[..., 4] = t71
     tau[..., 5] = t72
     return tau
+
+
+def jacobian_det(q, params):
+    """Determinant of the manipulator Jacobian, factored. 8 Mu + 4 Ad, 0 Div, 0 sqrt, 6 calls."""
+    s3 = sin(q[..., 2])
+    c3 = cos(q[..., 2])
+    t0 = q[..., 1] + q[..., 2]
+    s23 = sin(t0)
+    c2 = cos(q[..., 1])
+    c23 = cos(t0)
+    s5 = sin(q[..., 4])
+    t1 = c3*params[4] + params[2]*s3
+    t2 = c2*params[1] + c23*params[2] - params[4]*s23
+    t3 = -params[1]*s5*t1*t2
+    det = np.empty(q.shape[:-1] + (1,))
+    det[..., 0] = t3
+    return det
 
 
 def rnea(q, qd, qdd, params):

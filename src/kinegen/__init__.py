@@ -7,7 +7,7 @@ kernels, ``kinegen.count(robot, quantity)`` gives the operation count, and
 __version__ = "0.1.0"
 
 from . import errors  # noqa: E402
-from .api import closed_form, count, load, robot  # noqa: E402
+from .api import closed_form, count, load, robot, singularities  # noqa: E402
 from .solvers import simulate  # noqa: E402
 
-__all__ = ["__version__", "closed_form", "count", "errors", "load", "robot", "simulate"]
+__all__ = ["__version__", "closed_form", "count", "errors", "load", "robot", "simulate", "singularities"]

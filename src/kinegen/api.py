@@ -45,3 +45,9 @@ def closed_form(robot_or_name: Robot | str, quantity: str) -> sp.Matrix:
     if len(shape) == 2:
         return simplified.reshape(*shape)
     return simplified
+
+
+def singularities(robot_or_name: Robot | str):
+    """The factors of det J of a six-joint arm, named wrist / elbow / shoulder where they are."""
+    from .derive.singular import singularities as _singularities
+    return _singularities(_robot(robot_or_name))

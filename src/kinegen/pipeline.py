@@ -9,7 +9,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from . import __version__
-from .derive import dynamics, star, transforms
+from .derive import dynamics, singular, star, transforms
 from .emit import render, view
 from .emit.render import template_dir
 from .errors import SingularError, UnknownQuantityError
@@ -34,6 +34,7 @@ DERIVATIONS = {
     "point_accelerations": star.point_accelerations,
     "statics": star.statics,
     "statics_virtual_work": star.statics_virtual_work,
+    "jacobian_det": singular.jacobian_det,
     "rnea": dynamics.rnea,
     "gravity": dynamics.gravity,
     "coriolis": dynamics.coriolis,
@@ -54,7 +55,8 @@ NEEDS_DRIVES = {"drive_torques", "actuator_torques"}
 def quantities(robot: Robot) -> list[str]:
     """The quantities kinegen derives for this robot, in a fixed order."""
     return [q for q in DERIVATIONS if (q not in NEEDS_POINTS or robot.points)
-            and (q not in NEEDS_DRIVES or dynamics.has_drives(robot))]
+            and (q not in NEEDS_DRIVES or dynamics.has_drives(robot))
+            and (q != "jacobian_det" or robot.dof == 6)]
 
 
 _KERNELS: dict[tuple, Kernel] = {}
