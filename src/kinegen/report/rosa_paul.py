@@ -12,7 +12,7 @@ import json
 from ..derive import rosa_paul as rp
 from ..model import Robot
 from ..model.types import Point
-from ..opcount import OpCount, count_kernel
+from ..opcount import count_kernel
 from .tables import markdown_table
 
 # Figures stated in the text of the paper (its tables were lost in the extraction).
