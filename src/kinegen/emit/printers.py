@@ -69,6 +69,10 @@ class CPrinter(_PowMixin, C99CodePrinter):
         return f"((double)(({x}) > 0.0) - (double)(({x}) < 0.0))"  # 0 for 0 and NaN
 
 
+    def _print_copysign(self, e):
+        return f"copysign({self._print(e.args[0])}, {self._print(e.args[1])})"
+
+
 class NumpyPrinter(_PowMixin, NumPyPrinter):
     """NumPy source with short names (``from numpy import sin, cos, ...`` in the module)."""
     _sqrt = "sqrt"
@@ -85,6 +89,16 @@ class NumpyPrinter(_PowMixin, NumPyPrinter):
 
     def _print_atan2(self, e):
         return f"arctan2({self._print(e.args[0])}, {self._print(e.args[1])})"
+
+    def _print_copysign(self, e):
+        return f"copysign({self._print(e.args[0])}, {self._print(e.args[1])})"
+
+    def _print_Max(self, e):
+        args = [self._print(a) for a in e.args]
+        out = args[0]
+        for a in args[1:]:
+            out = f"maximum({out}, {a})"
+        return out
 
     def _print_sign(self, e):
         return f"np.nan_to_num(np.sign({self._print(e.args[0])}))"  # 0 for 0 and NaN, as in C

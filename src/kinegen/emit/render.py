@@ -100,7 +100,8 @@ def view(kernel: Kernel, prefix: str, language: str) -> KernelView:
             elif language == "c":
                 mapping[s] = sp.Symbol(f"{t.name}[{i}]")
             else:
-                mapping[s] = sp.Symbol(f"{t.name}[..., {i}]")
+                index = ", ".join(map(str, _unravel(i, t.shape)))
+                mapping[s] = sp.Symbol(f"{t.name}[..., {index}]")
     show = lambda e: printer.doprint(e.xreplace(mapping))
     body = tuple((lhs.name, show(rhs)) for lhs, rhs in kernel.assignments)
     stores = tuple((t.name, i, _unravel(i, t.shape), show(e)) for t in kernel.outputs for i, e in enumerate(t.entries))

@@ -77,7 +77,7 @@ def count_expr(e: sp.Expr) -> OpCount:
         if exp == sp.Rational(-1, 2):
             return inner + OpCount(sqrt=1, div=1)
         return inner + count_expr(exp) + OpCount(trig=1)
-    if isinstance(e, sp.Function):
+    if isinstance(e, (sp.Function, sp.Max, sp.Min)):  # sin, cos, atan2, fmax: one call each
         total = OpCount(trig=1)
         for a in e.args:
             total += count_expr(a)
