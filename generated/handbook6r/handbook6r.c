@@ -15,6 +15,10 @@
  *   handbook6r_statics               103 Mu + 92 Ad, 0 Div, 0 sqrt, 10 calls
  *   handbook6r_statics_virtual_work  116 Mu + 103 Ad, 0 Div, 0 sqrt, 10 calls
  *   handbook6r_jacobian_det          8 Mu + 4 Ad, 0 Div, 0 sqrt, 6 calls
+ *   handbook6r_analytic_ik           277 Mu + 176 Ad, 10 Div, 10 sqrt, 40 calls
+ *   handbook6r_jacobian_bias         187 Mu + 124 Ad, 0 Div, 0 sqrt, 10 calls
+ *   handbook6r_inverse_velocity      66 Mu + 33 Ad, 2 Div, 0 sqrt, 10 calls
+ *   handbook6r_inverse_acceleration  249 Mu + 162 Ad, 2 Div, 0 sqrt, 12 calls
  *   handbook6r_rnea                  0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   handbook6r_gravity               0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   handbook6r_coriolis              0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
@@ -1933,6 +1937,839 @@ void handbook6r_jacobian_det_batch(size_t n, const double *restrict q_all, const
         }
         for (size_t i = 0; i < m; ++i)
             handbook6r_jacobian_det_core(q_all + 6 * (i0 + i), params, det_all + 1 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
+    }
+}
+
+/* Inverse kinematics, all 8 branches: rows [q1..q6, shoulder margin, elbow margin, s5, phi] (PUMA report Section 1.5).
+ * 277 Mu + 176 Ad, 10 Div, 10 sqrt, 40 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
+ */
+static inline void handbook6r_analytic_ik_core(const double *restrict T, const double *restrict params, double *restrict ik)
+{
+    (void)T;
+    (void)params;
+    const double t0 = 2.0*params[0];
+    const double t1 = params[2]*t0;
+    const double t2 = -params[3]*t0;
+    const double t3 = (params[1]*params[1]);
+    const double t4 = (params[0]*params[0]) + (params[2]*params[2]) + (params[3]*params[3]) + t3;
+    const double t5 = (T[3]*T[3]) + (T[7]*T[7]);
+    const double t6 = 1.0/(t5);
+    const double t7 = -t3*t6 + 1.0;
+    const double t8 = sqrt(fmax(0.0, -t3 + t5));
+    const double t9 = t6*(T[3]*t8 + T[7]*params[1]);
+    const double t10 = T[3]*params[1];
+    const double t11 = t6*(T[7]*t8 - t10);
+    const double t12 = T[3]*t9 + T[7]*t11;
+    const double t13 = -T[3]*t11 + T[7]*t9;
+    const double t14 = (T[11]*T[11]) - t4;
+    const double t15 = (t12*t12) + (t13*t13) + t14;
+    const double t16 = (t1*t1) + (t2*t2);
+    const double t17 = 1.0/(t16);
+    const double t18 = (t15*t15);
+    const double t19 = -t17*t18 + 1.0;
+    const double t20 = sqrt(fmax(0.0, t16 - t18));
+    const double t21 = t1*t15;
+    const double t22 = t17*(-t2*t20 + t21);
+    const double t23 = t17*(t1*t20 + t15*t2);
+    const double t24 = params[0] + params[2]*t22 - params[3]*t23;
+    const double t25 = params[2]*t23 + params[3]*t22;
+    const double t26 = -T[11]*t25 + t12*t24;
+    const double t27 = -T[11]*t24 - t12*t25;
+    const double t28 = 1.0/(((t24*t24) + (t25*t25)));
+    const double t29 = t26*t28;
+    const double t30 = t27*t28;
+    const double t31 = t23*t30;
+    const double t32 = t22*t29;
+    const double t33 = -t31*t9 + t32*t9;
+    const double t34 = t22*t30;
+    const double t35 = t23*t29;
+    const double t36 = -t34*t9 - t35*t9;
+    const double t37 = -t11*t31 + t11*t32;
+    const double t38 = -t11*t34 - t11*t35;
+    const double t39 = -t34 - t35;
+    const double t40 = t23*t30 - t32;
+    const double t41 = T[0]*t33 + T[4]*t37 + T[8]*t39;
+    const double t42 = T[1]*t33 + T[5]*t37 + T[9]*t39;
+    const double t43 = T[10]*t39 + T[2]*t33 + T[6]*t37;
+    const double t44 = T[0]*t36 + T[4]*t38 + T[8]*t40;
+    const double t45 = T[1]*t36 + T[5]*t38 + T[9]*t40;
+    const double t46 = T[10]*t40 + T[2]*t36 + T[6]*t38;
+    const double t47 = -T[0]*t11 + T[4]*t9;
+    const double t48 = -T[1]*t11 + T[5]*t9;
+    const double t49 = -T[2]*t11 + T[6]*t9;
+    const double t50 = 0.5*t46;
+    const double t51 = t50 + 0.5;
+    const double t52 = 0.5 - t50;
+    const double t53 = t51 - t52;
+    const double t54 = -t51 - t52;
+    const double t55 = atan2(t42*t54 - t47*t53, t41*t53 + t48*t54);
+    const double t56 = atan2(t11, t9);
+    const double t57 = atan2(t30, t29);
+    const double t58 = atan2(t23, t22);
+    const double t59 = sqrt((t44*t44) + (t45*t45));
+    const double t60 = atan2(t49, -t43);
+    const double t61 = atan2(t59, t46);
+    const double t62 = atan2(-t45, t44);
+    const double t63 = t60 - copysign(3.141592653589793, t60);
+    const double t64 = t62 - copysign(3.141592653589793, t62);
+    const double t65 = 1.0/(t16);
+    const double t66 = -t18*t65 + 1.0;
+    const double t67 = sqrt(fmax(0.0, t16 - t18));
+    const double t68 = t65*(t2*t67 + t21);
+    const double t69 = t65*(-t1*t67 + t15*t2);
+    const double t70 = params[0] + params[2]*t68 - params[3]*t69;
+    const double t71 = params[2]*t69 + params[3]*t68;
+    const double t72 = -T[11]*t71 + t12*t70;
+    const double t73 = -T[11]*t70 - t12*t71;
+    const double t74 = 1.0/(((t70*t70) + (t71*t71)));
+    const double t75 = t72*t74;
+    const double t76 = t73*t74;
+    const double t77 = t68*t75;
+    const double t78 = t69*t76;
+    const double t79 = t77*t9 - t78*t9;
+    const double t80 = t68*t76;
+    const double t81 = t69*t75;
+    const double t82 = -t80*t9 - t81*t9;
+    const double t83 = t11*t77 - t11*t78;
+    const double t84 = -t11*t80 - t11*t81;
+    const double t85 = -t80 - t81;
+    const double t86 = t69*t76 - t77;
+    const double t87 = T[0]*t79 + T[4]*t83 + T[8]*t85;
+    const double t88 = T[1]*t79 + T[5]*t83 + T[9]*t85;
+    const double t89 = T[10]*t85 + T[2]*t79 + T[6]*t83;
+    const double t90 = T[0]*t82 + T[4]*t84 + T[8]*t86;
+    const double t91 = T[1]*t82 + T[5]*t84 + T[9]*t86;
+    const double t92 = T[10]*t86 + T[2]*t82 + T[6]*t84;
+    const double t93 = 0.5*t92;
+    const double t94 = t93 + 0.5;
+    const double t95 = 0.5 - t93;
+    const double t96 = t94 - t95;
+    const double t97 = -t94 - t95;
+    const double t98 = atan2(-t47*t96 + t88*t97, t48*t97 + t87*t96);
+    const double t99 = atan2(t76, t75);
+    const double t100 = atan2(t69, t68);
+    const double t101 = sqrt((t90*t90) + (t91*t91));
+    const double t102 = atan2(t49, -t89);
+    const double t103 = atan2(t101, t92);
+    const double t104 = atan2(-t91, t90);
+    const double t105 = t102 - copysign(3.141592653589793, t102);
+    const double t106 = t104 - copysign(3.141592653589793, t104);
+    const double t107 = 1.0/(t5);
+    const double t108 = -t107*t3 + 1.0;
+    const double t109 = sqrt(fmax(0.0, -t3 + t5));
+    const double t110 = t107*(-T[3]*t109 + T[7]*params[1]);
+    const double t111 = t107*(-T[7]*t109 - t10);
+    const double t112 = T[3]*t110 + T[7]*t111;
+    const double t113 = -T[3]*t111 + T[7]*t110;
+    const double t114 = (t112*t112) + (t113*t113) + t14;
+    const double t115 = 1.0/(t16);
+    const double t116 = (t114*t114);
+    const double t117 = -t115*t116 + 1.0;
+    const double t118 = sqrt(fmax(0.0, -t116 + t16));
+    const double t119 = t1*t114;
+    const double t120 = t115*(-t118*t2 + t119);
+    const double t121 = t115*(t1*t118 + t114*t2);
+    const double t122 = params[0] + params[2]*t120 - params[3]*t121;
+    const double t123 = params[2]*t121 + params[3]*t120;
+    const double t124 = -T[11]*t123 + t112*t122;
+    const double t125 = -T[11]*t122 - t112*t123;
+    const double t126 = 1.0/(((t122*t122) + (t123*t123)));
+    const double t127 = t124*t126;
+    const double t128 = t125*t126;
+    const double t129 = t120*t127;
+    const double t130 = t121*t128;
+    const double t131 = t110*t129 - t110*t130;
+    const double t132 = t120*t128;
+    const double t133 = t121*t127;
+    const double t134 = -t110*t132 - t110*t133;
+    const double t135 = t111*t129 - t111*t130;
+    const double t136 = -t111*t132 - t111*t133;
+    const double t137 = -t132 - t133;
+    const double t138 = t121*t128 - t129;
+    const double t139 = T[0]*t131 + T[4]*t135 + T[8]*t137;
+    const double t140 = T[1]*t131 + T[5]*t135 + T[9]*t137;
+    const double t141 = T[10]*t137 + T[2]*t131 + T[6]*t135;
+    const double t142 = T[0]*t134 + T[4]*t136 + T[8]*t138;
+    const double t143 = T[1]*t134 + T[5]*t136 + T[9]*t138;
+    const double t144 = T[10]*t138 + T[2]*t134 + T[6]*t136;
+    const double t145 = -T[0]*t111 + T[4]*t110;
+    const double t146 = -T[1]*t111 + T[5]*t110;
+    const double t147 = -T[2]*t111 + T[6]*t110;
+    const double t148 = 0.5*t144;
+    const double t149 = t148 + 0.5;
+    const double t150 = 0.5 - t148;
+    const double t151 = t149 - t150;
+    const double t152 = -t149 - t150;
+    const double t153 = atan2(t140*t152 - t145*t151, t139*t151 + t146*t152);
+    const double t154 = atan2(t111, t110);
+    const double t155 = atan2(t128, t127);
+    const double t156 = atan2(t121, t120);
+    const double t157 = sqrt((t142*t142) + (t143*t143));
+    const double t158 = atan2(t147, -t141);
+    const double t159 = atan2(t157, t144);
+    const double t160 = atan2(-t143, t142);
+    const double t161 = t158 - copysign(3.141592653589793, t158);
+    const double t162 = t160 - copysign(3.141592653589793, t160);
+    const double t163 = 1.0/(t16);
+    const double t164 = -t116*t163 + 1.0;
+    const double t165 = sqrt(fmax(0.0, -t116 + t16));
+    const double t166 = t163*(t119 + t165*t2);
+    const double t167 = t163*(-t1*t165 + t114*t2);
+    const double t168 = params[0] + params[2]*t166 - params[3]*t167;
+    const double t169 = params[2]*t167 + params[3]*t166;
+    const double t170 = -T[11]*t169 + t112*t168;
+    const double t171 = -T[11]*t168 - t112*t169;
+    const double t172 = 1.0/(((t168*t168) + (t169*t169)));
+    const double t173 = t170*t172;
+    const double t174 = t171*t172;
+    const double t175 = t166*t173;
+    const double t176 = t167*t174;
+    const double t177 = t110*t175 - t110*t176;
+    const double t178 = t166*t174;
+    const double t179 = t167*t173;
+    const double t180 = -t110*t178 - t110*t179;
+    const double t181 = t111*t175 - t111*t176;
+    const double t182 = -t111*t178 - t111*t179;
+    const double t183 = -t178 - t179;
+    const double t184 = t167*t174 - t175;
+    const double t185 = T[0]*t177 + T[4]*t181 + T[8]*t183;
+    const double t186 = T[1]*t177 + T[5]*t181 + T[9]*t183;
+    const double t187 = T[10]*t183 + T[2]*t177 + T[6]*t181;
+    const double t188 = T[0]*t180 + T[4]*t182 + T[8]*t184;
+    const double t189 = T[1]*t180 + T[5]*t182 + T[9]*t184;
+    const double t190 = T[10]*t184 + T[2]*t180 + T[6]*t182;
+    const double t191 = 0.5*t190;
+    const double t192 = t191 + 0.5;
+    const double t193 = 0.5 - t191;
+    const double t194 = t192 - t193;
+    const double t195 = -t192 - t193;
+    const double t196 = atan2(-t145*t194 + t186*t195, t146*t195 + t185*t194);
+    const double t197 = atan2(t174, t173);
+    const double t198 = atan2(t167, t166);
+    const double t199 = sqrt((t188*t188) + (t189*t189));
+    const double t200 = atan2(t147, -t187);
+    const double t201 = atan2(t199, t190);
+    const double t202 = atan2(-t189, t188);
+    const double t203 = t200 - copysign(3.141592653589793, t200);
+    const double t204 = t202 - copysign(3.141592653589793, t202);
+    ik[0] = t56;
+    ik[1] = t57;
+    ik[2] = t58;
+    ik[3] = t60;
+    ik[4] = t61;
+    ik[5] = t62;
+    ik[6] = t7;
+    ik[7] = t19;
+    ik[8] = t59;
+    ik[9] = t55;
+    ik[10] = t56;
+    ik[11] = t57;
+    ik[12] = t58;
+    ik[13] = t63;
+    ik[14] = -t61;
+    ik[15] = t64;
+    ik[16] = t7;
+    ik[17] = t19;
+    ik[18] = -t59;
+    ik[19] = t55;
+    ik[20] = t56;
+    ik[21] = t99;
+    ik[22] = t100;
+    ik[23] = t102;
+    ik[24] = t103;
+    ik[25] = t104;
+    ik[26] = t7;
+    ik[27] = t66;
+    ik[28] = t101;
+    ik[29] = t98;
+    ik[30] = t56;
+    ik[31] = t99;
+    ik[32] = t100;
+    ik[33] = t105;
+    ik[34] = -t103;
+    ik[35] = t106;
+    ik[36] = t7;
+    ik[37] = t66;
+    ik[38] = -t101;
+    ik[39] = t98;
+    ik[40] = t154;
+    ik[41] = t155;
+    ik[42] = t156;
+    ik[43] = t158;
+    ik[44] = t159;
+    ik[45] = t160;
+    ik[46] = t108;
+    ik[47] = t117;
+    ik[48] = t157;
+    ik[49] = t153;
+    ik[50] = t154;
+    ik[51] = t155;
+    ik[52] = t156;
+    ik[53] = t161;
+    ik[54] = -t159;
+    ik[55] = t162;
+    ik[56] = t108;
+    ik[57] = t117;
+    ik[58] = -t157;
+    ik[59] = t153;
+    ik[60] = t154;
+    ik[61] = t197;
+    ik[62] = t198;
+    ik[63] = t200;
+    ik[64] = t201;
+    ik[65] = t202;
+    ik[66] = t108;
+    ik[67] = t164;
+    ik[68] = t199;
+    ik[69] = t196;
+    ik[70] = t154;
+    ik[71] = t197;
+    ik[72] = t198;
+    ik[73] = t203;
+    ik[74] = -t201;
+    ik[75] = t204;
+    ik[76] = t108;
+    ik[77] = t164;
+    ik[78] = -t199;
+    ik[79] = t196;
+}
+
+void handbook6r_analytic_ik(const double *restrict T, const double *restrict params, double *restrict ik)
+{
+    handbook6r_analytic_ik_core(T, params, ik);
+}
+
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void handbook6r_analytic_ik_batch(size_t n, const double *restrict T_all, const double *restrict params, double *restrict ik_all)
+{
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i)
+            handbook6r_analytic_ik_core(T_all + 16 * (i0 + i), params, ik_all + 80 * (i0 + i));
+    }
+}
+
+/* Bias acceleration J̇ q̇ of the tool point, rows [a; alpha], base frame (eq. 54 with q̈ = 0).
+ * 187 Mu + 124 Ad, 0 Div, 0 sqrt, 10 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
+ */
+static inline void handbook6r_jacobian_bias_core(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict b, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
+{
+    (void)q;
+    (void)qd;
+    (void)params;
+    (void)kg_sin;
+    (void)kg_cos;
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s23 = kg_sin[1 * ks];
+    const double c23 = kg_cos[1 * ks];
+    const double s2 = kg_sin[2 * ks];
+    const double c2 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
+    const double t1 = c2*params[0];
+    const double t2 = -params[0]*s2;
+    const double t3 = c1*c23;
+    const double t4 = -c1*s23;
+    const double t5 = c1*t1 - params[1]*s1;
+    const double t6 = c23*s1;
+    const double t7 = -s1*s23;
+    const double t8 = c1*params[1] + s1*t1;
+    const double t9 = c4*t3 + s1*s4;
+    const double t10 = c4*s1 - s4*t3;
+    const double t11 = params[2]*t3 + params[3]*t4 + t5;
+    const double t12 = -c1*s4 + c4*t6;
+    const double t13 = -c1*c4 - s4*t6;
+    const double t14 = params[2]*t6 + params[3]*t7 + t8;
+    const double t15 = -c4*s23;
+    const double t16 = s23*s4;
+    const double t17 = -c23*params[3] - params[2]*s23 + t2;
+    const double t18 = c5*t4 - s5*t9;
+    const double t19 = c5*t7 - s5*t12;
+    const double t20 = -c23*c5 - s5*t15;
+    const double t21 = -qd[1]*s1;
+    const double t22 = c1*qd[1];
+    const double t23 = -c1*t2;
+    const double t24 = -s1*t2;
+    const double t25 = c1*t5 + s1*t8;
+    const double t26 = -qd[2]*s1 + t21;
+    const double t27 = c1*qd[2] + t22;
+    const double t28 = qd[2]*t23;
+    const double t29 = qd[2]*t24;
+    const double t30 = qd[2]*t25;
+    const double t31 = -c23*t14 - t17*t7;
+    const double t32 = c23*t11 + t17*t4;
+    const double t33 = t11*t7 - t14*t4;
+    const double t34 = qd[3]*t4 + t26;
+    const double t35 = qd[3]*t7 + t27;
+    const double t36 = -c23*qd[3] + qd[0];
+    const double t37 = qd[3]*t31 + t28;
+    const double t38 = qd[3]*t32 + t29;
+    const double t39 = qd[3]*t33 + t30;
+    const double t40 = t13*t17 - t14*t16;
+    const double t41 = -t10*t17 + t11*t16;
+    const double t42 = t10*t14 - t11*t13;
+    const double t43 = -qd[4]*t10 + t34;
+    const double t44 = -qd[4]*t13 + t35;
+    const double t45 = -qd[4]*t16 + t36;
+    const double t46 = qd[4]*t40 + t37;
+    const double t47 = qd[4]*t41 + t38;
+    const double t48 = qd[4]*t42 + t39;
+    const double t49 = t14*t20 - t17*t19;
+    const double t50 = -t11*t20 + t17*t18;
+    const double t51 = t11*t19 - t14*t18;
+    const double t52 = qd[5]*t18 + t43;
+    const double t53 = qd[5]*t19 + t44;
+    const double t54 = qd[5]*t20 + t45;
+    const double t55 = qd[5]*t49 + t46;
+    const double t56 = qd[5]*t50 + t47;
+    const double t57 = qd[5]*t51 + t48;
+    const double t58 = -c1*qd[0];
+    const double t59 = -qd[0]*s1;
+    const double t60 = c1*t21 + s1*t22;
+    const double t61 = -qd[0]*t24 + t22*t25;
+    const double t62 = qd[0]*t23 - t21*t25;
+    const double t63 = t21*t24 - t22*t23;
+    const double t64 = -c23*t27 - qd[0]*t7;
+    const double t65 = c23*t26 + qd[0]*t4;
+    const double t66 = t26*t7 - t27*t4;
+    const double t67 = -c23*t29 - qd[0]*t32 + t27*t33 - t30*t7;
+    const double t68 = c23*t28 + qd[0]*t31 - t26*t33 + t30*t4;
+    const double t69 = t26*t32 - t27*t31 + t28*t7 - t29*t4;
+    const double t70 = t13*t36 - t16*t35;
+    const double t71 = -t10*t36 + t16*t34;
+    const double t72 = t10*t35 - t13*t34;
+    const double t73 = t13*t39 - t16*t38 + t35*t42 - t36*t41;
+    const double t74 = -t10*t39 + t16*t37 - t34*t42 + t36*t40;
+    const double t75 = t10*t38 - t13*t37 + t34*t41 - t35*t40;
+    const double t76 = -t19*t45 + t20*t44;
+    const double t77 = t18*t45 - t20*t43;
+    const double t78 = -t18*t44 + t19*t43;
+    const double t79 = -t19*t48 + t20*t47 + t44*t51 - t45*t50;
+    const double t80 = t18*t48 - t20*t46 - t43*t51 + t45*t49;
+    const double t81 = -t18*t47 + t19*t46 + t43*t50 - t44*t49;
+    const double t82 = qd[1]*t58;
+    const double t83 = qd[1]*t59;
+    const double t84 = qd[2]*t58 + t82;
+    const double t85 = qd[2]*t59 + t83;
+    const double t86 = qd[2]*t60;
+    const double t87 = qd[2]*t61;
+    const double t88 = qd[2]*t62;
+    const double t89 = qd[2]*t63;
+    const double t90 = qd[3]*t64 + t84;
+    const double t91 = qd[3]*t65 + t85;
+    const double t92 = qd[3]*t66 + t86;
+    const double t93 = qd[3]*t67 + t87;
+    const double t94 = qd[3]*t68 + t88;
+    const double t95 = qd[3]*t69 + t89;
+    const double t96 = qd[4]*t70 + t90;
+    const double t97 = qd[4]*t71 + t91;
+    const double t98 = qd[4]*t72 + t92;
+    const double t99 = qd[4]*t73 + t93;
+    const double t100 = qd[4]*t74 + t94;
+    const double t101 = qd[4]*t75 + t95;
+    const double t102 = qd[5]*t76 + t96;
+    const double t103 = qd[5]*t77 + t97;
+    const double t104 = qd[5]*t78 + t98;
+    const double t105 = qd[5]*t79 + t99;
+    const double t106 = qd[5]*t80 + t100;
+    const double t107 = qd[5]*t81 + t101;
+    const double t108 = -t14*t54 + t17*t53 + t55;
+    const double t109 = t11*t54 - t17*t52 + t56;
+    const double t110 = -t11*t53 + t14*t52 + t57;
+    const double t111 = t103*t17 - t104*t14 + t105 - t109*t54 + t110*t53;
+    const double t112 = -t102*t17 + t104*t11 + t106 + t108*t54 - t110*t52;
+    const double t113 = t102*t14 - t103*t11 + t107 - t108*t53 + t109*t52;
+    b[0] = t111;
+    b[1] = t112;
+    b[2] = t113;
+    b[3] = t102;
+    b[4] = t103;
+    b[5] = t104;
+}
+
+void handbook6r_jacobian_bias(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict b)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0, q[1], q[3], q[4]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    handbook6r_jacobian_bias_core(q, qd, params, b, kg_sin, kg_cos, 1);
+}
+
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void handbook6r_jacobian_bias_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict b_all)
+{
+    double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
+    double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict q = q_all + 6 * (i0 + i);
+            const double t0 = q[1] + q[2];
+            kg_arg[0 * KINEGEN_BLOCK + i] = q[0];
+            kg_arg[1 * KINEGEN_BLOCK + i] = t0;
+            kg_arg[2 * KINEGEN_BLOCK + i] = q[1];
+            kg_arg[3 * KINEGEN_BLOCK + i] = q[3];
+            kg_arg[4 * KINEGEN_BLOCK + i] = q[4];
+        }
+        for (size_t j = 0; j < 5 * KINEGEN_BLOCK; ++j) {
+            kg_sin[j] = sin(kg_arg[j]);
+            kg_cos[j] = cos(kg_arg[j]);
+        }
+        for (size_t i = 0; i < m; ++i)
+            handbook6r_jacobian_bias_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), params, b_all + 6 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
+    }
+}
+
+/* Joint rates q̇ = J⁻¹ V of a tool twist V = [v; omega] (block-triangular solve at the wrist centre).
+ * 66 Mu + 33 Ad, 2 Div, 0 sqrt, 10 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
+ */
+static inline void handbook6r_inverse_velocity_core(const double *restrict q, const double *restrict V, const double *restrict params, double *restrict qd, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
+{
+    (void)q;
+    (void)V;
+    (void)params;
+    (void)kg_sin;
+    (void)kg_cos;
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s23 = kg_sin[1 * ks];
+    const double c23 = kg_cos[1 * ks];
+    const double s3 = kg_sin[2 * ks];
+    const double c3 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
+    const double t1 = c1*c23;
+    const double t2 = -c1*s23;
+    const double t3 = c23*s1;
+    const double t4 = -s1*s23;
+    const double t5 = V[0]*t1 + V[1]*t3 - V[2]*s23;
+    const double t6 = V[0]*t2 + V[1]*t4 - V[2]*c23;
+    const double t7 = -V[0]*s1 + V[1]*c1;
+    const double t8 = V[3]*t1 + V[4]*t3 - V[5]*s23;
+    const double t9 = V[3]*t2 + V[4]*t4 - V[5]*c23;
+    const double t10 = -V[3]*s1 + V[4]*c1;
+    const double t11 = -c3*params[0];
+    const double t12 = params[0]*s3;
+    const double t13 = -c4*s5;
+    const double t14 = s4*s5;
+    const double t15 = -c23*params[1];
+    const double t16 = params[1]*s23;
+    const double t17 = c23*(params[2] - t11) - s23*(params[3] - t12);
+    const double t18 = -params[3] + t12;
+    const double t19 = params[2] - t11;
+    const double t20 = params[2]*t17;
+    const double t21 = -t17*t19;
+    const double t22 = params[3]*t17;
+    const double t23 = t17*t18;
+    const double t24 = params[2]*t18 + params[3]*t19;
+    const double t25 = -params[2]*t15 - params[3]*t16;
+    const double t26 = t15*t19 - t16*t18;
+    const double t27 = -params[3]*t21 + t18*t20;
+    const double t28 = 1.0/(t27);
+    const double t29 = t24*t28*t7;
+    const double t30 = t28*(t20*t5 + t22*t6 + t25*t7);
+    const double t31 = t28*(t21*t5 + t23*t6 + t26*t7);
+    const double t32 = s23*t29 + t8;
+    const double t33 = c23*t29 + t9;
+    const double t34 = t10 - t30 - t31;
+    const double t35 = -c4*c5;
+    const double t36 = c4*t13 - s4*t14;
+    const double t37 = c5*s4;
+    const double t38 = 1.0/(t36);
+    const double t39 = t38*(t32*t35 + t33*t36 + t34*t37);
+    const double t40 = t38*(t13*t34 - t14*t32);
+    const double t41 = t38*(c4*t32 - s4*t34);
+    qd[0] = t29;
+    qd[1] = t30;
+    qd[2] = t31;
+    qd[3] = t39;
+    qd[4] = t40;
+    qd[5] = t41;
+}
+
+void handbook6r_inverse_velocity(const double *restrict q, const double *restrict V, const double *restrict params, double *restrict qd)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0, q[2], q[3], q[4]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    handbook6r_inverse_velocity_core(q, V, params, qd, kg_sin, kg_cos, 1);
+}
+
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void handbook6r_inverse_velocity_batch(size_t n, const double *restrict q_all, const double *restrict V_all, const double *restrict params, double *restrict qd_all)
+{
+    double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
+    double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict q = q_all + 6 * (i0 + i);
+            const double t0 = q[1] + q[2];
+            kg_arg[0 * KINEGEN_BLOCK + i] = q[0];
+            kg_arg[1 * KINEGEN_BLOCK + i] = t0;
+            kg_arg[2 * KINEGEN_BLOCK + i] = q[2];
+            kg_arg[3 * KINEGEN_BLOCK + i] = q[3];
+            kg_arg[4 * KINEGEN_BLOCK + i] = q[4];
+        }
+        for (size_t j = 0; j < 5 * KINEGEN_BLOCK; ++j) {
+            kg_sin[j] = sin(kg_arg[j]);
+            kg_cos[j] = cos(kg_arg[j]);
+        }
+        for (size_t i = 0; i < m; ++i)
+            handbook6r_inverse_velocity_core(q_all + 6 * (i0 + i), V_all + 6 * (i0 + i), params, qd_all + 6 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
+    }
+}
+
+/* Joint accelerations q̈ = J⁻¹ (A − J̇ q̇) of a tool acceleration A = [a; alpha].
+ * 249 Mu + 162 Ad, 2 Div, 0 sqrt, 12 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
+ */
+static inline void handbook6r_inverse_acceleration_core(const double *restrict q, const double *restrict qd, const double *restrict A, const double *restrict params, double *restrict qdd, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
+{
+    (void)q;
+    (void)qd;
+    (void)A;
+    (void)params;
+    (void)kg_sin;
+    (void)kg_cos;
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s23 = kg_sin[1 * ks];
+    const double c23 = kg_cos[1 * ks];
+    const double s2 = kg_sin[2 * ks];
+    const double c2 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
+    const double s3 = kg_sin[5 * ks];
+    const double c3 = kg_cos[5 * ks];
+    const double t1 = c2*params[0];
+    const double t2 = -params[0]*s2;
+    const double t3 = c1*c23;
+    const double t4 = -c1*s23;
+    const double t5 = c1*t1 - params[1]*s1;
+    const double t6 = c23*s1;
+    const double t7 = -s1*s23;
+    const double t8 = c1*params[1] + s1*t1;
+    const double t9 = c4*t3 + s1*s4;
+    const double t10 = c4*s1 - s4*t3;
+    const double t11 = params[2]*t3 + params[3]*t4 + t5;
+    const double t12 = -c1*s4 + c4*t6;
+    const double t13 = -c1*c4 - s4*t6;
+    const double t14 = params[2]*t6 + params[3]*t7 + t8;
+    const double t15 = -c4*s23;
+    const double t16 = s23*s4;
+    const double t17 = -c23*params[3] - params[2]*s23 + t2;
+    const double t18 = c5*t4 - s5*t9;
+    const double t19 = c5*t7 - s5*t12;
+    const double t20 = -c23*c5 - s5*t15;
+    const double t21 = -qd[1]*s1;
+    const double t22 = c1*qd[1];
+    const double t23 = -c1*t2;
+    const double t24 = -s1*t2;
+    const double t25 = c1*t5 + s1*t8;
+    const double t26 = -qd[2]*s1 + t21;
+    const double t27 = c1*qd[2] + t22;
+    const double t28 = qd[2]*t23;
+    const double t29 = qd[2]*t24;
+    const double t30 = qd[2]*t25;
+    const double t31 = -c23*t14 - t17*t7;
+    const double t32 = c23*t11 + t17*t4;
+    const double t33 = t11*t7 - t14*t4;
+    const double t34 = qd[3]*t4 + t26;
+    const double t35 = qd[3]*t7 + t27;
+    const double t36 = -c23*qd[3] + qd[0];
+    const double t37 = qd[3]*t31 + t28;
+    const double t38 = qd[3]*t32 + t29;
+    const double t39 = qd[3]*t33 + t30;
+    const double t40 = t13*t17 - t14*t16;
+    const double t41 = -t10*t17 + t11*t16;
+    const double t42 = t10*t14 - t11*t13;
+    const double t43 = -qd[4]*t10 + t34;
+    const double t44 = -qd[4]*t13 + t35;
+    const double t45 = -qd[4]*t16 + t36;
+    const double t46 = qd[4]*t40 + t37;
+    const double t47 = qd[4]*t41 + t38;
+    const double t48 = qd[4]*t42 + t39;
+    const double t49 = t14*t20 - t17*t19;
+    const double t50 = -t11*t20 + t17*t18;
+    const double t51 = t11*t19 - t14*t18;
+    const double t52 = qd[5]*t18 + t43;
+    const double t53 = qd[5]*t19 + t44;
+    const double t54 = qd[5]*t20 + t45;
+    const double t55 = qd[5]*t49 + t46;
+    const double t56 = qd[5]*t50 + t47;
+    const double t57 = qd[5]*t51 + t48;
+    const double t58 = -c1*qd[0];
+    const double t59 = -qd[0]*s1;
+    const double t60 = c1*t21 + s1*t22;
+    const double t61 = -qd[0]*t24 + t22*t25;
+    const double t62 = qd[0]*t23 - t21*t25;
+    const double t63 = t21*t24 - t22*t23;
+    const double t64 = -c23*t27 - qd[0]*t7;
+    const double t65 = c23*t26 + qd[0]*t4;
+    const double t66 = t26*t7 - t27*t4;
+    const double t67 = -c23*t29 - qd[0]*t32 + t27*t33 - t30*t7;
+    const double t68 = c23*t28 + qd[0]*t31 - t26*t33 + t30*t4;
+    const double t69 = t26*t32 - t27*t31 + t28*t7 - t29*t4;
+    const double t70 = t13*t36 - t16*t35;
+    const double t71 = -t10*t36 + t16*t34;
+    const double t72 = t10*t35 - t13*t34;
+    const double t73 = t13*t39 - t16*t38 + t35*t42 - t36*t41;
+    const double t74 = -t10*t39 + t16*t37 - t34*t42 + t36*t40;
+    const double t75 = t10*t38 - t13*t37 + t34*t41 - t35*t40;
+    const double t76 = -t19*t45 + t20*t44;
+    const double t77 = t18*t45 - t20*t43;
+    const double t78 = -t18*t44 + t19*t43;
+    const double t79 = -t19*t48 + t20*t47 + t44*t51 - t45*t50;
+    const double t80 = t18*t48 - t20*t46 - t43*t51 + t45*t49;
+    const double t81 = -t18*t47 + t19*t46 + t43*t50 - t44*t49;
+    const double t82 = qd[1]*t58;
+    const double t83 = qd[1]*t59;
+    const double t84 = qd[2]*t58 + t82;
+    const double t85 = qd[2]*t59 + t83;
+    const double t86 = qd[2]*t60;
+    const double t87 = qd[2]*t61;
+    const double t88 = qd[2]*t62;
+    const double t89 = qd[2]*t63;
+    const double t90 = qd[3]*t64 + t84;
+    const double t91 = qd[3]*t65 + t85;
+    const double t92 = qd[3]*t66 + t86;
+    const double t93 = qd[3]*t67 + t87;
+    const double t94 = qd[3]*t68 + t88;
+    const double t95 = qd[3]*t69 + t89;
+    const double t96 = qd[4]*t70 + t90;
+    const double t97 = qd[4]*t71 + t91;
+    const double t98 = qd[4]*t72 + t92;
+    const double t99 = qd[4]*t73 + t93;
+    const double t100 = qd[4]*t74 + t94;
+    const double t101 = qd[4]*t75 + t95;
+    const double t102 = qd[5]*t76 + t96;
+    const double t103 = qd[5]*t77 + t97;
+    const double t104 = qd[5]*t78 + t98;
+    const double t105 = qd[5]*t79 + t99;
+    const double t106 = qd[5]*t80 + t100;
+    const double t107 = qd[5]*t81 + t101;
+    const double t108 = -t14*t54 + t17*t53 + t55;
+    const double t109 = t11*t54 - t17*t52 + t56;
+    const double t110 = -t11*t53 + t14*t52 + t57;
+    const double t111 = t103*t17 - t104*t14 + t105 - t109*t54 + t110*t53;
+    const double t112 = -t102*t17 + t104*t11 + t106 + t108*t54 - t110*t52;
+    const double t113 = t102*t14 - t103*t11 + t107 - t108*t53 + t109*t52;
+    const double t114 = A[0] - t111;
+    const double t115 = A[1] - t112;
+    const double t116 = A[2] - t113;
+    const double t117 = A[3] - t102;
+    const double t118 = A[4] - t103;
+    const double t119 = A[5] - t104;
+    const double t120 = -s23*t116 + t114*t3 + t115*t6;
+    const double t121 = -c23*t116 + t114*t4 + t115*t7;
+    const double t122 = c1*t115 - s1*t114;
+    const double t123 = -s23*t119 + t117*t3 + t118*t6;
+    const double t124 = -c23*t119 + t117*t4 + t118*t7;
+    const double t125 = c1*t118 - s1*t117;
+    const double t126 = -c3*params[0];
+    const double t127 = params[0]*s3;
+    const double t128 = -c4*s5;
+    const double t129 = s4*s5;
+    const double t130 = -c23*params[1];
+    const double t131 = params[1]*s23;
+    const double t132 = c23*(params[2] - t126) - s23*(params[3] - t127);
+    const double t133 = -params[3] + t127;
+    const double t134 = params[2] - t126;
+    const double t135 = params[2]*t132;
+    const double t136 = -t132*t134;
+    const double t137 = params[3]*t132;
+    const double t138 = t132*t133;
+    const double t139 = params[2]*t133 + params[3]*t134;
+    const double t140 = -params[2]*t130 - params[3]*t131;
+    const double t141 = t130*t134 - t131*t133;
+    const double t142 = -params[3]*t136 + t133*t135;
+    const double t143 = 1.0/(t142);
+    const double t144 = t122*t139*t143;
+    const double t145 = t143*(t120*t135 + t121*t137 + t122*t140);
+    const double t146 = t143*(t120*t136 + t121*t138 + t122*t141);
+    const double t147 = s23*t144 + t123;
+    const double t148 = c23*t144 + t124;
+    const double t149 = t125 - t145 - t146;
+    const double t150 = -c4*c5;
+    const double t151 = c4*t128 - s4*t129;
+    const double t152 = c5*s4;
+    const double t153 = 1.0/(t151);
+    const double t154 = t153*(t147*t150 + t148*t151 + t149*t152);
+    const double t155 = t153*(t128*t149 - t129*t147);
+    const double t156 = t153*(c4*t147 - s4*t149);
+    qdd[0] = t144;
+    qdd[1] = t145;
+    qdd[2] = t146;
+    qdd[3] = t154;
+    qdd[4] = t155;
+    qdd[5] = t156;
+}
+
+void handbook6r_inverse_acceleration(const double *restrict q, const double *restrict qd, const double *restrict A, const double *restrict params, double *restrict qdd)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0, q[1], q[3], q[4], q[2]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    handbook6r_inverse_acceleration_core(q, qd, A, params, qdd, kg_sin, kg_cos, 1);
+}
+
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void handbook6r_inverse_acceleration_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict A_all, const double *restrict params, double *restrict qdd_all)
+{
+    double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
+    double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict q = q_all + 6 * (i0 + i);
+            const double t0 = q[1] + q[2];
+            kg_arg[0 * KINEGEN_BLOCK + i] = q[0];
+            kg_arg[1 * KINEGEN_BLOCK + i] = t0;
+            kg_arg[2 * KINEGEN_BLOCK + i] = q[1];
+            kg_arg[3 * KINEGEN_BLOCK + i] = q[3];
+            kg_arg[4 * KINEGEN_BLOCK + i] = q[4];
+            kg_arg[5 * KINEGEN_BLOCK + i] = q[2];
+        }
+        for (size_t j = 0; j < 6 * KINEGEN_BLOCK; ++j) {
+            kg_sin[j] = sin(kg_arg[j]);
+            kg_cos[j] = cos(kg_arg[j]);
+        }
+        for (size_t i = 0; i < m; ++i)
+            handbook6r_inverse_acceleration_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), A_all + 6 * (i0 + i), params, qdd_all + 6 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 

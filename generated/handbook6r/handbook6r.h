@@ -15,6 +15,10 @@
  *   handbook6r_statics               103 Mu + 92 Ad, 0 Div, 0 sqrt, 10 calls
  *   handbook6r_statics_virtual_work  116 Mu + 103 Ad, 0 Div, 0 sqrt, 10 calls
  *   handbook6r_jacobian_det          8 Mu + 4 Ad, 0 Div, 0 sqrt, 6 calls
+ *   handbook6r_analytic_ik           277 Mu + 176 Ad, 10 Div, 10 sqrt, 40 calls
+ *   handbook6r_jacobian_bias         187 Mu + 124 Ad, 0 Div, 0 sqrt, 10 calls
+ *   handbook6r_inverse_velocity      66 Mu + 33 Ad, 2 Div, 0 sqrt, 10 calls
+ *   handbook6r_inverse_acceleration  249 Mu + 162 Ad, 2 Div, 0 sqrt, 12 calls
  *   handbook6r_rnea                  0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   handbook6r_gravity               0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   handbook6r_coriolis              0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
@@ -77,6 +81,22 @@ void handbook6r_statics_virtual_work_batch(size_t n, const double *q, const doub
 /* Determinant of the manipulator Jacobian, factored. q[6] params[4] -> det[1]; batch: samples contiguous, params shared. */
 void handbook6r_jacobian_det(const double *q, const double *params, double *det);
 void handbook6r_jacobian_det_batch(size_t n, const double *q, const double *params, double *det);
+
+/* Inverse kinematics, all 8 branches: rows [q1..q6, shoulder margin, elbow margin, s5, phi] (PUMA report Section 1.5). T[16] params[4] -> ik[8, 10]; batch: samples contiguous, params shared. */
+void handbook6r_analytic_ik(const double *T, const double *params, double *ik);
+void handbook6r_analytic_ik_batch(size_t n, const double *T, const double *params, double *ik);
+
+/* Bias acceleration J̇ q̇ of the tool point, rows [a; alpha], base frame (eq. 54 with q̈ = 0). q[6] qd[6] params[4] -> b[6]; batch: samples contiguous, params shared. */
+void handbook6r_jacobian_bias(const double *q, const double *qd, const double *params, double *b);
+void handbook6r_jacobian_bias_batch(size_t n, const double *q, const double *qd, const double *params, double *b);
+
+/* Joint rates q̇ = J⁻¹ V of a tool twist V = [v; omega] (block-triangular solve at the wrist centre). q[6] V[6] params[4] -> qd[6]; batch: samples contiguous, params shared. */
+void handbook6r_inverse_velocity(const double *q, const double *V, const double *params, double *qd);
+void handbook6r_inverse_velocity_batch(size_t n, const double *q, const double *V, const double *params, double *qd);
+
+/* Joint accelerations q̈ = J⁻¹ (A − J̇ q̇) of a tool acceleration A = [a; alpha]. q[6] qd[6] A[6] params[4] -> qdd[6]; batch: samples contiguous, params shared. */
+void handbook6r_inverse_acceleration(const double *q, const double *qd, const double *A, const double *params, double *qdd);
+void handbook6r_inverse_acceleration_batch(size_t n, const double *q, const double *qd, const double *A, const double *params, double *qdd);
 
 /* Inverse dynamics tau = M qdd + C qd + g (Newton-Euler). q[6] qd[6] qdd[6] params[4] -> tau[6]; batch: samples contiguous, params shared. */
 void handbook6r_rnea(const double *q, const double *qd, const double *qdd, const double *params, double *tau);

@@ -18,6 +18,7 @@
  *   planar2r_point_accelerations   30 Mu + 19 Ad, 0 Div, 0 sqrt, 4 calls
  *   planar2r_statics               16 Mu + 14 Ad, 0 Div, 0 sqrt, 4 calls
  *   planar2r_statics_virtual_work  16 Mu + 16 Ad, 0 Div, 0 sqrt, 4 calls
+ *   planar2r_jacobian_bias         14 Mu + 8 Ad, 0 Div, 0 sqrt, 4 calls
  *   planar2r_rnea                  23 Mu + 10 Ad, 0 Div, 0 sqrt, 2 calls
  *   planar2r_gravity               0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   planar2r_coriolis              10 Mu + 2 Ad, 0 Div, 0 sqrt, 1 calls
@@ -1146,6 +1147,81 @@ void planar2r_statics_virtual_work_batch(size_t n, const double *restrict q_all,
         }
         for (size_t i = 0; i < m; ++i)
             planar2r_statics_virtual_work_core(q_all + 2 * (i0 + i), w_all + 12 * (i0 + i), params, tau_all + 2 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
+    }
+}
+
+/* Bias acceleration J̇ q̇ of the tool point, rows [a; alpha], base frame (eq. 54 with q̈ = 0).
+ * 14 Mu + 8 Ad, 0 Div, 0 sqrt, 4 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
+ */
+static inline void planar2r_jacobian_bias_core(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict b, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
+{
+    (void)q;
+    (void)qd;
+    (void)params;
+    (void)kg_sin;
+    (void)kg_cos;
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s12 = kg_sin[1 * ks];
+    const double c12 = kg_cos[1 * ks];
+    const double t1 = c1*params[0];
+    const double t2 = params[0]*s1;
+    const double t3 = c12*params[1] + t1;
+    const double t4 = params[1]*s12 + t2;
+    const double t5 = qd[0] + qd[1];
+    const double t6 = qd[1]*t2;
+    const double t7 = -qd[1]*t1;
+    const double t8 = qd[0]*t1;
+    const double t9 = qd[0]*t2;
+    const double t10 = qd[1]*t8;
+    const double t11 = qd[1]*t9;
+    const double t12 = -t4*t5 + t6;
+    const double t13 = t3*t5 + t7;
+    const double t14 = t10 - t13*t5;
+    const double t15 = t11 + t12*t5;
+    b[0] = t14;
+    b[1] = t15;
+    b[2] = 0.0;
+    b[3] = 0.0;
+    b[4] = 0.0;
+    b[5] = 0.0;
+}
+
+void planar2r_jacobian_bias(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict b)
+{
+    const double t0 = q[0] + q[1];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    planar2r_jacobian_bias_core(q, qd, params, b, kg_sin, kg_cos, 1);
+}
+
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void planar2r_jacobian_bias_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict b_all)
+{
+    double kg_arg[2 * KINEGEN_BLOCK] = {0.0};
+    double kg_sin[2 * KINEGEN_BLOCK], kg_cos[2 * KINEGEN_BLOCK];
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict q = q_all + 2 * (i0 + i);
+            const double t0 = q[0] + q[1];
+            kg_arg[0 * KINEGEN_BLOCK + i] = q[0];
+            kg_arg[1 * KINEGEN_BLOCK + i] = t0;
+        }
+        for (size_t j = 0; j < 2 * KINEGEN_BLOCK; ++j) {
+            kg_sin[j] = sin(kg_arg[j]);
+            kg_cos[j] = cos(kg_arg[j]);
+        }
+        for (size_t i = 0; i < m; ++i)
+            planar2r_jacobian_bias_core(q_all + 2 * (i0 + i), qd_all + 2 * (i0 + i), params, b_all + 6 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 

@@ -18,6 +18,7 @@
  *   planar2r_point_accelerations   30 Mu + 19 Ad, 0 Div, 0 sqrt, 4 calls
  *   planar2r_statics               16 Mu + 14 Ad, 0 Div, 0 sqrt, 4 calls
  *   planar2r_statics_virtual_work  16 Mu + 16 Ad, 0 Div, 0 sqrt, 4 calls
+ *   planar2r_jacobian_bias         14 Mu + 8 Ad, 0 Div, 0 sqrt, 4 calls
  *   planar2r_rnea                  23 Mu + 10 Ad, 0 Div, 0 sqrt, 2 calls
  *   planar2r_gravity               0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   planar2r_coriolis              10 Mu + 2 Ad, 0 Div, 0 sqrt, 1 calls
@@ -92,6 +93,10 @@ void planar2r_statics_batch(size_t n, const double *q, const double *w, const do
 /* Static actuator torques by virtual work, -sum J_n^T [F_n; M_n] (eq. 89). q[2] w[12] params[6] -> tau[2]; batch: samples contiguous, params shared. */
 void planar2r_statics_virtual_work(const double *q, const double *w, const double *params, double *tau);
 void planar2r_statics_virtual_work_batch(size_t n, const double *q, const double *w, const double *params, double *tau);
+
+/* Bias acceleration J̇ q̇ of the tool point, rows [a; alpha], base frame (eq. 54 with q̈ = 0). q[2] qd[2] params[6] -> b[6]; batch: samples contiguous, params shared. */
+void planar2r_jacobian_bias(const double *q, const double *qd, const double *params, double *b);
+void planar2r_jacobian_bias_batch(size_t n, const double *q, const double *qd, const double *params, double *b);
 
 /* Inverse dynamics tau = M qdd + C qd + g (Newton-Euler). q[2] qd[2] qdd[2] params[6] -> tau[2]; batch: samples contiguous, params shared. */
 void planar2r_rnea(const double *q, const double *qd, const double *qdd, const double *params, double *tau);

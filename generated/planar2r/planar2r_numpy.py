@@ -18,6 +18,7 @@
 #   planar2r_point_accelerations   30 Mu + 19 Ad, 0 Div, 0 sqrt, 4 calls
 #   planar2r_statics               16 Mu + 14 Ad, 0 Div, 0 sqrt, 4 calls
 #   planar2r_statics_virtual_work  16 Mu + 16 Ad, 0 Div, 0 sqrt, 4 calls
+#   planar2r_jacobian_bias         14 Mu + 8 Ad, 0 Div, 0 sqrt, 4 calls
 #   planar2r_rnea                  23 Mu + 10 Ad, 0 Div, 0 sqrt, 2 calls
 #   planar2r_gravity               0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
 #   planar2r_coriolis              10 Mu + 2 Ad, 0 Div, 0 sqrt, 1 calls
@@ -31,7 +32,7 @@
 # Shapes: q (dof,); transforms (4, 4) row-major; batch forms take n samples contiguous.
 """NumPy kernels of planar2r, vectorised over a leading batch axis: q has shape (..., 2)."""
 import numpy as np
-from numpy import arctan2, cos, power, sin, sqrt  # noqa: F401
+from numpy import arctan2, copysign, cos, maximum, power, sin, sqrt  # noqa: F401
 
 
 def fk(q, params):
@@ -506,12 +507,12 @@ def statics(q, w, params):
     t5 = 0.5*params[1]
     t6 = -c12*t5 + t3
     t7 = -s12*t5 + t4
-    t8 = t6*w[..., 7] - t7*w[..., 6] + w[..., 11]
-    t9 = t1*w[..., 7] - t2*w[..., 6] - t8
+    t8 = t6*w[..., 1, 1] - t7*w[..., 1, 0] + w[..., 1, 5]
+    t9 = t1*w[..., 1, 1] - t2*w[..., 1, 0] - t8
     t10 = 0.5*params[0]
     t11 = -c1*t10 + t1
     t12 = -s1*t10 + t2
-    t13 = t11*w[..., 1] - t12*w[..., 0] + t8 + w[..., 5]
+    t13 = t11*w[..., 0, 1] - t12*w[..., 0, 0] + t8 + w[..., 0, 5]
     tau = np.empty(q.shape[:-1] + (2,))
     tau[..., 0] = -t13
     tau[..., 1] = t9
@@ -537,12 +538,44 @@ def statics_virtual_work(q, w, params):
     t10 = -s12*t8 + t4
     t11 = -t10 + t2
     t12 = -t1 + t9
-    t13 = t10*w[..., 6] - t6*w[..., 1] + t7*w[..., 0] - t9*w[..., 7] - w[..., 11] - w[..., 5]
-    t14 = -t11*w[..., 6] - t12*w[..., 7] - w[..., 11]
+    t13 = t10*w[..., 1, 0] - t6*w[..., 0, 1] + t7*w[..., 0, 0] - t9*w[..., 1, 1] - w[..., 0, 5] - w[..., 1, 5]
+    t14 = -t11*w[..., 1, 0] - t12*w[..., 1, 1] - w[..., 1, 5]
     tau = np.empty(q.shape[:-1] + (2,))
     tau[..., 0] = t13
     tau[..., 1] = t14
     return tau
+
+
+def jacobian_bias(q, qd, params):
+    """Bias acceleration J̇ q̇ of the tool point, rows [a; alpha], base frame (eq. 54 with q̈ = 0). 14 Mu + 8 Ad, 0 Div, 0 sqrt, 4 calls."""
+    c1 = cos(q[..., 0])
+    s1 = sin(q[..., 0])
+    t0 = q[..., 0] + q[..., 1]
+    c12 = cos(t0)
+    s12 = sin(t0)
+    t1 = c1*params[0]
+    t2 = params[0]*s1
+    t3 = c12*params[1] + t1
+    t4 = params[1]*s12 + t2
+    t5 = qd[..., 0] + qd[..., 1]
+    t6 = qd[..., 1]*t2
+    t7 = -qd[..., 1]*t1
+    t8 = qd[..., 0]*t1
+    t9 = qd[..., 0]*t2
+    t10 = qd[..., 1]*t8
+    t11 = qd[..., 1]*t9
+    t12 = -t4*t5 + t6
+    t13 = t3*t5 + t7
+    t14 = t10 - t13*t5
+    t15 = t11 + t12*t5
+    b = np.empty(q.shape[:-1] + (6,))
+    b[..., 0] = t14
+    b[..., 1] = t15
+    b[..., 2] = 0.0
+    b[..., 3] = 0.0
+    b[..., 4] = 0.0
+    b[..., 5] = 0.0
+    return b
 
 
 def rnea(q, qd, qdd, params):

@@ -19,6 +19,10 @@
  *   puma560_statics               140 Mu + 125 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_statics_virtual_work  198 Mu + 143 Ad, 0 Div, 0 sqrt, 12 calls
  *   puma560_jacobian_det          8 Mu + 4 Ad, 0 Div, 0 sqrt, 6 calls
+ *   puma560_analytic_ik           273 Mu + 178 Ad, 10 Div, 10 sqrt, 40 calls
+ *   puma560_jacobian_bias         198 Mu + 131 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_inverse_velocity      69 Mu + 34 Ad, 2 Div, 0 sqrt, 10 calls
+ *   puma560_inverse_acceleration  263 Mu + 170 Ad, 2 Div, 0 sqrt, 12 calls
  *   puma560_rnea                  225 Mu + 178 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_gravity               31 Mu + 15 Ad, 0 Div, 0 sqrt, 8 calls
  *   puma560_coriolis              207 Mu + 150 Ad, 0 Div, 0 sqrt, 10 calls
@@ -2720,6 +2724,874 @@ void puma560_jacobian_det_batch(size_t n, const double *restrict q_all, const do
         }
         for (size_t i = 0; i < m; ++i)
             puma560_jacobian_det_core(q_all + 6 * (i0 + i), params, det_all + 1 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
+    }
+}
+
+/* Inverse kinematics, all 8 branches: rows [q1..q6, shoulder margin, elbow margin, s5, phi] (PUMA report Section 1.5).
+ * 273 Mu + 178 Ad, 10 Div, 10 sqrt, 40 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
+ */
+static inline void puma560_analytic_ik_core(const double *restrict T, const double *restrict params, double *restrict ik)
+{
+    (void)T;
+    (void)params;
+    const double t0 = 2.0*params[1];
+    const double t1 = params[2]*t0;
+    const double t2 = -params[4]*t0;
+    const double t3 = (params[3]*params[3]);
+    const double t4 = (params[1]*params[1]) + (params[2]*params[2]) + (params[4]*params[4]) + t3;
+    const double t5 = (T[3]*T[3]) + (T[7]*T[7]);
+    const double t6 = 1.0/(t5);
+    const double t7 = -t3*t6 + 1.0;
+    const double t8 = sqrt(fmax(0.0, -t3 + t5));
+    const double t9 = T[7]*params[3];
+    const double t10 = t6*(-T[3]*t8 - t9);
+    const double t11 = T[3]*params[3];
+    const double t12 = t6*(-T[7]*t8 + t11);
+    const double t13 = T[11] - params[0];
+    const double t14 = T[3]*t10 + T[7]*t12;
+    const double t15 = T[3]*t12 - T[7]*t10;
+    const double t16 = (t13*t13) + (t14*t14) + (t15*t15) - t4;
+    const double t17 = (t1*t1) + (t2*t2);
+    const double t18 = 1.0/(t17);
+    const double t19 = (t16*t16);
+    const double t20 = -t18*t19 + 1.0;
+    const double t21 = sqrt(fmax(0.0, t17 - t19));
+    const double t22 = t1*t16;
+    const double t23 = t18*(-t2*t21 + t22);
+    const double t24 = t18*(t1*t21 + t16*t2);
+    const double t25 = params[2]*t23 - params[4]*t24;
+    const double t26 = params[2]*t24 + params[4]*t23;
+    const double t27 = params[1] + t25;
+    const double t28 = t13*t26 + t14*t27;
+    const double t29 = t13*t27 - t14*t26;
+    const double t30 = 1.0/(((t26*t26) + (t27*t27)));
+    const double t31 = t28*t30;
+    const double t32 = t29*t30;
+    const double t33 = t23*t31;
+    const double t34 = t24*t32;
+    const double t35 = t10*t33 - t10*t34;
+    const double t36 = t23*t32;
+    const double t37 = t24*t31;
+    const double t38 = -t10*t36 - t10*t37;
+    const double t39 = t12*t33 - t12*t34;
+    const double t40 = -t12*t36 - t12*t37;
+    const double t41 = t36 + t37;
+    const double t42 = t33 - t34;
+    const double t43 = T[0]*t35 + T[4]*t39 + T[8]*t41;
+    const double t44 = T[1]*t35 + T[5]*t39 + T[9]*t41;
+    const double t45 = T[10]*t41 + T[2]*t35 + T[6]*t39;
+    const double t46 = -T[0]*t12 + T[4]*t10;
+    const double t47 = -T[1]*t12 + T[5]*t10;
+    const double t48 = -T[2]*t12 + T[6]*t10;
+    const double t49 = T[0]*t38 + T[4]*t40 + T[8]*t42;
+    const double t50 = T[1]*t38 + T[5]*t40 + T[9]*t42;
+    const double t51 = T[10]*t42 + T[2]*t38 + T[6]*t40;
+    const double t52 = 0.5*t51;
+    const double t53 = t52 + 0.5;
+    const double t54 = 0.5 - t52;
+    const double t55 = t53 - t54;
+    const double t56 = t53 + t54;
+    const double t57 = atan2(-t44*t56 + t46*t55, t43*t55 + t47*t56);
+    const double t58 = atan2(t12, t10);
+    const double t59 = atan2(t32, t31);
+    const double t60 = atan2(t24, t23);
+    const double t61 = sqrt((t49*t49) + (t50*t50));
+    const double t62 = atan2(-t48, -t45);
+    const double t63 = atan2(t61, t51);
+    const double t64 = atan2(-t50, t49);
+    const double t65 = t62 - copysign(3.141592653589793, t62);
+    const double t66 = t64 - copysign(3.141592653589793, t64);
+    const double t67 = 1.0/(t17);
+    const double t68 = -t19*t67 + 1.0;
+    const double t69 = sqrt(fmax(0.0, t17 - t19));
+    const double t70 = t67*(t2*t69 + t22);
+    const double t71 = t67*(-t1*t69 + t16*t2);
+    const double t72 = params[2]*t70 - params[4]*t71;
+    const double t73 = params[2]*t71 + params[4]*t70;
+    const double t74 = params[1] + t72;
+    const double t75 = t13*t73 + t14*t74;
+    const double t76 = t13*t74 - t14*t73;
+    const double t77 = 1.0/(((t73*t73) + (t74*t74)));
+    const double t78 = t75*t77;
+    const double t79 = t76*t77;
+    const double t80 = t70*t78;
+    const double t81 = t71*t79;
+    const double t82 = t10*t80 - t10*t81;
+    const double t83 = t70*t79;
+    const double t84 = t71*t78;
+    const double t85 = -t10*t83 - t10*t84;
+    const double t86 = t12*t80 - t12*t81;
+    const double t87 = -t12*t83 - t12*t84;
+    const double t88 = t83 + t84;
+    const double t89 = t80 - t81;
+    const double t90 = T[0]*t82 + T[4]*t86 + T[8]*t88;
+    const double t91 = T[1]*t82 + T[5]*t86 + T[9]*t88;
+    const double t92 = T[10]*t88 + T[2]*t82 + T[6]*t86;
+    const double t93 = T[0]*t85 + T[4]*t87 + T[8]*t89;
+    const double t94 = T[1]*t85 + T[5]*t87 + T[9]*t89;
+    const double t95 = T[10]*t89 + T[2]*t85 + T[6]*t87;
+    const double t96 = 0.5*t95;
+    const double t97 = t96 + 0.5;
+    const double t98 = 0.5 - t96;
+    const double t99 = t97 - t98;
+    const double t100 = t97 + t98;
+    const double t101 = atan2(-t100*t91 + t46*t99, t100*t47 + t90*t99);
+    const double t102 = atan2(t79, t78);
+    const double t103 = atan2(t71, t70);
+    const double t104 = sqrt((t93*t93) + (t94*t94));
+    const double t105 = atan2(-t48, -t92);
+    const double t106 = atan2(t104, t95);
+    const double t107 = atan2(-t94, t93);
+    const double t108 = t105 - copysign(3.141592653589793, t105);
+    const double t109 = t107 - copysign(3.141592653589793, t107);
+    const double t110 = 1.0/(t5);
+    const double t111 = -t110*t3 + 1.0;
+    const double t112 = sqrt(fmax(0.0, -t3 + t5));
+    const double t113 = t110*(T[3]*t112 - t9);
+    const double t114 = t110*(T[7]*t112 + t11);
+    const double t115 = T[3]*t113 + T[7]*t114;
+    const double t116 = T[3]*t114 - T[7]*t113;
+    const double t117 = (t115*t115) + (t116*t116) + (t13*t13) - t4;
+    const double t118 = 1.0/(t17);
+    const double t119 = (t117*t117);
+    const double t120 = -t118*t119 + 1.0;
+    const double t121 = sqrt(fmax(0.0, -t119 + t17));
+    const double t122 = t1*t117;
+    const double t123 = t118*(-t121*t2 + t122);
+    const double t124 = t118*(t1*t121 + t117*t2);
+    const double t125 = params[2]*t123 - params[4]*t124;
+    const double t126 = params[2]*t124 + params[4]*t123;
+    const double t127 = params[1] + t125;
+    const double t128 = t115*t127 + t126*t13;
+    const double t129 = -t115*t126 + t127*t13;
+    const double t130 = 1.0/(((t126*t126) + (t127*t127)));
+    const double t131 = t128*t130;
+    const double t132 = t129*t130;
+    const double t133 = t123*t131;
+    const double t134 = t124*t132;
+    const double t135 = t113*t133 - t113*t134;
+    const double t136 = t123*t132;
+    const double t137 = t124*t131;
+    const double t138 = -t113*t136 - t113*t137;
+    const double t139 = t114*t133 - t114*t134;
+    const double t140 = -t114*t136 - t114*t137;
+    const double t141 = t136 + t137;
+    const double t142 = t133 - t134;
+    const double t143 = T[0]*t135 + T[4]*t139 + T[8]*t141;
+    const double t144 = T[1]*t135 + T[5]*t139 + T[9]*t141;
+    const double t145 = T[10]*t141 + T[2]*t135 + T[6]*t139;
+    const double t146 = -T[0]*t114 + T[4]*t113;
+    const double t147 = -T[1]*t114 + T[5]*t113;
+    const double t148 = -T[2]*t114 + T[6]*t113;
+    const double t149 = T[0]*t138 + T[4]*t140 + T[8]*t142;
+    const double t150 = T[1]*t138 + T[5]*t140 + T[9]*t142;
+    const double t151 = T[10]*t142 + T[2]*t138 + T[6]*t140;
+    const double t152 = 0.5*t151;
+    const double t153 = t152 + 0.5;
+    const double t154 = 0.5 - t152;
+    const double t155 = t153 - t154;
+    const double t156 = t153 + t154;
+    const double t157 = atan2(-t144*t156 + t146*t155, t143*t155 + t147*t156);
+    const double t158 = atan2(t114, t113);
+    const double t159 = atan2(t132, t131);
+    const double t160 = atan2(t124, t123);
+    const double t161 = sqrt((t149*t149) + (t150*t150));
+    const double t162 = atan2(-t148, -t145);
+    const double t163 = atan2(t161, t151);
+    const double t164 = atan2(-t150, t149);
+    const double t165 = t162 - copysign(3.141592653589793, t162);
+    const double t166 = t164 - copysign(3.141592653589793, t164);
+    const double t167 = 1.0/(t17);
+    const double t168 = -t119*t167 + 1.0;
+    const double t169 = sqrt(fmax(0.0, -t119 + t17));
+    const double t170 = t167*(t122 + t169*t2);
+    const double t171 = t167*(-t1*t169 + t117*t2);
+    const double t172 = params[2]*t170 - params[4]*t171;
+    const double t173 = params[2]*t171 + params[4]*t170;
+    const double t174 = params[1] + t172;
+    const double t175 = t115*t174 + t13*t173;
+    const double t176 = -t115*t173 + t13*t174;
+    const double t177 = 1.0/(((t173*t173) + (t174*t174)));
+    const double t178 = t175*t177;
+    const double t179 = t176*t177;
+    const double t180 = t170*t178;
+    const double t181 = t171*t179;
+    const double t182 = t113*t180 - t113*t181;
+    const double t183 = t170*t179;
+    const double t184 = t171*t178;
+    const double t185 = -t113*t183 - t113*t184;
+    const double t186 = t114*t180 - t114*t181;
+    const double t187 = -t114*t183 - t114*t184;
+    const double t188 = t183 + t184;
+    const double t189 = t180 - t181;
+    const double t190 = T[0]*t182 + T[4]*t186 + T[8]*t188;
+    const double t191 = T[1]*t182 + T[5]*t186 + T[9]*t188;
+    const double t192 = T[10]*t188 + T[2]*t182 + T[6]*t186;
+    const double t193 = T[0]*t185 + T[4]*t187 + T[8]*t189;
+    const double t194 = T[1]*t185 + T[5]*t187 + T[9]*t189;
+    const double t195 = T[10]*t189 + T[2]*t185 + T[6]*t187;
+    const double t196 = 0.5*t195;
+    const double t197 = t196 + 0.5;
+    const double t198 = 0.5 - t196;
+    const double t199 = t197 - t198;
+    const double t200 = t197 + t198;
+    const double t201 = atan2(t146*t199 - t191*t200, t147*t200 + t190*t199);
+    const double t202 = atan2(t179, t178);
+    const double t203 = atan2(t171, t170);
+    const double t204 = sqrt((t193*t193) + (t194*t194));
+    const double t205 = atan2(-t148, -t192);
+    const double t206 = atan2(t204, t195);
+    const double t207 = atan2(-t194, t193);
+    const double t208 = t205 - copysign(3.141592653589793, t205);
+    const double t209 = t207 - copysign(3.141592653589793, t207);
+    ik[0] = t58;
+    ik[1] = t59;
+    ik[2] = t60;
+    ik[3] = t62;
+    ik[4] = t63;
+    ik[5] = t64;
+    ik[6] = t7;
+    ik[7] = t20;
+    ik[8] = t61;
+    ik[9] = t57;
+    ik[10] = t58;
+    ik[11] = t59;
+    ik[12] = t60;
+    ik[13] = t65;
+    ik[14] = -t63;
+    ik[15] = t66;
+    ik[16] = t7;
+    ik[17] = t20;
+    ik[18] = -t61;
+    ik[19] = t57;
+    ik[20] = t58;
+    ik[21] = t102;
+    ik[22] = t103;
+    ik[23] = t105;
+    ik[24] = t106;
+    ik[25] = t107;
+    ik[26] = t7;
+    ik[27] = t68;
+    ik[28] = t104;
+    ik[29] = t101;
+    ik[30] = t58;
+    ik[31] = t102;
+    ik[32] = t103;
+    ik[33] = t108;
+    ik[34] = -t106;
+    ik[35] = t109;
+    ik[36] = t7;
+    ik[37] = t68;
+    ik[38] = -t104;
+    ik[39] = t101;
+    ik[40] = t158;
+    ik[41] = t159;
+    ik[42] = t160;
+    ik[43] = t162;
+    ik[44] = t163;
+    ik[45] = t164;
+    ik[46] = t111;
+    ik[47] = t120;
+    ik[48] = t161;
+    ik[49] = t157;
+    ik[50] = t158;
+    ik[51] = t159;
+    ik[52] = t160;
+    ik[53] = t165;
+    ik[54] = -t163;
+    ik[55] = t166;
+    ik[56] = t111;
+    ik[57] = t120;
+    ik[58] = -t161;
+    ik[59] = t157;
+    ik[60] = t158;
+    ik[61] = t202;
+    ik[62] = t203;
+    ik[63] = t205;
+    ik[64] = t206;
+    ik[65] = t207;
+    ik[66] = t111;
+    ik[67] = t168;
+    ik[68] = t204;
+    ik[69] = t201;
+    ik[70] = t158;
+    ik[71] = t202;
+    ik[72] = t203;
+    ik[73] = t208;
+    ik[74] = -t206;
+    ik[75] = t209;
+    ik[76] = t111;
+    ik[77] = t168;
+    ik[78] = -t204;
+    ik[79] = t201;
+}
+
+void puma560_analytic_ik(const double *restrict T, const double *restrict params, double *restrict ik)
+{
+    puma560_analytic_ik_core(T, params, ik);
+}
+
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void puma560_analytic_ik_batch(size_t n, const double *restrict T_all, const double *restrict params, double *restrict ik_all)
+{
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i)
+            puma560_analytic_ik_core(T_all + 16 * (i0 + i), params, ik_all + 80 * (i0 + i));
+    }
+}
+
+/* Bias acceleration J̇ q̇ of the tool point, rows [a; alpha], base frame (eq. 54 with q̈ = 0).
+ * 198 Mu + 131 Ad, 0 Div, 0 sqrt, 10 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
+ */
+static inline void puma560_jacobian_bias_core(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict b, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
+{
+    (void)q;
+    (void)qd;
+    (void)params;
+    (void)kg_sin;
+    (void)kg_cos;
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s2 = kg_sin[1 * ks];
+    const double c2 = kg_cos[1 * ks];
+    const double s23 = kg_sin[2 * ks];
+    const double c23 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
+    const double t1 = c2*params[1];
+    const double t2 = params[1]*s2;
+    const double t3 = c1*t1;
+    const double t4 = s1*t1;
+    const double t5 = params[0] + t2;
+    const double t6 = c23*params[2] + t1;
+    const double t7 = params[2]*s23 + t2;
+    const double t8 = c1*c23;
+    const double t9 = -c1*s23;
+    const double t10 = c1*t6 + params[3]*s1;
+    const double t11 = c23*s1;
+    const double t12 = -s1*s23;
+    const double t13 = -c1*params[3] + s1*t6;
+    const double t14 = params[0] + t7;
+    const double t15 = c4*t8 - s1*s4;
+    const double t16 = c4*s1 + s4*t8;
+    const double t17 = params[4]*t9 + t10;
+    const double t18 = c1*s4 + c4*t11;
+    const double t19 = -c1*c4 + s4*t11;
+    const double t20 = params[4]*t12 + t13;
+    const double t21 = c4*s23;
+    const double t22 = s23*s4;
+    const double t23 = c23*params[4] + t14;
+    const double t24 = c5*t9 - s5*t15;
+    const double t25 = c5*t12 - s5*t18;
+    const double t26 = c23*c5 - s5*t21;
+    const double t27 = c1*params[0];
+    const double t28 = params[0]*s1;
+    const double t29 = qd[1]*s1;
+    const double t30 = -c1*qd[1];
+    const double t31 = qd[1]*t27;
+    const double t32 = qd[1]*t28;
+    const double t33 = c1*t5;
+    const double t34 = s1*t5;
+    const double t35 = -c1*t3 - s1*t4;
+    const double t36 = qd[2]*s1 + t29;
+    const double t37 = -c1*qd[2] + t30;
+    const double t38 = qd[2]*t33 + t31;
+    const double t39 = qd[2]*t34 + t32;
+    const double t40 = qd[2]*t35;
+    const double t41 = c23*t13 - t12*t14;
+    const double t42 = -c23*t10 + t14*t9;
+    const double t43 = t10*t12 - t13*t9;
+    const double t44 = qd[3]*t9 + t36;
+    const double t45 = qd[3]*t12 + t37;
+    const double t46 = c23*qd[3] + qd[0];
+    const double t47 = qd[3]*t41 + t38;
+    const double t48 = qd[3]*t42 + t39;
+    const double t49 = qd[3]*t43 + t40;
+    const double t50 = -t19*t23 + t20*t22;
+    const double t51 = t16*t23 - t17*t22;
+    const double t52 = -t16*t20 + t17*t19;
+    const double t53 = qd[4]*t16 + t44;
+    const double t54 = qd[4]*t19 + t45;
+    const double t55 = qd[4]*t22 + t46;
+    const double t56 = qd[4]*t50 + t47;
+    const double t57 = qd[4]*t51 + t48;
+    const double t58 = qd[4]*t52 + t49;
+    const double t59 = t20*t26 - t23*t25;
+    const double t60 = -t17*t26 + t23*t24;
+    const double t61 = t17*t25 - t20*t24;
+    const double t62 = qd[5]*t24 + t53;
+    const double t63 = qd[5]*t25 + t54;
+    const double t64 = qd[5]*t26 + t55;
+    const double t65 = qd[5]*t59 + t56;
+    const double t66 = qd[5]*t60 + t57;
+    const double t67 = qd[5]*t61 + t58;
+    const double t68 = c1*qd[0];
+    const double t69 = qd[0]*s1;
+    const double t70 = -qd[0]*t28;
+    const double t71 = qd[0]*t27;
+    const double t72 = -c1*t29 - s1*t30;
+    const double t73 = -c1*t31 - s1*t32 + t29*t34 - t30*t33;
+    const double t74 = -qd[0]*t34 + t30*t35;
+    const double t75 = qd[0]*t33 - t29*t35;
+    const double t76 = c23*t37 - qd[0]*t12;
+    const double t77 = -c23*t36 + qd[0]*t9;
+    const double t78 = t12*t36 - t37*t9;
+    const double t79 = c23*t39 - qd[0]*t42 - t12*t40 + t37*t43;
+    const double t80 = -c23*t38 + qd[0]*t41 - t36*t43 + t40*t9;
+    const double t81 = t12*t38 + t36*t42 - t37*t41 - t39*t9;
+    const double t82 = -t19*t46 + t22*t45;
+    const double t83 = t16*t46 - t22*t44;
+    const double t84 = -t16*t45 + t19*t44;
+    const double t85 = -t19*t49 + t22*t48 + t45*t52 - t46*t51;
+    const double t86 = t16*t49 - t22*t47 - t44*t52 + t46*t50;
+    const double t87 = -t16*t48 + t19*t47 + t44*t51 - t45*t50;
+    const double t88 = -t25*t55 + t26*t54;
+    const double t89 = t24*t55 - t26*t53;
+    const double t90 = -t24*t54 + t25*t53;
+    const double t91 = -t25*t58 + t26*t57 + t54*t61 - t55*t60;
+    const double t92 = t24*t58 - t26*t56 - t53*t61 + t55*t59;
+    const double t93 = -t24*t57 + t25*t56 + t53*t60 - t54*t59;
+    const double t94 = qd[1]*t68;
+    const double t95 = qd[1]*t69;
+    const double t96 = qd[1]*t70;
+    const double t97 = qd[1]*t71;
+    const double t98 = qd[2]*t68 + t94;
+    const double t99 = qd[2]*t69 + t95;
+    const double t100 = qd[2]*t72;
+    const double t101 = qd[2]*t74 + t96;
+    const double t102 = qd[2]*t75 + t97;
+    const double t103 = qd[2]*t73;
+    const double t104 = qd[3]*t76 + t98;
+    const double t105 = qd[3]*t77 + t99;
+    const double t106 = qd[3]*t78 + t100;
+    const double t107 = qd[3]*t79 + t101;
+    const double t108 = qd[3]*t80 + t102;
+    const double t109 = qd[3]*t81 + t103;
+    const double t110 = qd[4]*t82 + t104;
+    const double t111 = qd[4]*t83 + t105;
+    const double t112 = qd[4]*t84 + t106;
+    const double t113 = qd[4]*t85 + t107;
+    const double t114 = qd[4]*t86 + t108;
+    const double t115 = qd[4]*t87 + t109;
+    const double t116 = qd[5]*t88 + t110;
+    const double t117 = qd[5]*t89 + t111;
+    const double t118 = qd[5]*t90 + t112;
+    const double t119 = qd[5]*t91 + t113;
+    const double t120 = qd[5]*t92 + t114;
+    const double t121 = qd[5]*t93 + t115;
+    const double t122 = -t20*t64 + t23*t63 + t65;
+    const double t123 = t17*t64 - t23*t62 + t66;
+    const double t124 = -t17*t63 + t20*t62 + t67;
+    const double t125 = t117*t23 - t118*t20 + t119 - t123*t64 + t124*t63;
+    const double t126 = -t116*t23 + t118*t17 + t120 + t122*t64 - t124*t62;
+    const double t127 = t116*t20 - t117*t17 + t121 - t122*t63 + t123*t62;
+    b[0] = t125;
+    b[1] = t126;
+    b[2] = t127;
+    b[3] = t116;
+    b[4] = t117;
+    b[5] = t118;
+}
+
+void puma560_jacobian_bias(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict b)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_jacobian_bias_core(q, qd, params, b, kg_sin, kg_cos, 1);
+}
+
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void puma560_jacobian_bias_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict b_all)
+{
+    double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
+    double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict q = q_all + 6 * (i0 + i);
+            const double t0 = q[1] + q[2];
+            kg_arg[0 * KINEGEN_BLOCK + i] = q[0];
+            kg_arg[1 * KINEGEN_BLOCK + i] = q[1];
+            kg_arg[2 * KINEGEN_BLOCK + i] = t0;
+            kg_arg[3 * KINEGEN_BLOCK + i] = q[3];
+            kg_arg[4 * KINEGEN_BLOCK + i] = q[4];
+        }
+        for (size_t j = 0; j < 5 * KINEGEN_BLOCK; ++j) {
+            kg_sin[j] = sin(kg_arg[j]);
+            kg_cos[j] = cos(kg_arg[j]);
+        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_jacobian_bias_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), params, b_all + 6 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
+    }
+}
+
+/* Joint rates q̇ = J⁻¹ V of a tool twist V = [v; omega] (block-triangular solve at the wrist centre).
+ * 69 Mu + 34 Ad, 2 Div, 0 sqrt, 10 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
+ */
+static inline void puma560_inverse_velocity_core(const double *restrict q, const double *restrict V, const double *restrict params, double *restrict qd, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
+{
+    (void)q;
+    (void)V;
+    (void)params;
+    (void)kg_sin;
+    (void)kg_cos;
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s23 = kg_sin[1 * ks];
+    const double c23 = kg_cos[1 * ks];
+    const double s3 = kg_sin[2 * ks];
+    const double c3 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
+    const double t1 = c1*c23;
+    const double t2 = -c1*s23;
+    const double t3 = c23*s1;
+    const double t4 = -s1*s23;
+    const double t5 = V[0]*t1 + V[1]*t3 + V[2]*s23;
+    const double t6 = -V[0]*s1 + V[1]*c1;
+    const double t7 = V[0]*t2 + V[1]*t4 + V[2]*c23;
+    const double t8 = V[3]*t1 + V[4]*t3 + V[5]*s23;
+    const double t9 = -V[3]*s1 + V[4]*c1;
+    const double t10 = V[3]*t2 + V[4]*t4 + V[5]*c23;
+    const double t11 = c3*params[1] + params[2];
+    const double t12 = -params[0]*s23 - t11;
+    const double t13 = -c23*params[0] + params[1]*s3;
+    const double t14 = params[1]*s3;
+    const double t15 = -c4*s5;
+    const double t16 = -s4*s5;
+    const double t17 = c23*params[3];
+    const double t18 = -c23*t12 - s23*(params[4] - t13);
+    const double t19 = -params[3]*s23;
+    const double t20 = -params[4] + t14;
+    const double t21 = -params[2]*t18;
+    const double t22 = t11*t18;
+    const double t23 = -params[2]*t20 - params[4]*t11;
+    const double t24 = params[2]*t17 + params[4]*t19;
+    const double t25 = -t11*t17 + t19*t20;
+    const double t26 = -params[4]*t18;
+    const double t27 = -t18*t20;
+    const double t28 = -params[4]*t22 + t20*t21;
+    const double t29 = 1.0/(t28);
+    const double t30 = t23*t29*t6;
+    const double t31 = t29*(t21*t5 + t24*t6 + t26*t7);
+    const double t32 = t29*(t22*t5 + t25*t6 + t27*t7);
+    const double t33 = -s23*t30 + t8;
+    const double t34 = t31 + t32 + t9;
+    const double t35 = -c23*t30 + t10;
+    const double t36 = -c4*c5;
+    const double t37 = -c5*s4;
+    const double t38 = c4*t15 + s4*t16;
+    const double t39 = 1.0/(t38);
+    const double t40 = t39*(t33*t36 + t34*t37 + t35*t38);
+    const double t41 = t39*(-t15*t34 + t16*t33);
+    const double t42 = t39*(c4*t33 + s4*t34);
+    qd[0] = t30;
+    qd[1] = t31;
+    qd[2] = t32;
+    qd[3] = t40;
+    qd[4] = t41;
+    qd[5] = t42;
+}
+
+void puma560_inverse_velocity(const double *restrict q, const double *restrict V, const double *restrict params, double *restrict qd)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0, q[2], q[3], q[4]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_inverse_velocity_core(q, V, params, qd, kg_sin, kg_cos, 1);
+}
+
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void puma560_inverse_velocity_batch(size_t n, const double *restrict q_all, const double *restrict V_all, const double *restrict params, double *restrict qd_all)
+{
+    double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
+    double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict q = q_all + 6 * (i0 + i);
+            const double t0 = q[1] + q[2];
+            kg_arg[0 * KINEGEN_BLOCK + i] = q[0];
+            kg_arg[1 * KINEGEN_BLOCK + i] = t0;
+            kg_arg[2 * KINEGEN_BLOCK + i] = q[2];
+            kg_arg[3 * KINEGEN_BLOCK + i] = q[3];
+            kg_arg[4 * KINEGEN_BLOCK + i] = q[4];
+        }
+        for (size_t j = 0; j < 5 * KINEGEN_BLOCK; ++j) {
+            kg_sin[j] = sin(kg_arg[j]);
+            kg_cos[j] = cos(kg_arg[j]);
+        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_inverse_velocity_core(q_all + 6 * (i0 + i), V_all + 6 * (i0 + i), params, qd_all + 6 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
+    }
+}
+
+/* Joint accelerations q̈ = J⁻¹ (A − J̇ q̇) of a tool acceleration A = [a; alpha].
+ * 263 Mu + 170 Ad, 2 Div, 0 sqrt, 12 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
+ */
+static inline void puma560_inverse_acceleration_core(const double *restrict q, const double *restrict qd, const double *restrict A, const double *restrict params, double *restrict qdd, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
+{
+    (void)q;
+    (void)qd;
+    (void)A;
+    (void)params;
+    (void)kg_sin;
+    (void)kg_cos;
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s2 = kg_sin[1 * ks];
+    const double c2 = kg_cos[1 * ks];
+    const double s23 = kg_sin[2 * ks];
+    const double c23 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
+    const double s3 = kg_sin[5 * ks];
+    const double c3 = kg_cos[5 * ks];
+    const double t1 = c2*params[1];
+    const double t2 = params[1]*s2;
+    const double t3 = c1*t1;
+    const double t4 = s1*t1;
+    const double t5 = params[0] + t2;
+    const double t6 = c23*params[2] + t1;
+    const double t7 = params[2]*s23 + t2;
+    const double t8 = c1*c23;
+    const double t9 = -c1*s23;
+    const double t10 = c1*t6 + params[3]*s1;
+    const double t11 = c23*s1;
+    const double t12 = -s1*s23;
+    const double t13 = -c1*params[3] + s1*t6;
+    const double t14 = params[0] + t7;
+    const double t15 = c4*t8 - s1*s4;
+    const double t16 = c4*s1 + s4*t8;
+    const double t17 = params[4]*t9 + t10;
+    const double t18 = c1*s4 + c4*t11;
+    const double t19 = -c1*c4 + s4*t11;
+    const double t20 = params[4]*t12 + t13;
+    const double t21 = c4*s23;
+    const double t22 = s23*s4;
+    const double t23 = c23*params[4] + t14;
+    const double t24 = c5*t9 - s5*t15;
+    const double t25 = c5*t12 - s5*t18;
+    const double t26 = c23*c5 - s5*t21;
+    const double t27 = c1*params[0];
+    const double t28 = params[0]*s1;
+    const double t29 = qd[1]*s1;
+    const double t30 = -c1*qd[1];
+    const double t31 = qd[1]*t27;
+    const double t32 = qd[1]*t28;
+    const double t33 = c1*t5;
+    const double t34 = s1*t5;
+    const double t35 = -c1*t3 - s1*t4;
+    const double t36 = qd[2]*s1 + t29;
+    const double t37 = -c1*qd[2] + t30;
+    const double t38 = qd[2]*t33 + t31;
+    const double t39 = qd[2]*t34 + t32;
+    const double t40 = qd[2]*t35;
+    const double t41 = c23*t13 - t12*t14;
+    const double t42 = -c23*t10 + t14*t9;
+    const double t43 = t10*t12 - t13*t9;
+    const double t44 = qd[3]*t9 + t36;
+    const double t45 = qd[3]*t12 + t37;
+    const double t46 = c23*qd[3] + qd[0];
+    const double t47 = qd[3]*t41 + t38;
+    const double t48 = qd[3]*t42 + t39;
+    const double t49 = qd[3]*t43 + t40;
+    const double t50 = -t19*t23 + t20*t22;
+    const double t51 = t16*t23 - t17*t22;
+    const double t52 = -t16*t20 + t17*t19;
+    const double t53 = qd[4]*t16 + t44;
+    const double t54 = qd[4]*t19 + t45;
+    const double t55 = qd[4]*t22 + t46;
+    const double t56 = qd[4]*t50 + t47;
+    const double t57 = qd[4]*t51 + t48;
+    const double t58 = qd[4]*t52 + t49;
+    const double t59 = t20*t26 - t23*t25;
+    const double t60 = -t17*t26 + t23*t24;
+    const double t61 = t17*t25 - t20*t24;
+    const double t62 = qd[5]*t24 + t53;
+    const double t63 = qd[5]*t25 + t54;
+    const double t64 = qd[5]*t26 + t55;
+    const double t65 = qd[5]*t59 + t56;
+    const double t66 = qd[5]*t60 + t57;
+    const double t67 = qd[5]*t61 + t58;
+    const double t68 = c1*qd[0];
+    const double t69 = qd[0]*s1;
+    const double t70 = -qd[0]*t28;
+    const double t71 = qd[0]*t27;
+    const double t72 = -c1*t29 - s1*t30;
+    const double t73 = -c1*t31 - s1*t32 + t29*t34 - t30*t33;
+    const double t74 = -qd[0]*t34 + t30*t35;
+    const double t75 = qd[0]*t33 - t29*t35;
+    const double t76 = c23*t37 - qd[0]*t12;
+    const double t77 = -c23*t36 + qd[0]*t9;
+    const double t78 = t12*t36 - t37*t9;
+    const double t79 = c23*t39 - qd[0]*t42 - t12*t40 + t37*t43;
+    const double t80 = -c23*t38 + qd[0]*t41 - t36*t43 + t40*t9;
+    const double t81 = t12*t38 + t36*t42 - t37*t41 - t39*t9;
+    const double t82 = -t19*t46 + t22*t45;
+    const double t83 = t16*t46 - t22*t44;
+    const double t84 = -t16*t45 + t19*t44;
+    const double t85 = -t19*t49 + t22*t48 + t45*t52 - t46*t51;
+    const double t86 = t16*t49 - t22*t47 - t44*t52 + t46*t50;
+    const double t87 = -t16*t48 + t19*t47 + t44*t51 - t45*t50;
+    const double t88 = -t25*t55 + t26*t54;
+    const double t89 = t24*t55 - t26*t53;
+    const double t90 = -t24*t54 + t25*t53;
+    const double t91 = -t25*t58 + t26*t57 + t54*t61 - t55*t60;
+    const double t92 = t24*t58 - t26*t56 - t53*t61 + t55*t59;
+    const double t93 = -t24*t57 + t25*t56 + t53*t60 - t54*t59;
+    const double t94 = qd[1]*t68;
+    const double t95 = qd[1]*t69;
+    const double t96 = qd[1]*t70;
+    const double t97 = qd[1]*t71;
+    const double t98 = qd[2]*t68 + t94;
+    const double t99 = qd[2]*t69 + t95;
+    const double t100 = qd[2]*t72;
+    const double t101 = qd[2]*t74 + t96;
+    const double t102 = qd[2]*t75 + t97;
+    const double t103 = qd[2]*t73;
+    const double t104 = qd[3]*t76 + t98;
+    const double t105 = qd[3]*t77 + t99;
+    const double t106 = qd[3]*t78 + t100;
+    const double t107 = qd[3]*t79 + t101;
+    const double t108 = qd[3]*t80 + t102;
+    const double t109 = qd[3]*t81 + t103;
+    const double t110 = qd[4]*t82 + t104;
+    const double t111 = qd[4]*t83 + t105;
+    const double t112 = qd[4]*t84 + t106;
+    const double t113 = qd[4]*t85 + t107;
+    const double t114 = qd[4]*t86 + t108;
+    const double t115 = qd[4]*t87 + t109;
+    const double t116 = qd[5]*t88 + t110;
+    const double t117 = qd[5]*t89 + t111;
+    const double t118 = qd[5]*t90 + t112;
+    const double t119 = qd[5]*t91 + t113;
+    const double t120 = qd[5]*t92 + t114;
+    const double t121 = qd[5]*t93 + t115;
+    const double t122 = -t20*t64 + t23*t63 + t65;
+    const double t123 = t17*t64 - t23*t62 + t66;
+    const double t124 = -t17*t63 + t20*t62 + t67;
+    const double t125 = t117*t23 - t118*t20 + t119 - t123*t64 + t124*t63;
+    const double t126 = -t116*t23 + t118*t17 + t120 + t122*t64 - t124*t62;
+    const double t127 = t116*t20 - t117*t17 + t121 - t122*t63 + t123*t62;
+    const double t128 = A[0] - t125;
+    const double t129 = A[1] - t126;
+    const double t130 = A[2] - t127;
+    const double t131 = A[3] - t116;
+    const double t132 = A[4] - t117;
+    const double t133 = A[5] - t118;
+    const double t134 = s23*t130 + t11*t129 + t128*t8;
+    const double t135 = c1*t129 - s1*t128;
+    const double t136 = c23*t130 + t12*t129 + t128*t9;
+    const double t137 = s23*t133 + t11*t132 + t131*t8;
+    const double t138 = c1*t132 - s1*t131;
+    const double t139 = c23*t133 + t12*t132 + t131*t9;
+    const double t140 = c3*params[1] + params[2];
+    const double t141 = -params[0]*s23 - t140;
+    const double t142 = -c23*params[0] + params[1]*s3;
+    const double t143 = params[1]*s3;
+    const double t144 = -c4*s5;
+    const double t145 = -s4*s5;
+    const double t146 = c23*params[3];
+    const double t147 = -c23*t141 - s23*(params[4] - t142);
+    const double t148 = -params[3]*s23;
+    const double t149 = -params[4] + t143;
+    const double t150 = -params[2]*t147;
+    const double t151 = t140*t147;
+    const double t152 = -params[2]*t149 - params[4]*t140;
+    const double t153 = params[2]*t146 + params[4]*t148;
+    const double t154 = -t140*t146 + t148*t149;
+    const double t155 = -params[4]*t147;
+    const double t156 = -t147*t149;
+    const double t157 = -params[4]*t151 + t149*t150;
+    const double t158 = 1.0/(t157);
+    const double t159 = t135*t152*t158;
+    const double t160 = t158*(t134*t150 + t135*t153 + t136*t155);
+    const double t161 = t158*(t134*t151 + t135*t154 + t136*t156);
+    const double t162 = -s23*t159 + t137;
+    const double t163 = t138 + t160 + t161;
+    const double t164 = -c23*t159 + t139;
+    const double t165 = -c4*c5;
+    const double t166 = -c5*s4;
+    const double t167 = c4*t144 + s4*t145;
+    const double t168 = 1.0/(t167);
+    const double t169 = t168*(t162*t165 + t163*t166 + t164*t167);
+    const double t170 = t168*(-t144*t163 + t145*t162);
+    const double t171 = t168*(c4*t162 + s4*t163);
+    qdd[0] = t159;
+    qdd[1] = t160;
+    qdd[2] = t161;
+    qdd[3] = t169;
+    qdd[4] = t170;
+    qdd[5] = t171;
+}
+
+void puma560_inverse_acceleration(const double *restrict q, const double *restrict qd, const double *restrict A, const double *restrict params, double *restrict qdd)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4], q[2]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_inverse_acceleration_core(q, qd, A, params, qdd, kg_sin, kg_cos, 1);
+}
+
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void puma560_inverse_acceleration_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict A_all, const double *restrict params, double *restrict qdd_all)
+{
+    double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
+    double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict q = q_all + 6 * (i0 + i);
+            const double t0 = q[1] + q[2];
+            kg_arg[0 * KINEGEN_BLOCK + i] = q[0];
+            kg_arg[1 * KINEGEN_BLOCK + i] = q[1];
+            kg_arg[2 * KINEGEN_BLOCK + i] = t0;
+            kg_arg[3 * KINEGEN_BLOCK + i] = q[3];
+            kg_arg[4 * KINEGEN_BLOCK + i] = q[4];
+            kg_arg[5 * KINEGEN_BLOCK + i] = q[2];
+        }
+        for (size_t j = 0; j < 6 * KINEGEN_BLOCK; ++j) {
+            kg_sin[j] = sin(kg_arg[j]);
+            kg_cos[j] = cos(kg_arg[j]);
+        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_inverse_acceleration_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), A_all + 6 * (i0 + i), params, qdd_all + 6 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 

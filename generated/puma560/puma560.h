@@ -19,6 +19,10 @@
  *   puma560_statics               140 Mu + 125 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_statics_virtual_work  198 Mu + 143 Ad, 0 Div, 0 sqrt, 12 calls
  *   puma560_jacobian_det          8 Mu + 4 Ad, 0 Div, 0 sqrt, 6 calls
+ *   puma560_analytic_ik           273 Mu + 178 Ad, 10 Div, 10 sqrt, 40 calls
+ *   puma560_jacobian_bias         198 Mu + 131 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_inverse_velocity      69 Mu + 34 Ad, 2 Div, 0 sqrt, 10 calls
+ *   puma560_inverse_acceleration  263 Mu + 170 Ad, 2 Div, 0 sqrt, 12 calls
  *   puma560_rnea                  225 Mu + 178 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_gravity               31 Mu + 15 Ad, 0 Div, 0 sqrt, 8 calls
  *   puma560_coriolis              207 Mu + 150 Ad, 0 Div, 0 sqrt, 10 calls
@@ -99,6 +103,22 @@ void puma560_statics_virtual_work_batch(size_t n, const double *q, const double 
 /* Determinant of the manipulator Jacobian, factored. q[6] params[5] -> det[1]; batch: samples contiguous, params shared. */
 void puma560_jacobian_det(const double *q, const double *params, double *det);
 void puma560_jacobian_det_batch(size_t n, const double *q, const double *params, double *det);
+
+/* Inverse kinematics, all 8 branches: rows [q1..q6, shoulder margin, elbow margin, s5, phi] (PUMA report Section 1.5). T[16] params[5] -> ik[8, 10]; batch: samples contiguous, params shared. */
+void puma560_analytic_ik(const double *T, const double *params, double *ik);
+void puma560_analytic_ik_batch(size_t n, const double *T, const double *params, double *ik);
+
+/* Bias acceleration J̇ q̇ of the tool point, rows [a; alpha], base frame (eq. 54 with q̈ = 0). q[6] qd[6] params[5] -> b[6]; batch: samples contiguous, params shared. */
+void puma560_jacobian_bias(const double *q, const double *qd, const double *params, double *b);
+void puma560_jacobian_bias_batch(size_t n, const double *q, const double *qd, const double *params, double *b);
+
+/* Joint rates q̇ = J⁻¹ V of a tool twist V = [v; omega] (block-triangular solve at the wrist centre). q[6] V[6] params[5] -> qd[6]; batch: samples contiguous, params shared. */
+void puma560_inverse_velocity(const double *q, const double *V, const double *params, double *qd);
+void puma560_inverse_velocity_batch(size_t n, const double *q, const double *V, const double *params, double *qd);
+
+/* Joint accelerations q̈ = J⁻¹ (A − J̇ q̇) of a tool acceleration A = [a; alpha]. q[6] qd[6] A[6] params[5] -> qdd[6]; batch: samples contiguous, params shared. */
+void puma560_inverse_acceleration(const double *q, const double *qd, const double *A, const double *params, double *qdd);
+void puma560_inverse_acceleration_batch(size_t n, const double *q, const double *qd, const double *A, const double *params, double *qdd);
 
 /* Inverse dynamics tau = M qdd + C qd + g (Newton-Euler). q[6] qd[6] qdd[6] params[5] -> tau[6]; batch: samples contiguous, params shared. */
 void puma560_rnea(const double *q, const double *qd, const double *qdd, const double *params, double *tau);

@@ -15,6 +15,10 @@
  *   puma560_report_statics               114 Mu + 103 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_report_statics_virtual_work  157 Mu + 112 Ad, 0 Div, 0 sqrt, 12 calls
  *   puma560_report_jacobian_det          8 Mu + 4 Ad, 0 Div, 0 sqrt, 6 calls
+ *   puma560_report_analytic_ik           278 Mu + 181 Ad, 10 Div, 10 sqrt, 44 calls
+ *   puma560_report_jacobian_bias         201 Mu + 134 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_report_inverse_velocity      99 Mu + 59 Ad, 2 Div, 0 sqrt, 12 calls
+ *   puma560_report_inverse_acceleration  271 Mu + 182 Ad, 2 Div, 0 sqrt, 12 calls
  *   puma560_report_rnea                  0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   puma560_report_gravity               0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   puma560_report_coriolis              0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
@@ -2062,6 +2066,921 @@ void puma560_report_jacobian_det_batch(size_t n, const double *restrict q_all, c
         }
         for (size_t i = 0; i < m; ++i)
             puma560_report_jacobian_det_core(q_all + 6 * (i0 + i), params, det_all + 1 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
+    }
+}
+
+/* Inverse kinematics, all 8 branches: rows [q1..q6, shoulder margin, elbow margin, s5, phi] (PUMA report Section 1.5).
+ * 278 Mu + 181 Ad, 10 Div, 10 sqrt, 44 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
+ */
+static inline void puma560_report_analytic_ik_core(const double *restrict T, const double *restrict params, double *restrict ik)
+{
+    (void)T;
+    (void)params;
+    const double t0 = -T[2]*params[5] + T[3];
+    const double t1 = -T[6]*params[5] + T[7];
+    const double t2 = -T[10]*params[5] + T[11];
+    const double t3 = 2.0*params[1];
+    const double t4 = params[2]*t3;
+    const double t5 = -params[4]*t3;
+    const double t6 = (params[3]*params[3]);
+    const double t7 = (params[1]*params[1]) + (params[2]*params[2]) + (params[4]*params[4]) + t6;
+    const double t8 = (t0*t0) + (t1*t1);
+    const double t9 = 1.0/(t8);
+    const double t10 = -t6*t9 + 1.0;
+    const double t11 = sqrt(fmax(0.0, -t6 + t8));
+    const double t12 = params[3]*t1;
+    const double t13 = t9*(-t0*t11 - t12);
+    const double t14 = params[3]*t0;
+    const double t15 = t9*(-t1*t11 + t14);
+    const double t16 = -params[0] + t2;
+    const double t17 = t0*t13 + t1*t15;
+    const double t18 = t0*t15 - t1*t13;
+    const double t19 = (t16*t16) + (t17*t17) + (t18*t18) - t7;
+    const double t20 = (t4*t4) + (t5*t5);
+    const double t21 = 1.0/(t20);
+    const double t22 = (t19*t19);
+    const double t23 = -t21*t22 + 1.0;
+    const double t24 = sqrt(fmax(0.0, t20 - t22));
+    const double t25 = t19*t4;
+    const double t26 = t21*(-t24*t5 + t25);
+    const double t27 = t19*t5;
+    const double t28 = t21*(t24*t4 + t27);
+    const double t29 = -params[2]*t26 + params[4]*t28;
+    const double t30 = -params[2]*t28 - params[4]*t26;
+    const double t31 = -params[1] + t29;
+    const double t32 = t16*t30 + t17*t31;
+    const double t33 = t16*t31 - t17*t30;
+    const double t34 = 1.0/(((t30*t30) + (t31*t31)));
+    const double t35 = t32*t34;
+    const double t36 = t33*t34;
+    const double t37 = t26*t35;
+    const double t38 = t28*t36;
+    const double t39 = t13*t37 - t13*t38;
+    const double t40 = t26*t36;
+    const double t41 = t28*t35;
+    const double t42 = t13*t40 + t13*t41;
+    const double t43 = t15*t37 - t15*t38;
+    const double t44 = t15*t40 + t15*t41;
+    const double t45 = t40 + t41;
+    const double t46 = t28*t36 - t37;
+    const double t47 = T[0]*t39 + T[4]*t43 + T[8]*t45;
+    const double t48 = -T[1]*t39 - T[5]*t43 - T[9]*t45;
+    const double t49 = T[10]*t45 + T[2]*t39 + T[6]*t43;
+    const double t50 = T[0]*t15 - T[4]*t13;
+    const double t51 = -T[1]*t15 + T[5]*t13;
+    const double t52 = T[2]*t15 - T[6]*t13;
+    const double t53 = T[0]*t42 + T[4]*t44 + T[8]*t46;
+    const double t54 = -T[1]*t42 - T[5]*t44 - T[9]*t46;
+    const double t55 = T[10]*t46 + T[2]*t42 + T[6]*t44;
+    const double t56 = 0.5*t55;
+    const double t57 = 0.5 - t56;
+    const double t58 = t56 + 0.5;
+    const double t59 = t57 + t58;
+    const double t60 = t57 - t58;
+    const double t61 = atan2(t47*t59 + t51*t60, t48*t60 - t50*t59);
+    const double t62 = atan2(-t15, -t13);
+    const double t63 = atan2(t36, t35);
+    const double t64 = atan2(t28, t26);
+    const double t65 = sqrt((t53*t53) + (t54*t54));
+    const double t66 = atan2(t52, t49);
+    const double t67 = atan2(-t65, t55);
+    const double t68 = atan2(-t53, t54);
+    const double t69 = atan2(t65, t55);
+    const double t70 = t66 - copysign(3.141592653589793, t66);
+    const double t71 = t68 - copysign(3.141592653589793, t68);
+    const double t72 = 1.0/(t20);
+    const double t73 = -t22*t72 + 1.0;
+    const double t74 = sqrt(fmax(0.0, t20 - t22));
+    const double t75 = t72*(t25 + t5*t74);
+    const double t76 = t72*(t27 - t4*t74);
+    const double t77 = -params[2]*t75 + params[4]*t76;
+    const double t78 = -params[2]*t76 - params[4]*t75;
+    const double t79 = -params[1] + t77;
+    const double t80 = t16*t78 + t17*t79;
+    const double t81 = t16*t79 - t17*t78;
+    const double t82 = 1.0/(((t78*t78) + (t79*t79)));
+    const double t83 = t80*t82;
+    const double t84 = t81*t82;
+    const double t85 = t75*t83;
+    const double t86 = t76*t84;
+    const double t87 = t13*t85 - t13*t86;
+    const double t88 = t75*t84;
+    const double t89 = t76*t83;
+    const double t90 = t13*t88 + t13*t89;
+    const double t91 = t15*t85 - t15*t86;
+    const double t92 = t15*t88 + t15*t89;
+    const double t93 = t88 + t89;
+    const double t94 = t76*t84 - t85;
+    const double t95 = T[0]*t87 + T[4]*t91 + T[8]*t93;
+    const double t96 = -T[1]*t87 - T[5]*t91 - T[9]*t93;
+    const double t97 = T[10]*t93 + T[2]*t87 + T[6]*t91;
+    const double t98 = T[0]*t90 + T[4]*t92 + T[8]*t94;
+    const double t99 = -T[1]*t90 - T[5]*t92 - T[9]*t94;
+    const double t100 = T[10]*t94 + T[2]*t90 + T[6]*t92;
+    const double t101 = 0.5*t100;
+    const double t102 = 0.5 - t101;
+    const double t103 = t101 + 0.5;
+    const double t104 = t102 + t103;
+    const double t105 = t102 - t103;
+    const double t106 = atan2(t104*t95 + t105*t51, -t104*t50 + t105*t96);
+    const double t107 = atan2(t84, t83);
+    const double t108 = atan2(t76, t75);
+    const double t109 = sqrt((t98*t98) + (t99*t99));
+    const double t110 = atan2(t52, t97);
+    const double t111 = atan2(-t109, t100);
+    const double t112 = atan2(-t98, t99);
+    const double t113 = atan2(t109, t100);
+    const double t114 = t110 - copysign(3.141592653589793, t110);
+    const double t115 = t112 - copysign(3.141592653589793, t112);
+    const double t116 = 1.0/(t8);
+    const double t117 = -t116*t6 + 1.0;
+    const double t118 = sqrt(fmax(0.0, -t6 + t8));
+    const double t119 = t116*(t0*t118 - t12);
+    const double t120 = t116*(t1*t118 + t14);
+    const double t121 = t0*t119 + t1*t120;
+    const double t122 = t0*t120 - t1*t119;
+    const double t123 = (t121*t121) + (t122*t122) + (t16*t16) - t7;
+    const double t124 = 1.0/(t20);
+    const double t125 = (t123*t123);
+    const double t126 = -t124*t125 + 1.0;
+    const double t127 = sqrt(fmax(0.0, -t125 + t20));
+    const double t128 = t123*t4;
+    const double t129 = t124*(-t127*t5 + t128);
+    const double t130 = t123*t5;
+    const double t131 = t124*(t127*t4 + t130);
+    const double t132 = -params[2]*t129 + params[4]*t131;
+    const double t133 = -params[2]*t131 - params[4]*t129;
+    const double t134 = -params[1] + t132;
+    const double t135 = t121*t134 + t133*t16;
+    const double t136 = -t121*t133 + t134*t16;
+    const double t137 = 1.0/(((t133*t133) + (t134*t134)));
+    const double t138 = t135*t137;
+    const double t139 = t136*t137;
+    const double t140 = t129*t138;
+    const double t141 = t131*t139;
+    const double t142 = t119*t140 - t119*t141;
+    const double t143 = t129*t139;
+    const double t144 = t131*t138;
+    const double t145 = t119*t143 + t119*t144;
+    const double t146 = t120*t140 - t120*t141;
+    const double t147 = t120*t143 + t120*t144;
+    const double t148 = t143 + t144;
+    const double t149 = t131*t139 - t140;
+    const double t150 = T[0]*t142 + T[4]*t146 + T[8]*t148;
+    const double t151 = -T[1]*t142 - T[5]*t146 - T[9]*t148;
+    const double t152 = T[10]*t148 + T[2]*t142 + T[6]*t146;
+    const double t153 = T[0]*t120 - T[4]*t119;
+    const double t154 = -T[1]*t120 + T[5]*t119;
+    const double t155 = T[2]*t120 - T[6]*t119;
+    const double t156 = T[0]*t145 + T[4]*t147 + T[8]*t149;
+    const double t157 = -T[1]*t145 - T[5]*t147 - T[9]*t149;
+    const double t158 = T[10]*t149 + T[2]*t145 + T[6]*t147;
+    const double t159 = 0.5*t158;
+    const double t160 = 0.5 - t159;
+    const double t161 = t159 + 0.5;
+    const double t162 = t160 + t161;
+    const double t163 = t160 - t161;
+    const double t164 = atan2(t150*t162 + t154*t163, t151*t163 - t153*t162);
+    const double t165 = atan2(-t120, -t119);
+    const double t166 = atan2(t139, t138);
+    const double t167 = atan2(t131, t129);
+    const double t168 = sqrt((t156*t156) + (t157*t157));
+    const double t169 = atan2(t155, t152);
+    const double t170 = atan2(-t168, t158);
+    const double t171 = atan2(-t156, t157);
+    const double t172 = atan2(t168, t158);
+    const double t173 = t169 - copysign(3.141592653589793, t169);
+    const double t174 = t171 - copysign(3.141592653589793, t171);
+    const double t175 = 1.0/(t20);
+    const double t176 = -t125*t175 + 1.0;
+    const double t177 = sqrt(fmax(0.0, -t125 + t20));
+    const double t178 = t175*(t128 + t177*t5);
+    const double t179 = t175*(t130 - t177*t4);
+    const double t180 = -params[2]*t178 + params[4]*t179;
+    const double t181 = -params[2]*t179 - params[4]*t178;
+    const double t182 = -params[1] + t180;
+    const double t183 = t121*t182 + t16*t181;
+    const double t184 = -t121*t181 + t16*t182;
+    const double t185 = 1.0/(((t181*t181) + (t182*t182)));
+    const double t186 = t183*t185;
+    const double t187 = t184*t185;
+    const double t188 = t178*t186;
+    const double t189 = t179*t187;
+    const double t190 = t119*t188 - t119*t189;
+    const double t191 = t178*t187;
+    const double t192 = t179*t186;
+    const double t193 = t119*t191 + t119*t192;
+    const double t194 = t120*t188 - t120*t189;
+    const double t195 = t120*t191 + t120*t192;
+    const double t196 = t191 + t192;
+    const double t197 = t179*t187 - t188;
+    const double t198 = T[0]*t190 + T[4]*t194 + T[8]*t196;
+    const double t199 = -T[1]*t190 - T[5]*t194 - T[9]*t196;
+    const double t200 = T[10]*t196 + T[2]*t190 + T[6]*t194;
+    const double t201 = T[0]*t193 + T[4]*t195 + T[8]*t197;
+    const double t202 = -T[1]*t193 - T[5]*t195 - T[9]*t197;
+    const double t203 = T[10]*t197 + T[2]*t193 + T[6]*t195;
+    const double t204 = 0.5*t203;
+    const double t205 = 0.5 - t204;
+    const double t206 = t204 + 0.5;
+    const double t207 = t205 + t206;
+    const double t208 = t205 - t206;
+    const double t209 = atan2(t154*t208 + t198*t207, -t153*t207 + t199*t208);
+    const double t210 = atan2(t187, t186);
+    const double t211 = atan2(t179, t178);
+    const double t212 = sqrt((t201*t201) + (t202*t202));
+    const double t213 = atan2(t155, t200);
+    const double t214 = atan2(-t212, t203);
+    const double t215 = atan2(-t201, t202);
+    const double t216 = atan2(t212, t203);
+    const double t217 = t213 - copysign(3.141592653589793, t213);
+    const double t218 = t215 - copysign(3.141592653589793, t215);
+    ik[0] = t62;
+    ik[1] = t63;
+    ik[2] = t64;
+    ik[3] = t66;
+    ik[4] = t67;
+    ik[5] = t68;
+    ik[6] = t10;
+    ik[7] = t23;
+    ik[8] = t65;
+    ik[9] = t61;
+    ik[10] = t62;
+    ik[11] = t63;
+    ik[12] = t64;
+    ik[13] = t70;
+    ik[14] = t69;
+    ik[15] = t71;
+    ik[16] = t10;
+    ik[17] = t23;
+    ik[18] = -t65;
+    ik[19] = t61;
+    ik[20] = t62;
+    ik[21] = t107;
+    ik[22] = t108;
+    ik[23] = t110;
+    ik[24] = t111;
+    ik[25] = t112;
+    ik[26] = t10;
+    ik[27] = t73;
+    ik[28] = t109;
+    ik[29] = t106;
+    ik[30] = t62;
+    ik[31] = t107;
+    ik[32] = t108;
+    ik[33] = t114;
+    ik[34] = t113;
+    ik[35] = t115;
+    ik[36] = t10;
+    ik[37] = t73;
+    ik[38] = -t109;
+    ik[39] = t106;
+    ik[40] = t165;
+    ik[41] = t166;
+    ik[42] = t167;
+    ik[43] = t169;
+    ik[44] = t170;
+    ik[45] = t171;
+    ik[46] = t117;
+    ik[47] = t126;
+    ik[48] = t168;
+    ik[49] = t164;
+    ik[50] = t165;
+    ik[51] = t166;
+    ik[52] = t167;
+    ik[53] = t173;
+    ik[54] = t172;
+    ik[55] = t174;
+    ik[56] = t117;
+    ik[57] = t126;
+    ik[58] = -t168;
+    ik[59] = t164;
+    ik[60] = t165;
+    ik[61] = t210;
+    ik[62] = t211;
+    ik[63] = t213;
+    ik[64] = t214;
+    ik[65] = t215;
+    ik[66] = t117;
+    ik[67] = t176;
+    ik[68] = t212;
+    ik[69] = t209;
+    ik[70] = t165;
+    ik[71] = t210;
+    ik[72] = t211;
+    ik[73] = t217;
+    ik[74] = t216;
+    ik[75] = t218;
+    ik[76] = t117;
+    ik[77] = t176;
+    ik[78] = -t212;
+    ik[79] = t209;
+}
+
+void puma560_report_analytic_ik(const double *restrict T, const double *restrict params, double *restrict ik)
+{
+    puma560_report_analytic_ik_core(T, params, ik);
+}
+
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void puma560_report_analytic_ik_batch(size_t n, const double *restrict T_all, const double *restrict params, double *restrict ik_all)
+{
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i)
+            puma560_report_analytic_ik_core(T_all + 16 * (i0 + i), params, ik_all + 80 * (i0 + i));
+    }
+}
+
+/* Bias acceleration J̇ q̇ of the tool point, rows [a; alpha], base frame (eq. 54 with q̈ = 0).
+ * 201 Mu + 134 Ad, 0 Div, 0 sqrt, 10 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
+ */
+static inline void puma560_report_jacobian_bias_core(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict b, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
+{
+    (void)q;
+    (void)qd;
+    (void)params;
+    (void)kg_sin;
+    (void)kg_cos;
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s2 = kg_sin[1 * ks];
+    const double c2 = kg_cos[1 * ks];
+    const double s23 = kg_sin[2 * ks];
+    const double c23 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
+    const double t1 = c2*params[1];
+    const double t2 = params[1]*s2;
+    const double t3 = c1*t1;
+    const double t4 = s1*t1;
+    const double t5 = params[0] - t2;
+    const double t6 = -c23*params[2] - t1;
+    const double t7 = -params[2]*s23 - t2;
+    const double t8 = -c1*c23;
+    const double t9 = -c1*s23;
+    const double t10 = -c1*t6 - params[3]*s1;
+    const double t11 = -c23*s1;
+    const double t12 = -s1*s23;
+    const double t13 = c1*params[3] - s1*t6;
+    const double t14 = params[0] + t7;
+    const double t15 = c4*t8 - s1*s4;
+    const double t16 = c4*s1 + s4*t8;
+    const double t17 = params[4]*t9 + t10;
+    const double t18 = c1*s4 + c4*t11;
+    const double t19 = -c1*c4 + s4*t11;
+    const double t20 = params[4]*t12 + t13;
+    const double t21 = c4*s23;
+    const double t22 = s23*s4;
+    const double t23 = -c23*params[4] + t14;
+    const double t24 = c5*t9 - s5*t15;
+    const double t25 = c5*t12 - s5*t18;
+    const double t26 = -c23*c5 - s5*t21;
+    const double t27 = -c1*params[0];
+    const double t28 = -params[0]*s1;
+    const double t29 = -qd[1]*s1;
+    const double t30 = c1*qd[1];
+    const double t31 = qd[1]*t27;
+    const double t32 = qd[1]*t28;
+    const double t33 = -c1*t5;
+    const double t34 = -s1*t5;
+    const double t35 = c1*t3 + s1*t4;
+    const double t36 = -qd[2]*s1 + t29;
+    const double t37 = c1*qd[2] + t30;
+    const double t38 = qd[2]*t33 + t31;
+    const double t39 = qd[2]*t34 + t32;
+    const double t40 = qd[2]*t35;
+    const double t41 = -c23*t13 - t12*t14;
+    const double t42 = c23*t10 + t14*t9;
+    const double t43 = t10*t12 - t13*t9;
+    const double t44 = qd[3]*t9 + t36;
+    const double t45 = qd[3]*t12 + t37;
+    const double t46 = -c23*qd[3] + qd[0];
+    const double t47 = qd[3]*t41 + t38;
+    const double t48 = qd[3]*t42 + t39;
+    const double t49 = qd[3]*t43 + t40;
+    const double t50 = -t19*t23 + t20*t22;
+    const double t51 = t16*t23 - t17*t22;
+    const double t52 = -t16*t20 + t17*t19;
+    const double t53 = qd[4]*t16 + t44;
+    const double t54 = qd[4]*t19 + t45;
+    const double t55 = qd[4]*t22 + t46;
+    const double t56 = qd[4]*t50 + t47;
+    const double t57 = qd[4]*t51 + t48;
+    const double t58 = qd[4]*t52 + t49;
+    const double t59 = t20*t26 - t23*t25;
+    const double t60 = -t17*t26 + t23*t24;
+    const double t61 = t17*t25 - t20*t24;
+    const double t62 = qd[5]*t24 + t53;
+    const double t63 = qd[5]*t25 + t54;
+    const double t64 = qd[5]*t26 + t55;
+    const double t65 = qd[5]*t59 + t56;
+    const double t66 = qd[5]*t60 + t57;
+    const double t67 = qd[5]*t61 + t58;
+    const double t68 = -c1*qd[0];
+    const double t69 = -qd[0]*s1;
+    const double t70 = -qd[0]*t28;
+    const double t71 = qd[0]*t27;
+    const double t72 = c1*t29 + s1*t30;
+    const double t73 = c1*t31 + s1*t32 + t29*t34 - t30*t33;
+    const double t74 = -qd[0]*t34 + t30*t35;
+    const double t75 = qd[0]*t33 - t29*t35;
+    const double t76 = -c23*t37 - qd[0]*t12;
+    const double t77 = c23*t36 + qd[0]*t9;
+    const double t78 = t12*t36 - t37*t9;
+    const double t79 = -c23*t39 - qd[0]*t42 - t12*t40 + t37*t43;
+    const double t80 = c23*t38 + qd[0]*t41 - t36*t43 + t40*t9;
+    const double t81 = t12*t38 + t36*t42 - t37*t41 - t39*t9;
+    const double t82 = -t19*t46 + t22*t45;
+    const double t83 = t16*t46 - t22*t44;
+    const double t84 = -t16*t45 + t19*t44;
+    const double t85 = -t19*t49 + t22*t48 + t45*t52 - t46*t51;
+    const double t86 = t16*t49 - t22*t47 - t44*t52 + t46*t50;
+    const double t87 = -t16*t48 + t19*t47 + t44*t51 - t45*t50;
+    const double t88 = -t25*t55 + t26*t54;
+    const double t89 = t24*t55 - t26*t53;
+    const double t90 = -t24*t54 + t25*t53;
+    const double t91 = -t25*t58 + t26*t57 + t54*t61 - t55*t60;
+    const double t92 = t24*t58 - t26*t56 - t53*t61 + t55*t59;
+    const double t93 = -t24*t57 + t25*t56 + t53*t60 - t54*t59;
+    const double t94 = qd[1]*t68;
+    const double t95 = qd[1]*t69;
+    const double t96 = qd[1]*t70;
+    const double t97 = qd[1]*t71;
+    const double t98 = qd[2]*t68 + t94;
+    const double t99 = qd[2]*t69 + t95;
+    const double t100 = qd[2]*t72;
+    const double t101 = qd[2]*t74 + t96;
+    const double t102 = qd[2]*t75 + t97;
+    const double t103 = qd[2]*t73;
+    const double t104 = qd[3]*t76 + t98;
+    const double t105 = qd[3]*t77 + t99;
+    const double t106 = qd[3]*t78 + t100;
+    const double t107 = qd[3]*t79 + t101;
+    const double t108 = qd[3]*t80 + t102;
+    const double t109 = qd[3]*t81 + t103;
+    const double t110 = qd[4]*t82 + t104;
+    const double t111 = qd[4]*t83 + t105;
+    const double t112 = qd[4]*t84 + t106;
+    const double t113 = qd[4]*t85 + t107;
+    const double t114 = qd[4]*t86 + t108;
+    const double t115 = qd[4]*t87 + t109;
+    const double t116 = qd[5]*t88 + t110;
+    const double t117 = qd[5]*t89 + t111;
+    const double t118 = qd[5]*t90 + t112;
+    const double t119 = qd[5]*t91 + t113;
+    const double t120 = qd[5]*t92 + t114;
+    const double t121 = qd[5]*t93 + t115;
+    const double t122 = params[5]*t24 + t17;
+    const double t123 = params[5]*t25 + t20;
+    const double t124 = params[5]*t26 + t23;
+    const double t125 = -t123*t64 + t124*t63 + t65;
+    const double t126 = t122*t64 - t124*t62 + t66;
+    const double t127 = -t122*t63 + t123*t62 + t67;
+    const double t128 = t117*t124 - t118*t123 + t119 - t126*t64 + t127*t63;
+    const double t129 = -t116*t124 + t118*t122 + t120 + t125*t64 - t127*t62;
+    const double t130 = t116*t123 - t117*t122 + t121 - t125*t63 + t126*t62;
+    b[0] = t128;
+    b[1] = t129;
+    b[2] = t130;
+    b[3] = t116;
+    b[4] = t117;
+    b[5] = t118;
+}
+
+void puma560_report_jacobian_bias(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict b)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_report_jacobian_bias_core(q, qd, params, b, kg_sin, kg_cos, 1);
+}
+
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void puma560_report_jacobian_bias_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict params, double *restrict b_all)
+{
+    double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
+    double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict q = q_all + 6 * (i0 + i);
+            const double t0 = q[1] + q[2];
+            kg_arg[0 * KINEGEN_BLOCK + i] = q[0];
+            kg_arg[1 * KINEGEN_BLOCK + i] = q[1];
+            kg_arg[2 * KINEGEN_BLOCK + i] = t0;
+            kg_arg[3 * KINEGEN_BLOCK + i] = q[3];
+            kg_arg[4 * KINEGEN_BLOCK + i] = q[4];
+        }
+        for (size_t j = 0; j < 5 * KINEGEN_BLOCK; ++j) {
+            kg_sin[j] = sin(kg_arg[j]);
+            kg_cos[j] = cos(kg_arg[j]);
+        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_report_jacobian_bias_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), params, b_all + 6 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
+    }
+}
+
+/* Joint rates q̇ = J⁻¹ V of a tool twist V = [v; omega] (block-triangular solve at the wrist centre).
+ * 99 Mu + 59 Ad, 2 Div, 0 sqrt, 12 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
+ */
+static inline void puma560_report_inverse_velocity_core(const double *restrict q, const double *restrict V, const double *restrict params, double *restrict qd, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
+{
+    (void)q;
+    (void)V;
+    (void)params;
+    (void)kg_sin;
+    (void)kg_cos;
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s23 = kg_sin[1 * ks];
+    const double c23 = kg_cos[1 * ks];
+    const double s2 = kg_sin[2 * ks];
+    const double c2 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
+    const double s3 = kg_sin[5 * ks];
+    const double c3 = kg_cos[5 * ks];
+    const double t1 = -c2*params[1] - c23*params[2];
+    const double t2 = -params[1]*s2 - params[2]*s23;
+    const double t3 = -c1*c23;
+    const double t4 = -c1*s23;
+    const double t5 = -c1*t1 - params[3]*s1;
+    const double t6 = -c23*s1;
+    const double t7 = -s1*s23;
+    const double t8 = c1*params[3] - s1*t1;
+    const double t9 = params[0] + t2;
+    const double t10 = c4*t3 - s1*s4;
+    const double t11 = params[4]*t4 + t5;
+    const double t12 = c1*s4 + c4*t6;
+    const double t13 = params[4]*t7 + t8;
+    const double t14 = c4*s23;
+    const double t15 = -c23*params[4] + t9;
+    const double t16 = c5*t4 - s5*t10;
+    const double t17 = c5*t7 - s5*t12;
+    const double t18 = -c23*c5 - s5*t14;
+    const double t19 = params[5]*t16 + t11;
+    const double t20 = params[5]*t17 + t13;
+    const double t21 = params[5]*t18 + t15;
+    const double t22 = t11 - t19;
+    const double t23 = t13 - t20;
+    const double t24 = t15 - t21;
+    const double t25 = V[0] + V[4]*t24 - V[5]*t23;
+    const double t26 = V[1] - V[3]*t24 + V[5]*t22;
+    const double t27 = V[2] + V[3]*t23 - V[4]*t22;
+    const double t28 = s23*t27 + t25*t3 + t26*t6;
+    const double t29 = c1*t26 - s1*t25;
+    const double t30 = -c23*t27 + t25*t4 + t26*t7;
+    const double t31 = V[3]*t3 + V[4]*t6 + V[5]*s23;
+    const double t32 = -V[3]*s1 + V[4]*c1;
+    const double t33 = V[3]*t4 + V[4]*t7 - V[5]*c23;
+    const double t34 = c3*params[1] + params[2];
+    const double t35 = -params[0]*s23 + t34;
+    const double t36 = params[1]*s3;
+    const double t37 = c23*params[0] + t36;
+    const double t38 = -c4*s5;
+    const double t39 = -s4*s5;
+    const double t40 = c23*params[3];
+    const double t41 = c23*t35 - s23*(params[4] - t37);
+    const double t42 = params[3]*s23;
+    const double t43 = params[4] - t36;
+    const double t44 = -params[2]*t41;
+    const double t45 = t34*t41;
+    const double t46 = -params[2]*t43 + params[4]*t34;
+    const double t47 = params[2]*t40 - params[4]*t42;
+    const double t48 = -t34*t40 + t42*t43;
+    const double t49 = params[4]*t41;
+    const double t50 = -t41*t43;
+    const double t51 = params[4]*t45 + t43*t44;
+    const double t52 = 1.0/(t51);
+    const double t53 = t29*t46*t52;
+    const double t54 = t52*(t28*t44 + t29*t47 + t30*t49);
+    const double t55 = t52*(t28*t45 + t29*t48 + t30*t50);
+    const double t56 = -s23*t53 + t31;
+    const double t57 = t32 - t54 - t55;
+    const double t58 = c23*t53 + t33;
+    const double t59 = -c4*c5;
+    const double t60 = -c5*s4;
+    const double t61 = c4*t38 + s4*t39;
+    const double t62 = 1.0/(t61);
+    const double t63 = t62*(t56*t59 + t57*t60 + t58*t61);
+    const double t64 = t62*(-t38*t57 + t39*t56);
+    const double t65 = t62*(c4*t56 + s4*t57);
+    qd[0] = t53;
+    qd[1] = t54;
+    qd[2] = t55;
+    qd[3] = t63;
+    qd[4] = t64;
+    qd[5] = t65;
+}
+
+void puma560_report_inverse_velocity(const double *restrict q, const double *restrict V, const double *restrict params, double *restrict qd)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], t0, q[1], q[3], q[4], q[2]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_report_inverse_velocity_core(q, V, params, qd, kg_sin, kg_cos, 1);
+}
+
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void puma560_report_inverse_velocity_batch(size_t n, const double *restrict q_all, const double *restrict V_all, const double *restrict params, double *restrict qd_all)
+{
+    double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
+    double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict q = q_all + 6 * (i0 + i);
+            const double t0 = q[1] + q[2];
+            kg_arg[0 * KINEGEN_BLOCK + i] = q[0];
+            kg_arg[1 * KINEGEN_BLOCK + i] = t0;
+            kg_arg[2 * KINEGEN_BLOCK + i] = q[1];
+            kg_arg[3 * KINEGEN_BLOCK + i] = q[3];
+            kg_arg[4 * KINEGEN_BLOCK + i] = q[4];
+            kg_arg[5 * KINEGEN_BLOCK + i] = q[2];
+        }
+        for (size_t j = 0; j < 6 * KINEGEN_BLOCK; ++j) {
+            kg_sin[j] = sin(kg_arg[j]);
+            kg_cos[j] = cos(kg_arg[j]);
+        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_report_inverse_velocity_core(q_all + 6 * (i0 + i), V_all + 6 * (i0 + i), params, qd_all + 6 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
+    }
+}
+
+/* Joint accelerations q̈ = J⁻¹ (A − J̇ q̇) of a tool acceleration A = [a; alpha].
+ * 271 Mu + 182 Ad, 2 Div, 0 sqrt, 12 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
+ */
+static inline void puma560_report_inverse_acceleration_core(const double *restrict q, const double *restrict qd, const double *restrict A, const double *restrict params, double *restrict qdd, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
+{
+    (void)q;
+    (void)qd;
+    (void)A;
+    (void)params;
+    (void)kg_sin;
+    (void)kg_cos;
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s2 = kg_sin[1 * ks];
+    const double c2 = kg_cos[1 * ks];
+    const double s23 = kg_sin[2 * ks];
+    const double c23 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
+    const double s3 = kg_sin[5 * ks];
+    const double c3 = kg_cos[5 * ks];
+    const double t1 = c2*params[1];
+    const double t2 = params[1]*s2;
+    const double t3 = c1*t1;
+    const double t4 = s1*t1;
+    const double t5 = params[0] - t2;
+    const double t6 = -c23*params[2] - t1;
+    const double t7 = -params[2]*s23 - t2;
+    const double t8 = -c1*c23;
+    const double t9 = -c1*s23;
+    const double t10 = -c1*t6 - params[3]*s1;
+    const double t11 = -c23*s1;
+    const double t12 = -s1*s23;
+    const double t13 = c1*params[3] - s1*t6;
+    const double t14 = params[0] + t7;
+    const double t15 = c4*t8 - s1*s4;
+    const double t16 = c4*s1 + s4*t8;
+    const double t17 = params[4]*t9 + t10;
+    const double t18 = c1*s4 + c4*t11;
+    const double t19 = -c1*c4 + s4*t11;
+    const double t20 = params[4]*t12 + t13;
+    const double t21 = c4*s23;
+    const double t22 = s23*s4;
+    const double t23 = -c23*params[4] + t14;
+    const double t24 = c5*t9 - s5*t15;
+    const double t25 = c5*t12 - s5*t18;
+    const double t26 = -c23*c5 - s5*t21;
+    const double t27 = -c1*params[0];
+    const double t28 = -params[0]*s1;
+    const double t29 = -qd[1]*s1;
+    const double t30 = c1*qd[1];
+    const double t31 = qd[1]*t27;
+    const double t32 = qd[1]*t28;
+    const double t33 = -c1*t5;
+    const double t34 = -s1*t5;
+    const double t35 = c1*t3 + s1*t4;
+    const double t36 = -qd[2]*s1 + t29;
+    const double t37 = c1*qd[2] + t30;
+    const double t38 = qd[2]*t33 + t31;
+    const double t39 = qd[2]*t34 + t32;
+    const double t40 = qd[2]*t35;
+    const double t41 = -c23*t13 - t12*t14;
+    const double t42 = c23*t10 + t14*t9;
+    const double t43 = t10*t12 - t13*t9;
+    const double t44 = qd[3]*t9 + t36;
+    const double t45 = qd[3]*t12 + t37;
+    const double t46 = -c23*qd[3] + qd[0];
+    const double t47 = qd[3]*t41 + t38;
+    const double t48 = qd[3]*t42 + t39;
+    const double t49 = qd[3]*t43 + t40;
+    const double t50 = -t19*t23 + t20*t22;
+    const double t51 = t16*t23 - t17*t22;
+    const double t52 = -t16*t20 + t17*t19;
+    const double t53 = qd[4]*t16 + t44;
+    const double t54 = qd[4]*t19 + t45;
+    const double t55 = qd[4]*t22 + t46;
+    const double t56 = qd[4]*t50 + t47;
+    const double t57 = qd[4]*t51 + t48;
+    const double t58 = qd[4]*t52 + t49;
+    const double t59 = t20*t26 - t23*t25;
+    const double t60 = -t17*t26 + t23*t24;
+    const double t61 = t17*t25 - t20*t24;
+    const double t62 = qd[5]*t24 + t53;
+    const double t63 = qd[5]*t25 + t54;
+    const double t64 = qd[5]*t26 + t55;
+    const double t65 = qd[5]*t59 + t56;
+    const double t66 = qd[5]*t60 + t57;
+    const double t67 = qd[5]*t61 + t58;
+    const double t68 = -c1*qd[0];
+    const double t69 = -qd[0]*s1;
+    const double t70 = -qd[0]*t28;
+    const double t71 = qd[0]*t27;
+    const double t72 = c1*t29 + s1*t30;
+    const double t73 = c1*t31 + s1*t32 + t29*t34 - t30*t33;
+    const double t74 = -qd[0]*t34 + t30*t35;
+    const double t75 = qd[0]*t33 - t29*t35;
+    const double t76 = -c23*t37 - qd[0]*t12;
+    const double t77 = c23*t36 + qd[0]*t9;
+    const double t78 = t12*t36 - t37*t9;
+    const double t79 = -c23*t39 - qd[0]*t42 - t12*t40 + t37*t43;
+    const double t80 = c23*t38 + qd[0]*t41 - t36*t43 + t40*t9;
+    const double t81 = t12*t38 + t36*t42 - t37*t41 - t39*t9;
+    const double t82 = -t19*t46 + t22*t45;
+    const double t83 = t16*t46 - t22*t44;
+    const double t84 = -t16*t45 + t19*t44;
+    const double t85 = -t19*t49 + t22*t48 + t45*t52 - t46*t51;
+    const double t86 = t16*t49 - t22*t47 - t44*t52 + t46*t50;
+    const double t87 = -t16*t48 + t19*t47 + t44*t51 - t45*t50;
+    const double t88 = -t25*t55 + t26*t54;
+    const double t89 = t24*t55 - t26*t53;
+    const double t90 = -t24*t54 + t25*t53;
+    const double t91 = -t25*t58 + t26*t57 + t54*t61 - t55*t60;
+    const double t92 = t24*t58 - t26*t56 - t53*t61 + t55*t59;
+    const double t93 = -t24*t57 + t25*t56 + t53*t60 - t54*t59;
+    const double t94 = qd[1]*t68;
+    const double t95 = qd[1]*t69;
+    const double t96 = qd[1]*t70;
+    const double t97 = qd[1]*t71;
+    const double t98 = qd[2]*t68 + t94;
+    const double t99 = qd[2]*t69 + t95;
+    const double t100 = qd[2]*t72;
+    const double t101 = qd[2]*t74 + t96;
+    const double t102 = qd[2]*t75 + t97;
+    const double t103 = qd[2]*t73;
+    const double t104 = qd[3]*t76 + t98;
+    const double t105 = qd[3]*t77 + t99;
+    const double t106 = qd[3]*t78 + t100;
+    const double t107 = qd[3]*t79 + t101;
+    const double t108 = qd[3]*t80 + t102;
+    const double t109 = qd[3]*t81 + t103;
+    const double t110 = qd[4]*t82 + t104;
+    const double t111 = qd[4]*t83 + t105;
+    const double t112 = qd[4]*t84 + t106;
+    const double t113 = qd[4]*t85 + t107;
+    const double t114 = qd[4]*t86 + t108;
+    const double t115 = qd[4]*t87 + t109;
+    const double t116 = qd[5]*t88 + t110;
+    const double t117 = qd[5]*t89 + t111;
+    const double t118 = qd[5]*t90 + t112;
+    const double t119 = qd[5]*t91 + t113;
+    const double t120 = qd[5]*t92 + t114;
+    const double t121 = qd[5]*t93 + t115;
+    const double t122 = params[5]*t24 + t17;
+    const double t123 = params[5]*t25 + t20;
+    const double t124 = params[5]*t26 + t23;
+    const double t125 = -t123*t64 + t124*t63 + t65;
+    const double t126 = t122*t64 - t124*t62 + t66;
+    const double t127 = -t122*t63 + t123*t62 + t67;
+    const double t128 = t117*t124 - t118*t123 + t119 - t126*t64 + t127*t63;
+    const double t129 = -t116*t124 + t118*t122 + t120 + t125*t64 - t127*t62;
+    const double t130 = t116*t123 - t117*t122 + t121 - t125*t63 + t126*t62;
+    const double t131 = A[0] - t128;
+    const double t132 = A[1] - t129;
+    const double t133 = A[2] - t130;
+    const double t134 = A[3] - t116;
+    const double t135 = A[4] - t117;
+    const double t136 = A[5] - t118;
+    const double t137 = -t122 + t17;
+    const double t138 = -t123 + t20;
+    const double t139 = -t124 + t23;
+    const double t140 = t131 + t135*t139 - t136*t138;
+    const double t141 = t132 - t134*t139 + t136*t137;
+    const double t142 = t133 + t134*t138 - t135*t137;
+    const double t143 = s23*t142 + t11*t141 + t140*t8;
+    const double t144 = c1*t141 - s1*t140;
+    const double t145 = -c23*t142 + t12*t141 + t140*t9;
+    const double t146 = s23*t136 + t11*t135 + t134*t8;
+    const double t147 = c1*t135 - s1*t134;
+    const double t148 = -c23*t136 + t12*t135 + t134*t9;
+    const double t149 = c3*params[1] + params[2];
+    const double t150 = -params[0]*s23 + t149;
+    const double t151 = params[1]*s3;
+    const double t152 = c23*params[0] + t151;
+    const double t153 = -c4*s5;
+    const double t154 = -s4*s5;
+    const double t155 = c23*params[3];
+    const double t156 = c23*t150 - s23*(params[4] - t152);
+    const double t157 = params[3]*s23;
+    const double t158 = params[4] - t151;
+    const double t159 = -params[2]*t156;
+    const double t160 = t149*t156;
+    const double t161 = -params[2]*t158 + params[4]*t149;
+    const double t162 = params[2]*t155 - params[4]*t157;
+    const double t163 = -t149*t155 + t157*t158;
+    const double t164 = params[4]*t156;
+    const double t165 = -t156*t158;
+    const double t166 = params[4]*t160 + t158*t159;
+    const double t167 = 1.0/(t166);
+    const double t168 = t144*t161*t167;
+    const double t169 = t167*(t143*t159 + t144*t162 + t145*t164);
+    const double t170 = t167*(t143*t160 + t144*t163 + t145*t165);
+    const double t171 = -s23*t168 + t146;
+    const double t172 = t147 - t169 - t170;
+    const double t173 = c23*t168 + t148;
+    const double t174 = -c4*c5;
+    const double t175 = -c5*s4;
+    const double t176 = c4*t153 + s4*t154;
+    const double t177 = 1.0/(t176);
+    const double t178 = t177*(t171*t174 + t172*t175 + t173*t176);
+    const double t179 = t177*(-t153*t172 + t154*t171);
+    const double t180 = t177*(c4*t171 + s4*t172);
+    qdd[0] = t168;
+    qdd[1] = t169;
+    qdd[2] = t170;
+    qdd[3] = t178;
+    qdd[4] = t179;
+    qdd[5] = t180;
+}
+
+void puma560_report_inverse_acceleration(const double *restrict q, const double *restrict qd, const double *restrict A, const double *restrict params, double *restrict qdd)
+{
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4], q[2]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_report_inverse_acceleration_core(q, qd, A, params, qdd, kg_sin, kg_cos, 1);
+}
+
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void puma560_report_inverse_acceleration_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict A_all, const double *restrict params, double *restrict qdd_all)
+{
+    double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
+    double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict q = q_all + 6 * (i0 + i);
+            const double t0 = q[1] + q[2];
+            kg_arg[0 * KINEGEN_BLOCK + i] = q[0];
+            kg_arg[1 * KINEGEN_BLOCK + i] = q[1];
+            kg_arg[2 * KINEGEN_BLOCK + i] = t0;
+            kg_arg[3 * KINEGEN_BLOCK + i] = q[3];
+            kg_arg[4 * KINEGEN_BLOCK + i] = q[4];
+            kg_arg[5 * KINEGEN_BLOCK + i] = q[2];
+        }
+        for (size_t j = 0; j < 6 * KINEGEN_BLOCK; ++j) {
+            kg_sin[j] = sin(kg_arg[j]);
+            kg_cos[j] = cos(kg_arg[j]);
+        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_report_inverse_acceleration_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), A_all + 6 * (i0 + i), params, qdd_all + 6 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 

@@ -9,7 +9,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from . import __version__
-from .derive import dynamics, singular, star, transforms
+from .derive import analytic_ik, dynamics, inverse_motion, singular, star, transforms
 from .emit import render, view
 from .emit.render import template_dir
 from .errors import SingularError, UnknownQuantityError
@@ -35,6 +35,10 @@ DERIVATIONS = {
     "statics": star.statics,
     "statics_virtual_work": star.statics_virtual_work,
     "jacobian_det": singular.jacobian_det,
+    "analytic_ik": analytic_ik.analytic_ik,
+    "jacobian_bias": inverse_motion.jacobian_bias,
+    "inverse_velocity": inverse_motion.inverse_velocity,
+    "inverse_acceleration": inverse_motion.inverse_acceleration,
     "rnea": dynamics.rnea,
     "gravity": dynamics.gravity,
     "coriolis": dynamics.coriolis,
@@ -50,13 +54,15 @@ DERIVATIONS = {
 }
 NEEDS_POINTS = {"points", "point_jacobians", "point_velocities", "point_accelerations"}
 NEEDS_DRIVES = {"drive_torques", "actuator_torques"}
+NEEDS_WRIST = {"analytic_ik", "inverse_velocity", "inverse_acceleration"}  # 6R with a spherical wrist
 
 
 def quantities(robot: Robot) -> list[str]:
     """The quantities kinegen derives for this robot, in a fixed order."""
     return [q for q in DERIVATIONS if (q not in NEEDS_POINTS or robot.points)
             and (q not in NEEDS_DRIVES or dynamics.has_drives(robot))
-            and (q != "jacobian_det" or robot.dof == 6)]
+            and (q != "jacobian_det" or robot.dof == 6)
+            and (q not in NEEDS_WRIST or analytic_ik.supported(robot))]
 
 
 _KERNELS: dict[tuple, Kernel] = {}
