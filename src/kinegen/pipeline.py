@@ -137,21 +137,26 @@ def generate(robot: Robot, numeric: bool = False) -> Bundle:
         except SingularError as exc:  # e.g. forward dynamics of massless links
             skipped.append(f"{q}: not generated: {exc}")
     head = header(robot, numeric, kernels) + skipped
-    cviews = [view(k, robot.name, "c") for k in kernels]
-    pviews = [view(k, robot.name, "numpy") for k in kernels]
-    guard = f"KINEGEN_{robot.name.upper()}_H"
+    return render_bundle(robot.name, head, kernels, numeric, [p.name for p in robot.parameters], robot.dof)
+
+
+def render_bundle(name: str, head: list[str], kernels: list[Kernel], numeric: bool = True,
+                  param_names: list[str] | None = None, dof: int = 0) -> Bundle:
+    """C source, header, cffi cdef and NumPy module of a list of kernels, prefixed ``name``."""
+    cviews = [view(k, name, "c") for k in kernels]
+    pviews = [view(k, name, "numpy") for k in kernels]
+    guard = f"KINEGEN_{name.upper()}_H"
     files = {
-        f"{robot.name}.c": render("c/kernels.c.j2", header=head, kernels=cviews),
-        f"{robot.name}.h": render("c/kernels.h.j2", header=head, kernels=cviews, cdef=False, guard=guard),
-        f"{robot.name}_numpy.py": render("numpy/kernels.py.j2", header=head, kernels=pviews,
-                                         robot=robot.name, dof=robot.dof),
+        f"{name}.c": render("c/kernels.c.j2", header=head, kernels=cviews),
+        f"{name}.h": render("c/kernels.h.j2", header=head, kernels=cviews, cdef=False, guard=guard),
+        f"{name}_numpy.py": render("numpy/kernels.py.j2", header=head, kernels=pviews, robot=name, dof=dof),
     }
     cdef = render("c/kernels.h.j2", header=head, kernels=cviews, cdef=True, guard=guard)
-    infos = [KernelInfo(k.name, f"{robot.name}_{k.name}",
+    infos = [KernelInfo(k.name, f"{name}_{k.name}",
                         [(t.name, list(t.shape)) for t in k.inputs],
                         [(t.name, list(t.shape)) for t in k.outputs],
                         count_kernel(k).asdict()) for k in kernels]
-    return Bundle(robot.name, numeric, files, infos, cdef, [p.name for p in robot.parameters])
+    return Bundle(name, numeric, files, infos, cdef, list(param_names or []))
 
 
 def cache_root() -> Path:
