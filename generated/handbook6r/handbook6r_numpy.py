@@ -32,7 +32,7 @@
 # forward_dynamics: not generated: robot 'handbook6r', joint 1: the mass matrix is singular for every q (the links moved by joint 1 carry no inertia about it); forward dynamics is undefined
 """NumPy kernels of handbook6r, vectorised over a leading batch axis: q has shape (..., 6)."""
 import numpy as np
-from numpy import arctan2, copysign, cos, maximum, power, sin, sqrt  # noqa: F401
+from numpy import arctan2, copysign, cos, maximum, minimum, power, sin, sqrt  # noqa: F401
 
 
 def fk(q, params):

@@ -38,7 +38,7 @@
 # Shapes: q (dof,); transforms (4, 4) row-major; batch forms take n samples contiguous.
 """NumPy kernels of puma560, vectorised over a leading batch axis: q has shape (..., 6)."""
 import numpy as np
-from numpy import arctan2, copysign, cos, maximum, power, sin, sqrt  # noqa: F401
+from numpy import arctan2, copysign, cos, maximum, minimum, power, sin, sqrt  # noqa: F401
 
 
 def fk(q, params):

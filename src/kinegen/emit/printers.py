@@ -94,10 +94,16 @@ class NumpyPrinter(_PowMixin, NumPyPrinter):
         return f"copysign({self._print(e.args[0])}, {self._print(e.args[1])})"
 
     def _print_Max(self, e):
+        return self._fold("maximum", e)
+
+    def _print_Min(self, e):
+        return self._fold("minimum", e)
+
+    def _fold(self, fn: str, e) -> str:
         args = [self._print(a) for a in e.args]
         out = args[0]
         for a in args[1:]:
-            out = f"maximum({out}, {a})"
+            out = f"{fn}({out}, {a})"
         return out
 
     def _print_sign(self, e):
