@@ -1,4 +1,4 @@
-"""``kinegen list / show / generate / build / ops / demo``: the only module that prints."""
+"""``kinegen list / show / generate / build / ops / demo / plan``: the only module that prints."""
 from __future__ import annotations
 
 import argparse
@@ -36,6 +36,19 @@ def _parser() -> argparse.ArgumentParser:
             s.add_argument("--paper", choices=("rosa-paul", "dynamics"), default=None,
                            help="rosa-paul: the paper's operation-count tables counted for this robot; "
                                 "dynamics: inverse-dynamics counts beside the published figures")
+    s = sub.add_parser("plan", help="point-to-point motion from joints to a tool pose (PUMA report Section 3)")
+    s.add_argument("robot", help="built-in name or path to a robot file (6R with a spherical wrist)")
+    s.add_argument("--from", dest="q_from", type=float, nargs="+", required=True, metavar="DEG",
+                   help="initial joint angles in degrees, one per joint")
+    s.add_argument("--to", dest="pose_to", type=float, nargs=6, required=True, metavar="X",
+                   help="final TCP pose: x y z in robot length units, then ZYZ Euler angles in degrees")
+    s.add_argument("--profile", choices=("peisekah", "gutman", "const-accel"), default="peisekah")
+    s.add_argument("--vmax", type=float, default=90.0, help="joint speed limit, deg/s (default 90)")
+    s.add_argument("--amax", type=float, default=180.0, help="joint acceleration limit, deg/s^2 (default 180)")
+    s.add_argument("--samples", type=int, default=200, help="time samples for the CSV and plots")
+    s.add_argument("--plot", type=Path, help="PNG of q, qd, qdd, jerk, the TCP path and torques")
+    s.add_argument("--compare", type=Path, help="PNG comparing the three profiles (report Fig. 3.3)")
+    s.add_argument("--csv", type=Path, help="CSV of t, q, qd, qdd, jerk, TCP position and torques")
     return p
 
 
@@ -43,7 +56,7 @@ def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     try:
         return _COMMANDS[args.command](args)
-    except KinegenError as exc:
+    except (KinegenError, ValueError) as exc:
         print(f"kinegen: error: {exc}", file=sys.stderr)
         return 2
 
@@ -108,4 +121,54 @@ def _demo(args) -> int:
     return 0
 
 
-_COMMANDS = {"list": _list, "show": _show, "generate": _generate, "build": _build, "ops": _ops, "demo": _demo}
+def _plan(args) -> int:
+    from . import trajectory
+    from .ik import pose_to_matrix
+    from .ik._common import kernels_for
+    from .pipeline import atomic_write
+    robot = load_robot(args.robot)
+    if len(args.q_from) != robot.dof:
+        raise ValueError(f"--from: {len(args.q_from)} angles given; robot '{robot.name}' has {robot.dof} joints")
+    if args.samples < 2:
+        raise ValueError(f"--samples must be at least 2; got {args.samples}")
+    progress = lambda text: print(f"[plan] {text}", file=sys.stderr, flush=True)
+    progress(f"loading the kernels of {robot.name} (generated and compiled on first use)")
+    k = kernels_for(robot)
+    q_in = np.radians(args.q_from)
+    target = pose_to_matrix(args.pose_to[:3], np.radians(args.pose_to[3:]))
+    vmax, amax = np.radians(args.vmax), np.radians(args.amax)
+    progress("inverse kinematics at the target, branch of least sum |dq|")
+    plan = trajectory.point_to_point(k, q_in, target, args.profile, vmax, amax)
+    m = plan.profile
+    tv, ta = trajectory.min_duration(m.name, m.qf - m.q0, vmax, amax)
+    np.set_printoptions(precision=4, suppress=True)
+    print(f"robot {robot.name}, profile {m.name}: branch {plan.branch} ({plan.label}), T_e = {m.T:.6g} s")
+    print(f"q_in  [deg] = {np.degrees(m.q0)}")
+    print(f"q_fin [deg] = {np.degrees(m.qf)}")
+    print(f"T_v,min [s] = {tv}")
+    print(f"T_a,min [s] = {ta}")
+    t = m.times(args.samples)
+    q, qd, qdd, jerk = m(t)
+    tcp = k.fk(q)[:, :3, 3]
+    print(f"TCP end error vs target: {np.abs(tcp[-1] - target[:3, 3]).max():.3g}")
+    if args.csv:
+        progress(f"writing {args.csv}")
+        tau = k.rnea(q, qd, qdd)
+        n = robot.dof
+        cols = (["t"] + [f"q{i}" for i in range(1, n + 1)] + [f"qd{i}" for i in range(1, n + 1)]
+                + [f"qdd{i}" for i in range(1, n + 1)] + [f"jerk{i}" for i in range(1, n + 1)]
+                + ["x", "y", "z"] + [f"tau{i}" for i in range(1, n + 1)])
+        rows = np.column_stack([t, q, qd, qdd, jerk, tcp, tau])
+        text = ",".join(cols) + "\n" + "\n".join(",".join(repr(float(v)) for v in row) for row in rows) + "\n"
+        atomic_write(args.csv, text)
+    if args.plot:
+        progress(f"plotting {args.plot}")
+        trajectory.plots.plot_motion(k, m, args.plot, args.samples)
+    if args.compare:
+        progress(f"planning all three profiles and plotting {args.compare}")
+        motions = [trajectory.point_to_point(k, q_in, target, name, vmax, amax).profile for name in trajectory.PROFILES]
+        trajectory.plots.plot_comparison(k, motions, args.compare, args.samples)
+    return 0
+
+
+_COMMANDS = {"plan": _plan, "list": _list, "show": _show, "generate": _generate, "build": _build, "ops": _ops, "demo": _demo}
