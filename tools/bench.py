@@ -3,6 +3,8 @@
 
     python tools/bench.py [--robot puma560] [--n 100000] [--quantity fk]
 
+    python tools/bench.py --quantity ik     # analytic IK, Newton IK, inverse velocity, RTB ikine_*
+
 Rows: kinegen C (one call from Python at n = 1, the batch kernel at n = N), the NumPy kernel, the
 plain-NumPy reference, ``sympy.lambdify`` of the expanded product, and, when installed, Pinocchio
 (Python calls, and its compiled C++ through tools/peers/pinocchio_bench.cpp when its headers are
@@ -273,11 +275,64 @@ def bench(robot, n: int, quantity: str, cpp: dict | None) -> None:
     print(table(rows, n))
 
 
+def bench_ik(robot, n: int) -> None:
+    """All 8 closed-form branches per pose, the Newton solve, the inverse-velocity solve, and RTB."""
+    kc, kn = kinegen.load(robot), kinegen.load(robot, backend="numpy")
+    rng = np.random.default_rng(0)
+    q = rng.uniform(-np.pi, np.pi, (n, robot.dof))
+    T = kc.fk(q)
+    one = np.ascontiguousarray(T[0])
+    out = np.empty((8, 10))
+    sol = kinegen.ik.analytic(kc, T[:1000])
+    assert sol.valid.all() and np.abs(kc.fk(sol.q.reshape(-1, 6)).reshape(-1, 8, 4, 4) - T[:1000, None]).max() < 1e-10
+    m = min(n, 10_000)
+    rows = [
+        ("kinegen C analytic_ik kernel (8 branches)", best(lambda: kc.analytic_ik(one, out=out), 20000),
+         best(lambda: kc.analytic_ik(T), 3) / n),
+        ("kinegen NumPy analytic_ik kernel", best(lambda: kn.analytic_ik(one), 2000), best(lambda: kn.analytic_ik(T), 1, 3) / n),
+        ("kinegen.ik.analytic (flags, locks, labels)", best(lambda: kinegen.ik.analytic(kc, one), 500),
+         best(lambda: kinegen.ik.analytic(kc, T[:m]), 1, 3) / m),
+    ]
+    starts = q[:50] + rng.uniform(-0.2, 0.2, (50, robot.dof))
+    for jac in ("analytic", "finite-difference"):
+        res = [kinegen.ik.newton(kc, T[i], starts[i], jacobian=jac) for i in range(20)]
+        its = np.mean([r.iterations for r in res])
+        rows.append((f"kinegen.ik.newton, {jac} J (mean {its:.1f} iterations, start ±0.2 rad)",
+                     best(lambda: [kinegen.ik.newton(kc, T[i], starts[i], jacobian=jac) for i in range(20)], 1, 3) / 20, None))
+    try:
+        import roboticstoolbox as rtb
+        from spatialmath import SE3
+    except ImportError:
+        rtb = None
+        print("  (Robotics Toolbox not installed: pip install '.[peers]' adds it)")
+    if rtb is not None and robot.name == "puma560":
+        puma = rtb.models.DH.Puma560()
+        poses = [SE3(puma.fkine(x).A) for x in q[:200]]
+        configs = ("lun", "lfn", "ldn", "ldf", "run", "rdn", "ruf", "rdf")
+        rows.append(("Robotics Toolbox Puma560.ikine_a, one branch", best(lambda: puma.ikine_a(poses[0], "lun"), 200),
+                     best(lambda: [puma.ikine_a(p, "lun") for p in poses], 1, 3) / len(poses)))
+        rows.append(("Robotics Toolbox Puma560.ikine_a, all 8 configs", best(lambda: [puma.ikine_a(poses[0], c) for c in configs], 50),
+                     None))
+        rows.append(("Robotics Toolbox Puma560.ikine_LM (start ±0.2 rad)",
+                     best(lambda: [puma.ikine_LM(poses[i], q0=starts[i]) for i in range(20)], 1, 3) / 20, None))
+    print(table(rows, n))
+    print()
+    qd = rng.uniform(-1, 1, (n, robot.dof))
+    V = np.einsum("nij,nj->ni", kc.jacobian(q), qd)
+    solve = lambda x, v: np.linalg.solve(kc.jacobian(x), v[..., None])[..., 0]
+    rows = [("kinegen C inverse_velocity (closed-form block solve)", best(lambda: kc.inverse_velocity(q[0], V[0]), 20000),
+             best(lambda: kc.inverse_velocity(q, V), 3) / n),
+            ("kinegen C jacobian + numpy.linalg.solve", best(lambda: solve(q[0], V[0]), 5000), best(lambda: solve(q, V), 3) / n)]
+    print(f"## inverse_velocity  ({kinegen.count(robot, 'inverse_velocity')})\n")
+    print(table(rows, n))
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--robot", default="puma560")
     parser.add_argument("--n", type=int, default=100_000)
-    parser.add_argument("--quantity", nargs="*", default=list(KINEMATICS + DYNAMICS))
+    parser.add_argument("--quantity", nargs="*", default=list(KINEMATICS + DYNAMICS) + ["ik"],
+                        help="kernels to time; 'ik' times the inverse kinematics and inverse velocity")
     args = parser.parse_args()
     robot = kinegen.robot(args.robot)
     print(f"machine: {machine()}")
@@ -289,6 +344,11 @@ def main() -> int:
         assert np.allclose(np.array(cpp["pose"]).reshape(4, 4), k.fk(q), atol=1e-9)
         assert np.allclose(cpp["rnea_check"], k.rnea(q, np.full(robot.dof, 0.2), np.full(robot.dof, 0.3)), atol=1e-9)
     for quantity in args.quantity:
+        if quantity == "ik":
+            print(f"## analytic_ik  ({kinegen.count(robot, 'analytic_ik')})\n")
+            bench_ik(robot, args.n)
+            print()
+            continue
         print(f"## {quantity}  ({kinegen.count(robot, quantity)})\n")
         bench(robot, args.n, quantity, cpp)
         print()

@@ -112,7 +112,6 @@ def _structure(robot: Robot, numeric: bool) -> Structure:
         raise _fail(robot, "not a six-revolute-joint arm")
     subs = param_subs(robot, numeric)
     A = {k: cs_joint(robot, k, subs) for k in range(1, 7)}
-    origin = sp.Matrix([0, 0, 0, 1])
     # wrist centre: origin of frame 4 or 5, fixed in frame 3 and in frame 6
     found = None
     for last in (4, 5):
@@ -204,7 +203,6 @@ def _angle(robot: Robot, k: int, c, s) -> sp.Expr:
 
 def _pq_split(m: sp.Matrix, k: int) -> tuple[sp.Matrix, sp.Matrix, sp.Matrix]:
     """m = P0 + C_k P1 + S_k P2 entry by entry."""
-    c, s = cs(k)
     parts = [m.applyfunc(lambda e, i=i: _linear_cs(e, k)[i]) for i in range(3)]
     return parts[2], parts[0], parts[1]
 
