@@ -101,3 +101,13 @@ def test_plot_functions_hold_the_curves(tmp_path):
     q = m(m.times(40))[0]
     assert np.allclose(fig.axes[0].lines[2].get_ydata(), q[:, 2])
     assert len(fig.axes) == 6 and all(ax.has_data() for ax in fig.axes)
+
+
+def test_between_two_tool_poses_both_ends_are_solved():
+    k = kinegen.load("puma560_report")
+    start = k.fk(Q_IN)
+    plan = tr.point_to_point(k, start, TCP_FINAL, "const-accel")
+    q, _, _, _ = plan.profile(np.array([0.0, plan.profile.T]))
+    assert np.abs(k.fk(q[0]) - start).max() < 1e-10 and np.abs(k.fk(q[1]) - TCP_FINAL).max() < 1e-10
+    from_joints = tr.point_to_point(k, Q_IN, TCP_FINAL, "const-accel")
+    assert np.abs(q[1] - q[0]).sum() <= np.abs(from_joints.profile.qf - Q_IN).sum() + 1e-12

@@ -99,21 +99,34 @@ class PointToPoint:
     costs: np.ndarray
 
 
-def point_to_point(robot, q_in, T_final, name: str = "peisekah", vmax=1.0, amax=1.0, *,
+def point_to_point(robot, start, T_final, name: str = "peisekah", vmax=1.0, amax=1.0, *,
                    criterion: Callable[[np.ndarray, np.ndarray], np.ndarray] = sum_abs,
                    backend: str = "c") -> PointToPoint:
-    """From joints q_in to the tool pose T_final (4, 4): analytic IK at the end, the valid branch of
-    least ``criterion`` (Σ|Δq| by default), then the synchronized profile (report Fig. 3.1). The
-    final joint values are unwrapped to the nearest turn of q_in, so the motion is the short way."""
-    q_in = np.asarray(q_in, dtype=float)
+    """From ``start`` (joint values, or a tool pose (4, 4)) to the tool pose T_final: analytic IK at
+    the end (and at the start when it is a pose), the valid pair of least ``criterion`` (Σ|Δq| by
+    default), then the synchronized profile (report Fig. 3.1). The final joint values are unwrapped
+    to the nearest turn of the start, so every joint goes the short way."""
+    start = np.asarray(start, dtype=float)
     T_final = check_pose(T_final, "T_final")
-    sol = analytic(robot, T_final, q_prev=q_in)
-    if not sol.valid.any():
-        raise UnreachableError(f"the target pose is not reachable: {'; '.join(sorted(set(sol.reason)))}")
-    ends = q_in + wrap(sol.q - q_in)
-    costs = np.where(sol.valid, criterion(q_in, ends), np.inf)
-    best = int(np.argmin(costs))
-    return PointToPoint(synchronized(name, q_in, ends[best], vmax, amax, backend), best, sol.labels[best], costs)
+    if start.shape == (4, 4):
+        first = analytic(robot, check_pose(start, "start"))
+        if not first.valid.any():
+            raise UnreachableError(f"the start pose is not reachable: {'; '.join(sorted(set(first.reason)))}")
+        starts = first.q[first.valid]
+    else:
+        starts = start[None]
+    best = None
+    for q_in in starts:
+        sol = analytic(robot, T_final, q_prev=q_in)
+        if not sol.valid.any():
+            raise UnreachableError(f"the target pose is not reachable: {'; '.join(sorted(set(sol.reason)))}")
+        ends = q_in + wrap(sol.q - q_in)
+        costs = np.where(sol.valid, criterion(q_in, ends), np.inf)
+        i = int(np.argmin(costs))
+        if best is None or costs[i] < best[0][best[1]]:
+            best = (costs, i, q_in, ends[i], sol.labels[i])
+    costs, i, q_in, end, label = best
+    return PointToPoint(synchronized(name, q_in, end, vmax, amax, backend), i, label, costs)
 
 
 @dataclass(frozen=True)
