@@ -118,6 +118,12 @@ def _demo(args) -> int:
     q = np.linspace(0.1, 0.6, robot.dof)
     np.set_printoptions(precision=6, suppress=True)
     print(f"\nfk(q) at q = {q} (C kernel):\n{k.fk(q)}")
+    if "analytic_ik" in k.quantities:
+        from .ik import analytic
+        sol = analytic(k, k.fk(q))
+        print(f"\nanalytic IK of that pose: {int(sol.valid.sum())} valid branches of 8")
+        for row, name in zip(sol.q, sol.arm):
+            print(f"  {name:<17} q = {row}")
     return 0
 
 
