@@ -56,7 +56,7 @@ def test_singular_configuration_raises_with_the_condition_number():
 def test_closed_form_beats_a_dense_solve_in_operations():
     ops = kinegen.count("puma560", "inverse_velocity")
     jac = kinegen.count("puma560", "jacobian")
-    # forming J alone costs about as much as the whole closed-form solve; LU of 6x6 adds ~130 flops
+    # forming J alone costs about as much as the whole closed-form solve; eliminating 6x6 adds ~190 flops
     assert ops.flops < jac.flops + 60
 
 

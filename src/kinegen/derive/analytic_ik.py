@@ -31,13 +31,10 @@ import sympy as sp
 from ..errors import ModelError
 from ..ir import Builder, Kernel, Tensor, optimize
 from ..model import Robot
-from .transforms import constant_frames, dh_matrix, param_subs
+from .transforms import constant_frames, param_subs, revolute_matrix
 
 BRANCHES = tuple((shoulder, elbow, wrist) for shoulder in (1, -1) for elbow in (1, -1) for wrist in (1, -1))
 COLUMNS = ("q1", "q2", "q3", "q4", "q5", "q6", "shoulder_margin", "elbow_margin", "s5", "phi")
-
-_TH = sp.Symbol("_theta", real=True)
-
 
 def cs(k: int) -> tuple[sp.Symbol, sp.Symbol]:
     return sp.Symbol(f"_C{k}", real=True), sp.Symbol(f"_S{k}", real=True)
@@ -45,15 +42,7 @@ def cs(k: int) -> tuple[sp.Symbol, sp.Symbol]:
 
 def cs_joint(robot: Robot, k: int, subs: dict | None = None) -> sp.Matrix:
     """A_k with cos θ_k, sin θ_k as the symbols C_k, S_k (θ_k = q_k + offset_k)."""
-    j = robot.joints[k - 1]
-    c, s = cs(k)
-    if robot.convention == "paul-schaffa":
-        motion = sp.eye(4)
-        motion[:2, :2] = sp.Matrix([[c, -s], [s, c]])
-        m = j.placement.matrix() * motion
-    else:
-        m = dh_matrix(robot.convention, _TH, j.d, j.a, j.alpha).xreplace({sp.cos(_TH): c, sp.sin(_TH): s})
-    return m.xreplace(subs) if subs else m
+    return revolute_matrix(robot, k, *cs(k), subs)
 
 
 def reduce(e: sp.Expr, ks) -> sp.Expr:

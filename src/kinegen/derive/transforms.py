@@ -46,19 +46,30 @@ def joint_matrix(robot: Robot, k: int, subs: dict | None = None) -> sp.Matrix:
     """A_k for joint k (1-based) with q_k free; ``subs`` bakes parameter values in."""
     j = robot.joints[k - 1]
     q = robot.q[k - 1]
+    if j.type == "R":
+        return revolute_matrix(robot, k, sp.cos(q + j.offset), sp.sin(q + j.offset), subs)
     if robot.convention == "paul-schaffa":
         motion = sp.eye(4)
-        if j.type == "R":
-            c, s = sp.cos(q + j.offset), sp.sin(q + j.offset)
-            motion[:2, :2] = sp.Matrix([[c, -s], [s, c]])
-        else:
-            motion[2, 3] = q + j.offset
+        motion[2, 3] = q + j.offset
         m = j.placement.matrix() * motion
-        return m.xreplace(subs) if subs else m
-    theta = q + j.offset if j.type == "R" else j.theta
-    d = j.d if j.type == "R" else q + j.offset
-    m = dh_matrix(robot.convention, theta, d, j.a, j.alpha)
+    else:
+        m = dh_matrix(robot.convention, j.theta, q + j.offset, j.a, j.alpha)
     return m.xreplace(subs) if subs else m
+
+
+def revolute_matrix(robot: Robot, k: int, c: sp.Expr, s: sp.Expr, subs: dict | None = None) -> sp.Matrix:
+    """A_k of revolute joint k with cos θ_k = c and sin θ_k = s given (θ_k = q_k + offset_k)."""
+    j = robot.joints[k - 1]
+    if robot.convention == "paul-schaffa":
+        motion = sp.eye(4)
+        motion[:2, :2] = sp.Matrix([[c, -s], [s, c]])
+        m = j.placement.matrix() * motion
+    else:
+        m = dh_matrix(robot.convention, _THETA, j.d, j.a, j.alpha).xreplace({sp.cos(_THETA): c, sp.sin(_THETA): s})
+    return m.xreplace(subs) if subs else m
+
+
+_THETA = sp.Symbol("_theta", real=True)
 
 
 def axis_rotation(robot: Robot, k: int, subs: dict | None = None) -> sp.Matrix:

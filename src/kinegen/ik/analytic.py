@@ -172,9 +172,13 @@ _ARM_NAMES = np.array([f"{s} {e} {w}" for s in ("left", "right") for e in ("down
                       dtype=object)
 
 
+_BASES: dict[tuple, np.ndarray] = {}
+
+
 def _base(robot: Robot, params: np.ndarray) -> np.ndarray:
-    key = (robot.fingerprint, params.tobytes(), "base")
-    if key not in _LIMITS:
-        _LIMITS[key] = np.eye(4) if robot.base is None else np.array(robot.base.matrix().xreplace(
+    """The base frame as a float matrix at these parameter values (memoized like the limits)."""
+    key = (robot.fingerprint, params.tobytes())
+    if key not in _BASES:
+        _BASES[key] = np.eye(4) if robot.base is None else np.array(robot.base.matrix().xreplace(
             dict(zip((p.symbol for p in robot.parameters), params)))).astype(float)
-    return _LIMITS[key]
+    return _BASES[key]

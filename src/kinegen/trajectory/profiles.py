@@ -88,21 +88,23 @@ def _maximum(f: sp.Expr, a, b) -> tuple[sp.Expr, tuple[sp.Expr, ...]]:
     return _identify(abs(f.subs(LAM, where[0]))), where
 
 
+def _larger(best: tuple, new: tuple) -> tuple:
+    """The larger of two (value, arguments) maxima; the arguments of both when they tie."""
+    gap = sp.N(new[0] - best[0])
+    if gap > 1e-30:
+        return new
+    if abs(gap) <= 1e-30:
+        return best[0], tuple(sorted(set(best[1] + new[1]), key=float))
+    return best
+
+
 @lru_cache(maxsize=None)
 def constants(name: str) -> Constants:
     """c_v and c_a of a profile, derived from its shape."""
     best_v, best_a = (sp.Integer(0), ()), (sp.Integer(0), ())
     for s, a, b in pieces(name):
-        v = _maximum(sp.diff(s, LAM), a, b)
-        acc = _maximum(sp.diff(s, LAM, 2), a, b)
-        if sp.N(v[0] - best_v[0]) > 1e-30:
-            best_v = v
-        elif abs(sp.N(v[0] - best_v[0])) <= 1e-30:
-            best_v = (best_v[0], tuple(sorted(set(best_v[1] + v[1]), key=float)))
-        if sp.N(acc[0] - best_a[0]) > 1e-30:
-            best_a = acc
-        elif abs(sp.N(acc[0] - best_a[0])) <= 1e-30:
-            best_a = (best_a[0], tuple(sorted(set(best_a[1] + acc[1]), key=float)))
+        best_v = _larger(best_v, _maximum(sp.diff(s, LAM), a, b))
+        best_a = _larger(best_a, _maximum(sp.diff(s, LAM, 2), a, b))
     return Constants(best_v[0], best_a[0], best_v[1], best_a[1])
 
 
