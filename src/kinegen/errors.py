@@ -39,6 +39,10 @@ class SingularError(KinegenError, ArithmeticError):
     """A computation met a singular configuration or matrix."""
 
 
+class PoseError(KinegenError, ValueError):
+    """A pose argument is not a finite rigid transform of the expected shape."""
+
+
 class UnreachableError(KinegenError, ValueError):
     """A requested pose is out of reach."""
 

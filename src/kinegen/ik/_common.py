@@ -4,6 +4,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..build.runtime import Kernels, load
+from ..errors import PoseError
 from ..model import Robot, load_robot, param_vector
 
 _LOADED: dict[tuple, Kernels] = {}
@@ -45,17 +46,17 @@ def check_pose(T, name: str = "T", tol: float = 1e-6) -> np.ndarray:
     try:
         a = np.asarray(T, dtype=float)
     except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a (4, 4) or (n, 4, 4) array of real numbers") from None
+        raise PoseError(f"{name} must be a (4, 4) or (n, 4, 4) array of real numbers") from None
     if a.shape[-2:] != (4, 4) or a.ndim not in (2, 3):
-        raise ValueError(f"{name} has shape {a.shape}; expected (4, 4) or (n, 4, 4)")
+        raise PoseError(f"{name} has shape {a.shape}; expected (4, 4) or (n, 4, 4)")
     if not np.all(np.isfinite(a)):
-        raise ValueError(f"{name} contains NaN or infinite entries")
+        raise PoseError(f"{name} contains NaN or infinite entries")
     if np.abs(a[..., 3, :] - [0, 0, 0, 1]).max() > tol:
-        raise ValueError(f"{name}: the last row must be [0, 0, 0, 1]")
+        raise PoseError(f"{name}: the last row must be [0, 0, 0, 1]")
     r = a[..., :3, :3]
     err = np.abs(np.swapaxes(r, -1, -2) @ r - np.eye(3)).max()
     if err > tol or np.any(np.linalg.det(r) < 0):
-        raise ValueError(f"{name}: the rotation part is not orthonormal with det +1 "
+        raise PoseError(f"{name}: the rotation part is not orthonormal with det +1 "
                          f"(max |RᵀR − I| = {err:.3g}; expected ≤ {tol:g})")
     return a
 
