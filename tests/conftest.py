@@ -13,7 +13,7 @@ os.environ.setdefault("KINEGEN_CACHE", _CACHE)
 import kinegen  # noqa: E402
 from kinegen.model import builtin_names  # noqa: E402
 
-BUILTINS = builtin_names()
+BUILTINS = builtin_names("serial")
 
 
 @pytest.fixture(scope="session")

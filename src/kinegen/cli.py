@@ -100,7 +100,12 @@ def _ops(args) -> int:
         data = rosa_paul.compute(robot, args.numeric) if paper == "rosa-paul" else dynamics.compute(robot)
         print(module.to_json(data) if args.format == "json" else module.markdown(data), end="")
         return 0
-    counts = {q: count_kernel(derive(robot, q, args.numeric)) for q in quantities(robot)}
+    if getattr(robot, "kind", None) == "gough-stewart":
+        from .stewart.kernels import counts as platform_counts
+        counts = platform_counts(robot)
+        args.numeric = True  # the geometry is baked in
+    else:
+        counts = {q: count_kernel(derive(robot, q, args.numeric)) for q in quantities(robot)}
     print(ops_json(robot, counts, args.numeric) if args.format == "json" else ops_markdown(robot, counts, args.numeric))
     return 0
 
@@ -115,6 +120,8 @@ def _demo(args) -> int:
     k = load(robot, numeric=args.numeric)
     print(f"built into {k.cache_entry}\n")
     _ops(argparse.Namespace(robot=args.robot, numeric=args.numeric, format="md"))
+    if getattr(robot, "kind", None) == "gough-stewart":
+        return _demo_platform(k)
     q = np.linspace(0.1, 0.6, robot.dof)
     np.set_printoptions(precision=6, suppress=True)
     print(f"\nfk(q) at q = {q} (C kernel):\n{k.fk(q)}")
@@ -124,6 +131,27 @@ def _demo(args) -> int:
         print(f"\nanalytic IK of that pose: {int(sol.valid.sum())} valid branches of 8")
         for row, name in zip(sol.q, sol.arm):
             print(f"  {name:<17} q = {row}")
+    return 0
+
+
+def _demo_platform(k) -> int:
+    """Inverse kinematics at the nominal pose, a direct solve by every method, the assembly modes."""
+    from . import stewart
+    p = k.platform
+    np.set_printoptions(precision=6, suppress=True)
+    X = np.array(p.nominal_kinematic, dtype=float) + [1, -1, 2, 5, 10, -5]
+    T = stewart.pose_from_euler(X, degrees=True)
+    rho = stewart.inverse(k, T)
+    print(f"\npose X = {X} (x y z {p.length_unit}, psi theta phi deg)\nleg lengths rho = {rho}")
+    guess = stewart.pose_from_euler(p.nominal_kinematic, degrees=True)
+    print(f"\ndirect kinematics from the nominal pose {list(p.nominal_kinematic)}:")
+    for m in stewart.METHODS[:-1]:
+        print(f"  {m:<16} {stewart.forward(k, rho, guess, m)}")
+    if p.pairs:
+        modes = stewart.forward(k, rho, method="all")
+        print(f"\nall assembly modes ({len(modes)} real, {len(modes.above_base)} above the base):")
+        for m in modes:
+            print(f"  X = {stewart.euler_from_pose(m.pose, degrees=True)}  residual {m.residual:.2g}")
     return 0
 
 

@@ -130,6 +130,9 @@ def header(robot: Robot, numeric: bool, kernels: list[Kernel]) -> list[str]:
 
 def generate(robot: Robot, numeric: bool = False) -> Bundle:
     """Derive, optimize, count and render every quantity of ``robot``; byte-for-byte deterministic."""
+    if getattr(robot, "kind", None) == "gough-stewart":
+        from .stewart.kernels import generate as generate_platform
+        return generate_platform(robot)
     kernels, skipped = [], []
     for q in quantities(robot):
         try:
@@ -141,17 +144,23 @@ def generate(robot: Robot, numeric: bool = False) -> Bundle:
 
 
 def render_bundle(name: str, head: list[str], kernels: list[Kernel], numeric: bool = True,
-                  param_names: list[str] | None = None, dof: int = 0) -> Bundle:
-    """C source, header, cffi cdef and NumPy module of a list of kernels, prefixed ``name``."""
+                  param_names: list[str] | None = None, dof: int = 0, c_extra: str | None = None) -> Bundle:
+    """C source, header, cffi cdef and NumPy module of a list of kernels, prefixed ``name``.
+
+    ``c_extra`` names a C template appended after the kernels (solvers that call them); it is
+    rendered with ``p`` = the prefix and ``mode`` = "c" (definitions), "h" or "cdef" (declarations).
+    """
     cviews = [view(k, name, "c") for k in kernels]
     pviews = [view(k, name, "numpy") for k in kernels]
     guard = f"KINEGEN_{name.upper()}_H"
+    extra = {m: render(c_extra, p=name, mode=m) if c_extra else "" for m in ("c", "h", "cdef")}
     files = {
-        f"{name}.c": render("c/kernels.c.j2", header=head, kernels=cviews),
-        f"{name}.h": render("c/kernels.h.j2", header=head, kernels=cviews, cdef=False, guard=guard),
+        f"{name}.c": render("c/kernels.c.j2", header=head, kernels=cviews) + extra["c"],
+        f"{name}.h": render("c/kernels.h.j2", header=head, kernels=cviews, cdef=False, guard=guard,
+                            extra=extra["h"]),
         f"{name}_numpy.py": render("numpy/kernels.py.j2", header=head, kernels=pviews, robot=name, dof=dof),
     }
-    cdef = render("c/kernels.h.j2", header=head, kernels=cviews, cdef=True, guard=guard)
+    cdef = render("c/kernels.h.j2", header=head, kernels=cviews, cdef=True, guard=guard, extra=extra["cdef"])
     infos = [KernelInfo(k.name, f"{name}_{k.name}",
                         [(t.name, list(t.shape)) for t in k.inputs],
                         [(t.name, list(t.shape)) for t in k.outputs],

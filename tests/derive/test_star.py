@@ -13,7 +13,7 @@ from kinegen.reference import differential as rd
 from conftest import relative_error
 
 DATA = Path(__file__).resolve().parents[1] / "data"
-ROBOTS = builtin_names() + [str(DATA / "mixed_modified.toml"), str(DATA / "puma560_paul_schaffa.toml")]
+ROBOTS = builtin_names("serial") + [str(DATA / "mixed_modified.toml"), str(DATA / "puma560_paul_schaffa.toml")]
 
 
 @pytest.fixture(params=ROBOTS, ids=lambda p: Path(p).stem)
@@ -95,7 +95,7 @@ def test_statics_of_a_one_link_arm_by_hand():
     assert k.statics(np.array([np.pi / 2]), w) == pytest.approx([0.0], abs=1e-15)
 
 
-@pytest.mark.parametrize("name", builtin_names())
+@pytest.mark.parametrize("name", builtin_names("serial"))
 def test_star_blocks_are_skew_symbolically(name):
     r = kinegen.robot(name)
     for quantity in ("star_matrices", "star_rates"):

@@ -1,6 +1,7 @@
 """Python callables over compiled (cffi) or NumPy kernels: one sample ``(dof,)`` or a batch ``(n, dof)``."""
 from __future__ import annotations
 
+import os
 import types
 
 import numpy as np
@@ -285,12 +286,35 @@ class Kernels:
                 f"{'numeric' if self.numeric else 'symbolic'} parameters): {', '.join(self.quantities)}>")
 
 
+class _NoParams:
+    """The owner of kernels without run-time parameters (trajectory profiles, platforms)."""
+    def __init__(self, backend: str):
+        self.backend, self.params = backend, np.zeros(0)
+
+
+def load_standalone(bundle: Bundle, backend: str) -> tuple[dict[str, KernelFunction], object]:
+    """{kernel name: KernelFunction} of a parameterless bundle, and the cffi module (None for NumPy)."""
+    owner = _NoParams(backend)
+    if backend == "c":
+        module, _ = build(bundle.robot, bundle.c_source, bundle.cdef, cache_root())
+        return {i.name: KernelFunction(owner, i, getattr(module.lib, i.cname), getattr(module.lib, i.cname + "_batch"),
+                                       module.ffi) for i in bundle.kernels}, module
+    if backend == "numpy":
+        ns = types.ModuleType(f"kinegen_numpy_{bundle.robot}")
+        exec(compile(bundle.numpy_source, f"<kinegen {bundle.robot}_numpy.py>", "exec"), ns.__dict__)
+        return {i.name: KernelFunction(owner, i, py=getattr(ns, i.name)) for i in bundle.kernels}, None
+    raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
+
+
 def load(robot: Robot | str, backend: str = "c", params=None, numeric: bool = False) -> Kernels:
     """``kinegen.load``: generate (cached), compile (cached) and wrap the kernels of ``robot``."""
     if backend not in BACKENDS:
         raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
-    if not isinstance(robot, Robot):
+    if isinstance(robot, (str, os.PathLike)):
         robot = load_robot(robot)
+    if getattr(robot, "kind", None) == "gough-stewart":
+        from ..stewart.kernels import load as load_platform
+        return load_platform(robot, backend)
     bundle = cached_bundle(robot, numeric)
     if backend == "numpy":
         return Kernels(robot, bundle, backend, params)

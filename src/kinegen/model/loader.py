@@ -23,10 +23,14 @@ LENGTH_UNITS = ("m", "cm", "mm", "in", "ft")
 MAX_FILE = 1 << 20
 
 
-def builtin_names() -> list[str]:
-    """Names of the robot files shipped with kinegen."""
+def builtin_names(kind: str | None = None) -> list[str]:
+    """Names of the robot files shipped with kinegen; ``kind`` ("serial", "gough-stewart") filters."""
     folder = importlib.resources.files("kinegen.robots")
-    return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml"))
+    names = sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml"))
+    if kind is None:
+        return names
+    return [n for n in names if tomllib.loads((folder / f"{n}.toml").read_text(encoding="utf-8"))
+            .get("kind", "serial") == kind]
 
 
 def load_robot(name_or_path: str | os.PathLike) -> Robot:
@@ -57,6 +61,14 @@ def parse_robot(text: str, source: str = "<string>") -> Robot:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ModelError(f"not valid TOML: {exc}", source=source) from None
+    kind = data.get("kind", "serial")
+    if kind == "gough-stewart":
+        from ..stewart.model import parse_platform
+        return parse_platform(data, text, source)
+    if kind != "serial":
+        raise ModelError("unknown robot kind", source=source, field="kind", value=kind,
+                         expected="'serial' (the default) or 'gough-stewart'")
+    data = {k: v for k, v in data.items() if k != "kind"}
     return _Reader(source).robot(data, text)
 
 

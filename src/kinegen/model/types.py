@@ -91,6 +91,7 @@ class Point:
 
 @dataclass(frozen=True)
 class Robot:
+    kind = "serial"  # class attribute: Gough-Stewart platforms (kinegen.stewart.Platform) say "gough-stewart"
     name: str
     description: str
     convention: str

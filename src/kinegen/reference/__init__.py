@@ -2,7 +2,7 @@
 
 Never imports derive, ir or SymPy: robots come in as a ``NumericChain`` of floats.
 """
-from . import differential, dynamics, kinematics
+from . import differential, dynamics, kinematics, parallel
 from .kinematics import dh, fk, frame, link_transforms, points
 
-__all__ = ["dh", "differential", "dynamics", "fk", "frame", "kinematics", "link_transforms", "points"]
+__all__ = ["dh", "differential", "dynamics", "parallel", "fk", "frame", "kinematics", "link_transforms", "points"]

@@ -36,6 +36,8 @@ _s = show_value
 
 def robot_summary(robot: Robot) -> str:
     """The parsed model: DH table, parameters, inertial and drive data, frames and points."""
+    if getattr(robot, "kind", None) == "gough-stewart":
+        return platform_summary(robot)
     out = [f"{robot.name}: {robot.description}",
            f"source: {robot.source}", f"convention: {robot.convention}   dof: {robot.dof}   "
            f"length unit: {robot.length_unit}   gravity: [{', '.join(map(_s, robot.gravity))}]", ""]
@@ -63,3 +65,20 @@ def robot_summary(robot: Robot) -> str:
         out += ["Points of interest", markdown_table(("name", "link", "xyz"),
                 [[p.name, p.link, "[" + ", ".join(map(_s, p.xyz)) + "]"] for p in robot.points])]
     return "\n".join(out).rstrip() + "\n"
+
+
+def platform_summary(p) -> str:
+    """A Gough–Stewart platform: architecture, leg table (base and platform points), limits, nominal poses."""
+    rows = [[i + 1, "[" + ", ".join(map(_s, a)) + "]", "[" + ", ".join(map(_s, b)) + "]"]
+            for i, (a, b) in enumerate(zip(p.base_exact, p.platform_exact))]
+    out = [f"{p.name}: {p.description}", f"source: {p.source}",
+           f"kind: gough-stewart {p.architecture}   length unit: {p.length_unit}   "
+           f"Euler angles: {p.euler} (R = Rz(psi) Rx(theta) Rz(phi))", "",
+           "Legs (A_i in the base frame, B_i in the platform frame)",
+           markdown_table(("leg", "base A_i", "platform B_i"), rows), "",
+           f"leg limits: [{p.leg_limits[0]:g}, {p.leg_limits[1]:g}] {p.length_unit}",
+           f"nominal pose, kinematic Jacobian: {list(p.nominal_kinematic)} (x y z, deg)",
+           f"nominal pose, Euler-angle Jacobian: {list(p.nominal_euler)}"]
+    if p.notes:
+        out.append(f"notes: {p.notes}")
+    return "\n".join(out) + "\n"

@@ -8,15 +8,11 @@ s'' = 9/4 (sign(1/3 − λ) − sign(λ − 2/3)); its jerk is two impulses at �
 """
 from __future__ import annotations
 
-import types
-
-import numpy as np
 import sympy as sp
 
-from ..build.compile import build
-from ..build.runtime import KernelFunction
+from ..build.runtime import KernelFunction, load_standalone
 from ..ir import Builder, Kernel, Tensor, optimize
-from ..pipeline import cache_root, render_bundle
+from ..pipeline import render_bundle
 from .profiles import LAM, PROFILES, shape
 
 NAME = "trajectory"
@@ -56,12 +52,6 @@ def profile_kernel(name: str) -> Kernel:
                                "(PUMA report Section 3)."))
 
 
-class _Owner:
-    """What a KernelFunction asks of its owner: the backend name and (absent) parameters."""
-    def __init__(self, backend: str):
-        self.backend, self.params = backend, np.zeros(0)
-
-
 _LOADED: dict[str, dict[str, KernelFunction]] = {}
 
 
@@ -75,17 +65,6 @@ def bundle():
 def load(backend: str = "c") -> dict[str, KernelFunction]:
     """{profile name: kernel function} for the backend (built once, cached like robot kernels)."""
     if backend not in _LOADED:
-        b = bundle()
-        owner = _Owner(backend)
-        if backend == "c":
-            module, _ = build(NAME, b.c_source, b.cdef, cache_root())
-            funcs = {i.name: KernelFunction(owner, i, getattr(module.lib, i.cname), getattr(module.lib, i.cname + "_batch"),
-                                            module.ffi) for i in b.kernels}
-        elif backend == "numpy":
-            ns = types.ModuleType("kinegen_numpy_trajectory")
-            exec(compile(b.numpy_source, "<kinegen trajectory_numpy.py>", "exec"), ns.__dict__)
-            funcs = {i.name: KernelFunction(owner, i, py=getattr(ns, i.name)) for i in b.kernels}
-        else:
-            raise ValueError(f"backend must be 'c' or 'numpy', got {backend!r}")
+        funcs, _ = load_standalone(bundle(), backend)
         _LOADED[backend] = {name.replace("_", "-"): f for name, f in funcs.items()}
     return _LOADED[backend]
