@@ -5,6 +5,8 @@
 
     python tools/bench.py --quantity ik     # analytic IK, Newton IK, inverse velocity, RTB ikine_*
 
+    python tools/bench.py --robot tssm_merlet   # Gough-Stewart: IK, J^-1, every direct-kinematics method
+
 Rows: kinegen C (one call from Python at n = 1, the batch kernel at n = N), the NumPy kernel, the
 plain-NumPy reference, ``sympy.lambdify`` of the expanded product, and, when installed, Pinocchio
 (Python calls, and its compiled C++ through tools/peers/pinocchio_bench.cpp when its headers are
@@ -327,6 +329,59 @@ def bench_ik(robot, n: int) -> None:
     print(table(rows, n))
 
 
+def bench_stewart(platform, n: int) -> None:
+    """Leg lengths and J⁻¹ per pose, one direct-kinematics solve per method, "all" per leg set."""
+    from scipy.optimize import root
+
+    from kinegen import stewart
+    from kinegen.reference import parallel
+    kc, kn = stewart.load(platform, "c"), stewart.load(platform, "numpy")
+    rng = np.random.default_rng(0)
+    X = np.column_stack([rng.uniform(-4, 4, (n, 2)), rng.uniform(37, 46, n), rng.uniform(-15, 15, (n, 3))])
+    X[:, 4] = rng.uniform(3, 15, n)
+    X[:, 3:] = np.radians(X[:, 3:])
+    T = stewart.pose_from_euler(X)
+    one = np.ascontiguousarray(T[0])
+    A, B = platform.base, platform.platform
+    for name, ref in (("inverse_kinematics", lambda t: parallel.leg_lengths(A, B, t)),
+                      ("inverse_jacobian", lambda t: parallel.inverse_jacobian(A, B, t))):
+        fc, fn = getattr(kc, name), getattr(kn, name)
+        m_ref = 2000 if name == "inverse_kinematics" else 50
+        rows = [(f"kinegen C {name}", best(lambda: fc(one), 20000), best(lambda: fc(T), 3) / n),
+                (f"kinegen NumPy {name}", best(lambda: fn(one), 2000), best(lambda: fn(T), 1, 3) / n),
+                ("reference (NumPy loop" + (", 4th-order finite differences)" if name != "inverse_kinematics" else ")"),
+                 best(lambda: ref(T[0]), m_ref // 10), best(lambda: [ref(t) for t in T[:m_ref]], 1, 3) / m_ref)]
+        print(f"## {name}  ({kinegen.stewart.kernels.counts(platform)[name]})\n")
+        print(table(rows, n))
+        print()
+    m = 200
+    rho = stewart.inverse(kc, T[:m])
+    guesses = stewart.pose_from_euler(X[:m] + np.c_[rng.uniform(-0.3, 0.3, (m, 3)), np.radians(rng.uniform(-1, 1, (m, 3)))])
+    opts = kc.newton_options(0.01, 100)
+    poses, info = kc.newton_c_batch(rho, guesses, opts)
+    assert np.all(info[:, 2] == 0)
+    t_batch = best(lambda: kc.newton_c_batch(rho, guesses, opts), 20) / m
+    rows = []
+    for method in stewart.METHODS[:-1]:
+        res = [stewart.forward(kc, rho[i], guesses[i], method) for i in range(m)]
+        ok = sum(r.converged for r in res)
+        its = np.mean([r.iterations for r in res])
+        t = best(lambda: [stewart.forward(kc, rho[i], guesses[i], method) for i in range(m)], 1, 3) / m
+        label = "kinegen C forward 'newton' (batch: newton_c_batch)" if method == "newton" else f"forward {method!r}"
+        rows.append((f"{label}; {ok}/{m} converged, mean {its:.1f} iterations", t,
+                     t_batch if method == "newton" else None))
+    ref_g = lambda x: parallel.leg_lengths(A, B, parallel.pose_zxz(x))
+    x0 = stewart.euler_from_pose(guesses[:20])
+    rows.append(("scipy.optimize.root (hybr) on the reference leg equations", best(
+        lambda: [root(lambda x, i=i: ref_g(x) - rho[i], x0[i], tol=1e-6) for i in range(20)], 1, 3) / 20, None))
+    modes = [stewart.forward(kc, rho[i], method="all") for i in range(20)]
+    assert all(any(np.abs(md.pose - T[i]).max() < 1e-7 for md in modes[i]) for i in range(20))
+    rows.append((f"forward 'all' (every assembly mode; mean {np.mean([len(x) for x in modes]):.1f} real)",
+                 best(lambda: [stewart.forward(kc, rho[i], method="all") for i in range(20)], 1, 3) / 20, None))
+    print("## direct kinematics per solve, guesses within 0.3 cm and 1 deg (Merlet 1993: 9 ms on a Sun 3/60)\n")
+    print(table(rows, m))
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--robot", default="puma560")
@@ -337,6 +392,9 @@ def main() -> int:
     robot = kinegen.robot(args.robot)
     print(f"machine: {machine()}")
     print(f"kinegen {kinegen.__version__}, robot {robot.name}; C flags: {' '.join(kinegen.build.compile_flags()[0])}\n")
+    if robot.kind == "gough-stewart":
+        bench_stewart(robot, args.n)
+        return 0
     cpp = pinocchio_cpp(robot, args.n)
     if cpp:  # the C++ model is the same robot: its pose and torques at q = 0.1 .. 0.6 must be ours
         k = kinegen.load(robot)

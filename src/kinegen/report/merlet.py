@@ -1,0 +1,106 @@
+"""Merlet 1993, Tables II and III: the six direct-kinematics tests with every method, timed here.
+
+Table II as the text gives it: the real positions of the six tests, the estimated positions and
+one row of angles, which are the estimated orientations (the reduced scheme is fast exactly where
+they are 0 and slow where they are off, as the paper says). The real orientations of tests 0–3
+are therefore (0, 0, 0); those of tests 4 and 5 are lost in the extraction and are assumed to be
+ASSUMED_ORIENTATION. The paper's methods: (1) the kinematic Jacobian held at (0, 0, 40, 0, 0, 0),
+Reboulet's scheme = "newton-constant"; (2) the Euler-angle Jacobian held at (0, 0, 40, 0, 12°, 0)
+= "euler-constant"; (3) "reduced"; (4) the polynomial method = "all". kinegen adds "newton".
+"""
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from .tables import markdown_table
+
+ASSUMED_ORIENTATION = (0.0, 30.0, 0.0)   # degrees, tests 4 and 5 (lost in the extraction)
+TESTS = [  # (real x, y, z, psi, theta, phi), (estimate ...); cm and degrees
+    ((3, 3, 40, 0, 0, 0), (2.9, 2.9, 39.9, 0.5, -0.5, 0.5)),
+    ((3, 3, 40, 0, 0, 0), (0, 0, 40, 0, 0, 0)),
+    ((3, 3, 40, 0, 0, 0), (2.95, 2.95, 39.95, 0.1, -0.1, 0.1)),
+    ((3, 3, 40, 0, 0, 0), (0, 0, 45, 0, 0, 0)),
+    ((4, -5, 47, *ASSUMED_ORIENTATION), (0, 0, 45, 0, 0, 0)),
+    ((2, -2, 46, *ASSUMED_ORIENTATION), (0, 0, 45, 0, 0, 0)),
+]
+PAPER_MS = {  # Table III, Sun 3/60; None is the paper's dash (not convergent)
+    "newton-constant": (9.3, 8.4, 6.5, 13.83, 24.83, 17.5),
+    "euler-constant": (7.33, 9.5, 4.9, 10.17, None, None),
+    "reduced": (227, 3.83, 12.83, 3.83, None, None),
+    "all": (183.49, 182.3, 186.49, 187.99, 156.83, 151.99),
+}
+METHODS = ("newton", "newton-constant", "euler-constant", "reduced", "all")
+
+
+def _timed(f, repeat: int) -> float:
+    """Seconds per call: the best of five rounds of ``repeat`` calls."""
+    best = np.inf
+    for _ in range(5):
+        t = time.perf_counter()
+        for _ in range(repeat):
+            f()
+        best = min(best, (time.perf_counter() - t) / repeat)
+    return best
+
+
+def compute(platform="tssm_merlet", repeat: int = 200, tol: float = 0.01) -> dict:
+    """Per test and method: converged, iterations, residual, µs per solve (None when repeat = 0)."""
+    from ..stewart import forward, inverse, pose_from_euler
+    from ..stewart.direct import kernels_of
+    k = kernels_of(platform)
+    rows = []
+    for n, (real, est) in enumerate(TESTS):
+        T = pose_from_euler(real, degrees=True)
+        guess = pose_from_euler(est, degrees=True)
+        rho = inverse(k, T)
+        row = {"test": n, "real": real, "estimate": est, "rho": rho.tolist(), "methods": {}}
+        for m in METHODS:
+            call = (lambda: forward(k, rho, method="all")) if m == "all" else \
+                (lambda m=m: forward(k, rho, guess, m, tol=tol))
+            r = call()
+            if m == "all":
+                hit = any(np.abs(s.pose - T).max() < 1e-6 for s in r)
+                entry = {"converged": hit, "modes": len(r), "above_base": len(r.above_base),
+                         "iterations": None, "residual": max((s.residual for s in r), default=np.nan)}
+            else:
+                entry = {"converged": r.converged, "iterations": r.iterations, "residual": r.residual,
+                         "error": float(np.abs(r.pose - T).max()), "reason": r.reason}
+            entry["us"] = _timed(call, repeat) * 1e6 if repeat else None
+            entry["paper_ms"] = PAPER_MS[m][n] if m in PAPER_MS else None
+            row["methods"][m] = entry
+        rows.append(row)
+    return {"platform": k.platform.name, "tol": tol, "assumed_orientation_4_5": ASSUMED_ORIENTATION, "tests": rows}
+
+
+def markdown(data: dict) -> str:
+    heads = ["method"] + [f"test {r['test']}" for r in data["tests"]]
+    rows = []
+    for m in METHODS:
+        cells, paper = [m], ["  paper (Sun 3/60)"]
+        for r in data["tests"]:
+            e = r["methods"][m]
+            if not e["converged"]:
+                text = "—"
+            elif m == "all":
+                text = f"{e['modes']} modes"
+            else:
+                text = f"{e['iterations']} it"
+            if e["us"] is not None and e["converged"]:
+                text += f", {e['us']:.3g} µs"
+            cells.append(text)
+            p = e["paper_ms"]
+            paper.append("—" if p is None and m in PAPER_MS else ("" if p is None else f"{p:g} ms"))
+        rows.append(cells)
+        if m in PAPER_MS:
+            rows.append(paper)
+    t = data["tests"]
+    lines = [f"Merlet 1993 Table III on {data['platform']}: iterations and time per solve here (— = not "
+             f"convergent), tolerance {data['tol']:g} cm on the legs.",
+             "Real poses: tests 0-3 (3, 3, 40, 0, 0, 0); tests 4, 5 the printed positions with the "
+             f"assumed orientation {tuple(data['assumed_orientation_4_5'])} deg (lost in the text).", "",
+             markdown_table(heads, rows), "",
+             f"Test 0's leg lengths: {t[0]['methods']['all']['modes']} real assembly modes, "
+             f"{t[0]['methods']['all']['above_base']} with the plate above the base."]
+    return "\n".join(lines) + "\n"
