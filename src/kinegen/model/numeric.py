@@ -24,7 +24,7 @@ class NumericChain:
     base: tuple[np.ndarray, np.ndarray] | None
     tool: tuple[np.ndarray, np.ndarray] | None
     points: tuple[tuple[int, np.ndarray], ...]
-    placements: tuple[tuple[np.ndarray, np.ndarray], ...] = ()  # paul-schaffa (xyz, rpy) per joint
+    placements: tuple[tuple[np.ndarray, np.ndarray], ...] = ()  # paul-schaffa (xyz, rpy or R (3, 3)) per joint
     coms: np.ndarray | None = None  # (N, 3) centres of mass in the link frames
     masses: np.ndarray | None = None  # (N,)
     inertias: np.ndarray | None = None  # (N, 6) about the COM: Ixx Iyy Izz Ixy Ixz Iyz
@@ -57,7 +57,8 @@ def numeric_chain(robot: Robot, params=None) -> NumericChain:
     subs = {p.symbol: sp.Float(v, 17) for p, v in zip(robot.parameters, values)}
     num = lambda e: float(sp.sympify(e).xreplace(subs).evalf(17))
     col = lambda attr: np.array([num(getattr(j, attr)) for j in robot.joints])
-    frame = lambda f: None if f is None else (np.array([num(v) for v in f.xyz]), np.array([num(v) for v in f.rpy]))
+    frame = lambda f: None if f is None else (np.array([num(v) for v in f.xyz]), np.array([num(v) for v in f.rpy])
+                                              if f.rotation is None else np.array([num(v) for v in f.rotation]).reshape(3, 3))
     return NumericChain(
         convention=robot.convention, types=tuple(j.type for j in robot.joints),
         alpha=col("alpha"), a=col("a"), d=col("d"), theta=col("theta"), offset=col("offset"),

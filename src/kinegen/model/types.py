@@ -7,7 +7,7 @@ from functools import cached_property
 
 import sympy as sp
 
-CONVENTIONS = ("standard", "modified", "paul-schaffa")
+CONVENTIONS = ("standard", "modified", "paul-schaffa", "urdf")  # urdf is stored as paul-schaffa
 JOINT_TYPES = ("R", "P")
 
 
@@ -61,11 +61,19 @@ class Joint:
 
 @dataclass(frozen=True)
 class Frame:
-    """A constant transform given as translation ``xyz`` and roll-pitch-yaw ``rpy`` (R = Rz Ry Rx)."""
+    """A constant transform given as translation ``xyz`` and roll-pitch-yaw ``rpy`` (R = Rz Ry Rx),
+    or, when ``rotation`` is set (row-major 3x3, exact), that rotation instead of ``rpy`` (imported
+    URDF chains, whose joint-axis frames compose placements that rpy cannot write exactly)."""
     xyz: tuple[sp.Expr, sp.Expr, sp.Expr]
     rpy: tuple[sp.Expr, sp.Expr, sp.Expr]
+    rotation: tuple[sp.Expr, ...] | None = None
 
     def matrix(self) -> sp.Matrix:
+        if self.rotation is not None:
+            out = sp.eye(4)
+            out[:3, :3] = sp.Matrix(3, 3, self.rotation)
+            out[:3, 3] = sp.Matrix(self.xyz)
+            return out
         r, p, y = self.rpy
         cr, sr, cp, sp_, cy, sy = sp.cos(r), sp.sin(r), sp.cos(p), sp.sin(p), sp.cos(y), sp.sin(y)
         rot = sp.Matrix([[cy * cp, cy * sp_ * sr - sy * cr, cy * sp_ * cr + sy * sr],
@@ -78,6 +86,8 @@ class Frame:
 
     @property
     def is_identity(self) -> bool:
+        if self.rotation is not None:
+            return all(v == 0 for v in self.xyz) and sp.Matrix(3, 3, self.rotation) == sp.eye(3)
         return all(v == 0 for v in self.xyz + self.rpy)
 
 
@@ -104,6 +114,8 @@ class Robot:
     length_unit: str = "m"
     source: str = ""
     text: str = field(default="", repr=False, compare=False)
+    notes: tuple[str, ...] = field(default=(), compare=False)  # what an import did (snapped angles, merged links)
+    axis_frames: tuple[sp.Matrix, ...] = field(default=(), repr=False, compare=False)  # URDF: link k frame = C_k R_k
 
     @property
     def dof(self) -> int:

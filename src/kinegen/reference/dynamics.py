@@ -33,14 +33,21 @@ def _inertia_world(inertia, rot):
 def rnea(chain, masses, inertias, q, qd, qdd, gravity) -> np.ndarray:
     """Joint torques/forces for motion (q, qd, qdd) under ``gravity`` (base frame vector)."""
     q, qd, qdd = (np.asarray(x, dtype=float) for x in (q, qd, qdd))
-    n = len(q)
     z, o, c, rot = _geometry(chain, q)
+    world = [_inertia_world(inertias[k], rot[k]) for k in range(len(q))]
+    return rnea_world(chain.types, z, o, c, masses, world, qd, qdd, gravity)
+
+
+def rnea_world(types, z, o, c, masses, inertias_world, qd, qdd, gravity) -> np.ndarray:
+    """The recursion on base-frame geometry: joint axes z_k through o_k, link COMs c_k, masses and
+    inertias about the COMs (3x3, base frame)."""
+    n = len(qd)
     w, dw = np.zeros(3), np.zeros(3)
     a_prev, c_prev = -np.asarray(gravity, dtype=float), o[0]  # base: a point accelerating at -g
     acc, omega, domega = [], [], []
     for k in range(n):
         a_axis = a_prev + np.cross(dw, o[k] - c_prev) + np.cross(w, np.cross(w, o[k] - c_prev))
-        if chain.types[k] == "R":
+        if types[k] == "R":
             w_new = w + z[k] * qd[k]
             dw_new = dw + z[k] * qdd[k] + np.cross(w, z[k]) * qd[k]
             a_c = a_axis + np.cross(dw_new, c[k] - o[k]) + np.cross(w_new, np.cross(w_new, c[k] - o[k]))
@@ -55,13 +62,13 @@ def rnea(chain, masses, inertias, q, qd, qdd, gravity) -> np.ndarray:
     tau = np.zeros(n)
     f, nm = np.zeros(3), np.zeros(3)
     for k in range(n - 1, -1, -1):
-        inertia = _inertia_world(inertias[k], rot[k])
+        inertia = inertias_world[k]
         force = masses[k] * acc[k]
         moment = inertia @ domega[k] + np.cross(omega[k], inertia @ omega[k])
         o_next = o[k + 1] if k + 1 < n else o[k]
         nm = moment + nm + np.cross(c[k] - o[k], force) + np.cross(o_next - o[k], f)
         f = force + f
-        tau[k] = z[k] @ nm if chain.types[k] == "R" else z[k] @ f
+        tau[k] = z[k] @ nm if types[k] == "R" else z[k] @ f
     return tau
 
 

@@ -36,6 +36,12 @@ def trans(x: float, y: float, z: float) -> np.ndarray:
 
 
 def frame(xyz, rpy) -> np.ndarray:
+    """Trans(xyz) Rz(y) Ry(p) Rx(r); ``rpy`` may instead be a rotation matrix (3, 3)."""
+    rpy = np.asarray(rpy, dtype=float)
+    if rpy.shape == (3, 3):
+        m = trans(*xyz)
+        m[:3, :3] = rpy
+        return m
     r, p, y = rpy
     return trans(*xyz) @ rot_z(y) @ rot_y(p) @ rot_x(r)
 
