@@ -12,9 +12,10 @@ from .opcount import OpCount, count_kernel
 from .pipeline import derive
 
 
-def robot(name_or_path: str | os.PathLike) -> Robot:
-    """A built-in robot by name (``kinegen list``) or a robot file (TOML) by path."""
-    return load_robot(name_or_path)
+def robot(name_or_path: str | os.PathLike, **urdf_options) -> Robot:
+    """A built-in robot by name (``kinegen list``), a robot file (TOML) by path, or a URDF file
+    (``kinegen.robot("arm.urdf", base="base_link", tip="tool0")``; options of ``load_urdf``)."""
+    return load_robot(name_or_path, **urdf_options)
 
 
 def load(robot_or_name: Robot | str, backend: str = "c", params=None, numeric: bool = False) -> Kernels:

@@ -1,4 +1,4 @@
-"""``kinegen list / show / generate / build / ops / demo / plan``: the only module that prints."""
+"""``kinegen list / show / export / generate / build / ops / demo / plan``: the only module that prints."""
 from __future__ import annotations
 
 import argparse
@@ -22,10 +22,17 @@ def _parser() -> argparse.ArgumentParser:
     sub.add_parser("list", help="built-in robots with dof, convention and description")
     s = sub.add_parser("show", help="the parsed model: DH table, parameters, inertial data")
     s.add_argument("robot", help="built-in name or path to a robot file")
+    _urdf_options(s)
+    s = sub.add_parser("export", help="the robot in another format (URDF) for viewers and other tools")
+    s.add_argument("robot", help="built-in name or path to a robot file")
+    s.add_argument("--format", choices=("urdf",), default="urdf")
+    s.add_argument("--out", type=Path, default=None, help="output file (default: standard output)")
+    _urdf_options(s)
     for name, help_ in (("generate", "write C and NumPy sources"), ("build", "compile the C kernels (cached)"),
                         ("ops", "operation counts per kernel"), ("demo", "generate, build, count and evaluate")):
         s = sub.add_parser(name, help=help_)
         s.add_argument("robot", help="built-in name or path to a robot file")
+        _urdf_options(s)
         s.add_argument("--numeric", action="store_true",
                        help="bake parameter values in (default: symbolic, taken at run time in params)")
         if name in ("generate", "demo"):
@@ -52,6 +59,19 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
+def _urdf_options(s: argparse.ArgumentParser) -> None:
+    s.add_argument("--base", help="URDF files: the chain's base link (default: the root)")
+    s.add_argument("--tip", help="URDF files: the chain's tip link (default: the only leaf)")
+
+
+def _robot(args):
+    """The robot named on the command line; --base/--tip go to URDF files."""
+    opts = {k: getattr(args, k) for k in ("base", "tip") if getattr(args, k, None)}
+    if opts and not str(args.robot).lower().endswith(".urdf"):
+        raise ValueError("--base and --tip apply to .urdf files only")
+    return load_robot(args.robot, **opts)
+
+
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     try:
@@ -71,12 +91,24 @@ def _list(args) -> int:
 
 
 def _show(args) -> int:
-    print(robot_summary(load_robot(args.robot)), end="")
+    print(robot_summary(_robot(args)), end="")
+    return 0
+
+
+def _export(args) -> int:
+    from .model.export import to_urdf
+    from .pipeline import atomic_write
+    text = to_urdf(_robot(args))
+    if args.out is None:
+        print(text, end="")
+    else:
+        atomic_write(args.out, text)
+        print(f"wrote {args.out}")
     return 0
 
 
 def _generate(args) -> int:
-    robot = load_robot(args.robot)
+    robot = _robot(args)
     out = args.out or Path("generated") / robot.name
     for path in write_bundle(generate(robot, args.numeric), out):
         print(f"wrote {path}")
@@ -85,14 +117,14 @@ def _generate(args) -> int:
 
 def _build(args) -> int:
     from .build import load
-    k = load(args.robot, numeric=args.numeric)
+    k = load(_robot(args), numeric=args.numeric)
     print(f"built {k.robot.name} ({', '.join(k.quantities)}) into {k.cache_entry}")
     print(f"cache root: {cache_root()} (set KINEGEN_CACHE to move it)")
     return 0
 
 
 def _ops(args) -> int:
-    robot = load_robot(args.robot)
+    robot = _robot(args)
     paper = getattr(args, "paper", None)
     if paper:
         from .report import dynamics, rosa_paul
@@ -112,14 +144,14 @@ def _ops(args) -> int:
 
 def _demo(args) -> int:
     from .build import load
-    robot = load_robot(args.robot)
+    robot = _robot(args)
     print(f"== kinegen {__version__}: {robot.name} ({robot.description})\n")
     args.out = args.out or Path("out") / robot.name
     _generate(args)
     print()
     k = load(robot, numeric=args.numeric)
     print(f"built into {k.cache_entry}\n")
-    _ops(argparse.Namespace(robot=args.robot, numeric=args.numeric, format="md"))
+    _ops(argparse.Namespace(robot=args.robot, numeric=args.numeric, format="md", base=args.base, tip=args.tip))
     if getattr(robot, "kind", None) == "gough-stewart":
         return _demo_platform(k)
     q = np.linspace(0.1, 0.6, robot.dof)
@@ -205,4 +237,4 @@ def _plan(args) -> int:
     return 0
 
 
-_COMMANDS = {"plan": _plan, "list": _list, "show": _show, "generate": _generate, "build": _build, "ops": _ops, "demo": _demo}
+_COMMANDS = {"plan": _plan, "export": _export, "list": _list, "show": _show, "generate": _generate, "build": _build, "ops": _ops, "demo": _demo}

@@ -12,6 +12,7 @@ import sympy as sp
 
 from ..errors import ModelError
 from .expr import JOINT_VARIABLE, RESERVED, ExprError, check_identifier, parse_value
+from .general import convert, unit_axis
 from .types import CONVENTIONS, JOINT_TYPES, Drive, Frame, Inertia, Joint, Parameter, Point, Robot
 
 TOP_KEYS = {"name", "description", "convention", "gravity", "parameters", "joints", "base", "tool",
@@ -19,27 +20,36 @@ TOP_KEYS = {"name", "description", "convention", "gravity", "parameters", "joint
 JOINT_KEYS = {"type", "name", "alpha", "a", "d", "theta", "offset", "mass", "com", "inertia",
               "motor_inertia", "gear_ratio", "viscous", "coulomb", "limits"}
 PS_KEYS = (JOINT_KEYS - {"alpha", "a", "d", "theta"}) | {"xyz", "rpy"}
+URDF_KEYS = PS_KEYS | {"axis"}
 LENGTH_UNITS = ("m", "cm", "mm", "in", "ft")
 MAX_FILE = 1 << 20
 
 
 def builtin_names(kind: str | None = None) -> list[str]:
-    """Names of the robot files shipped with kinegen; ``kind`` ("serial", "gough-stewart") filters."""
+    """Names of the robot files shipped with kinegen; ``kind`` filters: "serial" (DH, Paul–Schaffa
+    and URDF arms) or "gough-stewart"."""
     folder = importlib.resources.files("kinegen.robots")
     names = sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml"))
     if kind is None:
         return names
-    return [n for n in names if tomllib.loads((folder / f"{n}.toml").read_text(encoding="utf-8"))
-            .get("kind", "serial") == kind]
+    file_kind = lambda n: tomllib.loads((folder / f"{n}.toml").read_text(encoding="utf-8")).get("kind", "serial")
+    return [n for n in names if (file_kind(n) == "gough-stewart") == (kind == "gough-stewart")]
 
 
-def load_robot(name_or_path: str | os.PathLike) -> Robot:
-    """``kinegen.robot``: a built-in robot by name, or a robot file by path."""
+def load_robot(name_or_path: str | os.PathLike, **urdf_options) -> Robot:
+    """``kinegen.robot``: a built-in robot by name, or a robot file (TOML, or URDF with ``base``,
+    ``tip`` and the other options of :func:`kinegen.model.urdf.load_urdf`) by path."""
     text_name = str(name_or_path)
     path = Path(text_name)
+    if path.suffix.lower() == ".urdf" or text_name.lstrip().startswith("<"):
+        from .urdf import load_urdf
+        return load_urdf(name_or_path, **urdf_options)
+    if urdf_options:
+        raise TypeError(f"options {sorted(urdf_options)} apply to URDF files only")
     if text_name in builtin_names():
         resource = importlib.resources.files("kinegen.robots") / f"{text_name}.toml"
-        return parse_robot(resource.read_text(encoding="utf-8"), source=f"<builtin {text_name}>")
+        return parse_robot(resource.read_text(encoding="utf-8"), source=f"<builtin {text_name}>",
+                           folder=importlib.resources.files("kinegen.robots"))
     if not path.suffix and not path.exists():
         raise ModelError(f"no built-in robot or file named '{text_name}'",
                          expected="one of " + ", ".join(builtin_names()) + ", or a path to a .toml file")
@@ -52,11 +62,15 @@ def load_robot(name_or_path: str | os.PathLike) -> Robot:
         raise ModelError(f"cannot read robot file: {exc.strerror or exc}", source=str(path)) from None
     except UnicodeDecodeError:
         raise ModelError("robot file is not UTF-8 text", source=str(path)) from None
-    return parse_robot(text, source=str(path))
+    return parse_robot(text, source=str(path), folder=path.parent)
 
 
-def parse_robot(text: str, source: str = "<string>") -> Robot:
-    """Parse and validate the text of a robot file."""
+URDF_WRAPPER_KEYS = {"kind", "name", "description", "urdf", "base", "tip", "snap_tol", "missing_inertial", "gravity"}
+
+
+def parse_robot(text: str, source: str = "<string>", folder=None) -> Robot:
+    """Parse and validate the text of a robot file (``folder``: where a ``kind = "urdf"`` file's
+    ``urdf`` path is resolved)."""
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -65,9 +79,11 @@ def parse_robot(text: str, source: str = "<string>") -> Robot:
     if kind == "gough-stewart":
         from ..stewart.model import parse_platform
         return parse_platform(data, text, source)
+    if kind == "urdf":
+        return _urdf_wrapper(data, source, folder)
     if kind != "serial":
         raise ModelError("unknown robot kind", source=source, field="kind", value=kind,
-                         expected="'serial' (the default) or 'gough-stewart'")
+                         expected="'serial' (the default), 'urdf' or 'gough-stewart'")
     data = {k: v for k, v in data.items() if k != "kind"}
     return _Reader(source).robot(data, text)
 
@@ -136,9 +152,24 @@ class _Reader:
         base = self.frame(data["base"], "base") if "base" in data else None
         tool = self.frame(data["tool"], "tool") if "tool" in data else None
         points = self.points(data.get("points", []), len(joints))
+        notes, frames = (), ()
+        if convention == "urdf":  # general placements: the same chain with joint axes along z
+            axes = [self.axis(raw, i + 1) for i, raw in enumerate(joints_raw)]
+            joints, tool, points, frames = convert(joints, axes, tool, points)
+            convention = "paul-schaffa"
+            notes = ("convention urdf: link frames are the joint-axis frames C_k R_k (z along each axis)",)
         return Robot(name=name, description=description, convention=convention, gravity=gravity,
                      parameters=parameters, joints=joints, base=base, tool=tool, points=points,
-                     length_unit=unit, source=self.source, text=text)
+                     length_unit=unit, source=self.source, text=text, notes=notes, axis_frames=frames)
+
+    def axis(self, raw: dict, index: int) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
+        """The unit joint axis of a ``urdf``-convention joint (default z), normalized exactly."""
+        v = self.vector(raw.get("axis", [0, 0, 1]), 3, joint=index, field="axis")
+        a = unit_axis(v)
+        if a is None:
+            raise self.fail("zero joint axis", joint=index, field="axis", value=raw.get("axis"),
+                            expected="a non-zero vector")
+        return a
 
     def parameters(self, table: Any) -> tuple[Parameter, ...]:
         if not isinstance(table, dict):
@@ -164,8 +195,9 @@ class _Reader:
     def joint(self, index: int, raw: Any) -> Joint:
         if not isinstance(raw, dict):
             raise self.fail("not a table", joint=index, value=raw, expected="a [[joints]] table")
-        paul_schaffa = self.convention == "paul-schaffa"
-        self.unknown_keys(raw, PS_KEYS if paul_schaffa else JOINT_KEYS, joint=index)
+        paul_schaffa = self.convention in ("paul-schaffa", "urdf")
+        self.unknown_keys(raw, URDF_KEYS if self.convention == "urdf" else PS_KEYS if paul_schaffa else JOINT_KEYS,
+                          joint=index)
         jtype = raw.get("type")
         if jtype is None:
             raise self.fail("missing field", joint=index, field="type", expected="'R' or 'P'")
@@ -271,3 +303,28 @@ class _Reader:
                                 expected=f"an integer link index 0..{dof} (0 is the base)")
             out.append(Point(name, link, self.vector(item.get("xyz", [0, 0, 0]), 3, field=f"points[{i}].xyz")))
         return tuple(out)
+
+
+def _urdf_wrapper(data: dict, source: str, folder) -> Robot:
+    """``kind = "urdf"``: a URDF file beside this one, the chain's base and tip, import options."""
+    from dataclasses import replace
+
+    from .urdf import load_urdf
+    for key in sorted(set(data) - URDF_WRAPPER_KEYS):
+        raise ModelError("unknown key", source=source, field=key, expected="one of " + ", ".join(sorted(URDF_WRAPPER_KEYS)))
+    rel = data.get("urdf")
+    if not isinstance(rel, str) or not rel or Path(rel).is_absolute() or ".." in Path(rel).parts:
+        raise ModelError("missing or unsafe URDF path", source=source, field="urdf", value=rel,
+                         expected="a relative path inside the robot file's folder")
+    if folder is None:
+        raise ModelError("a kind = 'urdf' robot file needs a folder to find its URDF in", source=source, field="urdf")
+    opts = {k: data[k] for k in ("base", "tip", "snap_tol", "missing_inertial", "gravity") if k in data}
+    target = folder / rel
+    try:
+        urdf_text = target.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ModelError(f"cannot read the URDF file: {exc}", source=source, field="urdf", value=rel) from None
+    robot = load_urdf(urdf_text, **opts, name=data.get("name"), source=f"{source}: {rel}")
+    if "description" in data:
+        robot = replace(robot, description=str(data["description"]))
+    return replace(robot, source=source)

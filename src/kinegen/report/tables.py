@@ -41,12 +41,21 @@ def robot_summary(robot: Robot) -> str:
     out = [f"{robot.name}: {robot.description}",
            f"source: {robot.source}", f"convention: {robot.convention}   dof: {robot.dof}   "
            f"length unit: {robot.length_unit}   gravity: [{', '.join(map(_s, robot.gravity))}]", ""]
-    var = lambda j: ("q" if j.type == "R" else _s(j.theta)), lambda j: (_s(j.d) if j.type == "R" else "q")
-    heads = ("joint", "type", "alpha", "a", "theta", "d", "offset", "limits")
-    rows = [[j.index, j.type, _s(j.alpha), _s(j.a), var[0](j), var[1](j), _s(j.offset),
-             "" if j.limits is None else f"[{_s(j.limits[0])}, {_s(j.limits[1])}]"] for j in robot.joints]
-    out += ["DH table" + (" (modified: alpha_{i-1}, a_{i-1}, theta_i, d_i)" if robot.convention == "modified"
-                          else " (standard: theta_i, d_i, a_i, alpha_i)"), markdown_table(heads, rows), ""]
+    limits = lambda j: "" if j.limits is None else f"[{_s(j.limits[0])}, {_s(j.limits[1])}]"
+    if robot.convention == "paul-schaffa":
+        heads = ("joint", "name", "type", "placement xyz", "placement rotation", "offset", "limits")
+        rot = lambda f: ("rpy [" + ", ".join(map(_s, f.rpy)) + "]") if f.rotation is None else \
+            "[" + "; ".join(", ".join(_s(v) for v in f.rotation[3 * i:3 * i + 3]) for i in range(3)) + "]"
+        rows = [[j.index, j.name, j.type, "[" + ", ".join(map(_s, j.placement.xyz)) + "]", rot(j.placement),
+                 _s(j.offset), limits(j)] for j in robot.joints]
+        out += ["Joints (Paul-Schaffa: placement K_k, then Rz(q) or Tz(q))", markdown_table(heads, rows), ""]
+    else:
+        var = lambda j: ("q" if j.type == "R" else _s(j.theta)), lambda j: (_s(j.d) if j.type == "R" else "q")
+        heads = ("joint", "type", "alpha", "a", "theta", "d", "offset", "limits")
+        rows = [[j.index, j.type, _s(j.alpha), _s(j.a), var[0](j), var[1](j), _s(j.offset), limits(j)]
+                for j in robot.joints]
+        out += ["DH table" + (" (modified: alpha_{i-1}, a_{i-1}, theta_i, d_i)" if robot.convention == "modified"
+                              else " (standard: theta_i, d_i, a_i, alpha_i)"), markdown_table(heads, rows), ""]
     if robot.parameters:
         out += ["Parameters", markdown_table(("name", "value"), [[p.name, _s(p.value)] for p in robot.parameters]), ""]
     rows = [[j.index, _s(j.inertia.mass), "[" + ", ".join(map(_s, j.inertia.com)) + "]",
@@ -64,6 +73,8 @@ def robot_summary(robot: Robot) -> str:
     if robot.points:
         out += ["Points of interest", markdown_table(("name", "link", "xyz"),
                 [[p.name, p.link, "[" + ", ".join(map(_s, p.xyz)) + "]"] for p in robot.points])]
+    if robot.notes:
+        out += [""] + [f"note: {n}" for n in robot.notes]
     return "\n".join(out).rstrip() + "\n"
 
 

@@ -1,0 +1,268 @@
+"""URDF import: the built-in UR5 and Panda against an independent URDF reference (and Pinocchio
+when installed), the robot-file ``urdf`` convention, export round trips and bad input."""
+import textwrap
+import xml.etree.ElementTree as ET
+from importlib.resources import files
+
+import numpy as np
+import pytest
+
+import kinegen
+from kinegen.errors import ModelError
+from kinegen.model import numeric_chain, parse_robot
+from kinegen.model.export import to_urdf
+from kinegen.model.urdf import load_urdf
+from kinegen import reference
+from kinegen.reference import dynamics as ref_dyn
+from kinegen.reference.urdf import UrdfChain
+
+from conftest import relative_error
+
+CHAINS = {"ur5": ("base_link", "tool0"), "panda": ("panda_link0", "panda_hand_tcp")}
+
+
+def urdf_text(name: str) -> str:
+    return (files("kinegen.robots") / f"{name}.urdf").read_text(encoding="utf-8")
+
+
+@pytest.fixture(scope="module", params=["ur5", "panda"])
+def arm(request):
+    name = request.param
+    return name, kinegen.load(name), UrdfChain(urdf_text(name), *CHAINS[name])
+
+
+def test_builtin_arms_are_imported_as_documented():
+    ur5, panda = kinegen.robot("ur5"), kinegen.robot("panda")
+    assert ur5.dof == 6 and panda.dof == 7 and ur5.convention == panda.convention == "paul-schaffa"
+    assert [j.name for j in panda.joints] == [f"panda_joint{i}" for i in range(1, 8)]
+    assert any("shoulder_lift_joint rpy[1]: 1.57079632679 -> pi/2" in n for n in ur5.notes)
+    assert any("panda_finger_joint1" in n and "off the chain" in n for n in panda.notes)
+    assert float(panda.joints[6].inertia.mass) == pytest.approx(0.735522 + 0.73)  # the hand is merged into link 7
+    assert panda.joints[1].placement.rotation == (1, 0, 0, 0, 0, 1, 0, -1, 0)  # exact: zeros fold away
+    assert kinegen.count("panda", "fk").mul < 150
+
+
+def test_kernels_match_the_urdf_reference(arm, rng):
+    name, k, ref = arm
+    for _ in range(5):
+        q, qd, qdd = rng.uniform(-2.5, 2.5, (3, k.dof))
+        assert relative_error(k.fk(q), ref.fk(q)) < 1e-9
+        assert relative_error(k.jacobian(q), ref.jacobian(q)) < 1e-9
+        assert relative_error(k.rnea(q, qd, qdd), ref.rnea(q, qd, qdd)) < 1e-9
+        assert relative_error(k.mass_matrix(q), ref.mass_matrix(q)) < 1e-9
+
+
+def test_without_snapping_the_kernels_are_those_of_the_literal_file(rng):
+    robot = load_urdf(urdf_text("ur5"), *CHAINS["ur5"], snap_tol=0)
+    assert not any("snapped" in n for n in robot.notes)
+    from kinegen.pipeline import derive
+    (fk,) = derive(robot, "fk", numeric=True).inlined()
+    ref = UrdfChain(urdf_text("ur5"), *CHAINS["ur5"])
+    q = rng.uniform(-2, 2, 6)
+    got = np.array(fk.xreplace(dict(zip(robot.q, q))).evalf().tolist(), dtype=float).reshape(4, 4)
+    assert np.abs(got - ref.fk(q)).max() < 1e-13
+
+
+def _pinocchio_model(pin, name):
+    root = ET.fromstring(urdf_text(name))  # Pinocchio keeps the fingers; kinegen's chain leaves them out
+    for el in list(root):
+        if "finger" in el.get("name", ""):
+            root.remove(el)
+    model = pin.buildModelFromXML(ET.tostring(root, encoding="unicode"))
+    return model, model.createData()
+
+
+def test_against_pinocchio_on_the_same_urdf(arm, rng):
+    """Pinocchio reads the literal file: it equals the URDF reference to rounding, and kinegen's
+    kernels (angles snapped to k·π/2, 5e-12 off for the UR5's 1.57079632679) to 1e-9."""
+    pin = pytest.importorskip("pinocchio")
+    name, k, ref = arm
+    model, data = _pinocchio_model(pin, name)
+    fid = model.getFrameId(CHAINS[name][1])
+    for _ in range(3):
+        q, qd, qdd = rng.uniform(-2, 2, (3, model.nq))
+        pin.framesForwardKinematics(model, data, q)
+        J = pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL_WORLD_ALIGNED)
+        M = pin.crba(model, data, q)
+        theirs = {"fk": data.oMf[fid].homogeneous, "jacobian": J,
+                  "rnea": pin.rnea(model, data, q, qd, qdd), "mass_matrix": np.triu(M) + np.triu(M, 1).T}
+        ours = {"fk": k.fk(q), "jacobian": k.jacobian(q), "rnea": k.rnea(q, qd, qdd), "mass_matrix": k.mass_matrix(q)}
+        oracle = {"fk": ref.fk(q), "jacobian": ref.jacobian(q), "rnea": ref.rnea(q, qd, qdd),
+                  "mass_matrix": ref.mass_matrix(q)}
+        for key in theirs:
+            assert relative_error(ours[key], theirs[key]) < 1e-9, key
+            assert relative_error(oracle[key], theirs[key]) < (1e-10 if key == "jacobian" else 1e-12), key
+
+
+GENERAL_TOML = textwrap.dedent("""
+    name = "skew3"
+    convention = "urdf"
+    [[joints]]
+    type = "R"
+    xyz = [0, 0, 0.3]
+    axis = [0, 1, 0]
+    mass = 2.0
+    com = [0.1, 0, 0.05]
+    inertia = [0.02, 0.03, 0.01, 0.001, 0, 0]
+    [[joints]]
+    type = "R"
+    xyz = [0.4, 0, 0]
+    rpy = ["pi/2", 0, 0.3]
+    axis = [1, 0, 0]
+    mass = 1.5
+    com = [0.2, 0.01, 0]
+    inertia = [0.01, 0.02, 0.02, 0, 0.002, 0]
+    [[joints]]
+    type = "P"
+    xyz = [0.3, 0.1, 0]
+    axis = [0, 0, -1]
+    mass = 0.5
+    com = [0, 0, 0.1]
+    inertia = [0.001, 0.001, 0.0005, 0, 0, 0]
+    [tool]
+    xyz = [0, 0, 0.05]
+""")
+GENERAL_URDF = textwrap.dedent("""
+    <robot name="skew3">
+      <link name="b"/>
+      <joint name="j1" type="continuous"><parent link="b"/><child link="l1"/>
+        <origin xyz="0 0 0.3"/><axis xyz="0 1 0"/></joint>
+      <link name="l1"><inertial><origin xyz="0.1 0 0.05"/><mass value="2.0"/>
+        <inertia ixx="0.02" iyy="0.03" izz="0.01" ixy="0.001" ixz="0" iyz="0"/></inertial></link>
+      <joint name="j2" type="continuous"><parent link="l1"/><child link="l2"/>
+        <origin xyz="0.4 0 0" rpy="1.5707963267948966 0 0.3"/><axis xyz="1 0 0"/></joint>
+      <link name="l2"><inertial><origin xyz="0.2 0.01 0"/><mass value="1.5"/>
+        <inertia ixx="0.01" iyy="0.02" izz="0.02" ixy="0" ixz="0.002" iyz="0"/></inertial></link>
+      <joint name="j3" type="prismatic"><parent link="l2"/><child link="l3"/>
+        <origin xyz="0.3 0.1 0"/><axis xyz="0 0 -1"/><limit lower="-1" upper="1"/></joint>
+      <link name="l3"><inertial><origin xyz="0 0 0.1"/><mass value="0.5"/>
+        <inertia ixx="0.001" iyy="0.001" izz="0.0005" ixy="0" ixz="0" iyz="0"/></inertial></link>
+      <joint name="t" type="fixed"><parent link="l3"/><child link="tool"/><origin xyz="0 0 0.05"/></joint>
+      <link name="tool"/>
+    </robot>
+""")
+
+
+def test_robot_file_urdf_convention_is_the_urdf_semantics(rng):
+    robot = parse_robot(GENERAL_TOML)
+    k = kinegen.load(robot, backend="numpy")
+    ref = UrdfChain(GENERAL_URDF, "b", "tool")
+    for _ in range(4):
+        q, qd, qdd = rng.uniform(-1.5, 1.5, (3, 3))
+        assert relative_error(k.fk(q), ref.fk(q)) < 1e-12
+        assert relative_error(k.jacobian(q), ref.jacobian(q)) < 1e-9
+        assert relative_error(k.rnea(q, qd, qdd), ref.rnea(q, qd, qdd)) < 1e-12
+    imported = kinegen.robot(GENERAL_URDF, tip="tool")
+    for a, b in zip(imported.joints, robot.joints):
+        assert np.allclose(np.array(a.placement.matrix().evalf().tolist(), dtype=float),
+                           np.array(b.placement.matrix().evalf().tolist(), dtype=float), atol=1e-15)
+
+
+@pytest.mark.parametrize("name", ["puma560", "puma560_report", "handbook6r", "planar2r"])
+def test_export_round_trip_through_the_urdf_reference(name, rng):
+    robot = kinegen.robot(name)
+    text = to_urdf(robot)
+    chain = numeric_chain(robot)
+    ref = UrdfChain(text, "base_link", "tool")
+    for _ in range(3):
+        q, qd, qdd = rng.uniform(-2, 2, (3, robot.dof))
+        assert relative_error(ref.fk(q), reference.fk(chain, q)) < 1e-12
+        assert relative_error(ref.rnea(q, qd, qdd, chain.gravity),
+                              ref_dyn.rnea(chain, chain.masses, chain.inertias, q, qd, qdd, chain.gravity)) < 1e-12
+    back = kinegen.robot(text, tip="tool")
+    assert back.dof == robot.dof and len(back.notes) >= 1
+
+
+def test_exported_puma_imports_to_the_same_kernels(rng):
+    k0 = kinegen.load("puma560", backend="numpy")
+    k1 = kinegen.load(kinegen.robot(to_urdf(kinegen.robot("puma560")), tip="tool", name="puma560_urdf"),
+                      backend="numpy")
+    q, qd, qdd = rng.uniform(-2, 2, (3, 6))
+    for f in ("fk", "jacobian", "mass_matrix"):
+        assert relative_error(getattr(k1, f)(q), getattr(k0, f)(q)) < 1e-12
+    assert relative_error(k1.rnea(q, qd, qdd), k0.rnea(q, qd, qdd)) < 1e-12
+    assert kinegen.count(k1.robot, "fk").mul <= kinegen.count("puma560", "fk").mul + 12
+
+
+MINI = """<robot name="mini">
+  <link name="a"/>
+  <joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="{axis}"/>
+    <limit lower="-1" upper="1"/>{extra}</joint>
+  <link name="b">{inertial}</link>
+</robot>"""
+INERTIAL = '<inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial>'
+
+
+def mini(axis="0 0 1", extra="", inertial=INERTIAL):
+    return MINI.format(axis=axis, extra=extra, inertial=inertial)
+
+
+@pytest.mark.parametrize("text, words", [
+    ("<robot><link name='a'>", "malformed XML"),
+    ('<?xml version="1.0"?><!DOCTYPE r [<!ENTITY a "aaaa"><!ENTITY b "&a;&a;&a;">]><robot name="x">&b;</robot>',
+     "document type declarations are not accepted"),
+    ('<!DOCTYPE r SYSTEM "file:///etc/passwd"><robot/>', "document type declarations"),
+    ("<robots/>", "not <robot>"),
+    (mini(axis="0 0 0"), "<axis> at line 3: zero joint axis"),
+    (mini(axis="0 0 x"), "not numeric"),
+    (mini(axis="0 0 nan"), "not finite"),
+    (mini(extra='<mimic joint="k"/>'), "mimic joints are not supported"),
+    (mini(inertial=""), "<link name='b'> at line 5: a link moved by a joint has no <inertial>"),
+    (mini(inertial='<inertial><mass value="-1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial>'),
+     "negative mass"),
+    (mini(inertial='<inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="-3" ixy="0" ixz="0" iyz="0"/></inertial>'),
+     "not positive semi-definite"),
+    (mini().replace('<child link="b"/>', '<child link="c"/>'), "child link 'c' is not defined"),
+    (mini().replace('type="revolute"', 'type="floating"'), "floating joint on the chain"),
+    (mini().replace('type="revolute"', 'type="screw"'), "unknown joint type"),
+    (mini().replace("</robot>", '<joint name="k" type="fixed"><parent link="a"/><child link="b"/></joint></robot>'),
+     "already the child of joint"),
+])
+def test_bad_urdf_is_a_model_error_with_element_and_line(text, words):
+    with pytest.raises(ModelError, match=None) as info:
+        load_urdf(text)
+    assert words in str(info.value), str(info.value)
+
+
+def test_chain_choice_errors():
+    two_leaves = mini().replace("</robot>", '<joint name="k" type="fixed"><parent link="a"/><child link="c"/></joint>'
+                                            '<link name="c"/></robot>')
+    with pytest.raises(ModelError, match="several leaves"):
+        load_urdf(two_leaves)
+    assert load_urdf(two_leaves, tip="b").dof == 1
+    with pytest.raises(ModelError, match="'c' is not below link 'b'"):
+        load_urdf(two_leaves, base="b", tip="c")
+    with pytest.raises(ModelError, match="no link named 'zz'"):
+        load_urdf(two_leaves, tip="zz")
+    with pytest.raises(ModelError, match="no movable joint"):
+        load_urdf(two_leaves, tip="c")
+    assert load_urdf(mini(inertial=""), missing_inertial="zero").joints[0].inertia.mass == 0
+
+
+def test_urdf_files_by_path_and_cli_export(tmp_path, capsys):
+    from kinegen.cli import main
+    path = tmp_path / "arm.urdf"
+    path.write_text(urdf_text("ur5"))
+    robot = kinegen.robot(path, tip="tool0")
+    assert robot.dof == 6 and str(path) in robot.source
+    assert main(["show", str(path), "--tip", "tool0"]) == 0
+    assert "shoulder_pan_joint" in capsys.readouterr().out
+    assert main(["export", "puma560", "--out", str(tmp_path / "puma.urdf")]) == 0
+    assert kinegen.robot(tmp_path / "puma.urdf", tip="tool").dof == 6
+    assert main(["show", "puma560", "--tip", "x"]) == 2
+    assert "apply to .urdf files only" in capsys.readouterr().err
+
+
+def test_vendored_urdfs_are_example_robot_data_s():
+    """tools/vendor_urdf.py --check: the built-in files are the package's, meshes removed."""
+    import importlib.metadata
+    import subprocess
+    import sys
+    from pathlib import Path
+    try:
+        importlib.metadata.distribution("example-robot-data")
+    except importlib.metadata.PackageNotFoundError:
+        pytest.skip("example-robot-data not installed (pip install '.[urdf]')")
+    tool = Path(__file__).resolve().parents[2] / "tools" / "vendor_urdf.py"
+    proc = subprocess.run([sys.executable, str(tool), "--check"], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
