@@ -60,38 +60,22 @@ def machine() -> str:
             f"{cc.splitlines()[0] if cc else 'no C compiler'}")
 
 
-def dh_rows(robot, params) -> list[tuple[float, float, float, float]]:
-    chain = numeric_chain(robot, params)
-    return [(chain.alpha[k], chain.a[k], chain.d[k], chain.offset[k]) for k in range(robot.dof)]
-
-
-def joint_frame_inertias(robot) -> list[tuple[float, np.ndarray, np.ndarray]]:
-    """(m, COM, inertia about the COM) of each link in the frame of its joint (standard DH: frame k
-    is the joint frame moved by Tz(d) Tx(a) Rx(alpha))."""
-    chain = numeric_chain(robot)
-    out = []
-    for k in range(robot.dof):
-        ca, sa = np.cos(chain.alpha[k]), np.sin(chain.alpha[k])
-        rot = np.array([[1, 0, 0], [0, ca, -sa], [0, sa, ca]])
-        shift = np.array([chain.a[k], 0.0, chain.d[k]])
-        ixx, iyy, izz, ixy, ixz, iyz = chain.inertias[k]
-        inertia = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
-        out.append((chain.masses[k], rot @ chain.coms[k] + shift, rot @ inertia @ rot.T))
-    return out
-
-
 def pinocchio_model(robot):
-    """Pinocchio model of a standard-DH revolute chain: joint k after Tz(d)Tx(a)Rx(α) of link k-1."""
+    """Pinocchio model of the robot's joint frames (the frames of its URDF export): joints about z."""
     import pinocchio as pin
+    from kinegen.model.export import joint_frames
+    jf = joint_frames(robot)
     model = pin.Model()
-    parent, placement = 0, pin.SE3.Identity()
-    for k, ((alpha, a, d, off), (m, com, inertia)) in enumerate(zip(dh_rows(robot, None), joint_frame_inertias(robot))):
-        rz = pin.SE3(pin.utils.rotate("z", off), np.zeros(3))
-        parent = model.addJoint(parent, pin.JointModelRZ(), placement * rz, f"j{k + 1}")
-        model.appendBodyToJoint(parent, pin.Inertia(m, com, inertia), pin.SE3.Identity())
-        placement = pin.SE3(pin.utils.rotate("x", alpha), np.array([a, 0.0, d]))
+    parent = 0
+    for k, kind in enumerate(jf.types):
+        P = jf.placements[k]
+        joint = pin.JointModelRZ() if kind == "R" else pin.JointModelPZ()
+        parent = model.addJoint(parent, joint, pin.SE3(P[:3, :3], P[:3, 3]), f"j{k + 1}")
+        model.appendBodyToJoint(parent, pin.Inertia(jf.masses[k], jf.coms[k], jf.inertias[k]), pin.SE3.Identity())
     model.gravity.linear = numeric_chain(robot).gravity
-    return model, placement
+    tool = pin.SE3(jf.tool[:3, :3], jf.tool[:3, 3])
+    fid = model.addFrame(pin.Frame("tool", parent, parent, tool, pin.FrameType.OP_FRAME))
+    return model, fid
 
 
 def pinocchio_cpp(robot, n: int) -> dict[str, float] | None:
@@ -113,11 +97,16 @@ def pinocchio_cpp(robot, n: int) -> dict[str, float] | None:
     if subprocess.run(cmd, capture_output=True).returncode != 0:
         print("  (Pinocchio C++ skipped: compiling the benchmark failed)")
         return None
-    rows = "\n".join(" ".join(repr(float(v)) for v in row) for row in dh_rows(robot, None))
-    links = "\n".join(" ".join(repr(float(x)) for x in [m, *c, i[0, 0], i[1, 1], i[2, 2], i[0, 1], i[0, 2], i[1, 2]])
-                      for m, c, i in joint_frame_inertias(robot))
-    gravity = " ".join(repr(float(g)) for g in numeric_chain(robot).gravity)
-    out = subprocess.run([str(exe)], input=f"{robot.dof} {n}\n{rows}\n{links}\n{gravity}\n", capture_output=True,
+    from kinegen.model.export import joint_frames
+    jf = joint_frames(robot)
+    num = lambda xs: " ".join(repr(float(x)) for x in xs)
+    place = lambda P: num(list(P[:3, :3].ravel()) + list(P[:3, 3]))
+    rows = "\n".join(f"{0 if t == 'R' else 1} {place(P)}" for t, P in zip(jf.types, jf.placements))
+    links = "\n".join(num([m, *c, i[0, 0], i[1, 1], i[2, 2], i[0, 1], i[0, 2], i[1, 2]])
+                      for m, c, i in zip(jf.masses, jf.coms, jf.inertias))
+    gravity = num(numeric_chain(robot).gravity)
+    out = subprocess.run([str(exe)], input=f"{robot.dof} {n}\n{rows}\n{links}\n{place(jf.tool)}\n{gravity}\n",
+                         capture_output=True,
                          text=True).stdout
     shutil.rmtree(exe.parent, ignore_errors=True)
     result = {}
@@ -183,25 +172,24 @@ def pinocchio_rows(robot, quantity, one, many, k) -> list:
     except ImportError:
         print("  (Pinocchio not installed: pip install '.[peers]' adds it)")
         return []
-    if robot.convention != "standard" or any(j.type != "R" for j in robot.joints) or robot.base or robot.tool:
-        return []
-    model, last = pinocchio_model(robot)
+    model, fid = pinocchio_model(robot)
     data = model.createData()
     n = robot.dof
     frame = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
     if quantity in ("fk", "link_transforms"):
         def call(x):
-            pin.forwardKinematics(model, data, x)
-            return data.oMi[n].homogeneous
-        bare, reads = (lambda x: pin.forwardKinematics(model, data, x)), " + oMi[N]"
+            pin.framesForwardKinematics(model, data, x)
+            return data.oMf[fid].homogeneous
+        bare, reads = (lambda x: pin.forwardKinematics(model, data, x)), " (framesForwardKinematics + oMf[tool])"
     elif quantity in ("jacobian", "link_jacobians"):
         def call(x):
             pin.computeJointJacobians(model, data, x)
             if quantity == "jacobian":
-                return pin.getJointJacobian(model, data, n, frame)
+                pin.updateFramePlacements(model, data)
+                return pin.getFrameJacobian(model, data, fid, frame)
             return [pin.getJointJacobian(model, data, j, frame) for j in range(1, n + 1)]
         bare = lambda x: pin.computeJointJacobians(model, data, x)
-        reads = " + getJointJacobian(N)" if quantity == "jacobian" else " + getJointJacobian(1..N)"
+        reads = " + getFrameJacobian(tool)" if quantity == "jacobian" else " + getJointJacobian(1..N)"
     elif quantity == "rnea":
         call = bare = lambda x, v, a: pin.rnea(model, data, x, v, a)
         reads = ""
@@ -213,7 +201,7 @@ def pinocchio_rows(robot, quantity, one, many, k) -> list:
         reads = ""
     got = call(*one)
     if quantity == "fk":
-        assert np.allclose((data.oMi[n] * last).homogeneous, k.fk(*one), atol=1e-12)
+        assert np.allclose(got, k.fk(*one), atol=1e-12)
     elif quantity == "jacobian":
         assert np.allclose(got, k.jacobian(*one), atol=1e-12)
     elif quantity == "link_jacobians":  # pinocchio's joint j sits on our frame j-1: compare the angular rows

@@ -1,8 +1,10 @@
-// Times Pinocchio's compiled C++ algorithms on a serial arm given as a standard-DH table, for
-// tools/bench.py. Reads from stdin: "n_joints n_samples", one row "alpha a d offset" per joint, one
-// row "m cx cy cz Ixx Iyy Izz Ixy Ixz Iyz" per link (in the joint frame, inertia about the COM) and
-// the gravity vector. Prints "<name> <ns per sample>" per algorithm, then cross-checks at
-// q = 0.1..0.6: "pose <16 numbers>" and "rnea_check <n numbers>" (qd = 0.2, qdd = 0.3, gravity on).
+// Times Pinocchio's compiled C++ algorithms on a serial arm given as joints about z of link frames
+// (kinegen.model.export.joint_frames, the frames of the robot's URDF), for tools/bench.py. Reads
+// from stdin: "n_joints n_samples", one row per joint "type r00 r01 r02 r10 r11 r12 r20 r21 r22
+// px py pz" (type 0 revolute, 1 prismatic; the placement from the previous link frame), one row
+// "m cx cy cz Ixx Iyy Izz Ixy Ixz Iyz" per link (its frame, inertia about the COM), the tool
+// placement (12 numbers) and the gravity vector. Prints "<name> <ns per sample>" per algorithm,
+// then cross-checks at q = 0.1..0.6: "pose <16 numbers>" and "rnea_check <n numbers>".
 #include <chrono>
 #include <iomanip>
 #include <iostream>
@@ -19,17 +21,23 @@
 
 using pinocchio::SE3;
 
-static SE3 dh_constant(double alpha, double a, double d) {
-  // Tz(d) Tx(a) Rx(alpha): the part of a standard DH matrix after the joint rotation
-  Eigen::Matrix3d R = Eigen::AngleAxisd(alpha, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  return SE3(R, Eigen::Vector3d(a, 0.0, d));
+static SE3 read_placement() {
+  Eigen::Matrix3d R;
+  Eigen::Vector3d p;
+  for (int i = 0; i < 3; ++i) for (int j = 0; j < 3; ++j) std::cin >> R(i, j);
+  std::cin >> p[0] >> p[1] >> p[2];
+  return SE3(R, p);
 }
 
 int main() {
   int n = 0, samples = 0;
   std::cin >> n >> samples;
-  std::vector<double> alpha(n), a(n), d(n), off(n);
-  for (int k = 0; k < n; ++k) std::cin >> alpha[k] >> a[k] >> d[k] >> off[k];
+  std::vector<int> type(n);
+  std::vector<SE3> place;
+  for (int k = 0; k < n; ++k) {
+    std::cin >> type[k];
+    place.push_back(read_placement());
+  }
   std::vector<pinocchio::Inertia> inertia;
   for (int k = 0; k < n; ++k) {
     double m, cx, cy, cz, ixx, iyy, izz, ixy, ixz, iyz;
@@ -38,16 +46,16 @@ int main() {
     I << ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz;
     inertia.emplace_back(m, Eigen::Vector3d(cx, cy, cz), I);
   }
+  SE3 placement = read_placement();  // the tool
   double gx, gy, gz;
   std::cin >> gx >> gy >> gz;
   pinocchio::Model model;
   pinocchio::JointIndex parent = 0;
-  SE3 placement = SE3::Identity();
   for (int k = 0; k < n; ++k) {
-    SE3 offset(Eigen::AngleAxisd(off[k], Eigen::Vector3d::UnitZ()).toRotationMatrix(), Eigen::Vector3d::Zero());
-    parent = model.addJoint(parent, pinocchio::JointModelRZ(), placement * offset, "j" + std::to_string(k + 1));
+    const std::string name = "j" + std::to_string(k + 1);
+    parent = type[k] == 0 ? model.addJoint(parent, pinocchio::JointModelRZ(), place[k], name)
+                          : model.addJoint(parent, pinocchio::JointModelPZ(), place[k], name);
     model.appendBodyToJoint(parent, inertia[k], SE3::Identity());
-    placement = dh_constant(alpha[k], a[k], d[k]);
   }
   model.gravity.linear(Eigen::Vector3d(gx, gy, gz));
   pinocchio::Data data(model);
