@@ -20,6 +20,7 @@
  *   handbook6r_inverse_velocity      66 Mu + 33 Ad, 2 Div, 0 sqrt, 10 calls
  *   handbook6r_inverse_acceleration  249 Mu + 162 Ad, 2 Div, 0 sqrt, 12 calls
  *   handbook6r_rnea                  0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ *   handbook6r_denoc                 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   handbook6r_gravity               0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   handbook6r_coriolis              0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   handbook6r_mass_matrix           0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
@@ -2805,6 +2806,41 @@ void handbook6r_rnea_batch(size_t n, const double *restrict q_all, const double 
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
         for (size_t i = 0; i < m; ++i)
             handbook6r_rnea_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), qdd_all + 6 * (i0 + i), params, tau_all + 6 * (i0 + i));
+    }
+}
+
+/* Inverse dynamics by the DeNOC, tau = N_d^T N_l^T (M dt + W M t - w_g), base frame (Saha; Khan et al. 2003 Eq. 52); equals rnea.
+ * 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
+ */
+static inline void handbook6r_denoc_core(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
+{
+    (void)q;
+    (void)qd;
+    (void)qdd;
+    (void)params;
+    tau[0] = 0.0;
+    tau[1] = 0.0;
+    tau[2] = 0.0;
+    tau[3] = 0.0;
+    tau[4] = 0.0;
+    tau[5] = 0.0;
+}
+
+void handbook6r_denoc(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
+{
+    handbook6r_denoc_core(q, qd, qdd, params, tau);
+}
+
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void handbook6r_denoc_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict params, double *restrict tau_all)
+{
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i)
+            handbook6r_denoc_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), qdd_all + 6 * (i0 + i), params, tau_all + 6 * (i0 + i));
     }
 }
 

@@ -20,6 +20,7 @@
  *   handbook6r_inverse_velocity      66 Mu + 33 Ad, 2 Div, 0 sqrt, 10 calls
  *   handbook6r_inverse_acceleration  249 Mu + 162 Ad, 2 Div, 0 sqrt, 12 calls
  *   handbook6r_rnea                  0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ *   handbook6r_denoc                 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   handbook6r_gravity               0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   handbook6r_coriolis              0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   handbook6r_mass_matrix           0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
@@ -101,6 +102,10 @@ void handbook6r_inverse_acceleration_batch(size_t n, const double *q, const doub
 /* Inverse dynamics tau = M qdd + C qd + g (Newton-Euler). q[6] qd[6] qdd[6] params[4] -> tau[6]; batch: samples contiguous, params shared. */
 void handbook6r_rnea(const double *q, const double *qd, const double *qdd, const double *params, double *tau);
 void handbook6r_rnea_batch(size_t n, const double *q, const double *qd, const double *qdd, const double *params, double *tau);
+
+/* Inverse dynamics by the DeNOC, tau = N_d^T N_l^T (M dt + W M t - w_g), base frame (Saha; Khan et al. 2003 Eq. 52); equals rnea. q[6] qd[6] qdd[6] params[4] -> tau[6]; batch: samples contiguous, params shared. */
+void handbook6r_denoc(const double *q, const double *qd, const double *qdd, const double *params, double *tau);
+void handbook6r_denoc_batch(size_t n, const double *q, const double *qd, const double *qdd, const double *params, double *tau);
 
 /* Gravity torques g(q). q[6] params[4] -> g[6]; batch: samples contiguous, params shared. */
 void handbook6r_gravity(const double *q, const double *params, double *g);

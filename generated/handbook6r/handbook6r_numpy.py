@@ -20,6 +20,7 @@
 #   handbook6r_inverse_velocity      66 Mu + 33 Ad, 2 Div, 0 sqrt, 10 calls
 #   handbook6r_inverse_acceleration  249 Mu + 162 Ad, 2 Div, 0 sqrt, 12 calls
 #   handbook6r_rnea                  0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+#   handbook6r_denoc                 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
 #   handbook6r_gravity               0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
 #   handbook6r_coriolis              0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
 #   handbook6r_mass_matrix           0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
@@ -2100,6 +2101,18 @@ def inverse_acceleration(q, qd, A, params):
 
 def rnea(q, qd, qdd, params):
     """Inverse dynamics tau = M qdd + C qd + g (Newton-Euler). 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls."""
+    tau = np.empty(q.shape[:-1] + (6,))
+    tau[..., 0] = 0.0
+    tau[..., 1] = 0.0
+    tau[..., 2] = 0.0
+    tau[..., 3] = 0.0
+    tau[..., 4] = 0.0
+    tau[..., 5] = 0.0
+    return tau
+
+
+def denoc(q, qd, qdd, params):
+    """Inverse dynamics by the DeNOC, tau = N_d^T N_l^T (M dt + W M t - w_g), base frame (Saha; Khan et al. 2003 Eq. 52); equals rnea. 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls."""
     tau = np.empty(q.shape[:-1] + (6,))
     tau[..., 0] = 0.0
     tau[..., 1] = 0.0

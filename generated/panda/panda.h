@@ -15,6 +15,7 @@
  *   panda_statics_virtual_work  422 Mu + 289 Ad, 0 Div, 0 sqrt, 14 calls
  *   panda_jacobian_bias         278 Mu + 186 Ad, 0 Div, 0 sqrt, 12 calls
  *   panda_rnea                  360 Mu + 288 Ad, 0 Div, 0 sqrt, 12 calls
+ *   panda_denoc                 1063 Mu + 860 Ad, 0 Div, 0 sqrt, 14 calls
  *   panda_gravity               64 Mu + 38 Ad, 0 Div, 0 sqrt, 12 calls
  *   panda_coriolis              350 Mu + 269 Ad, 0 Div, 0 sqrt, 12 calls
  *   panda_mass_matrix           265 Mu + 183 Ad, 0 Div, 0 sqrt, 12 calls
@@ -80,6 +81,10 @@ void panda_jacobian_bias_batch(size_t n, const double *q, const double *qd, doub
 /* Inverse dynamics tau = M qdd + C qd + g (Newton-Euler). q[7] qd[7] qdd[7] -> tau[7]; batch: samples contiguous, params shared. */
 void panda_rnea(const double *q, const double *qd, const double *qdd, double *tau);
 void panda_rnea_batch(size_t n, const double *q, const double *qd, const double *qdd, double *tau);
+
+/* Inverse dynamics by the DeNOC, tau = N_d^T N_l^T (M dt + W M t - w_g), base frame (Saha; Khan et al. 2003 Eq. 52); equals rnea. q[7] qd[7] qdd[7] -> tau[7]; batch: samples contiguous, params shared. */
+void panda_denoc(const double *q, const double *qd, const double *qdd, double *tau);
+void panda_denoc_batch(size_t n, const double *q, const double *qd, const double *qdd, double *tau);
 
 /* Gravity torques g(q). q[7] -> g[7]; batch: samples contiguous, params shared. */
 void panda_gravity(const double *q, double *g);

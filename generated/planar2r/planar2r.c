@@ -20,6 +20,7 @@
  *   planar2r_statics_virtual_work  16 Mu + 16 Ad, 0 Div, 0 sqrt, 4 calls
  *   planar2r_jacobian_bias         14 Mu + 8 Ad, 0 Div, 0 sqrt, 4 calls
  *   planar2r_rnea                  23 Mu + 10 Ad, 0 Div, 0 sqrt, 2 calls
+ *   planar2r_denoc                 42 Mu + 35 Ad, 0 Div, 0 sqrt, 4 calls
  *   planar2r_gravity               0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   planar2r_coriolis              10 Mu + 2 Ad, 0 Div, 0 sqrt, 1 calls
  *   planar2r_mass_matrix           13 Mu + 6 Ad, 0 Div, 0 sqrt, 1 calls
@@ -1290,6 +1291,95 @@ void planar2r_rnea_batch(size_t n, const double *restrict q_all, const double *r
         }
         for (size_t i = 0; i < m; ++i)
             planar2r_rnea_core(q_all + 2 * (i0 + i), qd_all + 2 * (i0 + i), qdd_all + 2 * (i0 + i), params, tau_all + 2 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
+    }
+}
+
+/* Inverse dynamics by the DeNOC, tau = N_d^T N_l^T (M dt + W M t - w_g), base frame (Saha; Khan et al. 2003 Eq. 52); equals rnea.
+ * 42 Mu + 35 Ad, 0 Div, 0 sqrt, 4 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
+ */
+static inline void planar2r_denoc_core(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
+{
+    (void)q;
+    (void)qd;
+    (void)qdd;
+    (void)params;
+    (void)kg_sin;
+    (void)kg_cos;
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s2 = kg_sin[1 * ks];
+    const double c2 = kg_cos[1 * ks];
+    const double t0 = c1*params[0];
+    const double t1 = 0.5*t0;
+    const double t2 = params[0]*s1;
+    const double t3 = 0.5*t2;
+    const double t4 = -qd[0]*t3;
+    const double t5 = qd[0]*t1;
+    const double t6 = (qd[0]*qd[0]);
+    const double t7 = -qdd[0]*t3 - t1*t6;
+    const double t8 = qdd[0]*t1 - t3*t6;
+    const double t9 = c1*c2 - s1*s2;
+    const double t10 = c1*s2 + c2*s1;
+    const double t11 = 0.5*params[1];
+    const double t12 = t0 + t11*t9;
+    const double t13 = t10*t11 + t2;
+    const double t14 = -t0 + t12;
+    const double t15 = t13 - t2;
+    const double t16 = -t1 + t12;
+    const double t17 = t13 - t3;
+    const double t18 = qd[0] + qd[1];
+    const double t19 = qd[1]*t15;
+    const double t20 = -qd[0]*t17 - t19 + t4;
+    const double t21 = qd[1]*t14;
+    const double t22 = qd[0]*t16 + t21 + t5;
+    const double t23 = qdd[0] + qdd[1];
+    const double t24 = -qd[0]*(t22 - t5) - qdd[0]*t17 - qdd[1]*t15 - t18*t21 + t7;
+    const double t25 = qd[0]*(t20 - t4) + qdd[0]*t16 + qdd[1]*t14 - t18*t19 + t8;
+    const double t26 = params[3]*t24;
+    const double t27 = params[3]*t25;
+    const double t28 = params[5]*t23;
+    const double t29 = t14*t27 - t15*t26 + t28;
+    const double t30 = params[2]*t7 + t26;
+    const double t31 = params[2]*t8 + t27;
+    const double t32 = params[4]*qdd[0] + t16*t27 - t17*t26 + t28;
+    const double t33 = t1*t31 - t3*t30 + t32;
+    tau[0] = t33;
+    tau[1] = t29;
+}
+
+void planar2r_denoc(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
+{
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], q[1]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(2, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    planar2r_denoc_core(q, qd, qdd, params, tau, kg_sin, kg_cos, 1);
+}
+
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void planar2r_denoc_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict params, double *restrict tau_all)
+{
+    double kg_arg[2 * KINEGEN_BLOCK] = {0.0};
+    double kg_sin[2 * KINEGEN_BLOCK], kg_cos[2 * KINEGEN_BLOCK];
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict q = q_all + 2 * (i0 + i);
+            kg_arg[0 * KINEGEN_BLOCK + i] = q[0];
+            kg_arg[1 * KINEGEN_BLOCK + i] = q[1];
+        }
+        for (size_t j = 0; j < 2 * KINEGEN_BLOCK; ++j) {
+            kg_sin[j] = sin(kg_arg[j]);
+            kg_cos[j] = cos(kg_arg[j]);
+        }
+        for (size_t i = 0; i < m; ++i)
+            planar2r_denoc_core(q_all + 2 * (i0 + i), qd_all + 2 * (i0 + i), qdd_all + 2 * (i0 + i), params, tau_all + 2 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 

@@ -20,6 +20,7 @@
  *   planar2r_statics_virtual_work  16 Mu + 16 Ad, 0 Div, 0 sqrt, 4 calls
  *   planar2r_jacobian_bias         14 Mu + 8 Ad, 0 Div, 0 sqrt, 4 calls
  *   planar2r_rnea                  23 Mu + 10 Ad, 0 Div, 0 sqrt, 2 calls
+ *   planar2r_denoc                 42 Mu + 35 Ad, 0 Div, 0 sqrt, 4 calls
  *   planar2r_gravity               0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   planar2r_coriolis              10 Mu + 2 Ad, 0 Div, 0 sqrt, 1 calls
  *   planar2r_mass_matrix           13 Mu + 6 Ad, 0 Div, 0 sqrt, 1 calls
@@ -101,6 +102,10 @@ void planar2r_jacobian_bias_batch(size_t n, const double *q, const double *qd, c
 /* Inverse dynamics tau = M qdd + C qd + g (Newton-Euler). q[2] qd[2] qdd[2] params[6] -> tau[2]; batch: samples contiguous, params shared. */
 void planar2r_rnea(const double *q, const double *qd, const double *qdd, const double *params, double *tau);
 void planar2r_rnea_batch(size_t n, const double *q, const double *qd, const double *qdd, const double *params, double *tau);
+
+/* Inverse dynamics by the DeNOC, tau = N_d^T N_l^T (M dt + W M t - w_g), base frame (Saha; Khan et al. 2003 Eq. 52); equals rnea. q[2] qd[2] qdd[2] params[6] -> tau[2]; batch: samples contiguous, params shared. */
+void planar2r_denoc(const double *q, const double *qd, const double *qdd, const double *params, double *tau);
+void planar2r_denoc_batch(size_t n, const double *q, const double *qd, const double *qdd, const double *params, double *tau);
 
 /* Gravity torques g(q). q[2] params[6] -> g[2]; batch: samples contiguous, params shared. */
 void planar2r_gravity(const double *q, const double *params, double *g);

@@ -20,6 +20,7 @@
 #   planar2r_statics_virtual_work  16 Mu + 16 Ad, 0 Div, 0 sqrt, 4 calls
 #   planar2r_jacobian_bias         14 Mu + 8 Ad, 0 Div, 0 sqrt, 4 calls
 #   planar2r_rnea                  23 Mu + 10 Ad, 0 Div, 0 sqrt, 2 calls
+#   planar2r_denoc                 42 Mu + 35 Ad, 0 Div, 0 sqrt, 4 calls
 #   planar2r_gravity               0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
 #   planar2r_coriolis              10 Mu + 2 Ad, 0 Div, 0 sqrt, 1 calls
 #   planar2r_mass_matrix           13 Mu + 6 Ad, 0 Div, 0 sqrt, 1 calls
@@ -601,6 +602,52 @@ def rnea(q, qd, qdd, params):
     tau = np.empty(q.shape[:-1] + (2,))
     tau[..., 0] = t15
     tau[..., 1] = t12
+    return tau
+
+
+def denoc(q, qd, qdd, params):
+    """Inverse dynamics by the DeNOC, tau = N_d^T N_l^T (M dt + W M t - w_g), base frame (Saha; Khan et al. 2003 Eq. 52); equals rnea. 42 Mu + 35 Ad, 0 Div, 0 sqrt, 4 calls."""
+    s1 = sin(q[..., 0])
+    c1 = cos(q[..., 0])
+    s2 = sin(q[..., 1])
+    c2 = cos(q[..., 1])
+    t0 = c1*params[0]
+    t1 = 0.5*t0
+    t2 = params[0]*s1
+    t3 = 0.5*t2
+    t4 = -qd[..., 0]*t3
+    t5 = qd[..., 0]*t1
+    t6 = (qd[..., 0]*qd[..., 0])
+    t7 = -qdd[..., 0]*t3 - t1*t6
+    t8 = qdd[..., 0]*t1 - t3*t6
+    t9 = c1*c2 - s1*s2
+    t10 = c1*s2 + c2*s1
+    t11 = 0.5*params[1]
+    t12 = t0 + t11*t9
+    t13 = t10*t11 + t2
+    t14 = -t0 + t12
+    t15 = t13 - t2
+    t16 = -t1 + t12
+    t17 = t13 - t3
+    t18 = qd[..., 0] + qd[..., 1]
+    t19 = qd[..., 1]*t15
+    t20 = -qd[..., 0]*t17 - t19 + t4
+    t21 = qd[..., 1]*t14
+    t22 = qd[..., 0]*t16 + t21 + t5
+    t23 = qdd[..., 0] + qdd[..., 1]
+    t24 = -qd[..., 0]*(t22 - t5) - qdd[..., 0]*t17 - qdd[..., 1]*t15 - t18*t21 + t7
+    t25 = qd[..., 0]*(t20 - t4) + qdd[..., 0]*t16 + qdd[..., 1]*t14 - t18*t19 + t8
+    t26 = params[3]*t24
+    t27 = params[3]*t25
+    t28 = params[5]*t23
+    t29 = t14*t27 - t15*t26 + t28
+    t30 = params[2]*t7 + t26
+    t31 = params[2]*t8 + t27
+    t32 = params[4]*qdd[..., 0] + t16*t27 - t17*t26 + t28
+    t33 = t1*t31 - t3*t30 + t32
+    tau = np.empty(q.shape[:-1] + (2,))
+    tau[..., 0] = t33
+    tau[..., 1] = t29
     return tau
 
 

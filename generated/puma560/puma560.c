@@ -24,6 +24,7 @@
  *   puma560_inverse_velocity      69 Mu + 34 Ad, 2 Div, 0 sqrt, 10 calls
  *   puma560_inverse_acceleration  263 Mu + 170 Ad, 2 Div, 0 sqrt, 12 calls
  *   puma560_rnea                  225 Mu + 178 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_denoc                 669 Mu + 510 Ad, 0 Div, 0 sqrt, 12 calls
  *   puma560_gravity               31 Mu + 15 Ad, 0 Div, 0 sqrt, 8 calls
  *   puma560_coriolis              207 Mu + 150 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_mass_matrix           148 Mu + 99 Ad, 0 Div, 0 sqrt, 8 calls
@@ -3830,6 +3831,360 @@ void puma560_rnea_batch(size_t n, const double *restrict q_all, const double *re
         }
         for (size_t i = 0; i < m; ++i)
             puma560_rnea_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), qdd_all + 6 * (i0 + i), params, tau_all + 6 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
+    }
+}
+
+/* Inverse dynamics by the DeNOC, tau = N_d^T N_l^T (M dt + W M t - w_g), base frame (Saha; Khan et al. 2003 Eq. 52); equals rnea.
+ * 669 Mu + 510 Ad, 0 Div, 0 sqrt, 12 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
+ */
+static inline void puma560_denoc_core(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
+{
+    (void)q;
+    (void)qd;
+    (void)qdd;
+    (void)params;
+    (void)kg_sin;
+    (void)kg_cos;
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s2 = kg_sin[1 * ks];
+    const double c2 = kg_cos[1 * ks];
+    const double s3 = kg_sin[2 * ks];
+    const double c3 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
+    const double s6 = kg_sin[5 * ks];
+    const double c6 = kg_cos[5 * ks];
+    const double t0 = c1*c2;
+    const double t1 = -c1*s2;
+    const double t2 = c2*s1;
+    const double t3 = -s1*s2;
+    const double t4 = params[1] - 0.3638;
+    const double t5 = 0.006*c2 + params[0] + s2*t4;
+    const double t6 = 0.2275*s1 + t0*t4 + 0.006*t1;
+    const double t7 = -0.2275*c1 + t2*t4 + 0.006*t3;
+    const double t8 = (s1*s1);
+    const double t9 = 0.13*(t0*t0) + 0.524*(t1*t1) + 0.539*t8;
+    const double t10 = -c1*s1;
+    const double t11 = 0.13*t0;
+    const double t12 = 0.524*t1;
+    const double t13 = 0.539*t10 + t11*t2 + t12*t3;
+    const double t14 = (c1*c1);
+    const double t15 = 0.539*t14 + 0.13*(t2*t2) + 0.524*(t3*t3);
+    const double t16 = c2*t12 + s2*t11;
+    const double t17 = 0.524*c2*t3 + 0.13*s2*t2;
+    const double t18 = 0.524*(c2*c2) + 0.13*(s2*s2);
+    const double t19 = -params[0] + t5;
+    const double t20 = c1*t19;
+    const double t21 = -s1*t19;
+    const double t22 = c1*t6 + s1*t7;
+    const double t23 = -qd[1]*s1;
+    const double t24 = -c1*qd[1];
+    const double t25 = qd[0]*t7;
+    const double t26 = -qd[1]*t20 - t25;
+    const double t27 = qd[0]*t6;
+    const double t28 = qd[1]*t21 + t27;
+    const double t29 = qd[1]*t22;
+    const double t30 = c1*qd[0]*qd[1] + qdd[1]*s1;
+    const double t31 = -c1*qdd[1] - qd[0]*t23;
+    const double t32 = -t23*t7 - t24*t6;
+    const double t33 = -qd[0]*t28 + qd[1]*(-c1*t32 - qd[0]*t21) - qdd[0]*t7 - qdd[1]*t20;
+    const double t34 = qd[0]*t26 + qd[1]*(-qd[0]*t20 - s1*t32) + qdd[0]*t6 + qdd[1]*t21;
+    const double t35 = qd[1]*(c1*t25 + c1*(t19*t24 - t25) - s1*t27 + s1*(t19*t23 + t27)) + qdd[1]*t22;
+    const double t36 = c3*t0 + s3*t1;
+    const double t37 = c3*t1 - s3*t0;
+    const double t38 = params[1]*t0;
+    const double t39 = c3*t2 + s3*t3;
+    const double t40 = c3*t3 - s3*t2;
+    const double t41 = params[1]*t2;
+    const double t42 = c2*s3 + c3*s2;
+    const double t43 = c2*c3 - s2*s3;
+    const double t44 = params[0] + params[1]*s2;
+    const double t45 = params[2] - 0.0203;
+    const double t46 = params[3] + 0.0141;
+    const double t47 = s1*t46 + t36*t45 + 0.07*t37 + t38;
+    const double t48 = -c1*t46 + t39*t45 + 0.07*t40 + t41;
+    const double t49 = t42*t45 + 0.07*t43 + t44;
+    const double t50 = (t37*t37);
+    const double t51 = 0.066*(t36*t36) + 0.0125*t50 + 0.086*t8;
+    const double t52 = 0.066*t36;
+    const double t53 = 0.0125*t37;
+    const double t54 = 0.086*t10 + t39*t52 + t40*t53;
+    const double t55 = (t40*t40);
+    const double t56 = 0.086*t14 + 0.066*(t39*t39) + 0.0125*t55;
+    const double t57 = t42*t52 + t43*t53;
+    const double t58 = t40*t43;
+    const double t59 = 0.066*t39*t42 + 0.0125*t58;
+    const double t60 = (t43*t43);
+    const double t61 = 0.066*(t42*t42) + 0.0125*t60;
+    const double t62 = -t38 + t47;
+    const double t63 = -t41 + t48;
+    const double t64 = -t44 + t49;
+    const double t65 = t47 - t6;
+    const double t66 = t48 - t7;
+    const double t67 = t49 - t5;
+    const double t68 = c1*t64;
+    const double t69 = -s1*t64;
+    const double t70 = c1*t62 + s1*t63;
+    const double t71 = -qd[2]*s1;
+    const double t72 = -t23 - t71;
+    const double t73 = c1*qd[2];
+    const double t74 = t24 - t73;
+    const double t75 = -qd[0]*t66 - qd[2]*t68 + t24*t67 + t26;
+    const double t76 = qd[0]*t65 + qd[2]*t69 + t23*t67 + t28;
+    const double t77 = qd[2]*t70 - t23*t66 - t24*t65 + t29;
+    const double t78 = qd[0]*t73 + qdd[2]*s1 + t30;
+    const double t79 = -c1*qdd[2] - qd[0]*t71 + t31;
+    const double t80 = c1*t23 - s1*t24;
+    const double t81 = qd[2]*t80 + qdd[0];
+    const double t82 = -t29 + t77;
+    const double t83 = -t28 + t76;
+    const double t84 = -t62*t74 + t63*t72;
+    const double t85 = -qd[0]*t83 + qd[2]*(-c1*t84 - qd[0]*t69 - t63*t80) - qdd[0]*t66 - qdd[2]*t68 + t24*t82 + t31*t67 + t33;
+    const double t86 = -t26 + t75;
+    const double t87 = qd[0]*t86 + qd[2]*(-qd[0]*t68 - s1*t84 + t62*t80) + qdd[0]*t65 + qdd[2]*t69 + t23*t82 - t30*t67 + t34;
+    const double t88 = qd[0]*t62;
+    const double t89 = qd[0]*t63;
+    const double t90 = qd[2]*(c1*t89 + c1*(t64*t74 - t89) - s1*t88 + s1*(-t64*t72 + t88)) + qdd[2]*t70 - t23*t83 - t24*t86 + t30*t66 - t31*t65 + t35;
+    const double t91 = c4*t36 - s1*s4;
+    const double t92 = -c4*s1 - s4*t36;
+    const double t93 = params[2]*t36 + params[3]*s1 + t38;
+    const double t94 = c1*s4 + c4*t39;
+    const double t95 = c1*c4 - s4*t39;
+    const double t96 = -c1*params[3] + params[2]*t39 + t41;
+    const double t97 = c4*t42;
+    const double t98 = -s4*t42;
+    const double t99 = params[2]*t42 + t44;
+    const double t100 = params[4] + 0.019;
+    const double t101 = t100*t37 + t93;
+    const double t102 = t100*t40 + t96;
+    const double t103 = t100*t43 + t99;
+    const double t104 = (t92*t92);
+    const double t105 = 0.0018*t104 + 0.0013*t50 + 0.0018*(t91*t91);
+    const double t106 = 0.0013*t37;
+    const double t107 = 0.0018*t91;
+    const double t108 = 0.0018*t92;
+    const double t109 = t106*t40 + t107*t94 + t108*t95;
+    const double t110 = (t95*t95);
+    const double t111 = 0.0018*t110 + 0.0013*t55 + 0.0018*(t94*t94);
+    const double t112 = t106*t43 + t107*t97 + t108*t98;
+    const double t113 = t95*t98;
+    const double t114 = 0.0018*t113 + 0.0013*t58 + 0.0018*t94*t97;
+    const double t115 = (t98*t98);
+    const double t116 = 0.0018*t115 + 0.0013*t60 + 0.0018*(t97*t97);
+    const double t117 = t101 - t93;
+    const double t118 = t102 - t96;
+    const double t119 = t103 - t99;
+    const double t120 = t101 - t47;
+    const double t121 = t102 - t48;
+    const double t122 = t103 - t49;
+    const double t123 = -t118*t43 + t119*t40;
+    const double t124 = t117*t43 - t119*t37;
+    const double t125 = -t117*t40 + t118*t37;
+    const double t126 = qd[3]*t37 + t72;
+    const double t127 = qd[3]*t40 + t74;
+    const double t128 = qd[0] + qd[3]*t43;
+    const double t129 = -qd[0]*t121 + qd[3]*t123 + t122*t74 + t75;
+    const double t130 = qd[0]*t120 + qd[3]*t124 - t122*t72 + t76;
+    const double t131 = qd[3]*t125 - t120*t74 + t121*t72 + t77;
+    const double t132 = -qd[0]*t40 + t43*t74;
+    const double t133 = qd[3]*t132 + qdd[3]*t37 + t78;
+    const double t134 = qd[0]*t37 - t43*t72;
+    const double t135 = qd[3]*t134 + qdd[3]*t40 + t79;
+    const double t136 = -t37*t74 + t40*t72;
+    const double t137 = qd[3]*t136 + qdd[3]*t43 + t81;
+    const double t138 = t131 - t77;
+    const double t139 = t130 - t76;
+    const double t140 = -t117*t127 + t118*t126;
+    const double t141 = t117*t128 - t119*t126;
+    const double t142 = -qd[0]*t139 + qd[3]*(-t118*t136 + t119*t134 + t140*t40 - t141*t43) + qdd[3]*t123 - t121*t81 + t122*t79 + t138*t74 + t85;
+    const double t143 = t129 - t75;
+    const double t144 = -t118*t128 + t119*t127;
+    const double t145 = qd[0]*t143 + qd[3]*(t117*t136 - t119*t132 - t140*t37 + t144*t43) + qdd[3]*t124 + t120*t81 - t122*t78 - t138*t72 + t87;
+    const double t146 = qd[3]*(-t117*t134 + t118*t132 + t141*t37 - t144*t40) + qdd[3]*t125 - t120*t79 + t121*t78 + t139*t72 - t143*t74 + t90;
+    const double t147 = c5*t91 + s5*t37;
+    const double t148 = c5*t37 - s5*t91;
+    const double t149 = params[4]*t37 + t93;
+    const double t150 = c5*t94 + s5*t40;
+    const double t151 = c5*t40 - s5*t94;
+    const double t152 = params[4]*t40 + t96;
+    const double t153 = c5*t97 + s5*t43;
+    const double t154 = c5*t43 - s5*t97;
+    const double t155 = params[4]*t43 + t99;
+    const double t156 = (t148*t148);
+    const double t157 = 0.0004*t104 + 0.0003*(t147*t147) + 0.0003*t156;
+    const double t158 = 0.0003*t147;
+    const double t159 = 0.0003*t148;
+    const double t160 = 0.0004*t92;
+    const double t161 = t150*t158 + t151*t159 + t160*t95;
+    const double t162 = (t151*t151);
+    const double t163 = 0.0004*t110 + 0.0003*(t150*t150) + 0.0003*t162;
+    const double t164 = t153*t158 + t154*t159 + t160*t98;
+    const double t165 = t151*t154;
+    const double t166 = 0.0004*t113 + 0.0003*t150*t153 + 0.0003*t165;
+    const double t167 = (t154*t154);
+    const double t168 = 0.0004*t115 + 0.0003*(t153*t153) + 0.0003*t167;
+    const double t169 = -t101 + t149;
+    const double t170 = -t102 + t152;
+    const double t171 = -t103 + t155;
+    const double t172 = -qd[4]*t92 + t126;
+    const double t173 = -qd[4]*t95 + t127;
+    const double t174 = -qd[4]*t98 + t128;
+    const double t175 = t127*t171 - t128*t170 + t129;
+    const double t176 = -t126*t171 + t128*t169 + t130;
+    const double t177 = t126*t170 - t127*t169 + t131;
+    const double t178 = qd[4]*(-t127*t98 + t128*t95) - qdd[4]*t92 + t133;
+    const double t179 = qd[4]*(t126*t98 - t128*t92) - qdd[4]*t95 + t135;
+    const double t180 = qd[4]*(-t126*t95 + t127*t92) - qdd[4]*t98 + t137;
+    const double t181 = -t131 + t177;
+    const double t182 = -t130 + t176;
+    const double t183 = t127*t181 - t128*t182 + t135*t171 - t137*t170 + t142;
+    const double t184 = -t129 + t175;
+    const double t185 = -t126*t181 + t128*t184 - t133*t171 + t137*t169 + t145;
+    const double t186 = t126*t182 - t127*t184 + t133*t170 - t135*t169 + t146;
+    const double t187 = c6*t147 + s6*t92;
+    const double t188 = c6*t92 - s6*t147;
+    const double t189 = c6*t150 + s6*t95;
+    const double t190 = c6*t95 - s6*t150;
+    const double t191 = c6*t153 + s6*t98;
+    const double t192 = c6*t98 - s6*t153;
+    const double t193 = 0.032*t148 + t149;
+    const double t194 = 0.032*t151 + t152;
+    const double t195 = 0.032*t154 + t155;
+    const double t196 = 4e-05*t156 + 0.00015*(t187*t187) + 0.00015*(t188*t188);
+    const double t197 = 4e-05*t148;
+    const double t198 = 0.00015*t187;
+    const double t199 = 0.00015*t188;
+    const double t200 = t151*t197 + t189*t198 + t190*t199;
+    const double t201 = 4e-05*t162 + 0.00015*(t189*t189) + 0.00015*(t190*t190);
+    const double t202 = t154*t197 + t191*t198 + t192*t199;
+    const double t203 = 4e-05*t165 + 0.00015*t189*t191 + 0.00015*t190*t192;
+    const double t204 = 4e-05*t167 + 0.00015*(t191*t191) + 0.00015*(t192*t192);
+    const double t205 = -t149 + t193;
+    const double t206 = -t152 + t194;
+    const double t207 = -t155 + t195;
+    const double t208 = t151*t207 - t154*t206;
+    const double t209 = -t148*t207 + t154*t205;
+    const double t210 = t148*t206 - t151*t205;
+    const double t211 = qd[5]*t148 + t172;
+    const double t212 = qd[5]*t151 + t173;
+    const double t213 = qd[5]*t154 + t174;
+    const double t214 = qd[5]*t208 + t173*t207 - t174*t206 + t175;
+    const double t215 = qd[5]*t209 - t172*t207 + t174*t205 + t176;
+    const double t216 = qd[5]*t210 + t172*t206 - t173*t205 + t177;
+    const double t217 = -t151*t174 + t154*t173;
+    const double t218 = qd[5]*t217 + qdd[5]*t148 + t178;
+    const double t219 = t148*t174 - t154*t172;
+    const double t220 = qd[5]*t219 + qdd[5]*t151 + t179;
+    const double t221 = -t148*t173 + t151*t172;
+    const double t222 = qd[5]*t221 + qdd[5]*t154 + t180;
+    const double t223 = -t177 + t216;
+    const double t224 = -t176 + t215;
+    const double t225 = -t205*t212 + t206*t211;
+    const double t226 = t205*t213 - t207*t211;
+    const double t227 = qd[5]*(t151*t225 - t154*t226 - t206*t221 + t207*t219) + qdd[5]*t208 + t173*t223 - t174*t224 + t179*t207 - t180*t206 + t183;
+    const double t228 = -t175 + t214;
+    const double t229 = -t206*t213 + t207*t212;
+    const double t230 = qd[5]*(-t148*t225 + t154*t229 + t205*t221 - t207*t217) + qdd[5]*t209 - t172*t223 + t174*t228 - t178*t207 + t180*t205 + t185;
+    const double t231 = qd[5]*(t148*t226 - t151*t229 - t205*t219 + t206*t217) + qdd[5]*t210 + t172*t224 - t173*t228 + t178*t206 - t179*t205 + t186;
+    const double t232 = 0.09*t227;
+    const double t233 = 0.09*t230;
+    const double t234 = 0.09*t231 + 0.8829;
+    const double t235 = t202*t211 + t203*t212 + t204*t213;
+    const double t236 = t200*t211 + t201*t212 + t203*t213;
+    const double t237 = t196*t218 + t200*t220 + t202*t222 + t212*t235 - t213*t236;
+    const double t238 = t196*t211 + t200*t212 + t202*t213;
+    const double t239 = t200*t218 + t201*t220 + t203*t222 - t211*t235 + t213*t238;
+    const double t240 = t202*t218 + t203*t220 + t204*t222 + t211*t236 - t212*t238;
+    const double t241 = t148*t237 + t151*t239 + t154*t240 + t208*t232 + t209*t233 + t210*t234;
+    const double t242 = 0.34*t183 + t232;
+    const double t243 = 0.34*t185 + t233;
+    const double t244 = 0.34*t186 + t234 + 3.3354;
+    const double t245 = t164*t172 + t166*t173 + t168*t174;
+    const double t246 = t161*t172 + t163*t173 + t166*t174;
+    const double t247 = t157*t178 + t161*t179 + t164*t180 + t173*t245 - t174*t246 + t206*t234 - t207*t233 + t237;
+    const double t248 = t157*t172 + t161*t173 + t164*t174;
+    const double t249 = t161*t178 + t163*t179 + t166*t180 - t172*t245 + t174*t248 - t205*t234 + t207*t232 + t239;
+    const double t250 = t164*t178 + t166*t179 + t168*t180 + t172*t246 - t173*t248 + t205*t233 - t206*t232 + t240;
+    const double t251 = -t247*t92 - t249*t95 - t250*t98;
+    const double t252 = 0.82*t142 + t242;
+    const double t253 = 0.82*t145 + t243;
+    const double t254 = 0.82*t146 + t244 + 8.0442;
+    const double t255 = t112*t126 + t114*t127 + t116*t128;
+    const double t256 = t109*t126 + t111*t127 + t114*t128;
+    const double t257 = t105*t133 + t109*t135 + t112*t137 + t127*t255 - t128*t256 + t170*t244 - t171*t243 + t247;
+    const double t258 = t105*t126 + t109*t127 + t112*t128;
+    const double t259 = t109*t133 + t111*t135 + t114*t137 - t126*t255 + t128*t258 - t169*t244 + t171*t242 + t249;
+    const double t260 = t112*t133 + t114*t135 + t116*t137 + t126*t256 - t127*t258 + t169*t243 - t170*t242 + t250;
+    const double t261 = t123*t252 + t124*t253 + t125*t254 + t257*t37 + t259*t40 + t260*t43;
+    const double t262 = t252 + 4.8*t85;
+    const double t263 = t253 + 4.8*t87;
+    const double t264 = t254 + 4.8*t90 + 47.088;
+    const double t265 = qd[0]*t61 + t57*t72 + t59*t74;
+    const double t266 = qd[0]*t59 + t54*t72 + t56*t74;
+    const double t267 = -qd[0]*t266 + t121*t254 - t122*t253 + t257 + t265*t74 + t51*t78 + t54*t79 + t57*t81;
+    const double t268 = qd[0]*t57 + t51*t72 + t54*t74;
+    const double t269 = qd[0]*t268 - t120*t254 + t122*t252 + t259 - t265*t72 + t54*t78 + t56*t79 + t59*t81;
+    const double t270 = t120*t253 - t121*t252 + t260 + t266*t72 - t268*t74 + t57*t78 + t59*t79 + t61*t81;
+    const double t271 = -c1*t269 + s1*t267 - t262*t68 + t263*t69 + t264*t70;
+    const double t272 = t262 + 17.4*t33;
+    const double t273 = t263 + 17.4*t34;
+    const double t274 = t264 + 17.4*t35 + 170.694;
+    const double t275 = qd[0]*t18 - t16*t23 + t17*t24;
+    const double t276 = qd[0]*t17 - t13*t23 + t15*t24;
+    const double t277 = -qd[0]*t276 + qdd[0]*t16 + t13*t31 + t24*t275 - t263*t67 + t264*t66 + t267 + t30*t9;
+    const double t278 = qd[0]*t16 + t13*t24 - t23*t9;
+    const double t279 = qd[0]*t278 + qdd[0]*t17 + t13*t30 + t15*t31 + t23*t275 + t262*t67 - t264*t65 + t269;
+    const double t280 = qdd[0]*t18 + t16*t30 + t17*t31 - t23*t276 - t24*t278 - t262*t66 + t263*t65 + t270;
+    const double t281 = -c1*t279 + s1*t277 - t20*t272 + t21*t273 + t22*t274;
+    const double t282 = 0.35*qdd[0] - t272*t7 + t273*t6 + t280;
+    tau[0] = t282;
+    tau[1] = t281;
+    tau[2] = t271;
+    tau[3] = t261;
+    tau[4] = t251;
+    tau[5] = t241;
+}
+
+void puma560_denoc(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
+{
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], q[1], q[2], q[3], q[4], q[5]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    puma560_denoc_core(q, qd, qdd, params, tau, kg_sin, kg_cos, 1);
+}
+
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void puma560_denoc_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict params, double *restrict tau_all)
+{
+    double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
+    double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict q = q_all + 6 * (i0 + i);
+            kg_arg[0 * KINEGEN_BLOCK + i] = q[0];
+            kg_arg[1 * KINEGEN_BLOCK + i] = q[1];
+            kg_arg[2 * KINEGEN_BLOCK + i] = q[2];
+            kg_arg[3 * KINEGEN_BLOCK + i] = q[3];
+            kg_arg[4 * KINEGEN_BLOCK + i] = q[4];
+            kg_arg[5 * KINEGEN_BLOCK + i] = q[5];
+        }
+        for (size_t j = 0; j < 6 * KINEGEN_BLOCK; ++j) {
+            kg_sin[j] = sin(kg_arg[j]);
+            kg_cos[j] = cos(kg_arg[j]);
+        }
+        for (size_t i = 0; i < m; ++i)
+            puma560_denoc_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), qdd_all + 6 * (i0 + i), params, tau_all + 6 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 

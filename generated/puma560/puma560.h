@@ -24,6 +24,7 @@
  *   puma560_inverse_velocity      69 Mu + 34 Ad, 2 Div, 0 sqrt, 10 calls
  *   puma560_inverse_acceleration  263 Mu + 170 Ad, 2 Div, 0 sqrt, 12 calls
  *   puma560_rnea                  225 Mu + 178 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_denoc                 669 Mu + 510 Ad, 0 Div, 0 sqrt, 12 calls
  *   puma560_gravity               31 Mu + 15 Ad, 0 Div, 0 sqrt, 8 calls
  *   puma560_coriolis              207 Mu + 150 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_mass_matrix           148 Mu + 99 Ad, 0 Div, 0 sqrt, 8 calls
@@ -123,6 +124,10 @@ void puma560_inverse_acceleration_batch(size_t n, const double *q, const double 
 /* Inverse dynamics tau = M qdd + C qd + g (Newton-Euler). q[6] qd[6] qdd[6] params[5] -> tau[6]; batch: samples contiguous, params shared. */
 void puma560_rnea(const double *q, const double *qd, const double *qdd, const double *params, double *tau);
 void puma560_rnea_batch(size_t n, const double *q, const double *qd, const double *qdd, const double *params, double *tau);
+
+/* Inverse dynamics by the DeNOC, tau = N_d^T N_l^T (M dt + W M t - w_g), base frame (Saha; Khan et al. 2003 Eq. 52); equals rnea. q[6] qd[6] qdd[6] params[5] -> tau[6]; batch: samples contiguous, params shared. */
+void puma560_denoc(const double *q, const double *qd, const double *qdd, const double *params, double *tau);
+void puma560_denoc_batch(size_t n, const double *q, const double *qd, const double *qdd, const double *params, double *tau);
 
 /* Gravity torques g(q). q[6] params[5] -> g[6]; batch: samples contiguous, params shared. */
 void puma560_gravity(const double *q, const double *params, double *g);

@@ -20,6 +20,7 @@
  *   puma560_report_inverse_velocity      99 Mu + 59 Ad, 2 Div, 0 sqrt, 12 calls
  *   puma560_report_inverse_acceleration  271 Mu + 182 Ad, 2 Div, 0 sqrt, 12 calls
  *   puma560_report_rnea                  0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ *   puma560_report_denoc                 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   puma560_report_gravity               0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   puma560_report_coriolis              0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   puma560_report_mass_matrix           0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
@@ -3016,6 +3017,41 @@ void puma560_report_rnea_batch(size_t n, const double *restrict q_all, const dou
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
         for (size_t i = 0; i < m; ++i)
             puma560_report_rnea_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), qdd_all + 6 * (i0 + i), params, tau_all + 6 * (i0 + i));
+    }
+}
+
+/* Inverse dynamics by the DeNOC, tau = N_d^T N_l^T (M dt + W M t - w_g), base frame (Saha; Khan et al. 2003 Eq. 52); equals rnea.
+ * 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
+ */
+static inline void puma560_report_denoc_core(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
+{
+    (void)q;
+    (void)qd;
+    (void)qdd;
+    (void)params;
+    tau[0] = 0.0;
+    tau[1] = 0.0;
+    tau[2] = 0.0;
+    tau[3] = 0.0;
+    tau[4] = 0.0;
+    tau[5] = 0.0;
+}
+
+void puma560_report_denoc(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
+{
+    puma560_report_denoc_core(q, qd, qdd, params, tau);
+}
+
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void puma560_report_denoc_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, const double *restrict params, double *restrict tau_all)
+{
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i)
+            puma560_report_denoc_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), qdd_all + 6 * (i0 + i), params, tau_all + 6 * (i0 + i));
     }
 }
 

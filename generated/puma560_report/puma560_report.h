@@ -20,6 +20,7 @@
  *   puma560_report_inverse_velocity      99 Mu + 59 Ad, 2 Div, 0 sqrt, 12 calls
  *   puma560_report_inverse_acceleration  271 Mu + 182 Ad, 2 Div, 0 sqrt, 12 calls
  *   puma560_report_rnea                  0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ *   puma560_report_denoc                 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   puma560_report_gravity               0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   puma560_report_coriolis              0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   puma560_report_mass_matrix           0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
@@ -101,6 +102,10 @@ void puma560_report_inverse_acceleration_batch(size_t n, const double *q, const 
 /* Inverse dynamics tau = M qdd + C qd + g (Newton-Euler). q[6] qd[6] qdd[6] params[6] -> tau[6]; batch: samples contiguous, params shared. */
 void puma560_report_rnea(const double *q, const double *qd, const double *qdd, const double *params, double *tau);
 void puma560_report_rnea_batch(size_t n, const double *q, const double *qd, const double *qdd, const double *params, double *tau);
+
+/* Inverse dynamics by the DeNOC, tau = N_d^T N_l^T (M dt + W M t - w_g), base frame (Saha; Khan et al. 2003 Eq. 52); equals rnea. q[6] qd[6] qdd[6] params[6] -> tau[6]; batch: samples contiguous, params shared. */
+void puma560_report_denoc(const double *q, const double *qd, const double *qdd, const double *params, double *tau);
+void puma560_report_denoc_batch(size_t n, const double *q, const double *qd, const double *qdd, const double *params, double *tau);
 
 /* Gravity torques g(q). q[6] params[6] -> g[6]; batch: samples contiguous, params shared. */
 void puma560_report_gravity(const double *q, const double *params, double *g);

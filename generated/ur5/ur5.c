@@ -16,6 +16,7 @@
  *   ur5_jacobian_det          0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   ur5_jacobian_bias         190 Mu + 131 Ad, 0 Div, 0 sqrt, 10 calls
  *   ur5_rnea                  185 Mu + 133 Ad, 0 Div, 0 sqrt, 10 calls
+ *   ur5_denoc                 563 Mu + 426 Ad, 0 Div, 0 sqrt, 12 calls
  *   ur5_gravity               11 Mu + 5 Ad, 0 Div, 0 sqrt, 6 calls
  *   ur5_coriolis              167 Mu + 105 Ad, 0 Div, 0 sqrt, 10 calls
  *   ur5_mass_matrix           132 Mu + 77 Ad, 0 Div, 0 sqrt, 10 calls
@@ -2465,6 +2466,330 @@ void ur5_rnea_batch(size_t n, const double *restrict q_all, const double *restri
         }
         for (size_t i = 0; i < m; ++i)
             ur5_rnea_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), qdd_all + 6 * (i0 + i), tau_all + 6 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
+    }
+}
+
+/* Inverse dynamics by the DeNOC, tau = N_d^T N_l^T (M dt + W M t - w_g), base frame (Saha; Khan et al. 2003 Eq. 52); equals rnea.
+ * 563 Mu + 426 Ad, 0 Div, 0 sqrt, 12 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
+ */
+static inline void ur5_denoc_core(const double *restrict q, const double *restrict qd, const double *restrict qdd, double *restrict tau, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
+{
+    (void)q;
+    (void)qd;
+    (void)qdd;
+    (void)kg_sin;
+    (void)kg_cos;
+    const double s1 = kg_sin[0 * ks];
+    const double c1 = kg_cos[0 * ks];
+    const double s2 = kg_sin[1 * ks];
+    const double c2 = kg_cos[1 * ks];
+    const double s3 = kg_sin[2 * ks];
+    const double c3 = kg_cos[2 * ks];
+    const double s4 = kg_sin[3 * ks];
+    const double c4 = kg_cos[3 * ks];
+    const double s5 = kg_sin[4 * ks];
+    const double c5 = kg_cos[4 * ks];
+    const double s6 = kg_sin[5 * ks];
+    const double c6 = kg_cos[5 * ks];
+    const double t0 = -c1*c2;
+    const double t1 = -c1*s2;
+    const double t2 = -0.13585*s1;
+    const double t3 = -c2*s1;
+    const double t4 = -s1*s2;
+    const double t5 = 0.13585*c1;
+    const double t6 = -0.28*t0 + t2;
+    const double t7 = -0.28*t3 + t5;
+    const double t8 = 0.089159 - 0.28*s2;
+    const double t9 = (s1*s1);
+    const double t10 = 0.0151074*(t0*t0) + 0.22689067591*(t1*t1) + 0.22689067591*t9;
+    const double t11 = -c1*s1;
+    const double t12 = 0.0151074*t0;
+    const double t13 = 0.22689067591*t1;
+    const double t14 = 0.22689067591*t11 + t12*t3 + t13*t4;
+    const double t15 = (c1*c1);
+    const double t16 = 0.22689067591*t15 + 0.0151074*(t3*t3) + 0.22689067591*(t4*t4);
+    const double t17 = -c2*t13 + s2*t12;
+    const double t18 = -0.22689067591*c2*t4 + 0.0151074*s2*t3;
+    const double t19 = 0.22689067591*(c2*c2) + 0.0151074*(s2*s2);
+    const double t20 = -t2 + t6;
+    const double t21 = -t5 + t7;
+    const double t22 = t8 - 0.089159;
+    const double t23 = c1*t22;
+    const double t24 = -s1*t22;
+    const double t25 = -c1*t20 - s1*t21;
+    const double t26 = -qd[1]*s1;
+    const double t27 = c1*qd[1];
+    const double t28 = -qd[0]*t7 + qd[1]*t23;
+    const double t29 = qd[0]*t6 - qd[1]*t24;
+    const double t30 = qd[1]*t25;
+    const double t31 = -qd[0]*t27 - qdd[1]*s1;
+    const double t32 = c1*qdd[1] + qd[0]*t26;
+    const double t33 = -t20*t27 + t21*t26;
+    const double t34 = -qd[0]*t29 + qd[1]*(c1*t33 + qd[0]*t24) - qdd[0]*t7 + qdd[1]*t23;
+    const double t35 = qd[0]*t28 + qd[1]*(c1*qd[0]*t22 + s1*t33) + qdd[0]*t6 - qdd[1]*t24;
+    const double t36 = qd[0]*t20;
+    const double t37 = qd[0]*t21;
+    const double t38 = qd[1]*(-c1*t37 - c1*(t22*t27 - t37) + s1*t36 - s1*(-t22*t26 + t36)) + qdd[1]*t25;
+    const double t39 = c3*t1 + s3*t0;
+    const double t40 = c3*t0 - s3*t1;
+    const double t41 = 0.1197*s1 - 0.425*t0 + t2;
+    const double t42 = c3*t4 + s3*t3;
+    const double t43 = c3*t3 - s3*t4;
+    const double t44 = -0.1197*c1 - 0.425*t3 + t5;
+    const double t45 = -c2*c3 + s2*s3;
+    const double t46 = c2*s3 + c3*s2;
+    const double t47 = 0.089159 - 0.425*s2;
+    const double t48 = -0.25*t40 + t41;
+    const double t49 = -0.25*t43 + t44;
+    const double t50 = -0.25*t46 + t47;
+    const double t51 = 0.049443313556*(t39*t39) + 0.004095*(t40*t40) + 0.049443313556*t9;
+    const double t52 = 0.049443313556*t39;
+    const double t53 = 0.004095*t40;
+    const double t54 = 0.049443313556*t11 + t42*t52 + t43*t53;
+    const double t55 = 0.049443313556*t15 + 0.049443313556*(t42*t42) + 0.004095*(t43*t43);
+    const double t56 = t45*t52 + t46*t53;
+    const double t57 = 0.049443313556*t42*t45 + 0.004095*t43*t46;
+    const double t58 = 0.049443313556*(t45*t45) + 0.004095*(t46*t46);
+    const double t59 = -t41 + t48;
+    const double t60 = -t44 + t49;
+    const double t61 = -t47 + t50;
+    const double t62 = t48 - t6;
+    const double t63 = t49 - t7;
+    const double t64 = t50 - t8;
+    const double t65 = c1*t61;
+    const double t66 = -s1*t61;
+    const double t67 = -c1*t59 - s1*t60;
+    const double t68 = -qd[2]*s1;
+    const double t69 = t26 + t68;
+    const double t70 = c1*qd[2];
+    const double t71 = t27 + t70;
+    const double t72 = -qd[0]*t63 + qd[2]*t65 + t27*t64 + t28;
+    const double t73 = qd[0]*t62 - qd[2]*t66 - t26*t64 + t29;
+    const double t74 = qd[2]*t67 + t26*t63 - t27*t62 + t30;
+    const double t75 = -qd[0]*t70 - qdd[2]*s1 + t31;
+    const double t76 = c1*qdd[2] + qd[0]*t68 + t32;
+    const double t77 = c1*t26 + s1*t27;
+    const double t78 = qd[2]*t77 + qdd[0];
+    const double t79 = -t30 + t74;
+    const double t80 = -t29 + t73;
+    const double t81 = -t59*t71 + t60*t69;
+    const double t82 = -qd[0]*t80 + qd[2]*(c1*t81 + qd[0]*t66 - t60*t77) - qdd[0]*t63 + qdd[2]*t65 + t27*t79 + t32*t64 + t34;
+    const double t83 = -t28 + t72;
+    const double t84 = qd[0]*t83 + qd[2]*(qd[0]*t65 + s1*t81 + t59*t77) + qdd[0]*t62 - qdd[2]*t66 - t26*t79 - t31*t64 + t35;
+    const double t85 = qd[0]*t59;
+    const double t86 = qd[0]*t60;
+    const double t87 = qd[2]*(-c1*t86 - c1*(t61*t71 - t86) + s1*t85 - s1*(-t61*t69 + t85)) + qdd[2]*t67 + t26*t80 - t27*t83 + t31*t63 - t32*t62 + t38;
+    const double t88 = -c4*t39 - s4*t40;
+    const double t89 = c4*t40 - s4*t39;
+    const double t90 = -0.39225*t40 + t41;
+    const double t91 = -c4*t42 - s4*t43;
+    const double t92 = c4*t43 - s4*t42;
+    const double t93 = -0.39225*t43 + t44;
+    const double t94 = -c4*t45 - s4*t46;
+    const double t95 = c4*t46 - s4*t45;
+    const double t96 = -0.39225*t46 + t47;
+    const double t97 = 0.21942*(t88*t88);
+    const double t98 = 0.111172755531*(t89*t89) + 0.111172755531*t9 + t97;
+    const double t99 = 0.21942*t88;
+    const double t100 = t91*t99;
+    const double t101 = 0.111172755531*t89;
+    const double t102 = t100 + t101*t92 + 0.111172755531*t11;
+    const double t103 = 0.21942*(t91*t91);
+    const double t104 = t103 + 0.111172755531*t15 + 0.111172755531*(t92*t92);
+    const double t105 = t94*t99;
+    const double t106 = t101*t95 + t105;
+    const double t107 = 0.21942*t91*t94;
+    const double t108 = t107 + 0.111172755531*t92*t95;
+    const double t109 = 0.21942*(t94*t94);
+    const double t110 = t109 + 0.111172755531*(t95*t95);
+    const double t111 = -t48 + t90;
+    const double t112 = -t49 + t93;
+    const double t113 = -t50 + t96;
+    const double t114 = -qd[3]*s1;
+    const double t115 = t114 + t69;
+    const double t116 = c1*qd[3];
+    const double t117 = t116 + t71;
+    const double t118 = -qd[0]*t112 + t113*t71 + t72;
+    const double t119 = qd[0]*t111 - t113*t69 + t73;
+    const double t120 = -t111*t71 + t112*t69 + t74;
+    const double t121 = -qd[0]*t116 - qdd[3]*s1 + t75;
+    const double t122 = c1*qdd[3] + qd[0]*t114 + t76;
+    const double t123 = qd[3]*(c1*t69 + s1*t71) + t78;
+    const double t124 = t120 - t74;
+    const double t125 = t119 - t73;
+    const double t126 = -qd[0]*t125 - t112*t78 + t113*t76 + t124*t71 + t82;
+    const double t127 = t118 - t72;
+    const double t128 = qd[0]*t127 + t111*t78 - t113*t75 - t124*t69 + t84;
+    const double t129 = -t111*t76 + t112*t75 + t125*t69 - t127*t71 + t87;
+    const double t130 = c5*t89 - s1*s5;
+    const double t131 = -c5*s1 - s5*t89;
+    const double t132 = -0.093*s1 + t90;
+    const double t133 = c1*s5 + c5*t92;
+    const double t134 = c1*c5 - s5*t92;
+    const double t135 = 0.093*c1 + t93;
+    const double t136 = c5*t95;
+    const double t137 = -s5*t95;
+    const double t138 = (t131*t131);
+    const double t139 = 0.111172755531*(t130*t130) + 0.111172755531*t138 + t97;
+    const double t140 = 0.111172755531*t130;
+    const double t141 = 0.111172755531*t131;
+    const double t142 = t100 + t133*t140 + t134*t141;
+    const double t143 = (t134*t134);
+    const double t144 = t103 + 0.111172755531*(t133*t133) + 0.111172755531*t143;
+    const double t145 = t105 + t136*t140 + t137*t141;
+    const double t146 = t134*t137;
+    const double t147 = t107 + 0.111172755531*t133*t136 + 0.111172755531*t146;
+    const double t148 = (t137*t137);
+    const double t149 = t109 + 0.111172755531*(t136*t136) + 0.111172755531*t148;
+    const double t150 = t132 - t90;
+    const double t151 = t135 - t93;
+    const double t152 = -qd[4]*t88 + t115;
+    const double t153 = -qd[4]*t91 + t117;
+    const double t154 = qd[0] - qd[4]*t94;
+    const double t155 = -qd[0]*t151 + t118;
+    const double t156 = qd[0]*t150 + t119;
+    const double t157 = t115*t151 - t117*t150 + t120;
+    const double t158 = qd[4]*(qd[0]*t91 - t117*t94) - qdd[4]*t88 + t121;
+    const double t159 = qd[4]*(-qd[0]*t88 + t115*t94) - qdd[4]*t91 + t122;
+    const double t160 = qd[4]*(-t115*t91 + t117*t88) - qdd[4]*t94 + t123;
+    const double t161 = -t120 + t157;
+    const double t162 = -t119 + t156;
+    const double t163 = -qd[0]*t162 + t117*t161 - t123*t151 + t126;
+    const double t164 = -t118 + t155;
+    const double t165 = qd[0]*t164 - t115*t161 + t123*t150 + t128;
+    const double t166 = t115*t162 - t117*t164 + t121*t151 - t122*t150 + t129;
+    const double t167 = c6*t130 + s6*t88;
+    const double t168 = c6*t88 - s6*t130;
+    const double t169 = t132 - 0.09465*t88;
+    const double t170 = c6*t133 + s6*t91;
+    const double t171 = c6*t91 - s6*t133;
+    const double t172 = t135 - 0.09465*t91;
+    const double t173 = c6*t136 + s6*t94;
+    const double t174 = c6*t94 - s6*t136;
+    const double t175 = -0.09465*t94 + t96;
+    const double t176 = 0.0171364731454*t138 + 0.0171364731454*(t167*t167) + 0.033822*(t168*t168);
+    const double t177 = 0.0171364731454*t131;
+    const double t178 = 0.0171364731454*t167;
+    const double t179 = 0.033822*t168;
+    const double t180 = t134*t177 + t170*t178 + t171*t179;
+    const double t181 = 0.0171364731454*t143 + 0.0171364731454*(t170*t170) + 0.033822*(t171*t171);
+    const double t182 = t137*t177 + t173*t178 + t174*t179;
+    const double t183 = 0.0171364731454*t146 + 0.0171364731454*t170*t173 + 0.033822*t171*t174;
+    const double t184 = 0.0171364731454*t148 + 0.0171364731454*(t173*t173) + 0.033822*(t174*t174);
+    const double t185 = -t132 + t169;
+    const double t186 = -t135 + t172;
+    const double t187 = t175 - t96;
+    const double t188 = qd[5]*t131 + t152;
+    const double t189 = qd[5]*t134 + t153;
+    const double t190 = qd[5]*t137 + t154;
+    const double t191 = t153*t187 - t154*t186 + t155;
+    const double t192 = -t152*t187 + t154*t185 + t156;
+    const double t193 = t152*t186 - t153*t185 + t157;
+    const double t194 = qd[5]*(-t134*t154 + t137*t153) + qdd[5]*t131 + t158;
+    const double t195 = qd[5]*(t131*t154 - t137*t152) + qdd[5]*t134 + t159;
+    const double t196 = qd[5]*(-t131*t153 + t134*t152) + qdd[5]*t137 + t160;
+    const double t197 = -t157 + t193;
+    const double t198 = -t156 + t192;
+    const double t199 = t153*t197 - t154*t198 + t159*t187 - t160*t186 + t163;
+    const double t200 = -t155 + t191;
+    const double t201 = -t152*t197 + t154*t200 - t158*t187 + t160*t185 + t165;
+    const double t202 = t152*t198 - t153*t200 + t158*t186 - t159*t185 + t166;
+    const double t203 = 0.1879*t199;
+    const double t204 = 0.1879*t201;
+    const double t205 = 0.1879*t202 + 1.843299;
+    const double t206 = t182*t188 + t183*t189 + t184*t190;
+    const double t207 = t180*t188 + t181*t189 + t183*t190;
+    const double t208 = t176*t194 + t180*t195 + t182*t196 + t189*t206 - t190*t207;
+    const double t209 = t176*t188 + t180*t189 + t182*t190;
+    const double t210 = t180*t194 + t181*t195 + t183*t196 - t188*t206 + t190*t209;
+    const double t211 = t182*t194 + t183*t195 + t184*t196 + t188*t207 - t189*t209;
+    const double t212 = t131*t208 + t134*t210 + t137*t211;
+    const double t213 = 1.219*t163 + t203;
+    const double t214 = 1.219*t165 + t204;
+    const double t215 = 1.219*t166 + t205 + 11.95839;
+    const double t216 = t145*t152 + t147*t153 + t149*t154;
+    const double t217 = t142*t152 + t144*t153 + t147*t154;
+    const double t218 = t139*t158 + t142*t159 + t145*t160 + t153*t216 - t154*t217 + t186*t205 - t187*t204 + t208;
+    const double t219 = t139*t152 + t142*t153 + t145*t154;
+    const double t220 = t142*t158 + t144*t159 + t147*t160 - t152*t216 + t154*t219 - t185*t205 + t187*t203 + t210;
+    const double t221 = t145*t158 + t147*t159 + t149*t160 + t152*t217 - t153*t219 + t185*t204 - t186*t203 + t211;
+    const double t222 = -t218*t88 - t220*t91 - t221*t94;
+    const double t223 = 1.219*t126 + t213;
+    const double t224 = 1.219*t128 + t214;
+    const double t225 = 1.219*t129 + t215 + 11.95839;
+    const double t226 = qd[0]*t110 + t106*t115 + t108*t117;
+    const double t227 = qd[0]*t108 + t102*t115 + t104*t117;
+    const double t228 = -qd[0]*t227 + t102*t122 + t106*t123 + t117*t226 + t121*t98 + t151*t215 + t218;
+    const double t229 = qd[0]*t106 + t102*t117 + t115*t98;
+    const double t230 = qd[0]*t229 + t102*t121 + t104*t122 + t108*t123 - t115*t226 - t150*t215 + t220;
+    const double t231 = t106*t121 + t108*t122 + t110*t123 + t115*t227 - t117*t229 + t150*t214 - t151*t213 + t221;
+    const double t232 = c1*t230 - s1*t228;
+    const double t233 = t223 + 2.275*t82;
+    const double t234 = t224 + 2.275*t84;
+    const double t235 = t225 + 2.275*t87 + 22.31775;
+    const double t236 = qd[0]*t58 + t56*t69 + t57*t71;
+    const double t237 = qd[0]*t57 + t54*t69 + t55*t71;
+    const double t238 = -qd[0]*t237 + t112*t225 - t113*t224 + t228 + t236*t71 + t51*t75 + t54*t76 + t56*t78;
+    const double t239 = qd[0]*t56 + t51*t69 + t54*t71;
+    const double t240 = qd[0]*t239 - t111*t225 + t113*t223 + t230 - t236*t69 + t54*t75 + t55*t76 + t57*t78;
+    const double t241 = t111*t224 - t112*t223 + t231 + t237*t69 - t239*t71 + t56*t75 + t57*t76 + t58*t78;
+    const double t242 = c1*t240 - s1*t238 + t233*t65 - t234*t66 + t235*t67;
+    const double t243 = t233 + 8.393*t34;
+    const double t244 = t234 + 8.393*t35;
+    const double t245 = t235 + 8.393*t38 + 82.33533;
+    const double t246 = qd[0]*t19 + t17*t26 + t18*t27;
+    const double t247 = qd[0]*t18 + t14*t26 + t16*t27;
+    const double t248 = -qd[0]*t247 + qdd[0]*t17 + t10*t31 + t14*t32 - t234*t64 + t235*t63 + t238 + t246*t27;
+    const double t249 = qd[0]*t17 + t10*t26 + t14*t27;
+    const double t250 = qd[0]*t249 + qdd[0]*t18 + t14*t31 + t16*t32 + t233*t64 - t235*t62 + t240 - t246*t26;
+    const double t251 = qdd[0]*t19 + t17*t31 + t18*t32 - t233*t63 + t234*t62 + t241 + t247*t26 - t249*t27;
+    const double t252 = c1*t250 - s1*t248 + t23*t243 - t24*t244 + t245*t25;
+    const double t253 = 0.00666*qdd[0] - t243*t7 + t244*t6 + t251;
+    tau[0] = t253;
+    tau[1] = t252;
+    tau[2] = t242;
+    tau[3] = t232;
+    tau[4] = t222;
+    tau[5] = t212;
+}
+
+void ur5_denoc(const double *restrict q, const double *restrict qd, const double *restrict qdd, double *restrict tau)
+{
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[0], q[1], q[2], q[3], q[4], q[5]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    ur5_denoc_core(q, qd, qdd, tau, kg_sin, kg_cos, 1);
+}
+
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void ur5_denoc_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, const double *restrict qdd_all, double *restrict tau_all)
+{
+    double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
+    double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict q = q_all + 6 * (i0 + i);
+            kg_arg[0 * KINEGEN_BLOCK + i] = q[0];
+            kg_arg[1 * KINEGEN_BLOCK + i] = q[1];
+            kg_arg[2 * KINEGEN_BLOCK + i] = q[2];
+            kg_arg[3 * KINEGEN_BLOCK + i] = q[3];
+            kg_arg[4 * KINEGEN_BLOCK + i] = q[4];
+            kg_arg[5 * KINEGEN_BLOCK + i] = q[5];
+        }
+        for (size_t j = 0; j < 6 * KINEGEN_BLOCK; ++j) {
+            kg_sin[j] = sin(kg_arg[j]);
+            kg_cos[j] = cos(kg_arg[j]);
+        }
+        for (size_t i = 0; i < m; ++i)
+            ur5_denoc_core(q_all + 6 * (i0 + i), qd_all + 6 * (i0 + i), qdd_all + 6 * (i0 + i), tau_all + 6 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 

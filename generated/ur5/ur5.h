@@ -16,6 +16,7 @@
  *   ur5_jacobian_det          0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   ur5_jacobian_bias         190 Mu + 131 Ad, 0 Div, 0 sqrt, 10 calls
  *   ur5_rnea                  185 Mu + 133 Ad, 0 Div, 0 sqrt, 10 calls
+ *   ur5_denoc                 563 Mu + 426 Ad, 0 Div, 0 sqrt, 12 calls
  *   ur5_gravity               11 Mu + 5 Ad, 0 Div, 0 sqrt, 6 calls
  *   ur5_coriolis              167 Mu + 105 Ad, 0 Div, 0 sqrt, 10 calls
  *   ur5_mass_matrix           132 Mu + 77 Ad, 0 Div, 0 sqrt, 10 calls
@@ -85,6 +86,10 @@ void ur5_jacobian_bias_batch(size_t n, const double *q, const double *qd, double
 /* Inverse dynamics tau = M qdd + C qd + g (Newton-Euler). q[6] qd[6] qdd[6] -> tau[6]; batch: samples contiguous, params shared. */
 void ur5_rnea(const double *q, const double *qd, const double *qdd, double *tau);
 void ur5_rnea_batch(size_t n, const double *q, const double *qd, const double *qdd, double *tau);
+
+/* Inverse dynamics by the DeNOC, tau = N_d^T N_l^T (M dt + W M t - w_g), base frame (Saha; Khan et al. 2003 Eq. 52); equals rnea. q[6] qd[6] qdd[6] -> tau[6]; batch: samples contiguous, params shared. */
+void ur5_denoc(const double *q, const double *qd, const double *qdd, double *tau);
+void ur5_denoc_batch(size_t n, const double *q, const double *qd, const double *qdd, double *tau);
 
 /* Gravity torques g(q). q[6] -> g[6]; batch: samples contiguous, params shared. */
 void ur5_gravity(const double *q, double *g);

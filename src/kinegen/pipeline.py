@@ -9,7 +9,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from . import __version__
-from .derive import analytic_ik, dynamics, inverse_motion, singular, star, transforms
+from .derive import analytic_ik, denoc, dynamics, inverse_motion, singular, star, transforms
 from .emit import render, view
 from .emit.render import template_dir
 from .errors import SingularError, UnknownQuantityError
@@ -40,6 +40,7 @@ DERIVATIONS = {
     "inverse_velocity": inverse_motion.inverse_velocity,
     "inverse_acceleration": inverse_motion.inverse_acceleration,
     "rnea": dynamics.rnea,
+    "denoc": denoc.denoc,
     "gravity": dynamics.gravity,
     "coriolis": dynamics.coriolis,
     "mass_matrix": dynamics.mass_matrix,
@@ -133,6 +134,9 @@ def generate(robot: Robot, numeric: bool = False) -> Bundle:
     if getattr(robot, "kind", None) == "gough-stewart":
         from .stewart.kernels import generate as generate_platform
         return generate_platform(robot)
+    if getattr(robot, "kind", None) == "planar-parallel":
+        from .denoc.solve import generate as generate_planar
+        return generate_planar(robot)
     kernels, skipped = [], []
     for q in quantities(robot):
         try:

@@ -41,6 +41,9 @@ def test_inverse_dynamics_terms_match_the_reference(arm, backend, rng):
     zero = np.zeros(arm.dof)
     for q, qd, qdd in rng.uniform(-1.5, 1.5, (4, 3, arm.dof)):
         assert relative_error(k.rnea(q, qd, qdd), reference(ch, q, qd, qdd)) < 1e-10
+        # the DeNOC (base-frame twists at the mass centres, Khan et al. Eq. 52) is the same torque
+        assert relative_error(k.denoc(q, qd, qdd), reference(ch, q, qd, qdd)) < 1e-10
+        assert relative_error(k.denoc(q, qd, qdd), k.rnea(q, qd, qdd)) < 1e-12
         assert relative_error(k.gravity(q), reference(ch, q, zero, zero)) < 1e-10
         assert relative_error(k.coriolis(q, qd), reference(ch, q, qd, zero, np.zeros(3))) < 1e-10
         M = k.mass_matrix(q)
