@@ -8,7 +8,7 @@ __version__ = "0.1.0"
 
 from . import errors  # noqa: E402
 from .api import closed_form, count, load, robot, singularities  # noqa: E402
-from . import ik, stewart, trajectory  # noqa: E402
+from . import denoc, ik, stewart, trajectory  # noqa: E402
 from .solvers import simulate  # noqa: E402
 
-__all__ = ["__version__", "closed_form", "count", "errors", "ik", "stewart", "trajectory", "load", "robot", "simulate", "singularities"]
+__all__ = ["__version__", "closed_form", "count", "denoc", "errors", "ik", "stewart", "trajectory", "load", "robot", "simulate", "singularities"]

@@ -1,4 +1,4 @@
-"""``kinegen list / show / export / generate / build / ops / demo / plan``: the only module that prints."""
+"""``kinegen list / show / export / generate / build / ops / demo / plan / plot``: the only module that prints."""
 from __future__ import annotations
 
 import argparse
@@ -43,6 +43,13 @@ def _parser() -> argparse.ArgumentParser:
             s.add_argument("--paper", choices=("rosa-paul", "dynamics"), default=None,
                            help="rosa-paul: the paper's operation-count tables counted for this robot; "
                                 "dynamics: inverse-dynamics counts beside the published figures")
+    s = sub.add_parser("plot", help="planar parallel robots: actuator angles and DeNOC torques (Khan et al. Fig. 4)")
+    s.add_argument("robot", help="built-in name or path to a planar-parallel robot file (e.g. planar3rrr)")
+    s.add_argument("--out", type=Path, required=True, help="PNG file")
+    s.add_argument("--samples", type=int, default=301, help="time samples over one period (default 301)")
+    s.add_argument("--amplitude", type=float, nargs=3, default=None, metavar="C",
+                   help="driver amplitudes c1 c2 c3 (default: the robot file's)")
+    s.add_argument("--csv", type=Path, help="also write t, theta, tau, platform pose as CSV")
     s = sub.add_parser("plan", help="point-to-point motion from joints to a tool pose (PUMA report Section 3)")
     s.add_argument("robot", help="built-in name or path to a robot file (6R with a spherical wrist)")
     s.add_argument("--from", dest="q_from", type=float, nargs="+", required=True, metavar="DEG",
@@ -136,6 +143,10 @@ def _ops(args) -> int:
         from .stewart.kernels import counts as platform_counts
         counts = platform_counts(robot)
         args.numeric = True  # the geometry is baked in
+    elif getattr(robot, "kind", None) == "planar-parallel":
+        from .denoc.solve import counts as planar_counts
+        counts = planar_counts(robot)
+        args.numeric = True
     else:
         counts = {q: count_kernel(derive(robot, q, args.numeric)) for q in quantities(robot)}
     print(ops_json(robot, counts, args.numeric) if args.format == "json" else ops_markdown(robot, counts, args.numeric))
@@ -154,6 +165,14 @@ def _demo(args) -> int:
     _ops(argparse.Namespace(robot=args.robot, numeric=args.numeric, format="md", base=args.base, tip=args.tip))
     if getattr(robot, "kind", None) == "gough-stewart":
         return _demo_platform(k)
+    if getattr(robot, "kind", None) == "planar-parallel":
+        from .denoc import inverse_dynamics
+        np.set_printoptions(precision=5, suppress=True)
+        res = inverse_dynamics(robot, np.linspace(0, robot.period, 7))
+        print("\nDeNOC inverse dynamics along the drivers (t, tau_1..3 in N m, platform x, y, phi):")
+        for row in np.column_stack([res.t, res.tau, res.pose]):
+            print(f"  {row}")
+        return 0
     q = np.linspace(0.1, 0.6, robot.dof)
     np.set_printoptions(precision=6, suppress=True)
     print(f"\nfk(q) at q = {q} (C kernel):\n{k.fk(q)}")
@@ -184,6 +203,29 @@ def _demo_platform(k) -> int:
         print(f"\nall assembly modes ({len(modes)} real, {len(modes.above_base)} above the base):")
         for m in modes:
             print(f"  X = {stewart.euler_from_pose(m.pose, degrees=True)}  residual {m.residual:.2g}")
+    return 0
+
+
+def _plot(args) -> int:
+    from .denoc import PlanarParallel, inverse_dynamics
+    from .denoc.plots import plot_fig4
+    from .pipeline import atomic_write
+    robot = load_robot(args.robot)
+    if not isinstance(robot, PlanarParallel):
+        raise ValueError(f"kinegen plot takes a planar parallel robot; '{robot.name}' is {robot.kind}")
+    if args.samples < 2:
+        raise ValueError(f"--samples must be at least 2; got {args.samples}")
+    t = np.linspace(0.0, robot.period, args.samples)
+    res = inverse_dynamics(robot, t, amplitude=args.amplitude)
+    plot_fig4(res, args.out, f"{robot.name}: actuator angles and DeNOC driving torques")
+    print(f"wrote {args.out}")
+    np.set_printoptions(precision=4, suppress=True)
+    print(f"tau at t = 0: {res.tau[0]} N m; peak |tau|: {np.abs(res.tau).max(axis=0)} N m")
+    if args.csv:
+        cols = ["t", "theta1", "theta2", "theta3", "tau1", "tau2", "tau3", "xP", "yP", "phi"]
+        rows = np.column_stack([t, res.theta, res.tau, res.pose])
+        atomic_write(args.csv, ",".join(cols) + "\n" + "\n".join(",".join(repr(float(v)) for v in r) for r in rows) + "\n")
+        print(f"wrote {args.csv}")
     return 0
 
 
@@ -237,4 +279,4 @@ def _plan(args) -> int:
     return 0
 
 
-_COMMANDS = {"plan": _plan, "export": _export, "list": _list, "show": _show, "generate": _generate, "build": _build, "ops": _ops, "demo": _demo}
+_COMMANDS = {"plan": _plan, "plot": _plot, "export": _export, "list": _list, "show": _show, "generate": _generate, "build": _build, "ops": _ops, "demo": _demo}

@@ -315,6 +315,9 @@ def load(robot: Robot | str, backend: str = "c", params=None, numeric: bool = Fa
     if getattr(robot, "kind", None) == "gough-stewart":
         from ..stewart.kernels import load as load_platform
         return load_platform(robot, backend)
+    if getattr(robot, "kind", None) == "planar-parallel":
+        from ..denoc.solve import load as load_planar
+        return load_planar(robot, backend)
     bundle = cached_bundle(robot, numeric)
     if backend == "numpy":
         return Kernels(robot, bundle, backend, params)

@@ -27,13 +27,14 @@ MAX_FILE = 1 << 20
 
 def builtin_names(kind: str | None = None) -> list[str]:
     """Names of the robot files shipped with kinegen; ``kind`` filters: "serial" (DH, Paul–Schaffa
-    and URDF arms) or "gough-stewart"."""
+    and URDF arms), "gough-stewart" or "planar-parallel"."""
     folder = importlib.resources.files("kinegen.robots")
     names = sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml"))
     if kind is None:
         return names
     file_kind = lambda n: tomllib.loads((folder / f"{n}.toml").read_text(encoding="utf-8")).get("kind", "serial")
-    return [n for n in names if (file_kind(n) == "gough-stewart") == (kind == "gough-stewart")]
+    serial = ("serial", "urdf")
+    return [n for n in names if file_kind(n) == kind or (kind == "serial" and file_kind(n) in serial)]
 
 
 def load_robot(name_or_path: str | os.PathLike, **urdf_options) -> Robot:
@@ -81,9 +82,12 @@ def parse_robot(text: str, source: str = "<string>", folder=None) -> Robot:
         return parse_platform(data, text, source)
     if kind == "urdf":
         return _urdf_wrapper(data, source, folder)
+    if kind == "planar-parallel":
+        from ..denoc.model import parse_planar
+        return parse_planar(data, text, source)
     if kind != "serial":
         raise ModelError("unknown robot kind", source=source, field="kind", value=kind,
-                         expected="'serial' (the default), 'urdf' or 'gough-stewart'")
+                         expected="'serial' (the default), 'urdf', 'gough-stewart' or 'planar-parallel'")
     data = {k: v for k, v in data.items() if k != "kind"}
     return _Reader(source).robot(data, text)
 

@@ -38,6 +38,8 @@ def robot_summary(robot: Robot) -> str:
     """The parsed model: DH table, parameters, inertial and drive data, frames and points."""
     if getattr(robot, "kind", None) == "gough-stewart":
         return platform_summary(robot)
+    if getattr(robot, "kind", None) == "planar-parallel":
+        return planar_summary(robot)
     out = [f"{robot.name}: {robot.description}",
            f"source: {robot.source}", f"convention: {robot.convention}   dof: {robot.dof}   "
            f"length unit: {robot.length_unit}   gravity: [{', '.join(map(_s, robot.gravity))}]", ""]
@@ -92,4 +94,20 @@ def platform_summary(p) -> str:
            f"nominal pose, Euler-angle Jacobian: {list(p.nominal_euler)}"]
     if p.notes:
         out.append(f"notes: {p.notes}")
+    return "\n".join(out) + "\n"
+
+
+def planar_summary(p) -> str:
+    """A planar parallel manipulator: legs, links, platform, drivers."""
+    rows = [[k + 1, "[" + ", ".join(map(_s, a)) + "]", _s(p.attach[k]), _s(p.theta0[k]), repr(p.amplitude[k])]
+            for k, a in enumerate(p.base)]
+    links = [["proximal (joint 1 actuated)", _s(p.proximal.length), _s(p.proximal.mass), _s(p.proximal.inertia)],
+             ["distal", _s(p.distal.length), _s(p.distal.mass), _s(p.distal.inertia)],
+             ["platform (side)", _s(p.side), _s(p.platform_mass), _s(p.platform_inertia)]]
+    out = [f"{p.name}: {p.description}", f"source: {p.source}",
+           f"kind: planar-parallel, 3 RRR legs   gravity: [{', '.join(map(_s, p.gravity))}]", "",
+           markdown_table(("leg", "base pivot", "platform vertex angle", "theta0", "amplitude c"), rows), "",
+           markdown_table(("body", "length", "mass", "inertia about COM"), links), "",
+           f"drivers: theta_k(t) = theta0_k + c_k (2 pi t/T - sin 2 pi t/T), T = {p.period:g} s; "
+           f"initial pose (assembly mode) x, y, phi = {list(p.pose0)}"]
     return "\n".join(out) + "\n"
