@@ -7,6 +7,8 @@
 
     python tools/bench.py --robot tssm_merlet   # Gough-Stewart: IK, J^-1, every direct-kinematics method
 
+    python tools/bench.py --robot planar3rrr    # DeNOC inverse dynamics per time step vs Lagrange multipliers
+
 Rows: kinegen C (one call from Python at n = 1, the batch kernel at n = N), the NumPy kernel, the
 plain-NumPy reference, ``sympy.lambdify`` of the expanded product, and, when installed, Pinocchio
 (Python calls, and its compiled C++ through tools/peers/pinocchio_bench.cpp when its headers are
@@ -370,6 +372,35 @@ def bench_stewart(platform, n: int) -> None:
     print(table(rows, m))
 
 
+def bench_planar(robot, n: int) -> None:
+    """The DeNOC kernel per time step (C batch, one call, NumPy), the Lagrange-multiplier reference,
+    and the whole ``kinegen.denoc.inverse_dynamics`` (position analysis by SciPy, then the kernel)."""
+    from kinegen import denoc
+    from kinegen.denoc.solve import counts, load
+    from kinegen.reference.planar import ThreeRRR
+    kc, kn = load(robot, "c"), load(robot, "numpy")
+    res = denoc.inverse_dynamics(robot, np.linspace(0, robot.period, 1000))
+    x = np.ascontiguousarray(np.column_stack([res.theta, res.pose, res.theta_d, res.theta_dd, np.zeros((1000, 3))]))
+    many = np.ascontiguousarray(np.tile(x, (max(1, n // 1000), 1)))
+    one = np.ascontiguousarray(x[0])
+    ref = ThreeRRR(robot.numbers)
+    q0 = ref.solve_position(res.theta[0], ref.initial(res.theta[0], np.array(robot.pose0)))
+    def ref_step(i=500):
+        q = ref.solve_position(res.theta[i], q0)
+        qd, qdd = ref.state(q, res.theta_d[i], res.theta_dd[i])
+        return ref.torques(q, qd, qdd, robot.numbers["gravity"])
+    assert np.allclose(ref_step(), res.tau[500], atol=1e-8)
+    t_ref = best(ref_step, 20)
+    rows = [("kinegen C inverse_dynamics (DeNOC kernel)", best(lambda: kc.inverse_dynamics(one), 20000),
+             best(lambda: kc.inverse_dynamics(many), 3) / len(many)),
+            ("kinegen NumPy kernel", best(lambda: kn.inverse_dynamics(one), 2000), best(lambda: kn.inverse_dynamics(many), 1, 3) / len(many)),
+            ("reference: Lagrange multipliers, 7 bodies, 21 constraints (position by SciPy from a nearby pose)", t_ref, t_ref),
+            ("kinegen.denoc.inverse_dynamics, 300 times (position analysis by continuity + kernel)",
+             best(lambda: denoc.inverse_dynamics(robot, np.linspace(0, robot.period, 300)), 1, 3) / 300, None)]
+    print(f"## inverse_dynamics  ({counts(robot)['inverse_dynamics']})\n")
+    print(table(rows, len(many)))
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--robot", default="puma560")
@@ -382,6 +413,9 @@ def main() -> int:
     print(f"kinegen {kinegen.__version__}, robot {robot.name}; C flags: {' '.join(kinegen.build.compile_flags()[0])}\n")
     if robot.kind == "gough-stewart":
         bench_stewart(robot, args.n)
+        return 0
+    if robot.kind == "planar-parallel":
+        bench_planar(robot, args.n)
         return 0
     cpp = pinocchio_cpp(robot, args.n)
     if cpp:  # the C++ model is the same robot: its pose and torques at q = 0.1 .. 0.6 must be ours
