@@ -235,6 +235,8 @@ def _plan(args) -> int:
     from .ik._common import kernels_for
     from .pipeline import atomic_write
     robot = load_robot(args.robot)
+    if robot.kind != "serial":
+        raise ValueError(f"kinegen plan takes a serial arm; '{robot.name}' is a {robot.kind} robot")
     if len(args.q_from) != robot.dof:
         raise ValueError(f"--from: {len(args.q_from)} angles given; robot '{robot.name}' has {robot.dof} joints")
     if args.samples < 2:

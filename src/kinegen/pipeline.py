@@ -71,6 +71,9 @@ _KERNELS: dict[tuple, Kernel] = {}
 
 def derive(robot: Robot, quantity: str, numeric: bool = False) -> Kernel:
     """The optimized kernel of one quantity (memoized by robot fingerprint and options)."""
+    if getattr(robot, "kind", "serial") != "serial":
+        raise UnknownQuantityError(f"robot '{robot.name}' is a {robot.kind} robot: its kernels come from "
+                                   f"kinegen.load('{robot.name}') and are counted by `kinegen ops {robot.name}`")
     if quantity not in quantities(robot):
         raise UnknownQuantityError(f"robot '{robot.name}' has no quantity '{quantity}'; "
                                    f"expected one of {', '.join(quantities(robot))}")

@@ -55,3 +55,16 @@ def test_table_three_pattern():
     for t in data["tests"]:
         for m in ("newton", "newton-constant"):
             assert t["methods"][m]["residual"] < 0.01 and np.isfinite(t["methods"][m]["error"])
+
+
+def test_serial_only_entry_points_refuse_other_kinds(capsys):
+    import pytest
+
+    import kinegen
+    from kinegen.errors import UnknownQuantityError
+    for name in ("tssm_merlet", "planar3rrr"):
+        with pytest.raises(UnknownQuantityError, match=f"kinegen ops {name}"):
+            kinegen.count(name, "fk")
+        assert main(["plan", name, "--from", "0", "0", "0", "0", "0", "0", "--to", "0", "0", "0", "0", "0", "0"]) == 2
+        assert "takes a serial arm" in capsys.readouterr().err
+        assert main(["export", name]) == 2
