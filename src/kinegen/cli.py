@@ -86,6 +86,9 @@ def main(argv: list[str] | None = None) -> int:
     except (KinegenError, ValueError) as exc:
         print(f"kinegen: error: {exc}", file=sys.stderr)
         return 2
+    except ImportError as exc:  # an optional dependency (matplotlib for plots) is missing
+        print(f"kinegen: error: {exc}", file=sys.stderr)
+        return 2
 
 
 def _list(args) -> int:
