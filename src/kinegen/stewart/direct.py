@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import ShapeError, SingularError
+from ..errors import PoseError, ShapeError, SingularError
 from ..ik._common import check_pose
 from ..model import load_robot
 from .derive import ELIMINATING, REMAINING
@@ -137,9 +137,12 @@ def _guess(guess) -> np.ndarray:
 
 def _newton_c(k: PlatformKernels, rho, guess, tol, max_iter) -> DirectResult:
     """The compiled solver checks the guess and the legs itself; Python explains a refusal."""
-    r = np.ascontiguousarray(rho, dtype=float)
-    g = np.ascontiguousarray(guess, dtype=float)
-    if r.shape != (6,) or g.shape != (4, 4):
+    try:
+        r = np.ascontiguousarray(rho, dtype=float)
+        g = np.ascontiguousarray(guess, dtype=float)
+    except (TypeError, ValueError):
+        r = g = None
+    if r is None or r.shape != (6,) or g.shape != (4, 4):
         return _newton_c(k, _legs_array(rho), _guess(guess), tol, max_iter)  # raises with the details
     T, info = np.empty((4, 4)), np.empty(3)
     opts = k._options.get((tol, max_iter))
@@ -148,6 +151,7 @@ def _newton_c(k: PlatformKernels, rho, guess, tol, max_iter) -> DirectResult:
     status = k.newton_c(r, g, opts, T, info)
     if status == 4:
         _guess(g)  # raises PoseError with the details
+        raise PoseError("guess: not a rigid transform (|R^T R - I| > 1e-6, det R < 0 or last row not [0 0 0 1])")
     if status == 5:
         return DirectResult(g.copy(), 0, False, float("nan"), check_legs(k.platform, r)[1], "newton")
     return _result("newton", T, int(info[0]), info[1], _why(status, int(info[0])) if status else "")
