@@ -266,3 +266,28 @@ def test_vendored_urdfs_are_example_robot_data_s():
     tool = Path(__file__).resolve().parents[2] / "tools" / "vendor_urdf.py"
     proc = subprocess.run([sys.executable, str(tool), "--check"], capture_output=True, text=True)
     assert proc.returncode == 0, proc.stdout + proc.stderr
+
+
+def test_locked_gripper_joints_are_merged():
+    free = kinegen.robot("panda")
+    locked = load_urdf(urdf_text("panda"), *CHAINS["panda"], lock={"panda_finger_joint1": 0.02,
+                                                                   "panda_finger_joint2": 0.02})
+    fingers = 2 * 0.015  # the two finger links of the file
+    assert float(locked.joints[6].inertia.mass) == pytest.approx(float(free.joints[6].inertia.mass) + fingers)
+    assert sum("locked at 0.02" in n for n in locked.notes) == 2
+    with pytest.raises(ModelError, match="cannot lock joint 'panda_joint3'"):
+        load_urdf(urdf_text("panda"), *CHAINS["panda"], lock={"panda_joint3": 0.0})
+    pin = pytest.importorskip("pinocchio")
+    model = pin.buildModelFromXML(urdf_text("panda"))
+    q_lock = pin.neutral(model)
+    q_lock[7:9] = 0.02
+    reduced = pin.buildReducedModel(model, [model.getJointId("panda_finger_joint1"),
+                                            model.getJointId("panda_finger_joint2")], q_lock)
+    data = reduced.createData()
+    from kinegen.pipeline import derive
+    (rnea,) = derive(locked, "rnea", numeric=True).inlined()
+    q, qd, qdd = np.linspace(0.1, 0.7, 7), np.full(7, 0.3), np.full(7, -0.2)
+    from kinegen.model.types import joint_symbols
+    values = {**dict(zip(locked.q, q)), **dict(zip(joint_symbols("qd", 7), qd)), **dict(zip(joint_symbols("qdd", 7), qdd))}
+    ours = np.array(rnea.xreplace(values).evalf().tolist(), dtype=float).ravel()
+    assert relative_error(ours, pin.rnea(reduced, data, q, qd, qdd)) < 1e-9

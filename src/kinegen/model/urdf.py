@@ -140,10 +140,11 @@ class _Reader:
 
 def load_urdf(path_or_text: str | os.PathLike, base: str | None = None, tip: str | None = None, *,
               name: str | None = None, snap_tol: float = HALF_PI_TOL, missing_inertial: str = "error",
-              gravity=(0, 0, -9.81), source: str | None = None) -> Robot:
+              gravity=(0, 0, -9.81), source: str | None = None, lock: dict[str, float] | None = None) -> Robot:
     """``kinegen.robot("arm.urdf", base=..., tip=...)``: the serial chain from ``base`` (default: the
     tree's root) to ``tip`` (default: the only leaf). ``missing_inertial="zero"`` accepts movable
-    links without <inertial> as massless; ``snap_tol=0`` keeps every angle as written."""
+    links without <inertial> as massless; ``snap_tol=0`` keeps every angle as written; ``lock``
+    ({joint: value}) freezes movable joints off the chain (grippers) and merges what they carry."""
     text, read_from = _read(path_or_text)
     source = source or read_from
     if missing_inertial not in ("error", "zero"):
@@ -209,6 +210,11 @@ def load_urdf(path_or_text: str | os.PathLike, base: str | None = None, tip: str
     path.reverse()
     on_path = {id(j) for j in path}
     notes: list[str] = []
+    lock = dict(lock or {})
+    for jn in lock:
+        if jn not in joints or joints[jn].attrib["type"] not in MOVABLE or id(joints[jn]) in on_path:
+            raise ModelError(f"cannot lock joint '{jn}'", source=source, field="lock", value=jn,
+                             expected="a movable joint off the chain " + f"{base} -> {tip}")
 
     def rigid_body(link_name: str, X: sp.Matrix) -> Body:
         """The link and everything fixed to it off the path, in the frame X maps the link into."""
@@ -221,6 +227,11 @@ def load_urdf(path_or_text: str | os.PathLike, base: str | None = None, tip: str
             child = j.find("child").attrib["link"]
             if j.attrib["type"] == "fixed":
                 total = total + rigid_body(child, X * rd.origin(j.find("origin"), f"joint {j.attrib['name']}"))
+            elif j.attrib["name"] in lock:
+                value = sp.Rational(repr(float(lock[j.attrib["name"]])))
+                motion = _motion(j.attrib["type"], _axis(rd, j), value)
+                notes.append(f"joint '{j.attrib['name']}' locked at {float(value)!r}: link '{child}' merged")
+                total = total + rigid_body(child, X * rd.origin(j.find("origin"), f"joint {j.attrib['name']}") * motion)
             else:
                 notes.append(f"joint '{j.attrib['name']}' ({j.attrib['type']}) is off the chain {base} -> {tip}: "
                              f"left out with link '{child}' and what hangs on it")
@@ -247,11 +258,7 @@ def load_urdf(path_or_text: str | os.PathLike, base: str | None = None, tip: str
         if j.find("mimic") is not None:
             raise rd.fail(j.find("mimic"), "mimic joints are not supported on the chain",
                           expected="independent joints (drive the mimicking joint yourself)")
-        ax_el = j.find("axis")
-        raw_axis = rd.numbers(ax_el, "xyz", 3) if ax_el is not None else ["1", "0", "0"]
-        axis = unit_axis([rd.exact(v) for v in raw_axis])
-        if axis is None:
-            raise rd.fail(ax_el, "zero joint axis", " ".join(raw_axis), "a non-zero axis")
+        axis = _axis(rd, j)
         limits = None
         lim = j.find("limit")
         if jtype != "continuous":
@@ -281,6 +288,29 @@ def load_urdf(path_or_text: str | os.PathLike, base: str | None = None, tip: str
                  convention="paul-schaffa", gravity=g, parameters=(), joints=joints_ps, base=None,
                  tool=None if tool.is_identity else tool, points=(), length_unit="m", source=source, text=text,
                  notes=tuple(notes), axis_frames=frames)
+
+
+def _axis(rd: _Reader, j: _Element) -> tuple:
+    """The joint's unit axis (URDF default x), exact; a zero axis is an error at its line."""
+    ax_el = j.find("axis")
+    raw_axis = rd.numbers(ax_el, "xyz", 3) if ax_el is not None else ["1", "0", "0"]
+    axis = unit_axis([rd.exact(v) for v in raw_axis])
+    if axis is None:
+        raise rd.fail(ax_el, "zero joint axis", " ".join(raw_axis), "a non-zero axis")
+    return axis
+
+
+def _motion(jtype: str, axis, value) -> sp.Matrix:
+    """Rot_axis(value) (Rodrigues, exact) or Trans_axis(value)."""
+    m = sp.eye(4)
+    a = sp.Matrix(axis)
+    if jtype == "prismatic":
+        m[:3, 3] = a * value
+        return m
+    K = sp.Matrix([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
+    m[:3, :3] = (sp.eye(3) + sp.sin(value) * K + (1 - sp.cos(value)) * K * K).applyfunc(
+        lambda e: e if e.is_Rational else sp.Float(sp.sympify(e).evalf(20), 17))
+    return m
 
 
 def _with_body(j: GeneralJoint, body: Body) -> GeneralJoint:
