@@ -292,18 +292,49 @@ class _NoParams:
         self.backend, self.params = backend, np.zeros(0)
 
 
-def load_standalone(bundle: Bundle, backend: str) -> tuple[dict[str, KernelFunction], object]:
-    """{kernel name: KernelFunction} of a parameterless bundle, and the cffi module (None for NumPy)."""
+def load_standalone(bundle: Bundle, backend: str) -> tuple[dict[str, KernelFunction], object, object]:
+    """{kernel name: KernelFunction} of a parameterless bundle, the cffi module and its cache entry
+    (both None for NumPy)."""
     owner = _NoParams(backend)
     if backend == "c":
-        module, _ = build(bundle.robot, bundle.c_source, bundle.cdef, cache_root())
+        module, entry = build(bundle.robot, bundle.c_source, bundle.cdef, cache_root())
         return {i.name: KernelFunction(owner, i, getattr(module.lib, i.cname), getattr(module.lib, i.cname + "_batch"),
-                                       module.ffi) for i in bundle.kernels}, module
+                                       module.ffi) for i in bundle.kernels}, module, entry
     if backend == "numpy":
         ns = types.ModuleType(f"kinegen_numpy_{bundle.robot}")
         exec(compile(bundle.numpy_source, f"<kinegen {bundle.robot}_numpy.py>", "exec"), ns.__dict__)
-        return {i.name: KernelFunction(owner, i, py=getattr(ns, i.name)) for i in bundle.kernels}, None
+        return {i.name: KernelFunction(owner, i, py=getattr(ns, i.name)) for i in bundle.kernels}, None, None
     raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
+
+
+class StandaloneKernels:
+    """The kernels of a robot without run-time parameters (Gough–Stewart platforms, planar parallel
+    manipulators): one attribute per kernel, one sample or a batch; ``robot``, ``backend``,
+    ``quantities``, ``bundle`` and ``cache_entry`` as for serial robots."""
+
+    def __init__(self, robot, backend: str):
+        self.robot, self.backend = robot, backend
+        self.bundle = cached_bundle(robot)
+        funcs, self._module, self.cache_entry = load_standalone(self.bundle, backend)
+        self.quantities = list(funcs)
+        for name, f in funcs.items():
+            setattr(self, name, f.public())
+
+    def __repr__(self) -> str:
+        return f"<kinegen kernels of {self.robot.kind} robot {self.robot.name} ({self.backend}): {', '.join(self.quantities)}>"
+
+
+_STANDALONE: dict[tuple[str, str, type], StandaloneKernels] = {}
+
+
+def load_standalone_kernels(cls: type, robot, backend: str):
+    """``cls(robot, backend)`` built once per robot fingerprint and backend."""
+    if backend not in BACKENDS:
+        raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
+    key = (robot.fingerprint, backend, cls)
+    if key not in _STANDALONE:
+        _STANDALONE[key] = cls(robot, backend)
+    return _STANDALONE[key]
 
 
 def load(robot: Robot | str, backend: str = "c", params=None, numeric: bool = False) -> Kernels:

@@ -7,10 +7,10 @@ import numpy as np
 from scipy.optimize import root
 
 from .. import __version__
-from ..build.runtime import load_standalone
+from ..build.runtime import StandaloneKernels, load_standalone_kernels
 from ..errors import KinegenError, SingularError
 from ..opcount import count_kernel
-from ..pipeline import Bundle, cached_bundle, render_bundle
+from ..pipeline import Bundle, render_bundle
 from .derive import inverse_dynamics as derive_inverse_dynamics, leg_dynamics
 from .model import PlanarParallel
 
@@ -35,33 +35,14 @@ def counts(p: PlanarParallel) -> dict:
     return {"inverse_dynamics": count_kernel(derive_inverse_dynamics(p)), "leg_dynamics": count_kernel(leg_dynamics(p))}
 
 
-class PlanarKernels:
-    """The generated kernel of a planar parallel manipulator: ``inverse_dynamics(x)`` (one sample
-    (15,) or a batch (n, 15)), with ``robot``, ``quantities`` and ``cache_entry`` like serial kernels."""
-
-    def __init__(self, p: PlanarParallel, backend: str):
-        self.robot, self.backend = p, backend
-        self.bundle = cached_bundle(p)
-        funcs, module = load_standalone(self.bundle, backend)
-        self.quantities = list(funcs)
-        self.inverse_dynamics = funcs["inverse_dynamics"].public()
-        self.leg_dynamics = funcs["leg_dynamics"].public()
-        self.cache_entry = None
-        if module is not None:
-            from ..build.compile import build
-            from ..pipeline import cache_root
-            _, self.cache_entry = build(p.name, self.bundle.c_source, self.bundle.cdef, cache_root())
-
-
-_LOADED: dict = {}
+class PlanarKernels(StandaloneKernels):
+    """The generated kernels of a planar parallel manipulator: ``inverse_dynamics(x)`` (one sample
+    (15,) or a batch (n, 15)) and ``leg_dynamics(x)``."""
 
 
 def load(p: PlanarParallel, backend: str = "c") -> PlanarKernels:
-    """Generate (cached), compile (cached) and wrap the DeNOC kernel of ``p``."""
-    key = (p.fingerprint, backend)
-    if key not in _LOADED:
-        _LOADED[key] = PlanarKernels(p, backend)
-    return _LOADED[key]
+    """Generate (cached), compile (cached) and wrap the DeNOC kernels of ``p``."""
+    return load_standalone_kernels(PlanarKernels, p, backend)
 
 
 def kernel(p: PlanarParallel, backend: str = "c"):
@@ -80,22 +61,27 @@ def drivers(p: PlanarParallel, t, amplitude=None) -> tuple[np.ndarray, np.ndarra
     return (p.numbers["theta0"] + c * (s - np.sin(s)), c * w * (1 - np.cos(s)), c * w * w * np.sin(s))
 
 
+def joint_points(p: PlanarParallel, theta: np.ndarray, pose: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Elbows E (…, 3, 2) and platform vertices V (…, 3, 2) for actuated angles θ (…, 3) and
+    platform poses (…, 3) = [x_P, y_P, φ]."""
+    n = p.numbers
+    theta, pose = np.asarray(theta, dtype=float), np.asarray(pose, dtype=float)
+    E = n["base"] + n["L1"] * np.stack([np.cos(theta), np.sin(theta)], axis=-1)
+    ang = pose[..., 2:3] + n["attach"]
+    V = pose[..., None, :2] + n["r"] * np.stack([np.cos(ang), np.sin(ang)], axis=-1)
+    return E, V
+
+
 def _closure(p: PlanarParallel, theta: np.ndarray, pose: np.ndarray) -> np.ndarray:
     """‖V_j − E_j‖ − L2 for the three legs (zero when the loops close)."""
-    n = p.numbers
-    E = n["base"] + n["L1"] * np.c_[np.cos(theta), np.sin(theta)]
-    ang = pose[2] + n["attach"]
-    V = pose[:2] + n["r"] * np.c_[np.cos(ang), np.sin(ang)]
-    return np.linalg.norm(V - E, axis=1) - n["L2"]
+    E, V = joint_points(p, theta, pose)
+    return np.linalg.norm(V - E, axis=-1) - p.numbers["L2"]
 
 
 def _elbow_sines(p: PlanarParallel, theta: np.ndarray, pose: np.ndarray) -> np.ndarray:
     """sin of each leg's elbow angle (proximal direction × distal direction)."""
-    n = p.numbers
+    E, V = joint_points(p, theta, pose)
     u1 = np.c_[np.cos(theta), np.sin(theta)]
-    E = n["base"] + n["L1"] * u1
-    ang = pose[2] + n["attach"]
-    V = pose[:2] + n["r"] * np.c_[np.cos(ang), np.sin(ang)]
     u2 = (V - E) / np.linalg.norm(V - E, axis=1, keepdims=True)
     return u1[:, 0] * u2[:, 1] - u1[:, 1] * u2[:, 0]
 
@@ -161,7 +147,8 @@ def inverse_dynamics(robot, t, *, amplitude=None, wrench=None, backend: str = "c
         raise ValueError("t must be finite times >= 0 (a number or a 1-d array)")
     th, thd, thdd = drivers(p, t, amplitude)
     poses = np.empty((len(t), 3))
-    pose = platform_pose(p, drivers(p, 0.0, amplitude)[0][0], np.array(p.pose0))
+    theta0 = drivers(p, 0.0, amplitude)[0][0]
+    pose = start = platform_pose(p, theta0, np.array(p.pose0))
     now, step = 0.0, p.period / 400
     for i in np.argsort(t, kind="stable"):   # march in small steps so the assembly mode is kept
         n_sub = max(1, int(np.ceil((t[i] - now) / step)))
@@ -177,8 +164,7 @@ def inverse_dynamics(robot, t, *, amplitude=None, wrench=None, backend: str = "c
     w = np.zeros((len(t), 3)) if wrench is None else np.broadcast_to(np.asarray(wrench, dtype=float), (len(t), 3))
     x = np.ascontiguousarray(np.column_stack([th, poses, thd, thdd, w]))
     y = kernel(p, backend)(x)
-    det0 = abs(kernel(p, backend)(np.r_[drivers(p, 0.0, amplitude)[0][0], platform_pose(
-        p, drivers(p, 0.0, amplitude)[0][0], np.array(p.pose0)), np.zeros(9)])[21])
+    det0 = abs(kernel(p, backend)(np.r_[theta0, start, np.zeros(9)])[21])
     for i in range(len(t)):
         if abs(y[i, 21]) < SINGULAR_DET * max(det0, 1e-300) or not np.all(np.isfinite(y[i])):
             raise SingularError(f"t = {t[i]:.6g} s: K is singular (det K = {y[i, 21]:.3g}): the platform "
@@ -187,13 +173,10 @@ def inverse_dynamics(robot, t, *, amplitude=None, wrench=None, backend: str = "c
             if abs(y[i, 22 + leg]) < STRETCHED:
                 raise SingularError(f"t = {t[i]:.6g} s: leg {leg + 1} is stretched out or folded "
                                     f"(sin of its elbow angle {y[i, 22 + leg]:.3g})")
-    n = p.numbers
-    E = n["base"][None] + n["L1"] * np.stack([np.cos(th), np.sin(th)], axis=-1)
-    ang = poses[:, 2:3] + n["attach"][None]
-    V = poses[:, None, :2] + n["r"] * np.stack([np.cos(ang), np.sin(ang)], axis=-1)
+    E, V = joint_points(p, th, poses)
     a2 = np.arctan2(V[..., 1] - E[..., 1], V[..., 0] - E[..., 0])
     passive = np.stack([_wrap(a2 - th), _wrap(poses[:, 2:3] - a2)], axis=-1)
-    closure = np.array([np.abs(_closure(p, th[i], poses[i])).max() for i in range(len(t))])
+    closure = np.abs(np.linalg.norm(V - E, axis=-1) - p.numbers["L2"]).max(axis=1)
     return InverseDynamics(t=t, tau=y[:, 0:3], theta=th, theta_d=thd, theta_dd=thdd, passive=passive,
                            passive_d=y[:, 3:9].reshape(-1, 3, 2), passive_dd=y[:, 9:15].reshape(-1, 3, 2),
                            pose=poses, twist=y[:, 15:18], twist_rate=y[:, 18:21], closure=closure)

@@ -232,7 +232,7 @@ def _nominal_jacobian(k: PlatformKernels, which: str) -> np.ndarray:
     return J0
 
 
-def _fixed_point(method, k, rho, X, tol, max_iter, pose_of, lengths_of, J0) -> DirectResult:
+def _fixed_point(method, rho, X, tol, max_iter, pose_of, lengths_of, J0) -> DirectResult:
     """X ← X + J₀ (ρ − G(X)) until max |G − ρ| < tol (Merlet Eqs. 9 and 16)."""
     big = np.abs(rho).max()
     for it in range(max_iter + 1):
@@ -254,7 +254,7 @@ def _newton_constant(k: PlatformKernels, rho, T0, tol, max_iter) -> DirectResult
     except SingularError as exc:
         return _result("newton-constant", T0.copy(), 0, np.nan, str(exc))
     lengths = lambda X: k.inverse_kinematics(pose_from_rotvec(X))[:, 3]
-    return _fixed_point("newton-constant", k, rho, rotvec_from_pose(T0), tol, max_iter, pose_from_rotvec,
+    return _fixed_point("newton-constant", rho, rotvec_from_pose(T0), tol, max_iter, pose_from_rotvec,
                         lengths, J0)
 
 
@@ -263,7 +263,7 @@ def _euler_constant(k: PlatformKernels, rho, T0, tol, max_iter) -> DirectResult:
         J0 = _nominal_jacobian(k, "euler")
     except SingularError as exc:
         return _result("euler-constant", T0.copy(), 0, np.nan, str(exc))
-    return _fixed_point("euler-constant", k, rho, euler_from_pose(T0), tol, max_iter, pose_from_euler,
+    return _fixed_point("euler-constant", rho, euler_from_pose(T0), tol, max_iter, pose_from_euler,
                         k.euler_leg_lengths, J0)
 
 

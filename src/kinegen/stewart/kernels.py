@@ -4,10 +4,9 @@ from __future__ import annotations
 import numpy as np
 
 from .. import __version__
-from ..build.compile import build
-from ..build.runtime import load_standalone
+from ..build.runtime import StandaloneKernels, load_standalone_kernels
 from ..opcount import count_kernel
-from ..pipeline import Bundle, cache_root, cached_bundle, render_bundle
+from ..pipeline import Bundle, render_bundle
 from .derive import KERNELS
 from .model import Platform
 
@@ -34,26 +33,19 @@ def counts(p: Platform) -> dict:
     return {name: count_kernel(derive(p)) for name, derive in KERNELS.items()}
 
 
-class PlatformKernels:
+class PlatformKernels(StandaloneKernels):
     """The kernels of one platform: ``inverse_kinematics(T)``, ``inverse_jacobian(T)``,
     ``euler_leg_lengths(X)``, ``euler_inverse_jacobian(X)``, ``reduced_position(x)``, each one
     sample or a batch, and (C backend) the compiled Newton solver ``newton_c``."""
 
     def __init__(self, platform: Platform, backend: str):
-        self.robot = self.platform = platform
-        self.backend = backend
-        self.bundle = cached_bundle(platform)
-        funcs, module = load_standalone(self.bundle, backend)
-        self.quantities = list(funcs)
-        self.cache_entry = None
-        self._options: dict = {}  # solver options by (tol, max_iter)
-        for name, f in funcs.items():
-            setattr(self, name, f.public())
+        super().__init__(platform, backend)
+        self.platform = platform
+        self._options: dict = {}  # solver options by (tol, max_iter), nominal Jacobians
+        module = self._module
         self._ffi = getattr(module, "ffi", None)
         self._newton = getattr(module.lib, f"{platform.name}_newton") if module is not None else None
         self._newton_batch = getattr(module.lib, f"{platform.name}_newton_batch") if module is not None else None
-        if module is not None:
-            _, self.cache_entry = build(platform.name, self.bundle.c_source, self.bundle.cdef, cache_root())
 
     @property
     def has_c_solver(self) -> bool:
@@ -84,16 +76,7 @@ class PlatformKernels:
         self._newton_batch(n, buf(rho), buf(T0), buf(opts), buf(T), buf(info))
         return T, info
 
-    def __repr__(self) -> str:
-        return f"<kinegen kernels of platform {self.platform.name} ({self.backend}): {', '.join(self.quantities)}>"
-
-
-_LOADED: dict[tuple[str, str], PlatformKernels] = {}
-
 
 def load(platform: Platform, backend: str = "c") -> PlatformKernels:
     """Generate (cached), compile (cached) and wrap the kernels of a platform."""
-    key = (platform.fingerprint, backend)
-    if key not in _LOADED:
-        _LOADED[key] = PlatformKernels(platform, backend)
-    return _LOADED[key]
+    return load_standalone_kernels(PlatformKernels, platform, backend)

@@ -65,6 +65,6 @@ def bundle():
 def load(backend: str = "c") -> dict[str, KernelFunction]:
     """{profile name: kernel function} for the backend (built once, cached like robot kernels)."""
     if backend not in _LOADED:
-        funcs, _ = load_standalone(bundle(), backend)
+        funcs, _, _ = load_standalone(bundle(), backend)
         _LOADED[backend] = {name.replace("_", "-"): f for name, f in funcs.items()}
     return _LOADED[backend]
