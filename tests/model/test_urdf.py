@@ -237,6 +237,11 @@ def test_chain_choice_errors():
     with pytest.raises(ModelError, match="no movable joint"):
         load_urdf(two_leaves, tip="c")
     assert load_urdf(mini(inertial=""), missing_inertial="zero").joints[0].inertia.mass == 0
+    cycle = ('<robot name="c"><link name="r"/><link name="a"/><link name="b"/>'
+             '<joint name="j1" type="fixed"><parent link="a"/><child link="b"/></joint>'
+             '<joint name="j2" type="fixed"><parent link="b"/><child link="a"/></joint></robot>')
+    with pytest.raises(ModelError, match="cycle"):
+        load_urdf(cycle, base="r", tip="a")
 
 
 def test_urdf_files_by_path_and_cli_export(tmp_path, capsys):

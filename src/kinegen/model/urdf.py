@@ -207,6 +207,8 @@ def load_urdf(path_or_text: str | os.PathLike, base: str | None = None, tip: str
                              expected="a tip in the subtree of the base")
         path.append(j)
         link = j.find("parent").attrib["link"]
+        if len(path) > len(joints):
+            raise rd.fail(j, "the joints form a cycle (a URDF is a tree)")
     path.reverse()
     on_path = {id(j) for j in path}
     notes: list[str] = []
@@ -318,9 +320,12 @@ def _with_body(j: GeneralJoint, body: Body) -> GeneralJoint:
 
 
 def _leaves(base: str, children: dict) -> list[str]:
-    out, todo = [], [base]
+    out, todo, seen = [], [base], set()
     while todo:
         n = todo.pop()
+        if n in seen:
+            continue
+        seen.add(n)
         kids = [j.find("child").attrib["link"] for j in children.get(n, [])]
         if not kids:
             out.append(n)
