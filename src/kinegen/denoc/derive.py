@@ -106,7 +106,7 @@ def inverse_dynamics(p: PlanarParallel) -> Kernel:
         qdd3 = b.let(g3.dot(res - g2 * qdd2) / leg["d3"])
         A, Ej, V, u1, u2 = leg["A"], leg["E"], leg["V"], leg["u1"], leg["u2"]
         w1, w2 = leg["w"]
-        a1, a2 = thdd[j], b.let(thdd[j] + qdd2)
+        a1 = thdd[j]
         C1, C2 = let(A + L1 / 2 * u1), let(Ej + L2 / 2 * u2)
         p1, p2, p3 = gen(C1 - A), gen(C2 - Ej), gen(P - V)
         B21, B32 = B(C2 - C1), B(P - C2)

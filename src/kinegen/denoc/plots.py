@@ -3,8 +3,6 @@ from __future__ import annotations
 
 import os
 
-import numpy as np
-
 from ..trajectory.plots import _pyplot, _save
 from .solve import InverseDynamics
 

@@ -241,9 +241,8 @@ def load_urdf(path_or_text: str | os.PathLike, base: str | None = None, tip: str
 
     general: list[GeneralJoint] = []
     acc = sp.eye(4)         # fixed transforms since the last movable joint's link frame
-    body = Body.zero()      # of the current movable link (the base's is discarded)
     body_frame = sp.eye(4)  # maps the current path link into the last movable link's frame
-    rigid_body(base, sp.eye(4))  # visits the base for its notes only
+    rigid_body(base, sp.eye(4))  # the base's body is fixed: visited only for its notes (off-chain joints)
     for j in path:
         jname, jtype = j.attrib["name"], j.attrib["type"]
         child = j.find("child").attrib["link"]
