@@ -12,6 +12,7 @@ from . import __version__
 from .derive import analytic_ik, denoc, dynamics, inverse_motion, singular, star, transforms
 from .emit import render, view
 from .emit.render import template_dir
+from .emit.safe_text import Safe, identifier
 from .errors import SingularError, UnknownQuantityError
 from .ir import Kernel
 from .model import Robot
@@ -70,14 +71,14 @@ _KERNELS: dict[tuple, Kernel] = {}
 
 
 def derive(robot: Robot, quantity: str, numeric: bool = False) -> Kernel:
-    """The optimized kernel of one quantity (memoized by robot fingerprint and options)."""
+    """The optimized kernel of one quantity (memoized by the robot's model fingerprint and options)."""
     if getattr(robot, "kind", "serial") != "serial":
         raise UnknownQuantityError(f"robot '{robot.name}' is a {robot.kind} robot: its kernels come from "
                                    f"kinegen.load('{robot.name}') and are counted by `kinegen ops {robot.name}`")
     if quantity not in quantities(robot):
         raise UnknownQuantityError(f"robot '{robot.name}' has no quantity '{quantity}'; "
                                    f"expected one of {', '.join(quantities(robot))}")
-    key = (robot.fingerprint, quantity, numeric)
+    key = (robot.model_fingerprint, quantity, numeric)
     if key not in _KERNELS:
         _KERNELS[key] = DERIVATIONS[quantity](robot, numeric)
     return _KERNELS[key]
@@ -159,13 +160,13 @@ def render_bundle(name: str, head: list[str], kernels: list[Kernel], numeric: bo
     """
     cviews = [view(k, name, "c") for k in kernels]
     pviews = [view(k, name, "numpy") for k in kernels]
-    guard = f"KINEGEN_{name.upper()}_H"
-    extra = {m: render(c_extra, p=name, mode=m) if c_extra else "" for m in ("c", "h", "cdef")}
+    guard = identifier(f"KINEGEN_{name.upper()}_H")
+    extra = {m: Safe(render(c_extra, p=identifier(name), mode=m)) if c_extra else Safe("") for m in ("c", "h", "cdef")}
     files = {
         f"{name}.c": render("c/kernels.c.j2", header=head, kernels=cviews) + extra["c"],
         f"{name}.h": render("c/kernels.h.j2", header=head, kernels=cviews, cdef=False, guard=guard,
                             extra=extra["h"]),
-        f"{name}_numpy.py": render("numpy/kernels.py.j2", header=head, kernels=pviews, robot=name, dof=dof),
+        f"{name}_numpy.py": render("numpy/kernels.py.j2", header=head, kernels=pviews, robot=identifier(name), dof=dof),
     }
     cdef = render("c/kernels.h.j2", header=head, kernels=cviews, cdef=True, guard=guard, extra=extra["cdef"])
     infos = [KernelInfo(k.name, f"{name}_{k.name}",

@@ -10,6 +10,7 @@ import sympy as sp
 from ..ir import Kernel
 from ..opcount import OpCount, count_kernel
 from .printers import CPrinter, NumpyPrinter
+from .safe_text import Safe, UnsafeTextError, c_comment, code, identifier, py_comment, py_docstring
 
 
 @dataclass(frozen=True)
@@ -28,7 +29,7 @@ class KernelView:
     inputs: tuple[Arg, ...]
     outputs: tuple[Arg, ...]
     body: tuple[tuple[str, str], ...]  # (name, expression)
-    stores: tuple[tuple[str, int, tuple[int, ...], str], ...]  # (array, flat index, index, expr)
+    stores: tuple[tuple[str, int, str, str], ...]  # (array, flat index, "i, j" index, expr)
     ops: OpCount
     pre: tuple[tuple[str, str], ...] = ()  # assignments the trig arguments need
     trig: tuple[tuple[str, str, str], ...] = ()  # (sin name or "", cos name or "", argument)
@@ -47,12 +48,18 @@ class KernelView:
         return replace(self, pre=self.pre_later)
 
     @staticmethod
-    def sin_core(j: int) -> str:
-        return f"kg_sin[{j} * ks]"
+    def sin_core(j: int) -> Safe:
+        return code(f"kg_sin[{j} * ks]")
 
     @staticmethod
-    def cos_core(j: int) -> str:
-        return f"kg_cos[{j} * ks]"
+    def cos_core(j: int) -> Safe:
+        return code(f"kg_cos[{j} * ks]")
+
+    def c_params(self, suffix: str) -> Safe:
+        """The C parameter list: const inputs (``suffix`` after each but ``params``), then the outputs."""
+        ins = [f"const double *restrict {a.name}{'' if a.name == 'params' else suffix}" for a in self.inputs]
+        outs = [f"double *restrict {a.name}{suffix}" for a in self.outputs]
+        return code(", ".join(ins + outs))
 
     @property
     def trig_width(self) -> int:
@@ -66,10 +73,39 @@ def template_dir() -> Path:
     return installed if installed.is_dir() else Path(__file__).resolve().parents[3] / "templates"
 
 
+def _template_literals(env: jinja2.Environment) -> frozenset[str]:
+    """Every string literal written in kinegen's own templates (``{{ ", " if not loop.last }}``)."""
+    literals = set()
+    for name in env.list_templates(extensions=["j2"]):
+        source = env.loader.get_source(env, name)[0]
+        literals.update(c.value for c in env.parse(source).find_all(jinja2.nodes.Const) if isinstance(c.value, str))
+    return frozenset(literals)
+
+
 def _environment() -> jinja2.Environment:
-    return jinja2.Environment(loader=jinja2.FileSystemLoader(str(template_dir())),
-                              undefined=jinja2.StrictUndefined, keep_trailing_newline=True,
-                              trim_blocks=True, lstrip_blocks=True, autoescape=False)
+    """The templates' environment: every ``{{ … }}`` must print a :class:`Safe` string, a number,
+    a sequence of numbers, an operation count or a literal of the templates themselves; free text
+    goes through the ``c_comment``, ``py_comment`` and ``py_docstring`` filters."""
+    env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(template_dir())),
+                             undefined=jinja2.StrictUndefined, keep_trailing_newline=True,
+                             trim_blocks=True, lstrip_blocks=True, autoescape=False)
+    env.filters.update(c_comment=c_comment, py_comment=py_comment, py_docstring=py_docstring)
+    literals = _template_literals(env)
+
+    def checked(value):
+        if isinstance(value, Safe) or isinstance(value, jinja2.Undefined) or value is None:
+            return value
+        if isinstance(value, bool):
+            raise UnsafeTextError(f"a template printed a bool ({value}); print text or numbers")
+        if isinstance(value, (int, OpCount)) or (isinstance(value, str) and type(value) is str and value in literals):
+            return value
+        if isinstance(value, (tuple, list)) and all(isinstance(v, int) and not isinstance(v, bool) for v in value):
+            return value
+        raise UnsafeTextError(f"a template printed {type(value).__name__} {str(value)[:80]!r}: only Safe text "
+                              "(identifier(), code(), the comment filters), numbers and template literals may be printed")
+
+    env.finalize = checked
+    return env
 
 
 _ENV = None
@@ -102,10 +138,11 @@ def view(kernel: Kernel, prefix: str, language: str) -> KernelView:
             else:
                 index = ", ".join(map(str, _unravel(i, t.shape)))
                 mapping[s] = sp.Symbol(f"{t.name}[..., {index}]")
-    show = lambda e: printer.doprint(e.xreplace(mapping))
-    body = tuple((lhs.name, show(rhs)) for lhs, rhs in kernel.assignments)
-    stores = tuple((t.name, i, _unravel(i, t.shape), show(e)) for t in kernel.outputs for i, e in enumerate(t.entries))
-    args = lambda ts: tuple(Arg(t.name, t.size, t.shape) for t in ts)
+    show = lambda e: code(printer.doprint(e.xreplace(mapping)))
+    body = tuple((identifier(lhs.name), show(rhs)) for lhs, rhs in kernel.assignments)
+    stores = tuple((identifier(t.name), i, code(", ".join(map(str, _unravel(i, t.shape)))), show(e))
+                   for t in kernel.outputs for i, e in enumerate(t.entries))
+    args = lambda ts: tuple(Arg(identifier(t.name), t.size, t.shape) for t in ts)
     # split at the last sin/cos assignment: 'pre' feeds the trig arguments, 'post' is the rest
     last = max((i for i, (_, r) in enumerate(kernel.assignments) if _is_trig(r)), default=-1)
     head, tail = kernel.assignments[:last + 1], kernel.assignments[last + 1:]
@@ -115,11 +152,11 @@ def view(kernel: Kernel, prefix: str, language: str) -> KernelView:
     reads = lambda exprs: {owner[x] for e in exprs for x in e.free_symbols if x in owner}
     pick = lambda names: tuple(a for a in args(kernel.inputs) if a.name in names)
     tail_exprs = [pre_defs[l] for l in later] + [r for _, r in tail] + [e for t in kernel.outputs for e in t.entries]
-    return KernelView(kernel.name, f"{prefix}_{kernel.name}", kernel.doc, args(kernel.inputs),
+    return KernelView(identifier(kernel.name), identifier(f"{prefix}_{kernel.name}"), kernel.doc, args(kernel.inputs),
                       args(kernel.outputs), body, stores, count_kernel(kernel),
-                      pre=tuple((l.name, show(r)) for l, r in pre_defs.items()),
+                      pre=tuple((identifier(l.name), show(r)) for l, r in pre_defs.items()),
                       trig=_trig_slots(head, show),
-                      post=tuple((l.name, show(r)) for l, r in tail),
+                      post=tuple((identifier(l.name), show(r)) for l, r in tail),
                       pre_used_later=tuple(sorted(l.name for l in later)),
                       trig_inputs=pick(reads(r for _, r in head)),
                       body_inputs=pick(reads(tail_exprs) if last >= 0 else reads([r for _, r in head] + tail_exprs)))
@@ -148,7 +185,7 @@ def _trig_slots(head, show) -> tuple[tuple[str, str, str], ...]:
         if _is_trig(rhs):
             slot = slots.setdefault(rhs.args[0], ["", ""])
             slot[0 if rhs.func is sp.sin else 1] = lhs.name
-    return tuple((sn, cn, show(arg)) for arg, (sn, cn) in slots.items())
+    return tuple((Safe(sn and identifier(sn)), Safe(cn and identifier(cn)), show(arg)) for arg, (sn, cn) in slots.items())
 
 
 def render(template: str, **context) -> str:

@@ -139,7 +139,14 @@ class Robot:
 
     @cached_property
     def fingerprint(self) -> str:
-        """A hash of everything that determines generated code (not the file's comments)."""
+        """A hash of everything that determines the generated files, header text included (not the
+        robot file's comments): cached bundles are keyed by it."""
+        return hashlib.sha256(repr((_canonical(self), self.description)).encode()).hexdigest()[:16]
+
+    @cached_property
+    def model_fingerprint(self) -> str:
+        """A hash of what determines the kernels' arithmetic (not the description): derivations are
+        memoized by it."""
         return hashlib.sha256(repr(_canonical(self)).encode()).hexdigest()[:16]
 
 

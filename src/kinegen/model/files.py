@@ -1,0 +1,63 @@
+"""Bounded reads of untrusted robot files: regular files only, a size cap, never blocking.
+
+A robot file (or a URDF a robot file names) may be a device (``/dev/zero``), a FIFO that never
+delivers, a directory or a very large file; each is refused with a :class:`ModelError` before a
+byte is read. FIFOs are opened with ``O_NONBLOCK`` and checked with ``fstat`` on the open
+descriptor, so the check and the read look at the same file.
+"""
+from __future__ import annotations
+
+import os
+import stat
+from pathlib import Path
+
+from ..errors import ModelError
+
+MAX_ROBOT_FILE = 1 << 20  # TOML robot files
+MAX_URDF_FILE = 8 << 20  # URDF files (inertia and geometry of big trees, meshes stripped or not)
+
+
+def read_text_bounded(path: str | os.PathLike, limit: int, *, what: str = "robot file",
+                      source: str | None = None, field: str | None = None) -> str:
+    """The UTF-8 text of the regular file ``path``, at most ``limit`` bytes, else a ModelError."""
+    where = source or str(path)
+    flags = os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_NOCTTY", 0)
+    try:
+        fd = os.open(path, flags)
+    except OSError as exc:
+        raise ModelError(f"cannot read {what}: {exc.strerror or exc}", source=where, field=field,
+                         value=str(path) if field else None) from None
+    try:
+        info = os.fstat(fd)
+        if not stat.S_ISREG(info.st_mode):
+            kind = ("a directory" if stat.S_ISDIR(info.st_mode) else "a FIFO" if stat.S_ISFIFO(info.st_mode)
+                    else "a device" if stat.S_ISCHR(info.st_mode) or stat.S_ISBLK(info.st_mode)
+                    else "a socket" if stat.S_ISSOCK(info.st_mode) else "not a regular file")
+            raise ModelError(f"{what} is {kind}", source=where, field=field,
+                             value=str(path) if field else None, expected="a regular file")
+        if info.st_size > limit:
+            raise ModelError(f"{what} is {info.st_size} bytes", source=where, field=field,
+                             expected=f"at most {limit} bytes")
+        with os.fdopen(fd, "rb", closefd=True) as f:
+            fd = -1
+            data = f.read(limit + 1)
+    finally:
+        if fd >= 0:
+            os.close(fd)
+    if len(data) > limit:  # grew while reading
+        raise ModelError(f"{what} is larger than {limit} bytes", source=where, field=field,
+                         expected=f"at most {limit} bytes")
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError:
+        raise ModelError(f"{what} is not UTF-8 text", source=where, field=field) from None
+
+
+def inside_folder(folder: str | os.PathLike, relative: str, *, source: str, field: str) -> Path:
+    """``folder / relative`` with every symlink resolved, refused unless it stays inside ``folder``."""
+    base = Path(folder).resolve()
+    target = (base / relative).resolve()
+    if target != base and base not in target.parents:
+        raise ModelError("the path leaves the robot file's folder (through '..' or a symlink)", source=source,
+                         field=field, value=relative, expected="a file inside the robot file's folder")
+    return target
