@@ -57,7 +57,7 @@ class PlanarParallel:
 
     @cached_property
     def fingerprint(self) -> str:
-        canon = (KIND, self.name, self.gravity, self.base, self.proximal, self.distal, self.side,
+        canon = (KIND, self.name, self.description, self.gravity, self.base, self.proximal, self.distal, self.side,
                  self.platform_mass, self.platform_inertia, self.attach)
         return hashlib.sha256(repr(canon).encode()).hexdigest()[:16]
 

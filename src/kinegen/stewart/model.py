@@ -77,7 +77,7 @@ class Platform:
 
     @cached_property
     def fingerprint(self) -> str:
-        canon = (KIND, self.name, self.base_exact, self.platform_exact, self.leg_limits, self.euler)
+        canon = (KIND, self.name, self.description, self.base_exact, self.platform_exact, self.leg_limits, self.euler)
         return hashlib.sha256(repr(canon).encode()).hexdigest()[:16]
 
 
