@@ -1246,19 +1246,19 @@ static inline void planar2r_rnea_core(const double *restrict q, const double *re
     const double t2 = 0.5*params[1]*params[3];
     const double t3 = 0.25*(params[1]*params[1])*params[3] + params[5];
     const double t4 = (qd[0]*qd[0]);
-    const double t5 = qdd[0]*t1;
-    const double t6 = c2*params[0]*qdd[0] + params[0]*s2*t4;
-    const double t7 = qd[0] + qd[1];
-    const double t8 = qdd[0] + qdd[1];
-    const double t9 = (t7*t7);
-    const double t10 = -t2*t9;
-    const double t11 = t2*t8;
-    const double t12 = t2*t6 + t3*t8;
-    const double t13 = c2*t11 + s2*t10;
-    const double t14 = params[0]*t13 + t12;
-    const double t15 = t14 + t5;
-    tau[0] = t15;
-    tau[1] = t12;
+    const double N1_z = qdd[0]*t1;
+    const double a2_y = c2*params[0]*qdd[0] + params[0]*s2*t4;
+    const double w2_z = qd[0] + qd[1];
+    const double wd2_z = qdd[0] + qdd[1];
+    const double t5 = (w2_z*w2_z);
+    const double F2_x = -t2*t5;
+    const double F2_y = t2*wd2_z;
+    const double N2_z = a2_y*t2 + t3*wd2_z;
+    const double t6 = F2_x*s2 + F2_y*c2;
+    const double t7 = N2_z + params[0]*t6;
+    const double n1_z = N1_z + t7;
+    tau[0] = n1_z;
+    tau[1] = N2_z;
 }
 
 void planar2r_rnea(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict params, double *restrict tau)
@@ -1427,15 +1427,15 @@ static inline void planar2r_coriolis_core(const double *restrict q, const double
     const double s2 = kg_sin[0 * ks];
     const double t0 = 0.5*params[1]*params[3];
     const double t1 = (qd[0]*qd[0]);
-    const double t2 = params[0]*s2*t1;
-    const double t3 = qd[0] + qd[1];
-    const double t4 = (t3*t3);
-    const double t5 = -t0*t4;
-    const double t6 = t0*t2;
-    const double t7 = s2*t5;
-    const double t8 = params[0]*t7 + t6;
-    c[0] = t8;
-    c[1] = t6;
+    const double a2_y = params[0]*s2*t1;
+    const double w2_z = qd[0] + qd[1];
+    const double t2 = (w2_z*w2_z);
+    const double F2_x = -t0*t2;
+    const double N2_z = a2_y*t0;
+    const double t3 = F2_x*s2;
+    const double t4 = N2_z + params[0]*t3;
+    c[0] = t4;
+    c[1] = N2_z;
 }
 
 void planar2r_coriolis(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict c)
@@ -1605,29 +1605,29 @@ static inline void planar2r_forward_dynamics_core(const double *restrict q, cons
     const double c2 = kg_cos[0 * ks];
     const double t0 = 0.5*params[1]*params[3];
     const double t1 = (qd[0]*qd[0]);
-    const double t2 = params[0]*s2*t1;
-    const double t3 = qd[0] + qd[1];
-    const double t4 = (t3*t3);
-    const double t5 = -t0*t4;
-    const double t6 = t0*t2;
-    const double t7 = s2*t5;
-    const double t8 = params[0]*t7 + t6;
-    const double t9 = (params[0]*params[0]);
-    const double t10 = 0.25*params[2]*t9 + params[3]*t9 + params[4];
-    const double t11 = 0.25*(params[1]*params[1])*params[3] + params[5];
-    const double t12 = c2*t0;
-    const double t13 = 2.0*params[0]*t12 + t10 + t11;
-    const double t14 = params[0]*t12 + t11;
-    const double t15 = 1.0/(t13);
-    const double t16 = t14*t15;
-    const double t17 = t11 - t13*(t16*t16);
-    const double t18 = 1.0/(t17);
-    const double t19 = -t8 + tau[0];
-    const double t20 = -t16*t19 - t6 + tau[1];
-    const double t21 = t18*t20;
-    const double t22 = t15*t19 - t16*t21;
-    qdd[0] = t22;
-    qdd[1] = t21;
+    const double a2_y = params[0]*s2*t1;
+    const double w2_z = qd[0] + qd[1];
+    const double t2 = (w2_z*w2_z);
+    const double F2_x = -t0*t2;
+    const double N2_z = a2_y*t0;
+    const double t3 = F2_x*s2;
+    const double t4 = N2_z + params[0]*t3;
+    const double t5 = (params[0]*params[0]);
+    const double t6 = 0.25*params[2]*t5 + params[3]*t5 + params[4];
+    const double t7 = 0.25*(params[1]*params[1])*params[3] + params[5];
+    const double t8 = c2*t0;
+    const double t9 = 2.0*params[0]*t8 + t6 + t7;
+    const double t10 = params[0]*t8 + t7;
+    const double t11 = 1.0/(t9);
+    const double t12 = t10*t11;
+    const double t13 = -(t12*t12)*t9 + t7;
+    const double t14 = 1.0/(t13);
+    const double t15 = -t4 + tau[0];
+    const double t16 = -N2_z - t12*t15 + tau[1];
+    const double t17 = t14*t16;
+    const double t18 = t11*t15 - t12*t17;
+    qdd[0] = t18;
+    qdd[1] = t17;
 }
 
 void planar2r_forward_dynamics(const double *restrict q, const double *restrict qd, const double *restrict tau, const double *restrict params, double *restrict qdd)
@@ -1692,23 +1692,23 @@ static inline void planar2r_rnea_tool_core(const double *restrict q, const doubl
     const double t7 = 0.5*params[1]*params[3];
     const double t8 = 0.25*(params[1]*params[1])*params[3] + params[5];
     const double t9 = (qd[0]*qd[0]);
-    const double t10 = qdd[0]*t6;
-    const double t11 = c2*params[0]*qdd[0] + params[0]*s2*t9;
-    const double t12 = qd[0] + qd[1];
-    const double t13 = qdd[0] + qdd[1];
-    const double t14 = (t12*t12);
-    const double t15 = -t14*t7;
-    const double t16 = t13*t7;
-    const double t17 = t11*t7 + t13*t8;
-    const double t18 = c2*t16 + s2*t15;
-    const double t19 = params[0]*t18 + t17;
-    const double t20 = t10 + t19;
-    const double t21 = t2 - t4;
-    const double t22 = -t1 + t3;
-    const double t23 = -f[0]*t4 + f[1]*t3 + f[5] + t20;
-    const double t24 = f[0]*t21 + f[1]*t22 + f[5] + t17;
-    tau[0] = t23;
-    tau[1] = t24;
+    const double N1_z = qdd[0]*t6;
+    const double a2_y = c2*params[0]*qdd[0] + params[0]*s2*t9;
+    const double w2_z = qd[0] + qd[1];
+    const double wd2_z = qdd[0] + qdd[1];
+    const double t10 = (w2_z*w2_z);
+    const double F2_x = -t10*t7;
+    const double F2_y = t7*wd2_z;
+    const double N2_z = a2_y*t7 + t8*wd2_z;
+    const double t11 = F2_x*s2 + F2_y*c2;
+    const double t12 = N2_z + params[0]*t11;
+    const double n1_z = N1_z + t12;
+    const double t13 = t2 - t4;
+    const double t14 = -t1 + t3;
+    const double t15 = -f[0]*t4 + f[1]*t3 + f[5] + n1_z;
+    const double t16 = N2_z + f[0]*t13 + f[1]*t14 + f[5];
+    tau[0] = t15;
+    tau[1] = t16;
 }
 
 void planar2r_rnea_tool(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict f, const double *restrict params, double *restrict tau)

@@ -588,20 +588,20 @@ def rnea(q, qd, qdd, params):
     t2 = 0.5*params[1]*params[3]
     t3 = 0.25*(params[1]*params[1])*params[3] + params[5]
     t4 = (qd[..., 0]*qd[..., 0])
-    t5 = qdd[..., 0]*t1
-    t6 = c2*params[0]*qdd[..., 0] + params[0]*s2*t4
-    t7 = qd[..., 0] + qd[..., 1]
-    t8 = qdd[..., 0] + qdd[..., 1]
-    t9 = (t7*t7)
-    t10 = -t2*t9
-    t11 = t2*t8
-    t12 = t2*t6 + t3*t8
-    t13 = c2*t11 + s2*t10
-    t14 = params[0]*t13 + t12
-    t15 = t14 + t5
+    N1_z = qdd[..., 0]*t1
+    a2_y = c2*params[0]*qdd[..., 0] + params[0]*s2*t4
+    w2_z = qd[..., 0] + qd[..., 1]
+    wd2_z = qdd[..., 0] + qdd[..., 1]
+    t5 = (w2_z*w2_z)
+    F2_x = -t2*t5
+    F2_y = t2*wd2_z
+    N2_z = a2_y*t2 + t3*wd2_z
+    t6 = F2_x*s2 + F2_y*c2
+    t7 = N2_z + params[0]*t6
+    n1_z = N1_z + t7
     tau = np.empty(q.shape[:-1] + (2,))
-    tau[..., 0] = t15
-    tau[..., 1] = t12
+    tau[..., 0] = n1_z
+    tau[..., 1] = N2_z
     return tau
 
 
@@ -664,16 +664,16 @@ def coriolis(q, qd, params):
     s2 = sin(q[..., 1])
     t0 = 0.5*params[1]*params[3]
     t1 = (qd[..., 0]*qd[..., 0])
-    t2 = params[0]*s2*t1
-    t3 = qd[..., 0] + qd[..., 1]
-    t4 = (t3*t3)
-    t5 = -t0*t4
-    t6 = t0*t2
-    t7 = s2*t5
-    t8 = params[0]*t7 + t6
+    a2_y = params[0]*s2*t1
+    w2_z = qd[..., 0] + qd[..., 1]
+    t2 = (w2_z*w2_z)
+    F2_x = -t0*t2
+    N2_z = a2_y*t0
+    t3 = F2_x*s2
+    t4 = N2_z + params[0]*t3
     c = np.empty(q.shape[:-1] + (2,))
-    c[..., 0] = t8
-    c[..., 1] = t6
+    c[..., 0] = t4
+    c[..., 1] = N2_z
     return c
 
 
@@ -719,30 +719,30 @@ def forward_dynamics(q, qd, tau, params):
     c2 = cos(q[..., 1])
     t0 = 0.5*params[1]*params[3]
     t1 = (qd[..., 0]*qd[..., 0])
-    t2 = params[0]*s2*t1
-    t3 = qd[..., 0] + qd[..., 1]
-    t4 = (t3*t3)
-    t5 = -t0*t4
-    t6 = t0*t2
-    t7 = s2*t5
-    t8 = params[0]*t7 + t6
-    t9 = (params[0]*params[0])
-    t10 = 0.25*params[2]*t9 + params[3]*t9 + params[4]
-    t11 = 0.25*(params[1]*params[1])*params[3] + params[5]
-    t12 = c2*t0
-    t13 = 2.0*params[0]*t12 + t10 + t11
-    t14 = params[0]*t12 + t11
-    t15 = 1.0/(t13)
-    t16 = t14*t15
-    t17 = t11 - t13*(t16*t16)
-    t18 = 1.0/(t17)
-    t19 = -t8 + tau[..., 0]
-    t20 = -t16*t19 - t6 + tau[..., 1]
-    t21 = t18*t20
-    t22 = t15*t19 - t16*t21
+    a2_y = params[0]*s2*t1
+    w2_z = qd[..., 0] + qd[..., 1]
+    t2 = (w2_z*w2_z)
+    F2_x = -t0*t2
+    N2_z = a2_y*t0
+    t3 = F2_x*s2
+    t4 = N2_z + params[0]*t3
+    t5 = (params[0]*params[0])
+    t6 = 0.25*params[2]*t5 + params[3]*t5 + params[4]
+    t7 = 0.25*(params[1]*params[1])*params[3] + params[5]
+    t8 = c2*t0
+    t9 = 2.0*params[0]*t8 + t6 + t7
+    t10 = params[0]*t8 + t7
+    t11 = 1.0/(t9)
+    t12 = t10*t11
+    t13 = -(t12*t12)*t9 + t7
+    t14 = 1.0/(t13)
+    t15 = -t4 + tau[..., 0]
+    t16 = -N2_z - t12*t15 + tau[..., 1]
+    t17 = t14*t16
+    t18 = t11*t15 - t12*t17
     qdd = np.empty(q.shape[:-1] + (2,))
-    qdd[..., 0] = t22
-    qdd[..., 1] = t21
+    qdd[..., 0] = t18
+    qdd[..., 1] = t17
     return qdd
 
 
@@ -764,24 +764,24 @@ def rnea_tool(q, qd, qdd, f, params):
     t7 = 0.5*params[1]*params[3]
     t8 = 0.25*(params[1]*params[1])*params[3] + params[5]
     t9 = (qd[..., 0]*qd[..., 0])
-    t10 = qdd[..., 0]*t6
-    t11 = c2*params[0]*qdd[..., 0] + params[0]*s2*t9
-    t12 = qd[..., 0] + qd[..., 1]
-    t13 = qdd[..., 0] + qdd[..., 1]
-    t14 = (t12*t12)
-    t15 = -t14*t7
-    t16 = t13*t7
-    t17 = t11*t7 + t13*t8
-    t18 = c2*t16 + s2*t15
-    t19 = params[0]*t18 + t17
-    t20 = t10 + t19
-    t21 = t2 - t4
-    t22 = -t1 + t3
-    t23 = -f[..., 0]*t4 + f[..., 1]*t3 + f[..., 5] + t20
-    t24 = f[..., 0]*t21 + f[..., 1]*t22 + f[..., 5] + t17
+    N1_z = qdd[..., 0]*t6
+    a2_y = c2*params[0]*qdd[..., 0] + params[0]*s2*t9
+    w2_z = qd[..., 0] + qd[..., 1]
+    wd2_z = qdd[..., 0] + qdd[..., 1]
+    t10 = (w2_z*w2_z)
+    F2_x = -t10*t7
+    F2_y = t7*wd2_z
+    N2_z = a2_y*t7 + t8*wd2_z
+    t11 = F2_x*s2 + F2_y*c2
+    t12 = N2_z + params[0]*t11
+    n1_z = N1_z + t12
+    t13 = t2 - t4
+    t14 = -t1 + t3
+    t15 = -f[..., 0]*t4 + f[..., 1]*t3 + f[..., 5] + n1_z
+    t16 = N2_z + f[..., 0]*t13 + f[..., 1]*t14 + f[..., 5]
     tau = np.empty(q.shape[:-1] + (2,))
-    tau[..., 0] = t23
-    tau[..., 1] = t24
+    tau[..., 0] = t15
+    tau[..., 1] = t16
     return tau
 
 

@@ -2,7 +2,9 @@ import random
 
 import sympy as sp
 
-from kinegen.ir import Builder, Kernel, Tensor, cse, optimize, propagate_copies, remove_dead, share_trig
+import pytest
+
+from kinegen.ir import Builder, Kernel, Tensor, cse, optimize, propagate_copies, remove_dead, rename, share_trig
 from kinegen.opcount import count_kernel
 
 q1, q2, a = sp.symbols("q1 q2 a", real=True)
@@ -74,3 +76,29 @@ def test_optimize_preserves_values_on_random_expressions():
     assert count_kernel(k).flops <= count_kernel(raw).flops
     names = [lhs.name for lhs, _ in k.assignments]
     assert len(set(names)) == len(names) and not any(n.startswith("_") for n in names)
+
+
+def test_names_from_the_derivation_survive_the_passes_into_the_c():
+    """Builder.let(name=...) keeps the paper's names (SYMORO-style): w2_z, F3_x in the emitted code."""
+    import kinegen
+    from kinegen.emit import view
+    from kinegen.pipeline import derive
+    kernel = derive(kinegen.robot("planar2r"), "rnea")
+    names = [lhs.name for lhs, _ in kernel.assignments]
+    assert "w2_z" in names and any(n.startswith("F2_") for n in names)
+    body = "\n".join(f"{n} = {e}" for n, e in view(kernel, "planar2r", "c").post)
+    assert "w2_z = " in body
+
+
+def test_builder_names_are_unique_and_checked():
+    b = Builder()
+    x, y = sp.symbols("x y", real=True)
+    first, second = b.let(x * y, "F1_x"), b.let(x + y, "F1_x")
+    assert (first.name, second.name) == ("F1_x", "F1_x_2")
+    v = b.let_vector(sp.Matrix([x * y, x + y, x - y]), "w1")
+    assert [e.name for e in v] == ["w1_x", "w1_y", "w1_z"]
+    for bad in ("_t1", "sin", "np", "double", "1a", "a-b"):
+        with pytest.raises(ValueError):
+            b.let(x * y, bad)
+    k = rename(Kernel("k", (Tensor("q", (2,), (x, y)),), (Tensor("out", (2,), (first, second)),), tuple(b.assignments)))
+    assert {lhs.name for lhs, _ in k.assignments} >= {"F1_x", "F1_x_2", "w1_x"}

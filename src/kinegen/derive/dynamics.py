@@ -190,31 +190,34 @@ def rnea_torques(b: Builder, robot: Robot, subs, qd, qdd, with_gravity: bool = T
     a = -gravity_in_base(robot, subs) if with_gravity else ZERO3()
     u_prev = sp.zeros(3, 3)
     forces = []
+    named = lambda v, name: b.let_vector(v, name)  # the equations' names survive into the C: w2_x, F3_z
     for k, body in enumerate(links):
-        a = let(body.E * (a + u_prev * body.p))
+        i, revolute = k + 1, robot.joints[k].type == "R"
+        a = body.E * (a + u_prev * body.p)
+        a = named(a, f"a{i}") if revolute else let(a)
         ew, edw = let(body.E * w), let(body.E * dw)
-        if robot.joints[k].type == "R":
-            w = let(ew + ez * qd[k])
-            dw = let(edw + ez * qdd[k] + ew.cross(ez) * qd[k])
+        if revolute:
+            w = named(ew + ez * qd[k], f"w{i}")
+            dw = named(edw + ez * qdd[k] + ew.cross(ez) * qd[k], f"wd{i}")
         else:
             w, dw = ew, edw
-            a = let(a + ez * qdd[k] + 2 * w.cross(ez) * qd[k])
+            a = named(a + ez * qdd[k] + 2 * w.cross(ez) * qd[k], f"a{i}")
         u = _u_matrix(b, w, dw)
         if form != "com" or body.c is None:  # first moments and inertia about the frame origin
-            force = let(body.m * a + u * body.h)
+            force = named(body.m * a + u * body.h, f"F{i}")
             iw = let(body.I * w)
-            moment = let(body.I * dw + w.cross(iw) + body.h.cross(a))
+            moment = named(body.I * dw + w.cross(iw) + body.h.cross(a), f"N{i}")
         else:  # at the centre of mass (cheaper when I_c is diagonal and c sparse), moved to the origin
-            force = let(body.m * (a + u * body.c))
+            force = named(body.m * (a + u * body.c), f"F{i}")
             iw = let(body.Ic * w)
-            moment = let(body.Ic * dw + w.cross(iw) + body.c.cross(force))
+            moment = named(body.Ic * dw + w.cross(iw) + body.c.cross(force), f"N{i}")
         forces.append((moment, force))
         u_prev = u
     tau = [None] * robot.dof
     n_child, f_child = ZERO3(), ZERO3()
     for k in range(robot.dof - 1, -1, -1):
         n, f = forces[k]
-        n, f = let(n + n_child), let(f + f_child)
+        n, f = named(n + n_child, f"n{k + 1}"), named(f + f_child, f"f{k + 1}")
         tau[k] = b.let(n[2] if robot.joints[k].type == "R" else f[2])
         if k:
             n_child, f_child = links[k].force_out(b, n, f)

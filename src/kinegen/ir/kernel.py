@@ -3,6 +3,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
 from math import prod
+import re
 
 import sympy as sp
 
@@ -61,13 +62,32 @@ def _matrix_shape(shape: tuple[int, ...]) -> tuple[int, int]:
     return prod(shape[:-1]), shape[-1]
 
 
+# names a derivation may not give an intermediate: what the emitted C and NumPy code already use
+RESERVED_NAMES = frozenset("""
+np arctan2 copysign cos sin sqrt maximum minimum power fabs fmax fmin atan2 params out n i j m ks
+auto break case char const continue default do double else enum extern float for goto if inline int long
+register restrict return short signed sizeof static struct switch typedef union unsigned void volatile while
+and as assert async await class def del elif except finally from global import in is lambda nonlocal not or
+pass raise try with yield None True False size_t
+""".split())
+_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_]*\Z")
+AXES = "xyz"
+
+
 class Builder:
-    """Collects assignments while a derivation runs: ``b.let(expr)`` names an intermediate."""
+    """Collects assignments while a derivation runs: ``b.let(expr)`` names an intermediate.
+
+    Intermediates get generated names (``_t0``, …) that the renaming pass turns into ``t0``, …;
+    an intermediate given a ``name`` from the paper (``b.let(e, "F2_y")``, ``b.let_vector(w, "w3")``)
+    keeps it through the passes, so the emitted code reads like the equations (a name used twice
+    gets a suffix: ``F2_y_2``).
+    """
 
     def __init__(self, prefix: str = "_t"):
         self.assignments: list[tuple[sp.Symbol, sp.Expr]] = []
         self.prefix = prefix
         self._count = 0
+        self._names: set[str] = set()
 
     def let(self, expr: sp.Expr, name: str | None = None) -> sp.Expr:
         """Name ``expr`` unless it is an atom or a negated atom (those cost nothing to repeat)."""
@@ -77,12 +97,37 @@ class Builder:
         if name is None:
             name = f"{self.prefix}{self._count}"
             self._count += 1
+        else:
+            name = self._unique(name)
         sym = sp.Symbol(name, real=True)
         self.assignments.append((sym, expr))
         return sym
 
+    def _unique(self, name: str) -> str:
+        if not _NAME.match(name) or name in RESERVED_NAMES:
+            raise ValueError(f"intermediate name {name!r}: expected an identifier that does not start with '_' "
+                             "and is not a keyword or a name the emitted code uses")
+        base, k = name, 1
+        while name in self._names:
+            k += 1
+            name = f"{base}_{k}"
+        self._names.add(name)
+        return name
+
+    def let_vector(self, v: sp.Matrix, name: str | None = None) -> sp.Matrix:
+        """Each entry named; ``name`` gives ``name_x``, ``name_y``, ``name_z`` for a 3-vector,
+        ``name_0``, ``name_1``, … otherwise."""
+        if name is None:
+            return v.applyfunc(self.let)
+        tags = AXES if len(v) == 3 else [str(i) for i in range(len(v))]
+        return sp.Matrix(v.shape[0], v.shape[1], [self.let(e, f"{name}_{t}") for e, t in zip(v, tags)])
+
     def let_matrix(self, m: sp.Matrix, name: str | None = None) -> sp.Matrix:
-        return m.applyfunc(self.let)
+        """Each entry named; ``name`` gives ``name_ij`` (row i, column j from 1)."""
+        if name is None:
+            return m.applyfunc(self.let)
+        return sp.Matrix(m.shape[0], m.shape[1],
+                         lambda i, j: self.let(m[i, j], f"{name}_{i + 1}{j + 1}"))
 
 
 def is_trivial(expr: sp.Expr) -> bool:

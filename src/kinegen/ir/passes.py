@@ -136,11 +136,17 @@ def schedule(assignments: list[tuple[sp.Symbol, sp.Expr]], outputs: Iterable[Ten
 
 
 def rename(k: Kernel) -> Kernel:
-    """Deterministic readable names: s1/c1 for trig of joint angles, t0, t1, … for the rest."""
-    taken = {s.name for s in k.input_symbols}
+    """Deterministic readable names: s1/c1 for trig of joint angles, t0, t1, … for the rest;
+    names a derivation gave (no leading underscore: ``w3_x``, ``F2_y``) are kept."""
+    inputs = {s.name for s in k.input_symbols}
+    kept = {lhs.name for lhs, _ in k.assignments if not lhs.name.startswith("_") and lhs.name not in inputs}
+    taken = inputs | kept
     mapping: dict[sp.Symbol, sp.Symbol] = {}
     counter = 0
     for lhs, _ in k.assignments:
+        if lhs.name in kept:
+            mapping[lhs] = lhs
+            continue
         if lhs.name.startswith(("_s", "_c")):
             name = lhs.name[1:]
             while name in taken:
