@@ -89,8 +89,8 @@ _STRUCTURES: dict[tuple, Structure] = {}
 
 
 def structure(robot: Robot, numeric: bool = False) -> Structure:
-    """The solution's structure, memoized by robot fingerprint; ModelError when there is none."""
-    key = (robot.fingerprint, numeric)
+    """The solution's structure, memoized by the model fingerprint; ModelError when there is none."""
+    key = (robot.model_fingerprint, numeric)
     if key not in _STRUCTURES:
         _STRUCTURES[key] = _structure(robot, numeric)
     return _STRUCTURES[key]

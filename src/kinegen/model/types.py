@@ -145,9 +145,9 @@ class Robot:
 
     @cached_property
     def model_fingerprint(self) -> str:
-        """A hash of what determines the kernels' arithmetic (not the description): derivations are
-        memoized by it."""
-        return hashlib.sha256(repr(_canonical(self)).encode()).hexdigest()[:16]
+        """A hash of what determines the kernels' arithmetic (not the name, which only prefixes the
+        generated functions, nor the description): derivations are memoized by it."""
+        return hashlib.sha256(repr(_canonical(self)[1:]).encode()).hexdigest()[:16]
 
 
 def joint_symbols(prefix: str, n: int) -> tuple[sp.Symbol, ...]:
