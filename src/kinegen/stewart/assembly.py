@@ -16,6 +16,7 @@ import numpy as np
 
 from ..errors import ModelError
 from .model import Platform
+from .newton import DirectResult, check_legs, newton
 from .poses import pose_from_points
 
 SAMPLES = 32            # > 16: the resultant is recovered exactly, the rest of the spectrum checks it
@@ -105,7 +106,6 @@ def resultant_polynomial(F01, F12, F20) -> np.ndarray:
 
 def assembly_modes(k, rho) -> AssemblyModes:
     """``forward(..., method="all")``: every real assembly mode, each refined by Newton."""
-    from .direct import DirectResult, check_legs
     p = k.platform
     if p.pairs is None:
         raise ModelError("method 'all' needs a 3-6 platform; this one is 6-6", source=p.source, field="legs",
@@ -172,8 +172,7 @@ def _refine(k, rho: np.ndarray, poses: np.ndarray):
         T, info = k.newton_c_batch(np.tile(rho, (len(poses), 1)), np.ascontiguousarray(poses),
                                    k.newton_options(REFINE_TOL, 50, limits=(0.0, np.inf)))
         return [(T[i], int(info[i, 0]), float(info[i, 1])) for i in range(len(poses)) if info[i, 2] == 0]
-    from .direct import forward
-    results = [forward(k, rho, T, "newton", tol=REFINE_TOL, max_iter=50) for T in poses]
+    results = [newton(k, rho, T.copy(), REFINE_TOL, 50) for T in poses]
     return [(r.pose, r.iterations, r.residual) for r in results if r.converged]
 
 
