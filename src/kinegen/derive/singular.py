@@ -16,8 +16,10 @@ import sympy as sp
 from ..errors import ModelError
 from ..ir import Builder, Kernel, Tensor, optimize
 from ..model import Robot
+from .memo import memoized
 from .simplify import compact
-from .transforms import inputs
+from .star import link_jacobians
+from .transforms import inputs, link_transforms
 
 
 @dataclass(frozen=True)
@@ -52,12 +54,11 @@ def _factor_trig(e: sp.Expr, q) -> tuple[sp.Expr, list[tuple[sp.Expr, int]]]:
 
 def determinant_factors(robot: Robot) -> tuple[sp.Expr, list[tuple[sp.Expr, int]]]:
     """(constant, [(factor, multiplicity)]) with det J = constant * prod factor**multiplicity."""
-    from ..pipeline import derive
     if robot.dof != 6:
         raise ModelError("the Jacobian is not square", source=robot.name, field="joints", value=robot.dof,
                          expected="six joints")
-    (transforms,) = derive(robot, "link_transforms").inlined()
-    (jacobians,) = derive(robot, "link_jacobians").inlined()
+    (transforms,) = memoized(robot, "link_transforms", link_transforms).inlined()
+    (jacobians,) = memoized(robot, "link_jacobians", link_jacobians).inlined()
     j = jacobians[30:36, :]
     r3 = transforms[8:11, :3]
     local = sp.zeros(6, 6)

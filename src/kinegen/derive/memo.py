@@ -1,0 +1,18 @@
+"""One memo of derived kernels per process, keyed by the robot's model fingerprint, the quantity and
+the options: a derivation that needs another kernel (det J from the link Jacobians) asks here instead
+of calling back into the pipeline."""
+from __future__ import annotations
+
+from typing import Callable
+
+from ..ir import Kernel
+
+_KERNELS: dict[tuple, Kernel] = {}
+
+
+def memoized(robot, quantity: str, derivation: Callable[..., Kernel], numeric: bool = False) -> Kernel:
+    """``derivation(robot, numeric)``, computed once per (model fingerprint, quantity, numeric)."""
+    key = (robot.model_fingerprint, quantity, numeric)
+    if key not in _KERNELS:
+        _KERNELS[key] = derivation(robot, numeric)
+    return _KERNELS[key]
