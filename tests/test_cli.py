@@ -2,6 +2,7 @@ import json
 import subprocess
 import sys
 
+import pytest
 
 from kinegen.cli import main
 from kinegen.pipeline import generate
@@ -67,3 +68,36 @@ def test_errors_are_one_line_not_tracebacks(capsys, tmp_path):
 def test_python_dash_m_entry_point():
     proc = subprocess.run([sys.executable, "-m", "kinegen", "--version"], capture_output=True, text=True)
     assert proc.returncode == 0 and proc.stdout.startswith("kinegen ")
+
+
+@pytest.mark.parametrize("argv, where", [
+    (["generate", "planar2r", "--out", "{file}"], "{file}"),
+    (["generate", "planar2r", "--out", "{file}/sub"], "{file}/sub"),
+    (["generate", "planar2r", "--out", "/dev/null/g"], "/dev/null/g"),
+    (["export", "planar2r", "--out", "{file}/x.urdf"], "{file}"),
+    (["export", "planar2r", "--out", "{tmp}"], "{tmp}"),
+    (["export", "planar2r", "--out", "/proc/kinegen-test.urdf"], "/proc"),
+    (["demo", "planar2r", "--out", "{file}"], "{file}"),
+])
+def test_unwritable_out_is_one_line_naming_the_path(capsys, tmp_path, argv, where):
+    blocker = tmp_path / "file"  # a regular file: no path under it can be written, by root either
+    blocker.write_text("in the way")
+    fill = lambda text: text.format(file=blocker, tmp=tmp_path)
+    code, _, err = run(capsys, *map(fill, argv))
+    assert code == 2 and err.startswith("kinegen: error: ") and err.count("\n") == 1, err
+    assert fill(where) in err and "Traceback" not in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["file"] and blocker.read_text() == "in the way"
+
+
+@pytest.mark.parametrize("option", ["--out", "--csv"])
+def test_plot_to_an_unwritable_place_is_one_line(capsys, tmp_path, option):
+    pytest.importorskip("matplotlib")
+    blocker = tmp_path / "file"
+    blocker.write_text("in the way")
+    paths = {"--out": str(tmp_path / "fig.png"), "--csv": None}
+    paths[option] = str(blocker / ("x.png" if option == "--out" else "x.csv"))
+    argv = ["plot", "planar3rrr", "--samples", "5", "--out", paths["--out"]]
+    if paths["--csv"]:
+        argv += ["--csv", paths["--csv"]]
+    code, _, err = run(capsys, *argv)
+    assert code == 2 and err.count("\n") == 1 and str(blocker) in err and "Traceback" not in err

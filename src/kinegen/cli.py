@@ -89,6 +89,17 @@ def main(argv: list[str] | None = None) -> int:
     except ImportError as exc:  # an optional dependency (matplotlib for plots) is missing
         print(f"kinegen: error: {exc}", file=sys.stderr)
         return 2
+    except OSError as exc:  # an --out, --csv or --plot path that cannot be written (or a file that cannot be read)
+        print(f"kinegen: error: {_os_error_text(exc, args)}", file=sys.stderr)
+        return 2
+
+
+def _os_error_text(exc: OSError, args: argparse.Namespace) -> str:
+    """'<path>: <reason>' for a failed file operation; the path is the command's --out when the
+    error names none (a disk that filled up while writing)."""
+    where = exc.filename2 or exc.filename or getattr(args, "out", None)
+    reason = exc.strerror or str(exc)
+    return f"{where}: {reason}" if where else reason
 
 
 def _list(args) -> int:

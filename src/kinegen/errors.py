@@ -52,3 +52,10 @@ class UnknownQuantityError(KinegenError, KeyError):
 
     def __str__(self) -> str:  # KeyError quotes its argument; keep the message readable
         return str(self.args[0]) if self.args else ""
+
+
+class InputTypeError(KinegenError, TypeError, ValueError):
+    """An array passed to a kernel holds no real numbers (complex, text, bytes, dates, objects, bools).
+
+    Also a ``ValueError``, as wrong inputs were before this class existed (``except ValueError``
+    keeps catching them)."""

@@ -3,7 +3,9 @@
 The cache entry of a source is ``<cache>/build/<robot>-<hash>/`` holding the extension module and
 a manifest with its SHA-256. Builds happen in a private temporary folder that is renamed into place,
 so two processes building the same kernels at once both end up with one complete entry; an entry
-whose manifest or checksum does not match is rebuilt, never imported.
+whose manifest or checksum does not match is rebuilt, never imported. Temporary folders of killed
+builds are removed by a later build once they are an hour old. Long robot names are shortened (with
+a hash) so that no file name passes the file system's limit.
 """
 from __future__ import annotations
 
@@ -16,12 +18,16 @@ import os
 import platform
 import shutil
 import sys
+import sysconfig
 import tempfile
 from pathlib import Path
 
 from ..errors import BuildError
+from ..pipeline import cache_name, remove_stale
 
 _LOADED: dict[str, object] = {}
+BUILD_TEMPORARIES = (".*-*.*", ".trash-*")  # mkdtemp folders of builds and of replaced entries
+BUNDLE_TEMPORARIES = (".*.tmp",)  # atomic_write's files
 
 
 def _cpu_tag() -> str:
@@ -65,7 +71,7 @@ def build_key(robot: str, c_source: str, cdef: str) -> str:
     for part in (c_source, cdef, repr((args, libs, macros)), sys.version, cffi.__version__, _cpu_tag()):
         h.update(part.encode())
         h.update(b"\0")
-    return f"{robot}-{h.hexdigest()[:20]}"
+    return f"{cache_name(robot)}-{h.hexdigest()[:20]}"
 
 
 def _valid(entry: Path) -> Path | None:
@@ -80,6 +86,20 @@ def _valid(entry: Path) -> Path | None:
         return None
 
 
+def _compiler() -> tuple[str, str]:
+    """The C compiler command setuptools runs, and where that choice comes from."""
+    env = os.environ.get("CC", "").strip()
+    if env:
+        return env, "$CC"
+    return sysconfig.get_config_var("CC") or "cc", "Python's build configuration"
+
+
+def _unwritable(folder: Path, exc: OSError) -> BuildError:
+    """The error for a cache folder that cannot take a build."""
+    return BuildError(f"cannot write the kernel cache {folder}: {exc.strerror or exc}; set KINEGEN_CACHE "
+                      "to a writable folder, or use kinegen.load(..., backend='numpy')")
+
+
 def _compile(tmp: Path, module_name: str, c_source: str, cdef: str) -> Path:
     import cffi
     args, libs, macros = compile_flags()
@@ -89,10 +109,10 @@ def _compile(tmp: Path, module_name: str, c_source: str, cdef: str) -> Path:
     try:
         built = Path(ffi.compile(tmpdir=str(tmp), verbose=False))
     except Exception as exc:  # cffi wraps distutils/setuptools compile and link errors
-        compiler = os.environ.get("CC", "cc")
-        found = shutil.which(compiler.split()[0]) if compiler else None
-        hint = (f"no C compiler found ('{compiler}' is not on PATH); install gcc or set CC"
-                if found is None else f"the compiler '{compiler}' failed")
+        compiler, origin = _compiler()
+        found = shutil.which(compiler.split()[0]) if compiler.split() else None
+        hint = (f"no C compiler: '{compiler}' (from {origin}) was not found; install gcc or set CC"
+                if found is None else f"the compiler '{compiler}' (from {origin}) failed")
         raise BuildError(f"building the C kernels failed: {hint}: {exc}. "
                          "Use kinegen.load(..., backend='numpy') to run without a compiler.") from None
     final = tmp / built.name
@@ -116,8 +136,13 @@ def build(robot: str, c_source: str, cdef: str, root: Path) -> tuple[object, Pat
         return _LOADED[module_name], entry
     module_file = _valid(entry)
     if module_file is None:
-        entry.parent.mkdir(parents=True, exist_ok=True)
-        tmp = Path(tempfile.mkdtemp(prefix=f".{key}.", dir=entry.parent))
+        try:
+            entry.parent.mkdir(parents=True, exist_ok=True)
+            remove_stale(entry.parent, BUILD_TEMPORARIES)
+            remove_stale(root / "bundles", BUNDLE_TEMPORARIES)
+            tmp = Path(tempfile.mkdtemp(prefix=f".{key}.", dir=entry.parent))
+        except OSError as exc:
+            raise _unwritable(entry.parent, exc) from None
         try:
             _compile(tmp, module_name, c_source, cdef)
             if entry.exists() and _valid(entry) is None:  # corrupt: move it aside, then replace
@@ -131,6 +156,8 @@ def build(robot: str, c_source: str, cdef: str, root: Path) -> tuple[object, Pat
                 os.rename(tmp, entry)
             except OSError:
                 pass  # another process won the race; its entry is checked below
+        except OSError as exc:  # the cache filled up (or went read-only) during the build
+            raise _unwritable(entry.parent, exc) from None
         finally:
             shutil.rmtree(tmp, ignore_errors=True)
         module_file = _valid(entry)

@@ -1,12 +1,13 @@
 """Python callables over compiled (cffi) or NumPy kernels: one sample ``(dof,)`` or a batch ``(n, dof)``."""
 from __future__ import annotations
 
+import math
 import os
 import types
 
 import numpy as np
 
-from ..errors import ShapeError
+from ..errors import InputTypeError, ShapeError
 from ..model import Robot, load_robot, param_vector
 from ..pipeline import Bundle, KernelInfo, cache_root, cached_bundle
 from .compile import build
@@ -42,11 +43,7 @@ class KernelFunction:
             raise TypeError(f"{self.name}() takes {len(self.data_inputs)} array(s) ({names}), got {len(args)}")
         arrays, batch = [], None
         for (name, shape), arg in zip(self.data_inputs, args):
-            try:
-                a = np.ascontiguousarray(arg, dtype=np.float64)
-            except (TypeError, ValueError):
-                raise ShapeError(f"{self.name}: {name} must be an array of real numbers of shape "
-                                 f"{shape} or (n, {', '.join(map(str, shape))})") from None
+            a = self._real(name, shape, arg)
             if a.shape == shape:
                 n = None
             elif a.ndim == len(shape) + 1 and a.shape[1:] == shape:
@@ -60,6 +57,20 @@ class KernelFunction:
             batch = n
             arrays.append(a)
         return arrays, batch
+
+    def _real(self, name: str, shape: tuple, arg) -> np.ndarray:
+        """``arg`` as a C-contiguous float64 array of one dimension or more: int and float dtypes only."""
+        expected = f"{shape} or (n, {', '.join(map(str, shape))})"
+        try:
+            a = np.asarray(arg)
+        except (TypeError, ValueError):  # ragged nesting, objects numpy cannot take
+            raise ShapeError(f"{self.name}: {name} must be an array of real numbers of shape {expected}") from None
+        if a.dtype.kind not in _REAL_KINDS:
+            raise InputTypeError(f"{self.name}: {name} must be an array of real numbers, got "
+                                 f"{_KIND_NAMES.get(a.dtype.kind, a.dtype.name)}")
+        if a.ndim == 0:
+            raise ShapeError(f"{self.name}: {name} is a scalar; expected shape {expected}")
+        return np.ascontiguousarray(a, dtype=np.float64)
 
     def _out(self, out, n: int | None) -> np.ndarray:
         shape = self.output_shape if n is None else (n,) + self.output_shape
@@ -93,6 +104,8 @@ class KernelFunction:
                 return out
             return result
         res = self._out(out, n)
+        if out is not None:  # the C kernels take restrict pointers: no input may alias the output
+            arrays = [a.copy() if np.may_share_memory(a, res) else a for a in arrays]
         buf = self._buf
         ptrs = [buf(x) for x in arrays]
         if n is None:
@@ -106,52 +119,40 @@ class KernelFunction:
 
         It keeps the cdata pointers of the last input arrays and ``out`` it saw, so a control loop
         that refills the same arrays pays for argument checks and the C call only (the arrays are
-        held, so their memory cannot move while cached).
+        held, so their memory cannot move while cached). The cached ``out`` shares no memory with
+        the cached inputs: that is checked once, when one of them is new; a call whose ``out``
+        overlaps an input takes the general path, which copies that input first.
         """
         general, buf, one, empty = self._general, self._buf, self._one, np.empty
         shapes = tuple(shape for _, shape in self.data_inputs)
-        count, out_shape, f64, ndarray = len(shapes), self.output_shape, _F64, np.ndarray
-        seen: list = [None] * count  # last arrays
+        count, out_shape = len(shapes), self.output_shape
+        seen: list = [_UNSET] * count  # last arrays (never ``is`` an argument at first)
         ptrs: list = [None] * count  # and their pointers
-        last_out = [None, None]
-
-        def pointers(args):
-            """cdata pointers of the arguments, or None when one is not a plain float64 sample."""
-            out = []
-            for i, a in enumerate(args):
-                if a is seen[i]:
-                    out.append(ptrs[i])
-                    continue
-                if type(a) is not ndarray or a.dtype is not f64 or a.shape != shapes[i]:
-                    return None
-                try:
-                    p = buf(a)  # raises for a non-contiguous view
-                except (BufferError, ValueError, TypeError):
-                    return None
-                seen[i], ptrs[i] = a, p
-                out.append(p)
-            return out
+        last_out = [None, None, None]  # last out, its pointer and its end
+        admit, admit_out = self._admitters(shapes, seen, ptrs, last_out)
 
         def call(*args, out=None):
             if len(args) != count:
                 return general(args, out)
-            pa = pointers(args)
-            if pa is None:
-                return general(args, out)
+            pa = []
+            for i, a in enumerate(args):
+                p = ptrs[i] if a is seen[i] else admit(i, a, out)
+                if p is None:
+                    return general(args, out)
+                pa.append(p)
             if out is None:
                 res = empty(out_shape)
                 one(*pa, *self._extra, buf(res))
                 return res
-            if out is not last_out[0]:
-                last_out[0], last_out[1] = self._out(out, None), buf(out)
+            if out is not last_out[0] and admit_out(out) is None:
+                return general(args, out)
             one(*pa, *self._extra, last_out[1])
             return out
 
         if count == 3:
-            return self._fast_call3(general, seen, ptrs, last_out)
+            return self._fast_call3(general, seen, ptrs, last_out, admit, admit_out)
         if count != 1:
             return call
-        shape0 = shapes[0]
 
         def call1(*args, out=None):  # the one-input kernels (fk, jacobian, ...): no loop at all
             if len(args) != 1:
@@ -160,55 +161,82 @@ class KernelFunction:
             if q is seen[0]:
                 pq = ptrs[0]
             else:
-                if type(q) is not ndarray or q.dtype is not f64 or q.shape != shape0:
+                pq = admit(0, q, out)
+                if pq is None:
                     return general(args, out)
-                try:
-                    pq = buf(q)
-                except (BufferError, ValueError, TypeError):
-                    return general(args, out)
-                seen[0], ptrs[0] = q, pq
             if out is None:
                 res = empty(out_shape)
                 one(pq, *self._extra, buf(res))
                 return res
-            if out is not last_out[0]:
-                last_out[0], last_out[1] = self._out(out, None), buf(out)
+            if out is not last_out[0] and admit_out(out) is None:
+                return general(args, out)
             one(pq, *self._extra, last_out[1])
             return out
 
         return call1
 
-    def _fast_call3(self, general, seen, ptrs, last_out):
-        """``_fast_call`` unrolled for the three-input kernels (rnea, forward dynamics, ...)."""
-        buf, one, empty, f64, ndarray = self._buf, self._one, np.empty, _F64, np.ndarray
-        (_, s0), (_, s1), (_, s2) = self.data_inputs
-        out_shape = self.output_shape
+    def _admitters(self, shapes, seen, ptrs, last_out):
+        """The fast path's cache-miss steps: take a new input, take a new ``out``.
 
-        def ptr(i, a, shape):
-            if type(a) is not ndarray or a.dtype is not f64 or a.shape != shape:
+        Both keep the memory of ``last_out[0]`` apart from that of every array in ``seen``; either
+        returns None to send the call to the general path (not one plain float64 sample, or an
+        overlap). Every array here is C-contiguous, so comparing the byte ranges of the cdata
+        pointers is exact (and several times cheaper than ``np.may_share_memory``).
+        """
+        buf, f64, ndarray = self._buf, _F64, np.ndarray
+        sizes = [8 * math.prod(shape) for shape in shapes]
+        out_size = 8 * math.prod(self.output_shape)
+
+        def admit(i: int, a, out):
+            """Cache input ``a`` in slot ``i``; its pointer, or None."""
+            if type(a) is not ndarray or a.dtype is not f64 or a.shape != shapes[i]:
                 return None
             try:
-                p = buf(a)
+                p = buf(a)  # raises for a non-contiguous view
             except (BufferError, ValueError, TypeError):
                 return None
+            cached = last_out[0]
+            if cached is not None:
+                if out is not cached:
+                    last_out[0] = None  # never checked against a: checked when it is next used
+                elif p < last_out[2] and last_out[1] < p + sizes[i]:
+                    return None
             seen[i], ptrs[i] = a, p
             return p
+
+        def admit_out(out):
+            """Cache ``out`` (validated) beside the cached inputs; its pointer, or None on overlap."""
+            res = self._out(out, None)
+            start = buf(res)
+            end = start + out_size
+            for p, size in zip(ptrs, sizes):
+                if p < end and start < p + size:
+                    return None
+            last_out[:] = res, start, end
+            return start
+
+        return admit, admit_out
+
+    def _fast_call3(self, general, seen, ptrs, last_out, admit, admit_out):
+        """``_fast_call`` unrolled for the three-input kernels (rnea, forward dynamics, ...)."""
+        buf, one, empty = self._buf, self._one, np.empty
+        out_shape = self.output_shape
 
         def call3(*args, out=None):
             if len(args) != 3:
                 return general(args, out)
             a, b, c = args
-            pa = ptrs[0] if a is seen[0] else ptr(0, a, s0)
-            pb = ptrs[1] if b is seen[1] else ptr(1, b, s1)
-            pc = ptrs[2] if c is seen[2] else ptr(2, c, s2)
+            pa = ptrs[0] if a is seen[0] else admit(0, a, out)
+            pb = ptrs[1] if b is seen[1] else admit(1, b, out)
+            pc = ptrs[2] if c is seen[2] else admit(2, c, out)
             if pa is None or pb is None or pc is None:
                 return general(args, out)
             if out is None:
                 res = empty(out_shape)
                 one(pa, pb, pc, *self._extra, buf(res))
                 return res
-            if out is not last_out[0]:
-                last_out[0], last_out[1] = self._out(out, None), buf(out)
+            if out is not last_out[0] and admit_out(out) is None:
+                return general(args, out)
             one(pa, pb, pc, *self._extra, last_out[1])
             return out
 
@@ -216,6 +244,9 @@ class KernelFunction:
 
 
 _F64 = np.dtype(np.float64)
+_REAL_KINDS = frozenset("iuf")  # int, unsigned and float dtypes; bool is refused (True is no angle)
+_UNSET = object()
+_KIND_NAMES = {"U": "str", "S": "bytes", "V": "void", "O": "object"}
 
 
 class Kernels:
