@@ -1,3 +1,4 @@
+import numpy as np
 import pytest
 import sympy as sp
 
@@ -57,3 +58,34 @@ def test_show_value_uses_decimals():
     assert show_value(sp.Rational(2159, 5000)) == "0.4318"
     assert show_value(sp.pi / 2) == "pi/2"
     assert show_value(-L2 / 2) == "-0.5*l2"
+
+
+def test_evaluate_gives_bounded_finite_real_floats():
+    from kinegen.model.expr import evaluate
+    assert evaluate(sp.cos(sp.Integer(32080368799))) == pytest.approx(np.cos(32080368799.0), abs=1e-6)
+    assert evaluate(sp.Rational(1, 3)) == 1 / 3
+    for bad, words in [(sp.I, "not real"), (sp.zoo, "infinite"), (sp.Integer(10) ** 31, "larger than"),
+                       (L2, "undeclared"), (sp.sqrt(sp.cos(sp.pi / 7) ** 2 + sp.sin(sp.pi / 7) ** 2 - 1), "not real")]:
+        with pytest.raises(ExprError, match=words):
+            evaluate(bad)
+
+
+def test_defaults_check_every_subexpression_of_parameters():
+    defaults = {L2: sp.Rational(1, 2)}
+    assert parse_value("sqrt(l2)", SYMS, defaults) == sp.sqrt(L2)
+    assert parse_value("sqrt(-l2)", SYMS) == sp.sqrt(-L2)  # no defaults: nothing to evaluate
+    with pytest.raises(ExprError, match="not real with the \\[parameters\\] at their defaults"):
+        parse_value("sqrt(-l2) * 0 + 1", SYMS, defaults)
+    with pytest.raises(ExprError, match="infinite or undefined"):
+        parse_value("1/(2*l2 - 1)", SYMS, defaults)
+
+
+@pytest.mark.parametrize("text", ["(l2**4)**4", "l2**16 * l2**16", "l2**pi"])
+def test_powers_of_parameters_are_bounded_by_their_combined_exponent(text):
+    assert parse_value(text, SYMS).free_symbols == {L2}
+
+
+@pytest.mark.parametrize("text", ["(l2**16)**16", "((l2**4)**4)**8", "l2**17", "sqrt(2)**17", "(pi**16)**16"])
+def test_large_powers_of_parameters_or_irrationals_are_refused(text):
+    with pytest.raises(ExprError, match="exponent"):
+        parse_value(text, SYMS)

@@ -6,7 +6,8 @@ import sympy as sp
 
 import kinegen
 from kinegen.errors import ModelError
-from kinegen.model import builtin_names, numeric_chain, param_vector, parse_robot
+from kinegen.kind import builtin_names, parse_robot
+from kinegen.model import numeric_chain, param_vector
 
 MINIMAL = """
 name = "arm"
@@ -129,3 +130,38 @@ def test_fingerprint_ignores_comments_but_not_values():
     b = parse_robot("# a comment\n" + MINIMAL)
     c = parse_robot(MINIMAL.replace("0.5", "0.6"))
     assert a.fingerprint == b.fingerprint != c.fingerprint
+
+
+@pytest.mark.parametrize("axis, words", [
+    ('["l", 0, 1]', "must be a constant"), ('["cos(1)", "sin(1)", 0]', "not a rational number"),
+    ("[0, 0, 0]", "zero joint axis"), ("[1e30, 1e-30, 1]", "cannot be made an exact unit axis frame"),
+])
+def test_urdf_convention_axes_must_normalize_exactly(axis, words):
+    text = f'name = "x"\nconvention = "urdf"\n[parameters]\nl = 1\n[[joints]]\ntype = "R"\naxis = {axis}\n'
+    err = bad(text)
+    assert (err.joint, err.field) == (1, "axis") and words in str(err)
+
+
+def test_urdf_convention_axes_with_square_roots_are_exact():
+    r = parse_robot('name = "x"\nconvention = "urdf"\n[[joints]]\ntype = "R"\naxis = ["sqrt(2)/2", 0, "sqrt(2)/2"]\n')
+    R = r.axis_frames[0]
+    assert sp.simplify(R.T * R - sp.eye(3)) == sp.zeros(3, 3)
+    assert list(R[:, 2]) == [sp.sqrt(2) / 2, 0, sp.sqrt(2) / 2]
+
+
+def test_3x3_inertia_with_parameters_must_repeat_the_same_expression():
+    head = 'name = "x"\n[parameters]\nc = 0.1\n' + JOINT + 'mass = 1\n'
+    r = parse_robot(head + 'inertia = [[1, "c/2", 0], ["0.5*c", 1, 0], [0, 0, 1]]\n')
+    assert r.joints[0].inertia.inertia[3] == sp.Symbol("c", real=True) / 2
+    err = bad(head + 'inertia = [[1, "(c+1)**2", 0], ["c**2 + 2*c + 1", 1, 0], [0, 0, 1]]\n')
+    assert err.field == "inertia" and "not symmetric" in str(err)
+
+
+def test_counts_and_expression_text_are_bounded():
+    many = "\n".join(JOINT for _ in range(101))
+    assert bad('name = "x"\n' + many).field == "joints"
+    long = '"' + "1 + " * 25 + '1"'  # 101 characters
+    text = 'name = "x"\n' + "".join(f'[[joints]]\ntype = "R"\nalpha = {long}\na = {long}\nd = {long}\n'
+                                    for _ in range(100))
+    err = bad(text)
+    assert "characters in all" in str(err) and err.joint is not None

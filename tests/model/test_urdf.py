@@ -9,14 +9,15 @@ import pytest
 
 import kinegen
 from kinegen.errors import ModelError
-from kinegen.model import numeric_chain, parse_robot
+from kinegen.kind import parse_robot
+from kinegen.model import numeric_chain
 from kinegen.model.export import to_urdf
 from kinegen.model.urdf import load_urdf
 from kinegen import reference
 from kinegen.reference import dynamics as ref_dyn
 from kinegen.reference.urdf import UrdfChain
 
-from conftest import relative_error
+from helpers import relative_error
 
 CHAINS = {"ur5": ("base_link", "tool0"), "panda": ("panda_link0", "panda_hand_tcp")}
 
@@ -103,7 +104,7 @@ GENERAL_TOML = textwrap.dedent("""
     axis = [0, 1, 0]
     mass = 2.0
     com = [0.1, 0, 0.05]
-    inertia = [0.02, 0.03, 0.01, 0.001, 0, 0]
+    inertia = [0.02, 0.025, 0.01, 0.001, 0, 0]
     [[joints]]
     type = "R"
     xyz = [0.4, 0, 0]
@@ -128,7 +129,7 @@ GENERAL_URDF = textwrap.dedent("""
       <joint name="j1" type="continuous"><parent link="b"/><child link="l1"/>
         <origin xyz="0 0 0.3"/><axis xyz="0 1 0"/></joint>
       <link name="l1"><inertial><origin xyz="0.1 0 0.05"/><mass value="2.0"/>
-        <inertia ixx="0.02" iyy="0.03" izz="0.01" ixy="0.001" ixz="0" iyz="0"/></inertial></link>
+        <inertia ixx="0.02" iyy="0.025" izz="0.01" ixy="0.001" ixz="0" iyz="0"/></inertial></link>
       <joint name="j2" type="continuous"><parent link="l1"/><child link="l2"/>
         <origin xyz="0.4 0 0" rpy="1.5707963267948966 0 0.3"/><axis xyz="1 0 0"/></joint>
       <link name="l2"><inertial><origin xyz="0.2 0.01 0"/><mass value="1.5"/>
@@ -158,6 +159,11 @@ def test_robot_file_urdf_convention_is_the_urdf_semantics(rng):
                            np.array(b.placement.matrix().evalf().tolist(), dtype=float), atol=1e-15)
 
 
+# built-in robots whose published inertial data is not that of rigid bodies (read with
+# inertia_check = "psd" by the loader): their exports re-import only with the same opt-out
+NOT_RIGID = {"puma560", "planar2r"}
+
+
 @pytest.mark.parametrize("name", ["puma560", "puma560_report", "handbook6r", "planar2r"])
 def test_export_round_trip_through_the_urdf_reference(name, rng):
     robot = kinegen.robot(name)
@@ -169,14 +175,18 @@ def test_export_round_trip_through_the_urdf_reference(name, rng):
         assert relative_error(ref.fk(q), reference.fk(chain, q)) < 1e-12
         assert relative_error(ref.rnea(q, qd, qdd, chain.gravity),
                               ref_dyn.rnea(chain, chain.masses, chain.inertias, q, qd, qdd, chain.gravity)) < 1e-12
-    back = kinegen.robot(text, tip="tool")
+    check = "psd" if name in NOT_RIGID else "physical"
+    back = kinegen.robot(text, tip="tool", inertia_check=check)
     assert back.dof == robot.dof and len(back.notes) >= 1
+    if name in NOT_RIGID:
+        with pytest.raises(ModelError, match="triangle inequality"):
+            kinegen.robot(text, tip="tool")
 
 
 def test_exported_puma_imports_to_the_same_kernels(rng):
     k0 = kinegen.load("puma560", backend="numpy")
-    k1 = kinegen.load(kinegen.robot(to_urdf(kinegen.robot("puma560")), tip="tool", name="puma560_urdf"),
-                      backend="numpy")
+    k1 = kinegen.load(kinegen.robot(to_urdf(kinegen.robot("puma560")), tip="tool", name="puma560_urdf",
+                                    inertia_check="psd"), backend="numpy")
     q, qd, qdd = rng.uniform(-2, 2, (3, 6))
     for f in ("fk", "jacobian", "mass_matrix"):
         assert relative_error(getattr(k1, f)(q), getattr(k0, f)(q)) < 1e-12
@@ -253,7 +263,7 @@ def test_urdf_files_by_path_and_cli_export(tmp_path, capsys):
     assert main(["show", str(path), "--tip", "tool0"]) == 0
     assert "shoulder_pan_joint" in capsys.readouterr().out
     assert main(["export", "puma560", "--out", str(tmp_path / "puma.urdf")]) == 0
-    assert kinegen.robot(tmp_path / "puma.urdf", tip="tool").dof == 6
+    assert kinegen.robot(tmp_path / "puma.urdf", tip="tool", inertia_check="psd").dof == 6
     assert main(["show", "puma560", "--tip", "x"]) == 2
     assert "apply to .urdf files only" in capsys.readouterr().err
 

@@ -1,7 +1,8 @@
-"""Robot model: parse and validate robot files into frozen dataclasses."""
-from .loader import builtin_names, load_robot, parse_robot
+"""Robot model: parse and validate serial robot files into frozen dataclasses (robot files of every
+kind are read through :func:`kinegen.robot` / :mod:`kinegen.kind`)."""
+from .loader import parse_serial, parse_urdf_wrapper
 from .numeric import NumericChain, numeric_chain, param_vector
 from .types import Drive, Frame, Inertia, Joint, Parameter, Point, Robot
 
 __all__ = ["Drive", "Frame", "Inertia", "Joint", "NumericChain", "Parameter", "Point", "Robot",
-           "builtin_names", "load_robot", "numeric_chain", "param_vector", "parse_robot"]
+           "numeric_chain", "param_vector", "parse_serial", "parse_urdf_wrapper"]

@@ -27,6 +27,9 @@ def read_text_bounded(path: str | os.PathLike, limit: int, *, what: str = "robot
     except OSError as exc:
         raise ModelError(f"cannot read {what}: {exc.strerror or exc}", source=where, field=field,
                          value=str(path) if field else None) from None
+    except (ValueError, TypeError):  # a NUL character in the name, or not a path at all
+        raise ModelError(f"cannot read {what}: not a valid file name", source=where, field=field,
+                         value=str(path)) from None
     try:
         info = os.fstat(fd)
         if not stat.S_ISREG(info.st_mode):
@@ -55,8 +58,12 @@ def read_text_bounded(path: str | os.PathLike, limit: int, *, what: str = "robot
 
 def inside_folder(folder: str | os.PathLike, relative: str, *, source: str, field: str) -> Path:
     """``folder / relative`` with every symlink resolved, refused unless it stays inside ``folder``."""
-    base = Path(folder).resolve()
-    target = (base / relative).resolve()
+    try:
+        base = Path(folder).resolve()
+        target = (base / relative).resolve()
+    except (OSError, ValueError, RuntimeError):  # a NUL character, a symlink loop (RuntimeError before 3.13)
+        raise ModelError("cannot resolve the path", source=source, field=field, value=relative,
+                         expected="a file inside the robot file's folder") from None
     if target != base and base not in target.parents:
         raise ModelError("the path leaves the robot file's folder (through '..' or a symlink)", source=source,
                          field=field, value=relative, expected="a file inside the robot file's folder")

@@ -1,9 +1,8 @@
 """Read a robot file (TOML) into a validated :class:`Robot`; every error is a ModelError with its place."""
 from __future__ import annotations
 
-import importlib.resources
 import os
-import tomllib
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -11,92 +10,51 @@ import numpy as np
 import sympy as sp
 
 from ..errors import ModelError
-from .expr import JOINT_VARIABLE, RESERVED, ExprError, check_identifier, parse_value
+from .expr import JOINT_VARIABLE, RESERVED, ExprError, check_identifier, evaluate, parse_value
+from .files import MAX_URDF_FILE, inside_folder, read_text_bounded
 from .general import convert, unit_axis
-from .types import CONVENTIONS, JOINT_TYPES, Drive, Frame, Inertia, Joint, Parameter, Point, Robot
+from .inertia_check import check_inertia, half_unit
+from .types import CONVENTIONS, JOINT_TYPES, LENGTH_UNITS, Drive, Frame, Inertia, Joint, Parameter, Point, Robot
+from .urdf import MAX_SNAP_TOL, load_urdf
 
 TOP_KEYS = {"name", "description", "convention", "gravity", "parameters", "joints", "base", "tool",
-            "points", "length_unit"}
+            "points", "length_unit", "inertia_check"}
 JOINT_KEYS = {"type", "name", "alpha", "a", "d", "theta", "offset", "mass", "com", "inertia",
               "motor_inertia", "gear_ratio", "viscous", "coulomb", "limits"}
 PS_KEYS = (JOINT_KEYS - {"alpha", "a", "d", "theta"}) | {"xyz", "rpy"}
 URDF_KEYS = PS_KEYS | {"axis"}
-LENGTH_UNITS = ("m", "cm", "mm", "in", "ft")
-MAX_FILE = 1 << 20
+MAX_JOINTS = 100
+MAX_PARAMETERS = 256
+MAX_POINTS = 256
+MAX_EXPRESSION_TEXT = 20000  # characters of expression strings in one file (each is bounded in time)
+INERTIA_CHECKS = {"physical": "positive semi-definite and the triangle inequalities of the principal moments",
+                  "psd": "positive semi-definite only (reduced or published data that is not a rigid body)"}
+URDF_WRAPPER_KEYS = {"kind", "name", "description", "urdf", "base", "tip", "snap_tol", "missing_inertial", "gravity",
+                     "inertia_check"}
 
 
-def builtin_names(kind: str | None = None) -> list[str]:
-    """Names of the robot files shipped with kinegen; ``kind`` filters: "serial" (DH, Paul–Schaffa
-    and URDF arms), "gough-stewart" or "planar-parallel"."""
-    folder = importlib.resources.files("kinegen.robots")
-    names = sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml"))
-    if kind is None:
-        return names
-    file_kind = lambda n: tomllib.loads((folder / f"{n}.toml").read_text(encoding="utf-8")).get("kind", "serial")
-    serial = ("serial", "urdf")
-    return [n for n in names if file_kind(n) == kind or (kind == "serial" and file_kind(n) in serial)]
+def parse_serial(data: dict, text: str, source: str = "<string>", folder=None, *,
+                 inertia_check: str | None = None) -> Robot:
+    """The serial kind's parser: a robot file's table in the standard, modified, Paul–Schaffa or
+    urdf convention (``inertia_check``: see INERTIA_CHECKS; the file's own key wins, default
+    "physical")."""
+    return _Reader(source, inertia_check or "physical").robot({k: v for k, v in data.items() if k != "kind"}, text)
 
 
-def load_robot(name_or_path: str | os.PathLike, **urdf_options) -> Robot:
-    """``kinegen.robot``: a built-in robot by name, or a robot file (TOML, or URDF with ``base``,
-    ``tip`` and the other options of :func:`kinegen.model.urdf.load_urdf`) by path."""
-    text_name = str(name_or_path)
-    path = Path(text_name)
-    if path.suffix.lower() == ".urdf" or text_name.lstrip().startswith("<"):
-        from .urdf import load_urdf
-        return load_urdf(name_or_path, **urdf_options)
-    if urdf_options:
-        raise TypeError(f"options {sorted(urdf_options)} apply to URDF files only")
-    if text_name in builtin_names():
-        resource = importlib.resources.files("kinegen.robots") / f"{text_name}.toml"
-        return parse_robot(resource.read_text(encoding="utf-8"), source=f"<builtin {text_name}>",
-                           folder=importlib.resources.files("kinegen.robots"))
-    if not path.suffix and not path.exists():
-        raise ModelError(f"no built-in robot or file named '{text_name}'",
-                         expected="one of " + ", ".join(builtin_names()) + ", or a path to a .toml file")
-    try:
-        size = path.stat().st_size
-        if size > MAX_FILE:
-            raise ModelError(f"file is {size} bytes", source=str(path), expected=f"at most {MAX_FILE} bytes")
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise ModelError(f"cannot read robot file: {exc.strerror or exc}", source=str(path)) from None
-    except UnicodeDecodeError:
-        raise ModelError("robot file is not UTF-8 text", source=str(path)) from None
-    return parse_robot(text, source=str(path), folder=path.parent)
-
-
-URDF_WRAPPER_KEYS = {"kind", "name", "description", "urdf", "base", "tip", "snap_tol", "missing_inertial", "gravity"}
-
-
-def parse_robot(text: str, source: str = "<string>", folder=None) -> Robot:
-    """Parse and validate the text of a robot file (``folder``: where a ``kind = "urdf"`` file's
-    ``urdf`` path is resolved)."""
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ModelError(f"not valid TOML: {exc}", source=source) from None
-    kind = data.get("kind", "serial")
-    if kind == "gough-stewart":
-        from ..stewart.model import parse_platform
-        return parse_platform(data, text, source)
-    if kind == "urdf":
-        return _urdf_wrapper(data, source, folder)
-    if kind == "planar-parallel":
-        from ..denoc.model import parse_planar
-        return parse_planar(data, text, source)
-    if kind != "serial":
-        raise ModelError("unknown robot kind", source=source, field="kind", value=kind,
-                         expected="'serial' (the default), 'urdf', 'gough-stewart' or 'planar-parallel'")
-    data = {k: v for k, v in data.items() if k != "kind"}
-    return _Reader(source).robot(data, text)
+def parse_urdf_wrapper(data: dict, text: str, source: str = "<string>", folder=None, *,
+                       inertia_check: str | None = None) -> Robot:
+    """``kind = "urdf"`` files: a URDF beside the robot file, the chain's base and tip, import options
+    (``inertia_check``: for the URDF's inertias unless the file says)."""
+    return _urdf_wrapper(data, source, folder, inertia_check)
 
 
 class _Reader:
-    def __init__(self, source: str):
+    def __init__(self, source: str, inertia_check: str = "physical"):
         self.source = source
+        self.inertia_check = inertia_check
         self.symbols: dict[str, sp.Symbol] = {}
         self.defaults: dict[sp.Symbol, sp.Expr] = {}
+        self.expression_text = 0
 
     # -- helpers -------------------------------------------------------------------------------
     def fail(self, message: str, *, joint: int | None = None, field: str | None = None,
@@ -110,13 +68,31 @@ class _Reader:
                             expected="one of " + ", ".join(sorted(allowed)))
 
     def value(self, raw: Any, *, joint: int | None = None, field: str) -> sp.Expr:
+        """An exact value; every subexpression bounded and real with the parameters at their defaults."""
+        if isinstance(raw, str):
+            self.expression_text += len(raw)
+            if self.expression_text > MAX_EXPRESSION_TEXT:
+                raise self.fail(f"the file's expressions have more than {MAX_EXPRESSION_TEXT} characters in all",
+                                joint=joint, field=field, expected="fewer or shorter expressions (use [parameters])")
         try:
-            return parse_value(raw, self.symbols)
+            return parse_value(raw, self.symbols, self.defaults)
         except ExprError as exc:
             raise self.fail(exc.reason, joint=joint, field=field, value=raw, expected=exc.expected) from None
 
-    def numeric(self, expr: sp.Expr) -> float:
-        return float(expr.xreplace(self.defaults).evalf())
+    def numeric(self, expr: sp.Expr, *, joint: int | None = None, field: str, raw: Any = None) -> float:
+        """The float value of ``expr`` with the parameters at their defaults; a ModelError naming the
+        field unless it is a finite real number."""
+        try:
+            return evaluate(expr.xreplace(self.defaults), at_defaults=bool(expr.free_symbols))
+        except ExprError as exc:
+            raise self.fail(exc.reason, joint=joint, field=field, value=raw, expected=exc.expected) from None
+
+    def bounded_list(self, raw: Any, limit: int, *, field: str, expected: str) -> list:
+        if not isinstance(raw, list):
+            raise self.fail("not an array", field=field, value=raw, expected=expected)
+        if len(raw) > limit:
+            raise self.fail(f"more than {limit} entries", field=field, value=len(raw), expected=expected)
+        return raw
 
     def vector(self, raw: Any, n: int, *, joint: int | None = None, field: str) -> tuple[sp.Expr, ...]:
         if not isinstance(raw, list) or len(raw) != n:
@@ -137,20 +113,16 @@ class _Reader:
         description = data.get("description", "")
         if not isinstance(description, str):
             raise self.fail("not a string", field="description", value=description, expected="a string")
-        convention = data.get("convention", "standard")
-        if convention not in CONVENTIONS:
-            raise self.fail("unknown convention", field="convention", value=convention,
-                            expected=" or ".join(repr(c) for c in CONVENTIONS))
-        unit = data.get("length_unit", "m")
-        if unit not in LENGTH_UNITS:
-            raise self.fail("unknown length unit", field="length_unit", value=unit,
-                            expected="one of " + ", ".join(LENGTH_UNITS))
+        convention = self.choice(data, "convention", "standard", CONVENTIONS)
+        unit = self.choice(data, "length_unit", "m", LENGTH_UNITS)
+        self.inertia_check = self.choice(data, "inertia_check", self.inertia_check, tuple(INERTIA_CHECKS))
         parameters = self.parameters(data.get("parameters", {}))
         gravity = self.vector(data.get("gravity", [0, 0, -9.81]), 3, field="gravity")
         joints_raw = data.get("joints")
         if not isinstance(joints_raw, list) or not joints_raw:
             raise self.fail("missing or empty", field="joints", value=joints_raw,
                             expected="one [[joints]] table per joint, base to tip")
+        self.bounded_list(joints_raw, MAX_JOINTS, field="joints", expected=f"at most {MAX_JOINTS} joints")
         self.convention = convention
         joints = tuple(self.joint(i + 1, raw) for i, raw in enumerate(joints_raw))
         base = self.frame(data["base"], "base") if "base" in data else None
@@ -160,24 +132,55 @@ class _Reader:
         if convention == "urdf":  # general placements: the same chain with joint axes along z
             axes = [self.axis(raw, i + 1) for i, raw in enumerate(joints_raw)]
             joints, tool, points, frames = convert(joints, axes, tool, points)
+            self.check_axis_frames(frames, axes, joints_raw)
             convention = "paul-schaffa"
             notes = ("convention urdf: link frames are the joint-axis frames C_k R_k (z along each axis)",)
         return Robot(name=name, description=description, convention=convention, gravity=gravity,
                      parameters=parameters, joints=joints, base=base, tool=tool, points=points,
                      length_unit=unit, source=self.source, text=text, notes=notes, axis_frames=frames)
 
+    def choice(self, data: dict, key: str, default: str, allowed: tuple[str, ...]) -> str:
+        """A string field with a fixed set of values."""
+        value = data.get(key, default)
+        if not isinstance(value, str) or value not in allowed:
+            raise self.fail(f"unknown {key.replace('_', ' ')}", field=key, value=value,
+                            expected=" or ".join(repr(c) for c in allowed))
+        return value
+
     def axis(self, raw: dict, index: int) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
         """The unit joint axis of a ``urdf``-convention joint (default z), normalized exactly."""
         v = self.vector(raw.get("axis", [0, 0, 1]), 3, joint=index, field="axis")
-        a = unit_axis(v)
+        if any(e.free_symbols for e in v):
+            raise self.fail("a joint axis must be a constant", joint=index, field="axis", value=raw.get("axis"),
+                            expected="numbers or expressions without parameter names")
+        if not all((e ** 2).is_Rational for e in v):  # exact normalization of anything else is slow or fails
+            raise self.fail("an axis component is not a rational number or the square root of one", joint=index,
+                            field="axis", value=raw.get("axis"), expected="components like 0.6, -1 or sqrt(2)/2")
+        norm = max(abs(self.numeric(e, joint=index, field="axis", raw=raw.get("axis"))) for e in v)
+        a = unit_axis(v) if norm > 1e-12 else None
         if a is None:
             raise self.fail("zero joint axis", joint=index, field="axis", value=raw.get("axis"),
                             expected="a non-zero vector")
         return a
 
+    def check_axis_frames(self, frames: tuple[sp.Matrix, ...], axes: list, joints_raw: list) -> None:
+        """Each axis frame R_k must be a rotation taking z to the joint's axis (to 1e-9): the exact
+        normalization of an axis whose components differ by many orders of magnitude can fail."""
+        for k, (R, axis) in enumerate(zip(frames, axes)):
+            m = np.array(R.evalf(20).tolist(), dtype=float)
+            z = np.array([float(sp.N(c, 20)) for c in axis])
+            if not (np.abs(m.T @ m - np.eye(3)).max() < 1e-9 and np.abs(m[:, 2] - z).max() < 1e-9):
+                raise self.fail("the joint axis cannot be made an exact unit axis frame", joint=k + 1, field="axis",
+                                value=joints_raw[k].get("axis"),
+                                expected="components of comparable size (a tiny component next to a huge one "
+                                         "is lost)")
+
     def parameters(self, table: Any) -> tuple[Parameter, ...]:
         if not isinstance(table, dict):
             raise self.fail("not a table", field="parameters", value=table, expected="name = value pairs")
+        if len(table) > MAX_PARAMETERS:
+            raise self.fail(f"more than {MAX_PARAMETERS} parameters", field="parameters", value=len(table),
+                            expected=f"at most {MAX_PARAMETERS} name = value pairs")
         out = []
         for name, raw in table.items():
             why = check_identifier(name)
@@ -205,7 +208,7 @@ class _Reader:
         jtype = raw.get("type")
         if jtype is None:
             raise self.fail("missing field", joint=index, field="type", expected="'R' or 'P'")
-        if jtype not in JOINT_TYPES:
+        if not isinstance(jtype, str) or jtype not in JOINT_TYPES:
             raise self.fail("unknown joint type", joint=index, field="type", value=jtype,
                             expected="'R' (revolute) or 'P' (prismatic)")
         if paul_schaffa:
@@ -241,13 +244,15 @@ class _Reader:
             coulomb = self.vector(raw.get("coulomb", [0, 0]), 2, joint=index, field="coulomb")
             drive = Drive(val("motor_inertia"), val("gear_ratio", 1), val("viscous"), coulomb)
             for key, expr in (("motor_inertia", drive.motor_inertia), ("viscous", drive.viscous)):
-                if self.numeric(expr) < 0:
+                if self.numeric(expr, joint=index, field=key, raw=raw.get(key)) < 0:
                     raise self.fail("must not be negative", joint=index, field=key, value=raw.get(key),
                                     expected="a value >= 0")
         limits = None
         if "limits" in raw:
             limits = self.vector(raw["limits"], 2, joint=index, field="limits")
-            if not self.numeric(limits[0]) < self.numeric(limits[1]):
+            lower, upper = (self.numeric(v, joint=index, field=f"limits[{i}]", raw=raw["limits"])
+                            for i, v in enumerate(limits))
+            if not lower < upper:
                 raise self.fail("lower limit not below upper limit", joint=index, field="limits",
                                 value=raw["limits"], expected="[lower, upper] with lower < upper")
         return Joint(index=index, type=jtype, alpha=alpha, a=a, d=d, theta=theta,
@@ -256,32 +261,42 @@ class _Reader:
 
     def inertia(self, raw: dict, index: int) -> Inertia:
         mass = self.value(raw.get("mass", 0), joint=index, field="mass")
-        if self.numeric(mass) < 0:
+        if self.numeric(mass, joint=index, field="mass", raw=raw.get("mass")) < 0:
             raise self.fail("mass must not be negative", joint=index, field="mass", value=raw.get("mass"),
                             expected="a mass >= 0")
         com = self.vector(raw.get("com", [0, 0, 0]), 3, joint=index, field="com")
         spec = raw.get("inertia", [0, 0, 0, 0, 0, 0])
         if isinstance(spec, list) and len(spec) == 3 and all(isinstance(r, list) for r in spec):
             rows = [self.vector(r, 3, joint=index, field=f"inertia[{i}]") for i, r in enumerate(spec)]
-            for i, j in ((0, 1), (0, 2), (1, 2)):
-                if sp.simplify(rows[i][j] - rows[j][i]) != 0:
-                    raise self.fail("inertia matrix is not symmetric", joint=index, field="inertia",
-                                    value=spec, expected=f"I[{i}][{j}] == I[{j}][{i}]")
+            self.symmetric(rows, index, spec)
             six = (rows[0][0], rows[1][1], rows[2][2], rows[0][1], rows[0][2], rows[1][2])
+            rounding = np.array([[half_unit(v) for v in row] for row in spec])
         else:
             six = self.vector(spec, 6, joint=index, field="inertia")
-        matrix = np.array(Inertia(mass, com, six).matrix().xreplace(self.defaults).evalf().tolist(), dtype=float)
-        eig = np.linalg.eigvalsh(matrix)
-        if eig.min() < -1e-12 * max(1.0, float(np.abs(eig).max())):
-            raise self.fail("inertia is not positive semi-definite", joint=index, field="inertia",
-                            value=spec, expected="principal moments >= 0 "
-                                                 "(order Ixx, Iyy, Izz, Ixy, Ixz, Iyz about the COM)")
+            xx, yy, zz, xy, xz, yz = (half_unit(v) for v in spec)
+            rounding = np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
+        values = [self.numeric(e, joint=index, field="inertia", raw=spec) for e in Inertia(mass, com, six).matrix()]
+        check_inertia(np.array(values).reshape(3, 3), source=self.source, joint=index, field="inertia", value=spec,
+                      physical=self.inertia_check == "physical", rounding=rounding)
         return Inertia(mass, com, six)
+
+    def symmetric(self, rows: list[tuple[sp.Expr, ...]], index: int, spec: list) -> None:
+        """A 3x3 inertia must repeat each product of inertia: the same value, and the same expression
+        when it depends on parameters (no simplification of untrusted expressions)."""
+        for i, j in ((0, 1), (0, 2), (1, 2)):
+            upper, lower = rows[i][j], rows[j][i]
+            if upper == lower:
+                continue
+            at = [self.numeric(e, joint=index, field=f"inertia[{r}][{c}]", raw=spec)
+                  for e, r, c in ((upper, i, j), (lower, j, i))]
+            if (upper - lower).free_symbols or abs(at[0] - at[1]) > 1e-12 * max(1.0, abs(at[0])):
+                raise self.fail("inertia matrix is not symmetric", joint=index, field="inertia",
+                                value=spec, expected=f"I[{i}][{j}] == I[{j}][{i}]")
 
     def frame(self, raw: Any, where: str, joint: int | None = None) -> Frame:
         """xyz and rpy of a constant frame; ``where`` prefixes the field names ('' inside a joint)."""
         if not isinstance(raw, dict):
-            raise self.fail("not a table", field=where, value=raw, expected="a table with xyz and rpy")
+            raise self.fail("not a table", joint=joint, field=where, value=raw, expected="a table with xyz and rpy")
         self.unknown_keys(raw, {"xyz", "rpy"}, where=where)
         prefix = f"{where}." if where else ""
         xyz = self.vector(raw.get("xyz", [0, 0, 0]), 3, joint=joint, field=f"{prefix}xyz")
@@ -291,6 +306,7 @@ class _Reader:
     def points(self, raw: Any, dof: int) -> tuple[Point, ...]:
         if not isinstance(raw, list):
             raise self.fail("not an array of tables", field="points", value=raw, expected="[[points]] tables")
+        self.bounded_list(raw, MAX_POINTS, field="points", expected=f"at most {MAX_POINTS} [[points]] tables")
         out, names = [], set()
         for i, item in enumerate(raw):
             if not isinstance(item, dict):
@@ -309,26 +325,85 @@ class _Reader:
         return tuple(out)
 
 
-def _urdf_wrapper(data: dict, source: str, folder) -> Robot:
-    """``kind = "urdf"``: a URDF file beside this one, the chain's base and tip, import options."""
-    from dataclasses import replace
-
-    from .urdf import load_urdf
+def _urdf_wrapper(data: dict, source: str, folder, inertia_check: str | None = None) -> Robot:
+    """``kind = "urdf"``: a URDF file beside this one, the chain's base and tip, import options
+    (``inertia_check``: for the URDF's inertias, unless the file says)."""
     for key in sorted(set(data) - URDF_WRAPPER_KEYS):
         raise ModelError("unknown key", source=source, field=key, expected="one of " + ", ".join(sorted(URDF_WRAPPER_KEYS)))
     rel = data.get("urdf")
-    if not isinstance(rel, str) or not rel or Path(rel).is_absolute() or ".." in Path(rel).parts:
+    if not isinstance(rel, str) or not rel or "\0" in rel or Path(rel).is_absolute() or ".." in Path(rel).parts:
         raise ModelError("missing or unsafe URDF path", source=source, field="urdf", value=rel,
                          expected="a relative path inside the robot file's folder")
     if folder is None:
         raise ModelError("a kind = 'urdf' robot file needs a folder to find its URDF in", source=source, field="urdf")
-    opts = {k: data[k] for k in ("base", "tip", "snap_tol", "missing_inertial", "gravity") if k in data}
-    target = folder / rel
-    try:
-        urdf_text = target.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ModelError(f"cannot read the URDF file: {exc}", source=source, field="urdf", value=rel) from None
-    robot = load_urdf(urdf_text, **opts, name=data.get("name"), source=f"{source}: {rel}")
+    opts = _urdf_options(data, source)
+    if "inertia_check" not in opts and inertia_check is not None:
+        opts["inertia_check"] = inertia_check
+    urdf_text = _read_urdf(folder, rel, source).removeprefix("\ufeff")
+    if not urdf_text.lstrip().startswith("<"):  # load_urdf would take other text for a file name
+        raise ModelError("the URDF file is not an XML document", source=source, field="urdf", value=rel,
+                         expected="a URDF <robot> document")
+    robot = load_urdf(urdf_text, **opts, source=f"{source}: {rel}")
     if "description" in data:
-        robot = replace(robot, description=str(data["description"]))
+        robot = replace(robot, description=data["description"])
     return replace(robot, source=source)
+
+
+def _urdf_options(data: dict, source: str) -> dict[str, Any]:
+    """The import options of a ``kind = "urdf"`` file, type-checked (load_urdf trusts its caller)."""
+    def fail(message: str, key: str, expected: str) -> ModelError:
+        return ModelError(message, source=source, field=key, value=data[key], expected=expected)
+
+    opts: dict[str, Any] = {}
+    if "name" in data:
+        why = check_identifier(data["name"])
+        if why:
+            raise fail(f"robot name is {why}", "name", "a C identifier [A-Za-z_][A-Za-z0-9_]*, not a keyword")
+        opts["name"] = data["name"]
+    if "description" in data and not isinstance(data["description"], str):
+        raise fail("not a string", "description", "a string")
+    for key in ("base", "tip"):
+        if key in data:
+            if not isinstance(data[key], str) or not data[key]:
+                raise fail("not a link name", key, "the name of a <link> of the URDF")
+            opts[key] = data[key]
+    if "inertia_check" in data:
+        if not isinstance(data["inertia_check"], str) or data["inertia_check"] not in INERTIA_CHECKS:
+            raise fail("unknown inertia check", "inertia_check", " or ".join(repr(c) for c in INERTIA_CHECKS))
+        opts["inertia_check"] = data["inertia_check"]
+    if "missing_inertial" in data:
+        if not isinstance(data["missing_inertial"], str) or data["missing_inertial"] not in ("error", "zero"):
+            raise fail("unknown choice", "missing_inertial", "'error' or 'zero'")
+        opts["missing_inertial"] = data["missing_inertial"]
+    if "snap_tol" in data:
+        tol = data["snap_tol"]
+        if isinstance(tol, bool) or not isinstance(tol, (int, float)) or not 0 <= tol < MAX_SNAP_TOL:
+            raise fail("bad snapping tolerance", "snap_tol", f"a number of radians, 0 <= snap_tol < {MAX_SNAP_TOL}")
+        opts["snap_tol"] = float(tol)
+    if "gravity" in data:
+        reader = _Reader(source)
+        opts["gravity"] = tuple(reader.numeric(v, field=f"gravity[{i}]", raw=data["gravity"])
+                                for i, v in enumerate(reader.vector(data["gravity"], 3, field="gravity")))
+    return opts
+
+
+def _read_urdf(folder, rel: str, source: str) -> str:
+    """The text of the URDF ``rel`` in ``folder``: a regular file inside the folder (symlinks
+    resolved), at most MAX_URDF_FILE bytes."""
+    if isinstance(folder, (str, os.PathLike)):
+        target = inside_folder(folder, rel, source=source, field="urdf")
+        return read_text_bounded(target, MAX_URDF_FILE, what="URDF file", source=source, field="urdf")
+    resource = folder.joinpath(rel)  # a package's resource folder (built-in robots in an archive)
+    try:
+        with resource.open("rb") as f:
+            data = f.read(MAX_URDF_FILE + 1)
+    except OSError as exc:
+        raise ModelError(f"cannot read URDF file: {exc.strerror or exc}", source=source, field="urdf",
+                         value=rel) from None
+    if len(data) > MAX_URDF_FILE:
+        raise ModelError(f"URDF file is larger than {MAX_URDF_FILE} bytes", source=source, field="urdf",
+                         expected=f"at most {MAX_URDF_FILE} bytes")
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError:
+        raise ModelError("URDF file is not UTF-8 text", source=source, field="urdf", value=rel) from None

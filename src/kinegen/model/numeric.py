@@ -33,8 +33,9 @@ class NumericChain:
 
 
 def param_vector(robot: Robot, params: Mapping[str, float] | Sequence[float] | np.ndarray | None) -> np.ndarray:
-    """The run-time ``params`` array in declaration order, defaults overridden by ``params``."""
-    values = np.array(robot.default_params(), dtype=np.float64)
+    """The run-time ``params`` array in declaration order, defaults overridden by ``params``
+    (a mapping name -> value, or a sequence in declaration order); any model with ``parameters``."""
+    values = np.array([float(p.value) for p in robot.parameters], dtype=np.float64)
     if params is None:
         return values
     names = [p.name for p in robot.parameters]

@@ -9,6 +9,7 @@ import sympy as sp
 
 CONVENTIONS = ("standard", "modified", "paul-schaffa", "urdf")  # urdf is stored as paul-schaffa
 JOINT_TYPES = ("R", "P")
+LENGTH_UNITS = ("m", "cm", "mm", "in", "ft")  # of every robot kind
 
 
 @dataclass(frozen=True)
