@@ -11,7 +11,7 @@ _CACHE = tempfile.mkdtemp(prefix="kinegen-test-cache-")
 os.environ.setdefault("KINEGEN_CACHE", _CACHE)
 
 import kinegen  # noqa: E402
-from kinegen.model import builtin_names  # noqa: E402
+from kinegen.kind import builtin_names  # noqa: E402
 
 BUILTINS = builtin_names("serial")
 
@@ -25,8 +25,3 @@ def rng():
 def robot(request):
     return kinegen.robot(request.param)
 
-
-def relative_error(a, b) -> float:
-    """max |a - b| / max(1, max |b|): the 'relative' tolerance of the brief for mixed-size entries."""
-    a, b = np.asarray(a), np.asarray(b)
-    return float(np.max(np.abs(a - b)) / max(1.0, float(np.max(np.abs(b)))))

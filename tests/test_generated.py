@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 import kinegen
-from kinegen.model import builtin_names
+from kinegen.kind import builtin_names
 from kinegen.pipeline import generate, quantities
 
 ROOT = Path(__file__).resolve().parents[1]

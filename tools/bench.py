@@ -41,6 +41,7 @@ import sympy as sp
 
 from kinegen import reference
 from kinegen.model import numeric_chain
+from kinegen.kind import kind_of
 from kinegen.pipeline import derive
 
 
@@ -341,7 +342,7 @@ def bench_stewart(platform, n: int) -> None:
                 (f"kinegen NumPy {name}", best(lambda: fn(one), 2000), best(lambda: fn(T), 1, 3) / n),
                 ("reference (NumPy loop" + (", 4th-order finite differences)" if name != "inverse_kinematics" else ")"),
                  best(lambda: ref(T[0]), m_ref // 10), best(lambda: [ref(t) for t in T[:m_ref]], 1, 3) / m_ref)]
-        print(f"## {name}  ({kinegen.stewart.kernels.counts(platform)[name]})\n")
+        print(f"## {name}  ({kinegen.count(platform, name)})\n")
         print(table(rows, n))
         print()
     m = 200
@@ -374,12 +375,11 @@ def bench_stewart(platform, n: int) -> None:
 
 def bench_planar(robot, n: int) -> None:
     """The DeNOC kernel per time step (C batch, one call, NumPy), the Lagrange-multiplier reference,
-    and the whole ``kinegen.denoc.inverse_dynamics`` (position analysis by SciPy, then the kernel)."""
-    from kinegen import denoc
-    from kinegen.denoc.solve import counts, load
+    and the whole ``kinegen.planar.inverse_dynamics`` (position analysis by SciPy, then the kernel)."""
+    from kinegen import planar
     from kinegen.reference.planar import ThreeRRR
-    kc, kn = load(robot, "c"), load(robot, "numpy")
-    res = denoc.inverse_dynamics(robot, np.linspace(0, robot.period, 1000))
+    kc, kn = kinegen.load(robot, "c"), kinegen.load(robot, "numpy")
+    res = planar.inverse_dynamics(robot, np.linspace(0, robot.period, 1000))
     x = np.ascontiguousarray(np.column_stack([res.theta, res.pose, res.theta_d, res.theta_dd, np.zeros((1000, 3))]))
     many = np.ascontiguousarray(np.tile(x, (max(1, n // 1000), 1)))
     one = np.ascontiguousarray(x[0])
@@ -395,10 +395,13 @@ def bench_planar(robot, n: int) -> None:
              best(lambda: kc.inverse_dynamics(many), 3) / len(many)),
             ("kinegen NumPy kernel", best(lambda: kn.inverse_dynamics(one), 2000), best(lambda: kn.inverse_dynamics(many), 1, 3) / len(many)),
             ("reference: Lagrange multipliers, 7 bodies, 21 constraints (position by SciPy from a nearby pose)", t_ref, t_ref),
-            ("kinegen.denoc.inverse_dynamics, 300 times (position analysis by continuity + kernel)",
-             best(lambda: denoc.inverse_dynamics(robot, np.linspace(0, robot.period, 300)), 1, 3) / 300, None)]
-    print(f"## inverse_dynamics  ({counts(robot)['inverse_dynamics']})\n")
+            ("kinegen.planar.inverse_dynamics, 300 times (position analysis by continuity + kernel)",
+             best(lambda: planar.inverse_dynamics(robot, np.linspace(0, robot.period, 300)), 1, 3) / 300, None)]
+    print(f"## inverse_dynamics  ({kinegen.count(robot, 'inverse_dynamics')})\n")
     print(table(rows, len(many)))
+
+
+OTHER_KINDS = {"gough-stewart": bench_stewart, "planar-parallel": bench_planar}
 
 
 def main() -> int:
@@ -410,12 +413,10 @@ def main() -> int:
     args = parser.parse_args()
     robot = kinegen.robot(args.robot)
     print(f"machine: {machine()}")
-    print(f"kinegen {kinegen.__version__}, robot {robot.name}; C flags: {' '.join(kinegen.build.compile_flags()[0])}\n")
-    if robot.kind == "gough-stewart":
-        bench_stewart(robot, args.n)
-        return 0
-    if robot.kind == "planar-parallel":
-        bench_planar(robot, args.n)
+    print(f"kinegen {kinegen.__version__}, robot {robot.name}; C flags: {' '.join(kinegen.runtime.compile_flags()[0])}\n")
+    other = OTHER_KINDS.get(kind_of(robot).name)  # the parallel kinds have benches of their own
+    if other is not None:
+        other(robot, args.n)
         return 0
     cpp = pinocchio_cpp(robot, args.n)
     if cpp:  # the C++ model is the same robot: its pose and torques at q = 0.1 .. 0.6 must be ours

@@ -4,8 +4,8 @@
  * Operation counts (Mu, Ad, Div, sqrt, calls), as emitted:
  *   planar3rrr_inverse_dynamics  498 Mu + 473 Ad, 7 Div, 0 sqrt, 8 calls
  *   planar3rrr_leg_dynamics  94 Mu + 83 Ad, 0 Div, 0 sqrt, 6 calls
- * inverse_dynamics: x[15] = [theta_a, x_P, y_P, phi, thetad_a, thetadd_a, n, f_x, f_y] -> y[25];
- * leg_dynamics: x[7] = [theta1..3, thetad1..3, alpha] -> [I, C] (2, 3, 3); batch: samples contiguous.
+ * inverse_dynamics: x[15] = [theta_a, x_P, y_P, phi, thetad_a, thetadd_a, n, f_x, f_y] -> tau[3], passive_d[3][2], passive_dd[3][2], twist[3], twist_rate[3], detK[1], s_elbow[3];
+ * leg_dynamics: x[7] = [theta1..3, thetad1..3, alpha] -> I[3][3], C[3][3]; batch: samples contiguous.
  */
 #include <math.h>
 #include <stddef.h>
@@ -22,12 +22,12 @@ __attribute__((simd("notinbranch"), const, nothrow)) double cos(double);
 #define KINEGEN_BLOCK 32  /* samples whose sines and cosines are computed together in a batch */
 #endif
 
-/* DeNOC inverse dynamics of the planar 3-RRR (Khan et al. 2003): y = [tau_a, passive rates, passive accelerations, t_P, dt_P, det K, sin elbow] of x = [theta_a, x_P, y_P, phi, thetad_a, thetadd_a, working wrench at P].
+/* DeNOC inverse dynamics of the planar 3-RRR (Khan et al. 2003): tau_a, the passive rates and accelerations [elbow, platform joint] per leg, t_P, dt_P, det K and the sines of the elbow angles of x = [theta_a, x_P, y_P, phi, thetad_a, thetadd_a, working wrench at P].
  * 498 Mu + 473 Ad, 7 Div, 0 sqrt, 8 calls
  * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
  * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-static inline void planar3rrr_inverse_dynamics_core(const double *restrict x, double *restrict y, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
+static inline void planar3rrr_inverse_dynamics_core(const double *restrict x, double *restrict tau, double *restrict passive_d, double *restrict passive_dd, double *restrict twist, double *restrict twist_rate, double *restrict detK, double *restrict s_elbow, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)x;
     (void)kg_sin;
@@ -381,34 +381,34 @@ static inline void planar3rrr_inverse_dynamics_core(const double *restrict x, do
     const double t338 = t139*t335 + t143*t336 + t147*t337 + t236 - t244 + t245*x[4] - t246*x[3];
     const double t339 = t140*t335 + t144*t336 + t148*t337 + t278 - t286 + t287*x[4] - t288*t49;
     const double t340 = t138*t335 + t142*t336 + t146*t337 + t321 - t329 - t330*t88 - t331*t89;
-    y[0] = t338;
-    y[1] = t339;
-    y[2] = t340;
-    y[3] = t156;
-    y[4] = t157;
-    y[5] = t168;
-    y[6] = t169;
-    y[7] = t180;
-    y[8] = t181;
-    y[9] = t206;
-    y[10] = t207;
-    y[11] = t250;
-    y[12] = t251;
-    y[13] = t292;
-    y[14] = t293;
-    y[15] = t150;
-    y[16] = t151;
-    y[17] = t152;
-    y[18] = t200;
-    y[19] = t201;
-    y[20] = t202;
-    y[21] = t130;
-    y[22] = t42;
-    y[23] = t80;
-    y[24] = t120;
+    tau[0] = t338;
+    tau[1] = t339;
+    tau[2] = t340;
+    passive_d[0] = t156;
+    passive_d[1] = t157;
+    passive_d[2] = t168;
+    passive_d[3] = t169;
+    passive_d[4] = t180;
+    passive_d[5] = t181;
+    passive_dd[0] = t206;
+    passive_dd[1] = t207;
+    passive_dd[2] = t250;
+    passive_dd[3] = t251;
+    passive_dd[4] = t292;
+    passive_dd[5] = t293;
+    twist[0] = t150;
+    twist[1] = t151;
+    twist[2] = t152;
+    twist_rate[0] = t200;
+    twist_rate[1] = t201;
+    twist_rate[2] = t202;
+    detK[0] = t130;
+    s_elbow[0] = t42;
+    s_elbow[1] = t80;
+    s_elbow[2] = t120;
 }
 
-void planar3rrr_inverse_dynamics(const double *restrict x, double *restrict y)
+void planar3rrr_inverse_dynamics(const double *restrict x, double *restrict tau, double *restrict passive_d, double *restrict passive_dd, double *restrict twist, double *restrict twist_rate, double *restrict detK, double *restrict s_elbow)
 {
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
     const double kg_arg[8] = {x[5], x[0], x[1], x[2]};
@@ -417,12 +417,12 @@ void planar3rrr_inverse_dynamics(const double *restrict x, double *restrict y)
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
-    planar3rrr_inverse_dynamics_core(x, y, kg_sin, kg_cos, 1);
+    planar3rrr_inverse_dynamics_core(x, tau, passive_d, passive_dd, twist, twist_rate, detK, s_elbow, kg_sin, kg_cos, 1);
 }
 
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
-void planar3rrr_inverse_dynamics_batch(size_t n, const double *restrict x_all, double *restrict y_all)
+void planar3rrr_inverse_dynamics_batch(size_t n, const double *restrict x_all, double *restrict tau_all, double *restrict passive_d_all, double *restrict passive_dd_all, double *restrict twist_all, double *restrict twist_rate_all, double *restrict detK_all, double *restrict s_elbow_all)
 {
     double kg_arg[4 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[4 * KINEGEN_BLOCK], kg_cos[4 * KINEGEN_BLOCK];
@@ -440,7 +440,7 @@ void planar3rrr_inverse_dynamics_batch(size_t n, const double *restrict x_all, d
             kg_cos[j] = cos(kg_arg[j]);
         }
         for (size_t i = 0; i < m; ++i)
-            planar3rrr_inverse_dynamics_core(x_all + 15 * (i0 + i), y_all + 25 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
+            planar3rrr_inverse_dynamics_core(x_all + 15 * (i0 + i), tau_all + 3 * (i0 + i), passive_d_all + 6 * (i0 + i), passive_dd_all + 6 * (i0 + i), twist_all + 3 * (i0 + i), twist_rate_all + 3 * (i0 + i), detK_all + 1 * (i0 + i), s_elbow_all + 3 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 
@@ -449,7 +449,7 @@ void planar3rrr_inverse_dynamics_batch(size_t n, const double *restrict x_all, d
  * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
  * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-static inline void planar3rrr_leg_dynamics_core(const double *restrict x, double *restrict IC, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
+static inline void planar3rrr_leg_dynamics_core(const double *restrict x, double *restrict I, double *restrict C, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)x;
     (void)kg_sin;
@@ -524,27 +524,27 @@ static inline void planar3rrr_leg_dynamics_core(const double *restrict x, double
     const double t63 = t24*t47 - t25*t44;
     const double t64 = t32*t44 + t33*t47;
     const double t65 = t34*t44 + t35*t47;
-    IC[0] = t48;
-    IC[1] = t49;
-    IC[2] = t50;
-    IC[3] = t51;
-    IC[4] = t52;
-    IC[5] = t53;
-    IC[6] = t54;
-    IC[7] = t55;
-    IC[8] = t56;
-    IC[9] = t57;
-    IC[10] = t58;
-    IC[11] = t59;
-    IC[12] = t60;
-    IC[13] = t61;
-    IC[14] = t62;
-    IC[15] = t63;
-    IC[16] = t64;
-    IC[17] = t65;
+    I[0] = t48;
+    I[1] = t49;
+    I[2] = t50;
+    I[3] = t51;
+    I[4] = t52;
+    I[5] = t53;
+    I[6] = t54;
+    I[7] = t55;
+    I[8] = t56;
+    C[0] = t57;
+    C[1] = t58;
+    C[2] = t59;
+    C[3] = t60;
+    C[4] = t61;
+    C[5] = t62;
+    C[6] = t63;
+    C[7] = t64;
+    C[8] = t65;
 }
 
-void planar3rrr_leg_dynamics(const double *restrict x, double *restrict IC)
+void planar3rrr_leg_dynamics(const double *restrict x, double *restrict I, double *restrict C)
 {
     const double t0 = x[0] + x[1];
     const double t1 = t0 + x[2] + x[6];
@@ -555,12 +555,12 @@ void planar3rrr_leg_dynamics(const double *restrict x, double *restrict IC)
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
-    planar3rrr_leg_dynamics_core(x, IC, kg_sin, kg_cos, 1);
+    planar3rrr_leg_dynamics_core(x, I, C, kg_sin, kg_cos, 1);
 }
 
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
-void planar3rrr_leg_dynamics_batch(size_t n, const double *restrict x_all, double *restrict IC_all)
+void planar3rrr_leg_dynamics_batch(size_t n, const double *restrict x_all, double *restrict I_all, double *restrict C_all)
 {
     double kg_arg[3 * KINEGEN_BLOCK] = {0.0};
     double kg_sin[3 * KINEGEN_BLOCK], kg_cos[3 * KINEGEN_BLOCK];
@@ -579,6 +579,6 @@ void planar3rrr_leg_dynamics_batch(size_t n, const double *restrict x_all, doubl
             kg_cos[j] = cos(kg_arg[j]);
         }
         for (size_t i = 0; i < m; ++i)
-            planar3rrr_leg_dynamics_core(x_all + 7 * (i0 + i), IC_all + 18 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
+            planar3rrr_leg_dynamics_core(x_all + 7 * (i0 + i), I_all + 9 * (i0 + i), C_all + 9 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }

@@ -4,8 +4,8 @@
  * Operation counts (Mu, Ad, Div, sqrt, calls), as emitted:
  *   planar3rrr_inverse_dynamics  498 Mu + 473 Ad, 7 Div, 0 sqrt, 8 calls
  *   planar3rrr_leg_dynamics  94 Mu + 83 Ad, 0 Div, 0 sqrt, 6 calls
- * inverse_dynamics: x[15] = [theta_a, x_P, y_P, phi, thetad_a, thetadd_a, n, f_x, f_y] -> y[25];
- * leg_dynamics: x[7] = [theta1..3, thetad1..3, alpha] -> [I, C] (2, 3, 3); batch: samples contiguous.
+ * inverse_dynamics: x[15] = [theta_a, x_P, y_P, phi, thetad_a, thetadd_a, n, f_x, f_y] -> tau[3], passive_d[3][2], passive_dd[3][2], twist[3], twist_rate[3], detK[1], s_elbow[3];
+ * leg_dynamics: x[7] = [theta1..3, thetad1..3, alpha] -> I[3][3], C[3][3]; batch: samples contiguous.
  */
 #ifndef KINEGEN_PLANAR3RRR_H
 #define KINEGEN_PLANAR3RRR_H
@@ -14,13 +14,13 @@
 extern "C" {
 #endif
 
-/* DeNOC inverse dynamics of the planar 3-RRR (Khan et al. 2003): y = [tau_a, passive rates, passive accelerations, t_P, dt_P, det K, sin elbow] of x = [theta_a, x_P, y_P, phi, thetad_a, thetadd_a, working wrench at P]. x[15] -> y[25]; batch: samples contiguous, params shared. */
-void planar3rrr_inverse_dynamics(const double *x, double *y);
-void planar3rrr_inverse_dynamics_batch(size_t n, const double *x, double *y);
+/* DeNOC inverse dynamics of the planar 3-RRR (Khan et al. 2003): tau_a, the passive rates and accelerations [elbow, platform joint] per leg, t_P, dt_P, det K and the sines of the elbow angles of x = [theta_a, x_P, y_P, phi, thetad_a, thetadd_a, working wrench at P]. x[15] -> tau[3], passive_d[3, 2], passive_dd[3, 2], twist[3], twist_rate[3], detK[1], s_elbow[3]; batch: samples contiguous, params shared. */
+void planar3rrr_inverse_dynamics(const double *x, double *tau, double *passive_d, double *passive_dd, double *twist, double *twist_rate, double *detK, double *s_elbow);
+void planar3rrr_inverse_dynamics_batch(size_t n, const double *x, double *tau, double *passive_d, double *passive_dd, double *twist, double *twist_rate, double *detK, double *s_elbow);
 
-/* One open leg with a third of the platform: generalized inertia I = Nd^T Nl^T M Nl Nd and Coriolis matrix C (Khan et al. Eq. 54) of x = [theta1..3, thetad1..3, alpha]. x[7] -> IC[2, 3, 3]; batch: samples contiguous, params shared. */
-void planar3rrr_leg_dynamics(const double *x, double *IC);
-void planar3rrr_leg_dynamics_batch(size_t n, const double *x, double *IC);
+/* One open leg with a third of the platform: generalized inertia I = Nd^T Nl^T M Nl Nd and Coriolis matrix C (Khan et al. Eq. 54) of x = [theta1..3, thetad1..3, alpha]. x[7] -> I[3, 3], C[3, 3]; batch: samples contiguous, params shared. */
+void planar3rrr_leg_dynamics(const double *x, double *I, double *C);
+void planar3rrr_leg_dynamics_batch(size_t n, const double *x, double *I, double *C);
 
 #ifdef __cplusplus
 }

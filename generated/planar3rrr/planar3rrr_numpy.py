@@ -4,15 +4,15 @@
 # Operation counts (Mu, Ad, Div, sqrt, calls), as emitted:
 #   planar3rrr_inverse_dynamics  498 Mu + 473 Ad, 7 Div, 0 sqrt, 8 calls
 #   planar3rrr_leg_dynamics  94 Mu + 83 Ad, 0 Div, 0 sqrt, 6 calls
-# inverse_dynamics: x[15] = [theta_a, x_P, y_P, phi, thetad_a, thetadd_a, n, f_x, f_y] -> y[25];
-# leg_dynamics: x[7] = [theta1..3, thetad1..3, alpha] -> [I, C] (2, 3, 3); batch: samples contiguous.
+# inverse_dynamics: x[15] = [theta_a, x_P, y_P, phi, thetad_a, thetadd_a, n, f_x, f_y] -> tau[3], passive_d[3][2], passive_dd[3][2], twist[3], twist_rate[3], detK[1], s_elbow[3];
+# leg_dynamics: x[7] = [theta1..3, thetad1..3, alpha] -> I[3][3], C[3][3]; batch: samples contiguous.
 """NumPy kernels of planar3rrr, vectorised over a leading batch axis: q has shape (..., 3)."""
 import numpy as np
 from numpy import arctan2, copysign, cos, maximum, minimum, power, sin, sqrt  # noqa: F401
 
 
 def inverse_dynamics(x):
-    """DeNOC inverse dynamics of the planar 3-RRR (Khan et al. 2003): y = [tau_a, passive rates, passive accelerations, t_P, dt_P, det K, sin elbow] of x = [theta_a, x_P, y_P, phi, thetad_a, thetadd_a, working wrench at P]. 498 Mu + 473 Ad, 7 Div, 0 sqrt, 8 calls."""
+    """DeNOC inverse dynamics of the planar 3-RRR (Khan et al. 2003): tau_a, the passive rates and accelerations [elbow, platform joint] per leg, t_P, dt_P, det K and the sines of the elbow angles of x = [theta_a, x_P, y_P, phi, thetad_a, thetadd_a, working wrench at P]. 498 Mu + 473 Ad, 7 Div, 0 sqrt, 8 calls."""
     c_phi = cos(x[..., 5])
     s_phi = sin(x[..., 5])
     c_th1 = cos(x[..., 0])
@@ -362,33 +362,39 @@ def inverse_dynamics(x):
     t338 = t139*t335 + t143*t336 + t147*t337 + t236 - t244 + t245*x[..., 4] - t246*x[..., 3]
     t339 = t140*t335 + t144*t336 + t148*t337 + t278 - t286 + t287*x[..., 4] - t288*t49
     t340 = t138*t335 + t142*t336 + t146*t337 + t321 - t329 - t330*t88 - t331*t89
-    y = np.empty(x.shape[:-1] + (25,))
-    y[..., 0] = t338
-    y[..., 1] = t339
-    y[..., 2] = t340
-    y[..., 3] = t156
-    y[..., 4] = t157
-    y[..., 5] = t168
-    y[..., 6] = t169
-    y[..., 7] = t180
-    y[..., 8] = t181
-    y[..., 9] = t206
-    y[..., 10] = t207
-    y[..., 11] = t250
-    y[..., 12] = t251
-    y[..., 13] = t292
-    y[..., 14] = t293
-    y[..., 15] = t150
-    y[..., 16] = t151
-    y[..., 17] = t152
-    y[..., 18] = t200
-    y[..., 19] = t201
-    y[..., 20] = t202
-    y[..., 21] = t130
-    y[..., 22] = t42
-    y[..., 23] = t80
-    y[..., 24] = t120
-    return y
+    tau = np.empty(x.shape[:-1] + (3,))
+    passive_d = np.empty(x.shape[:-1] + (3, 2))
+    passive_dd = np.empty(x.shape[:-1] + (3, 2))
+    twist = np.empty(x.shape[:-1] + (3,))
+    twist_rate = np.empty(x.shape[:-1] + (3,))
+    detK = np.empty(x.shape[:-1] + (1,))
+    s_elbow = np.empty(x.shape[:-1] + (3,))
+    tau[..., 0] = t338
+    tau[..., 1] = t339
+    tau[..., 2] = t340
+    passive_d[..., 0, 0] = t156
+    passive_d[..., 0, 1] = t157
+    passive_d[..., 1, 0] = t168
+    passive_d[..., 1, 1] = t169
+    passive_d[..., 2, 0] = t180
+    passive_d[..., 2, 1] = t181
+    passive_dd[..., 0, 0] = t206
+    passive_dd[..., 0, 1] = t207
+    passive_dd[..., 1, 0] = t250
+    passive_dd[..., 1, 1] = t251
+    passive_dd[..., 2, 0] = t292
+    passive_dd[..., 2, 1] = t293
+    twist[..., 0] = t150
+    twist[..., 1] = t151
+    twist[..., 2] = t152
+    twist_rate[..., 0] = t200
+    twist_rate[..., 1] = t201
+    twist_rate[..., 2] = t202
+    detK[..., 0] = t130
+    s_elbow[..., 0] = t42
+    s_elbow[..., 1] = t80
+    s_elbow[..., 2] = t120
+    return tau, passive_d, passive_dd, twist, twist_rate, detK, s_elbow
 
 
 def leg_dynamics(x):
@@ -465,23 +471,24 @@ def leg_dynamics(x):
     t63 = t24*t47 - t25*t44
     t64 = t32*t44 + t33*t47
     t65 = t34*t44 + t35*t47
-    IC = np.empty(x.shape[:-1] + (2, 3, 3))
-    IC[..., 0, 0, 0] = t48
-    IC[..., 0, 0, 1] = t49
-    IC[..., 0, 0, 2] = t50
-    IC[..., 0, 1, 0] = t51
-    IC[..., 0, 1, 1] = t52
-    IC[..., 0, 1, 2] = t53
-    IC[..., 0, 2, 0] = t54
-    IC[..., 0, 2, 1] = t55
-    IC[..., 0, 2, 2] = t56
-    IC[..., 1, 0, 0] = t57
-    IC[..., 1, 0, 1] = t58
-    IC[..., 1, 0, 2] = t59
-    IC[..., 1, 1, 0] = t60
-    IC[..., 1, 1, 1] = t61
-    IC[..., 1, 1, 2] = t62
-    IC[..., 1, 2, 0] = t63
-    IC[..., 1, 2, 1] = t64
-    IC[..., 1, 2, 2] = t65
-    return IC
+    I = np.empty(x.shape[:-1] + (3, 3))
+    C = np.empty(x.shape[:-1] + (3, 3))
+    I[..., 0, 0] = t48
+    I[..., 0, 1] = t49
+    I[..., 0, 2] = t50
+    I[..., 1, 0] = t51
+    I[..., 1, 1] = t52
+    I[..., 1, 2] = t53
+    I[..., 2, 0] = t54
+    I[..., 2, 1] = t55
+    I[..., 2, 2] = t56
+    C[..., 0, 0] = t57
+    C[..., 0, 1] = t58
+    C[..., 0, 2] = t59
+    C[..., 1, 0] = t60
+    C[..., 1, 1] = t61
+    C[..., 1, 2] = t62
+    C[..., 2, 0] = t63
+    C[..., 2, 1] = t64
+    C[..., 2, 2] = t65
+    return I, C

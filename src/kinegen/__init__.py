@@ -7,8 +7,9 @@ kernels, ``kinegen.count(robot, quantity)`` gives the operation count, and
 __version__ = "0.1.0"
 
 from . import errors  # noqa: E402
+from . import kinds  # noqa: E402,F401  (registers the robot kinds)
 from .api import closed_form, count, load, robot, singularities  # noqa: E402
-from . import denoc, ik, stewart, trajectory  # noqa: E402
+from . import denoc, ik, planar, stewart, trajectory  # noqa: E402
 from .solvers import simulate  # noqa: E402
 
-__all__ = ["__version__", "closed_form", "count", "denoc", "errors", "ik", "stewart", "trajectory", "load", "robot", "simulate", "singularities"]
+__all__ = ["__version__", "closed_form", "count", "denoc", "errors", "ik", "planar", "stewart", "trajectory", "load", "robot", "simulate", "singularities"]

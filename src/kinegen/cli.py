@@ -8,11 +8,11 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__
+from .cache import atomic_write, cache_root, write_bundle
 from .errors import KinegenError
-from .model import builtin_names, load_robot
-from .pipeline import cache_root, derive, generate, quantities, write_bundle
-from .opcount import count_kernel
-from .report import markdown_table, ops_json, ops_markdown, robot_summary
+from .kind import builtin_names, kind_of, robot as load_robot, supporting
+from .report import markdown_table, ops_json, ops_markdown
+from .runtime import load
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -106,20 +106,22 @@ def _list(args) -> int:
     rows = []
     for name in builtin_names():
         r = load_robot(name)
-        rows.append([name, r.dof, r.convention, r.description])
+        rows.append([name, r.dof, kind_of(r).describe(r), r.description])
     print(markdown_table(("robot", "dof", "convention", "description"), rows))
     return 0
 
 
 def _show(args) -> int:
-    print(robot_summary(_robot(args)), end="")
+    robot = _robot(args)
+    print(kind_of(robot).summary(robot), end="")
     return 0
 
 
 def _export(args) -> int:
     from .model.export import to_urdf
-    from .pipeline import atomic_write
-    text = to_urdf(_robot(args))
+    robot = _robot(args)
+    supporting(robot, "export")
+    text = to_urdf(robot)
     if args.out is None:
         print(text, end="")
     else:
@@ -131,13 +133,12 @@ def _export(args) -> int:
 def _generate(args) -> int:
     robot = _robot(args)
     out = args.out or Path("generated") / robot.name
-    for path in write_bundle(generate(robot, args.numeric), out):
+    for path in write_bundle(kind_of(robot).generate(robot, args.numeric), out):
         print(f"wrote {path}")
     return 0
 
 
 def _build(args) -> int:
-    from .build import load
     k = load(_robot(args), numeric=args.numeric)
     print(f"built {k.robot.name} ({', '.join(k.quantities)}) into {k.cache_entry}")
     print(f"cache root: {cache_root()} (set KINEGEN_CACHE to move it)")
@@ -149,26 +150,19 @@ def _ops(args) -> int:
     paper = getattr(args, "paper", None)
     if paper:
         from .report import dynamics, rosa_paul
+        supporting(robot, "paper")
         module = rosa_paul if paper == "rosa-paul" else dynamics
         data = rosa_paul.compute(robot, args.numeric) if paper == "rosa-paul" else dynamics.compute(robot)
         print(module.to_json(data) if args.format == "json" else module.markdown(data), end="")
         return 0
-    if getattr(robot, "kind", None) == "gough-stewart":
-        from .stewart.kernels import counts as platform_counts
-        counts = platform_counts(robot)
-        args.numeric = True  # the geometry is baked in
-    elif getattr(robot, "kind", None) == "planar-parallel":
-        from .denoc.solve import counts as planar_counts
-        counts = planar_counts(robot)
-        args.numeric = True
-    else:
-        counts = {q: count_kernel(derive(robot, q, args.numeric)) for q in quantities(robot)}
-    print(ops_json(robot, counts, args.numeric) if args.format == "json" else ops_markdown(robot, counts, args.numeric))
+    kind = kind_of(robot)
+    numeric = args.numeric or kind.numeric_only
+    counts = kind.counts(robot, numeric)
+    print(ops_json(robot, counts, numeric) if args.format == "json" else ops_markdown(robot, counts, numeric))
     return 0
 
 
 def _demo(args) -> int:
-    from .build import load
     robot = _robot(args)
     print(f"== kinegen {__version__}: {robot.name} ({robot.description})\n")
     args.out = args.out or Path("out") / robot.name
@@ -177,56 +171,17 @@ def _demo(args) -> int:
     k = load(robot, numeric=args.numeric)
     print(f"built into {k.cache_entry}\n")
     _ops(argparse.Namespace(robot=args.robot, numeric=args.numeric, format="md", base=args.base, tip=args.tip))
-    if getattr(robot, "kind", None) == "gough-stewart":
-        return _demo_platform(k)
-    if getattr(robot, "kind", None) == "planar-parallel":
-        from .denoc import inverse_dynamics
-        np.set_printoptions(precision=5, suppress=True)
-        res = inverse_dynamics(robot, np.linspace(0, robot.period, 7))
-        print("\nDeNOC inverse dynamics along the drivers (t, tau_1..3 in N m, platform x, y, phi):")
-        for row in np.column_stack([res.t, res.tau, res.pose]):
-            print(f"  {row}")
-        return 0
-    q = np.linspace(0.1, 0.6, robot.dof)
-    np.set_printoptions(precision=6, suppress=True)
-    print(f"\nfk(q) at q = {q} (C kernel):\n{k.fk(q)}")
-    if "analytic_ik" in k.quantities:
-        from .ik import analytic
-        sol = analytic(k, k.fk(q))
-        print(f"\nanalytic IK of that pose: {int(sol.valid.sum())} valid branches of 8")
-        for row, name in zip(sol.q, sol.arm):
-            print(f"  {name:<17} q = {row}")
-    return 0
-
-
-def _demo_platform(k) -> int:
-    """Inverse kinematics at the nominal pose, a direct solve by every method, the assembly modes."""
-    from . import stewart
-    p = k.platform
-    np.set_printoptions(precision=6, suppress=True)
-    X = np.array(p.nominal_kinematic, dtype=float) + [1, -1, 2, 5, 10, -5]
-    T = stewart.pose_from_euler(X, degrees=True)
-    rho = stewart.inverse(k, T)
-    print(f"\npose X = {X} (x y z {p.length_unit}, psi theta phi deg)\nleg lengths rho = {rho}")
-    guess = stewart.pose_from_euler(p.nominal_kinematic, degrees=True)
-    print(f"\ndirect kinematics from the nominal pose {list(p.nominal_kinematic)}:")
-    for m in stewart.METHODS[:-1]:
-        print(f"  {m:<16} {stewart.forward(k, rho, guess, m)}")
-    if p.pairs:
-        modes = stewart.forward(k, rho, method="all")
-        print(f"\nall assembly modes ({len(modes)} real, {len(modes.above_base)} above the base):")
-        for m in modes:
-            print(f"  X = {stewart.euler_from_pose(m.pose, degrees=True)}  residual {m.residual:.2g}")
+    demo = kind_of(robot).demo
+    for line in demo(k) if demo is not None else ():
+        print(line)
     return 0
 
 
 def _plot(args) -> int:
-    from .denoc import PlanarParallel, inverse_dynamics
-    from .denoc.plots import plot_fig4
-    from .pipeline import atomic_write
+    from .planar import inverse_dynamics
+    from .planar.plots import plot_fig4
     robot = load_robot(args.robot)
-    if not isinstance(robot, PlanarParallel):
-        raise ValueError(f"kinegen plot takes a planar parallel robot; '{robot.name}' is {robot.kind}")
+    supporting(robot, "plot")
     if args.samples < 2:
         raise ValueError(f"--samples must be at least 2; got {args.samples}")
     t = np.linspace(0.0, robot.period, args.samples)
@@ -246,11 +201,9 @@ def _plot(args) -> int:
 def _plan(args) -> int:
     from . import trajectory
     from .ik import pose_to_matrix
-    from .ik._common import kernels_for
-    from .pipeline import atomic_write
+    from .ik.common import kernels_for
     robot = load_robot(args.robot)
-    if robot.kind != "serial":
-        raise ValueError(f"kinegen plan takes a serial arm; '{robot.name}' is a {robot.kind} robot")
+    supporting(robot, "plan")
     if len(args.q_from) != robot.dof:
         raise ValueError(f"--from: {len(args.q_from)} angles given; robot '{robot.name}' has {robot.dof} joints")
     if args.samples < 2:

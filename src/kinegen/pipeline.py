@@ -1,310 +1,35 @@
-"""Robot → kernels → sources: the generate step shared by the CLI, ``kinegen.load`` and tools/."""
+"""Robot → kernels → sources for any registered kind: the generate step of the CLI, tools and tests.
+
+Each step lives with its job: derivations in :mod:`kinegen.derive` (memoized in ``derive.memo``),
+rendering in :mod:`kinegen.emit.bundle`, the caches in :mod:`kinegen.cache`; the model's kind
+(:mod:`kinegen.kind`) says which quantities it has and how its header reads.
+"""
 from __future__ import annotations
 
-import errno
-import hashlib
-import json
-import os
-import secrets
-import shutil
-import time
-from dataclasses import asdict, dataclass, field
-from pathlib import Path
-
-from . import __version__
-from .derive import analytic_ik, denoc, dynamics, inverse_motion, singular, star, transforms
-from .derive.memo import memoized
-from .emit import render, view
-from .emit.render import template_dir
-from .emit.safe_text import Safe, identifier
-from .errors import SingularError, UnknownQuantityError
+from .cache import cached_bundle as _cached_bundle, write_bundle
+from .emit.bundle import Bundle
 from .ir import Kernel
-from .model import Robot
-from .model.expr import show_value
-from .opcount import count_kernel
+from .kind import kind_of
 
-# quantity -> derivation (robot, numeric) -> Kernel; later derivations register here
-DERIVATIONS = {
-    "fk": transforms.fk,
-    "link_transforms": transforms.link_transforms,
-    "points": transforms.points,
-    "star_matrices": star.star_matrices,
-    "star_rates": star.star_rates,
-    "jacobian": star.jacobian,
-    "link_jacobians": star.link_jacobians,
-    "point_jacobians": star.point_jacobians,
-    "link_velocities": star.link_velocities,
-    "link_accelerations": star.link_accelerations,
-    "point_velocities": star.point_velocities,
-    "point_accelerations": star.point_accelerations,
-    "statics": star.statics,
-    "statics_virtual_work": star.statics_virtual_work,
-    "jacobian_det": singular.jacobian_det,
-    "analytic_ik": analytic_ik.analytic_ik,
-    "jacobian_bias": inverse_motion.jacobian_bias,
-    "inverse_velocity": inverse_motion.inverse_velocity,
-    "inverse_acceleration": inverse_motion.inverse_acceleration,
-    "rnea": dynamics.rnea,
-    "denoc": denoc.denoc,
-    "gravity": dynamics.gravity,
-    "coriolis": dynamics.coriolis,
-    "mass_matrix": dynamics.mass_matrix,
-    "kinetic_energy": dynamics.kinetic_energy,
-    "forward_dynamics": dynamics.forward_dynamics,
-    "rnea_tool": dynamics.rnea_tool,
-    "rnea_action": dynamics.rnea_action,
-    "equivalent_inertia": dynamics.equivalent_inertia,
-    "link_kinetic_energy": dynamics.link_kinetic_energy,
-    "drive_torques": dynamics.drive_torques,
-    "actuator_torques": dynamics.actuator_torques,
-}
-NEEDS_POINTS = {"points", "point_jacobians", "point_velocities", "point_accelerations"}
-NEEDS_DRIVES = {"drive_torques", "actuator_torques"}
-NEEDS_WRIST = {"analytic_ik", "inverse_velocity", "inverse_acceleration"}  # 6R with a spherical wrist
+__all__ = ["Bundle", "cached_bundle", "derive", "generate", "quantities", "write_bundle"]
 
 
-def quantities(robot: Robot) -> list[str]:
-    """The quantities kinegen derives for this robot, in a fixed order."""
-    return [q for q in DERIVATIONS if (q not in NEEDS_POINTS or robot.points)
-            and (q not in NEEDS_DRIVES or dynamics.has_drives(robot))
-            and (q != "jacobian_det" or robot.dof == 6)
-            and (q not in NEEDS_WRIST or analytic_ik.supported(robot))]
+def quantities(model) -> list[str]:
+    """The quantities kinegen derives for this model, in a fixed order."""
+    return kind_of(model).quantities(model)
 
 
-def derive(robot: Robot, quantity: str, numeric: bool = False) -> Kernel:
-    """The optimized kernel of one quantity (memoized by the robot's model fingerprint and options)."""
-    if getattr(robot, "kind", "serial") != "serial":
-        raise UnknownQuantityError(f"robot '{robot.name}' is a {robot.kind} robot: its kernels come from "
-                                   f"kinegen.load('{robot.name}') and are counted by `kinegen ops {robot.name}`")
-    if quantity not in quantities(robot):
-        raise UnknownQuantityError(f"robot '{robot.name}' has no quantity '{quantity}'; "
-                                   f"expected one of {', '.join(quantities(robot))}")
-    return memoized(robot, quantity, DERIVATIONS[quantity], numeric)
+def derive(model, quantity: str, numeric: bool = False) -> Kernel:
+    """The optimized kernel of one quantity (memoized by model fingerprint and options)."""
+    return kind_of(model).derive(model, quantity, numeric)
 
 
-@dataclass(frozen=True)
-class KernelInfo:
-    """What the runtime needs to wrap one compiled or NumPy kernel."""
-    name: str
-    cname: str
-    inputs: list[tuple[str, list[int]]]
-    outputs: list[tuple[str, list[int]]]
-    ops: dict[str, int]
+def generate(model, numeric: bool = False) -> Bundle:
+    """Every kernel of ``model`` rendered as C, header, cffi declarations and NumPy; deterministic."""
+    return kind_of(model).generate(model, numeric)
 
 
-@dataclass(frozen=True)
-class Bundle:
-    robot: str
-    numeric: bool
-    files: dict[str, str]
-    kernels: list[KernelInfo]
-    cdef: str
-    param_names: list[str] = field(default_factory=list)
-
-    @property
-    def c_source(self) -> str:
-        return self.files[f"{self.robot}.c"]
-
-    @property
-    def numpy_source(self) -> str:
-        return self.files[f"{self.robot}_numpy.py"]
-
-
-def header(robot: Robot, numeric: bool, kernels: list[Kernel]) -> list[str]:
-    lines = [f"Generated by kinegen {__version__} for robot '{robot.name}': {robot.description}",
-             f"DH convention: {robot.convention}; lengths in {robot.length_unit}, angles in rad.",
-             "Do not edit: regenerate with `kinegen generate " + robot.name
-             + (" --numeric" if numeric else "") + "`."]
-    if numeric or not robot.parameters:
-        lines.append("Options: numeric (parameter values baked in" + (
-            ": " + ", ".join(f"{p.name} = {show_value(p.value)}" for p in robot.parameters) if robot.parameters else "")
-            + ").")
-    else:
-        lines.append(f"Options: symbolic parameters, params[{len(robot.parameters)}] = "
-                     + ", ".join(p.name for p in robot.parameters) + ";")
-        lines.append("  defaults " + ", ".join(f"{p.name} = {show_value(p.value)}" for p in robot.parameters) + ".")
-    lines.append("Operation counts (Mu, Ad, Div, sqrt, calls), as emitted:")
-    width = max(len(k.name) for k in kernels) + len(robot.name) + 1
-    for k in kernels:
-        lines.append(f"  {robot.name + '_' + k.name:<{width}}  {count_kernel(k)}")
-    lines.append("Shapes: q (dof,); transforms (4, 4) row-major; batch forms take n samples contiguous.")
-    return lines
-
-
-def generate(robot: Robot, numeric: bool = False) -> Bundle:
-    """Derive, optimize, count and render every quantity of ``robot``; byte-for-byte deterministic."""
-    if getattr(robot, "kind", None) == "gough-stewart":
-        from .stewart.kernels import generate as generate_platform
-        return generate_platform(robot)
-    if getattr(robot, "kind", None) == "planar-parallel":
-        from .denoc.solve import generate as generate_planar
-        return generate_planar(robot)
-    kernels, skipped = [], []
-    for q in quantities(robot):
-        try:
-            kernels.append(derive(robot, q, numeric))
-        except SingularError as exc:  # e.g. forward dynamics of massless links
-            skipped.append(f"{q}: not generated: {exc}")
-    head = header(robot, numeric, kernels) + skipped
-    return render_bundle(robot.name, head, kernels, numeric, [p.name for p in robot.parameters], robot.dof)
-
-
-def render_bundle(name: str, head: list[str], kernels: list[Kernel], numeric: bool = True,
-                  param_names: list[str] | None = None, dof: int = 0, c_extra: str | None = None) -> Bundle:
-    """C source, header, cffi cdef and NumPy module of a list of kernels, prefixed ``name``.
-
-    ``c_extra`` names a C template appended after the kernels (solvers that call them); it is
-    rendered with ``p`` = the prefix and ``mode`` = "c" (definitions), "h" or "cdef" (declarations).
-    """
-    cviews = [view(k, name, "c") for k in kernels]
-    pviews = [view(k, name, "numpy") for k in kernels]
-    guard = identifier(f"KINEGEN_{name.upper()}_H")
-    extra = {m: Safe(render(c_extra, p=identifier(name), mode=m)) if c_extra else Safe("") for m in ("c", "h", "cdef")}
-    files = {
-        f"{name}.c": render("c/kernels.c.j2", header=head, kernels=cviews) + extra["c"],
-        f"{name}.h": render("c/kernels.h.j2", header=head, kernels=cviews, cdef=False, guard=guard,
-                            extra=extra["h"]),
-        f"{name}_numpy.py": render("numpy/kernels.py.j2", header=head, kernels=pviews, robot=identifier(name), dof=dof),
-    }
-    cdef = render("c/kernels.h.j2", header=head, kernels=cviews, cdef=True, guard=guard, extra=extra["cdef"])
-    infos = [KernelInfo(k.name, f"{name}_{k.name}",
-                        [(t.name, list(t.shape)) for t in k.inputs],
-                        [(t.name, list(t.shape)) for t in k.outputs],
-                        count_kernel(k).asdict()) for k in kernels]
-    return Bundle(name, numeric, files, infos, cdef, list(param_names or []))
-
-
-def cache_root() -> Path:
-    """``$KINEGEN_CACHE``, else ``$XDG_CACHE_HOME/kinegen``, else ``~/.cache/kinegen``."""
-    env = os.environ.get("KINEGEN_CACHE")
-    if env:
-        return Path(env)
-    xdg = os.environ.get("XDG_CACHE_HOME")
-    return (Path(xdg) if xdg else Path.home() / ".cache") / "kinegen"
-
-
-def cache_name(name: str, limit: int = 64) -> str:
-    """``name`` as the robot part of a cache file name: itself when at most ``limit`` bytes, else
-    its start and a hash of it (file names stop at 255 bytes; the cffi module name follows it)."""
-    raw = name.encode()
-    if len(raw) <= limit:
-        return name
-    return raw[:limit - 13].decode(errors="ignore") + "_" + hashlib.sha256(raw).hexdigest()[:12]
-
-
-STALE_AFTER = 3600.0  # seconds: a temporary this old was left by a killed build or write
-
-
-def remove_stale(folder: Path, patterns: tuple[str, ...], age: float = STALE_AFTER) -> None:
-    """Delete the entries of ``folder`` matching a glob pattern, untouched for ``age`` seconds
-    (best effort: a missing or read-only folder is left as it is)."""
-    cutoff = time.time() - age
-    try:
-        entries = {p for pattern in patterns for p in folder.glob(pattern)}
-    except OSError:
-        return
-    for p in entries:
-        try:
-            if p.lstat().st_mtime >= cutoff:
-                continue
-            if p.is_dir() and not p.is_symlink():
-                shutil.rmtree(p)
-            else:
-                p.unlink()
-        except OSError:
-            pass
-
-
-def _code_hash() -> str:
-    """Hash of kinegen's own sources and templates: a cached bundle is only valid for the same code."""
-    h = hashlib.sha256(__version__.encode())
-    roots = [Path(__file__).resolve().parent, template_dir()]
-    for root in roots:
-        for path in sorted(p for p in root.rglob("*") if p.suffix in (".py", ".j2", ".toml")):
-            h.update(path.relative_to(root).as_posix().encode())
-            h.update(path.read_bytes())
-    return h.hexdigest()[:16]
-
-
-_CODE_HASH: str | None = None
-_UNSAVED: dict[Path, Bundle] = {}  # bundles the cache could not take, by the file they belong in
-
-
-def cached_bundle(robot: Robot, numeric: bool = False) -> Bundle:
-    """``generate`` with an on-disk cache keyed by robot fingerprint, options and kinegen's code.
-
-    A cache that cannot be written (read-only, full, under a file) keeps the bundle in memory."""
-    global _CODE_HASH
-    if _CODE_HASH is None:
-        _CODE_HASH = _code_hash()
-    key = hashlib.sha256(f"{robot.fingerprint}|{numeric}|{_CODE_HASH}".encode()).hexdigest()[:24]
-    path = cache_root() / "bundles" / f"{cache_name(robot.name)}-{key}.json"
-    if path in _UNSAVED:
-        return _UNSAVED[path]
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-        data["kernels"] = [KernelInfo(**{**k, "inputs": [tuple(x) for x in k["inputs"]],
-                                         "outputs": [tuple(x) for x in k["outputs"]]})
-                           for k in data["kernels"]]
-        return Bundle(**data)
-    except (OSError, ValueError, TypeError, KeyError):
-        pass  # missing or corrupt: derive again
-    bundle = generate(robot, numeric)
-    try:
-        remove_stale(path.parent, (".*.tmp",))
-        atomic_write(path, json.dumps(asdict(bundle), sort_keys=True))
-    except OSError:
-        _UNSAVED[path] = bundle
-    return bundle
-
-
-def atomic_write(path: str | os.PathLike, text: str) -> None:
-    """Write to a temporary file beside ``path`` and rename: readers never see half a file.
-
-    The file gets the mode of any new file (0o666 less the umask). A device or pipe
-    (``/dev/stdout``, ``/dev/null``) is written to, never replaced; a folder is refused."""
-    path = Path(path)
-    if path.is_dir():
-        raise IsADirectoryError(errno.EISDIR, "is a folder, expected a file name", str(path))
-    if path.exists() and not path.is_file():
-        with open(path, "w", encoding="utf-8", newline="\n") as f:
-            f.write(text)
-        return
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-    except FileExistsError as exc:  # a file where a folder of the path should be
-        raise NotADirectoryError(errno.ENOTDIR, "is a file, expected a folder", exc.filename) from None
-    try:
-        tmp, fd = _new_temporary(path)
-    except OSError as exc:  # name the folder, not the random temporary
-        raise OSError(exc.errno, f"cannot create files here: {exc.strerror}", str(path.parent)) from None
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
-
-
-def _new_temporary(path: Path) -> tuple[Path, int]:
-    """A new ``.<name>.<random>.tmp`` beside ``path``, opened for writing; created by the OS with
-    mode 0o666 less the umask (mkstemp's would be 0o600)."""
-    flags = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_CLOEXEC", 0) | getattr(os, "O_BINARY", 0)
-    for _ in range(100):
-        tmp = path.parent / f".{path.name[:64]}.{secrets.token_hex(4)}.tmp"
-        try:
-            return tmp, os.open(tmp, flags, 0o666)
-        except FileExistsError:
-            continue
-    raise FileExistsError(errno.EEXIST, "no free temporary file name", str(path.parent))
-
-
-def write_bundle(bundle: Bundle, out_dir: str | os.PathLike) -> list[Path]:
-    """Write the bundle's sources into ``out_dir`` (each file atomically)."""
-    out = Path(out_dir)
-    written = []
-    for name, text in sorted(bundle.files.items()):
-        atomic_write(out / name, text)
-        written.append(out / name)
-    return written
+def cached_bundle(model, numeric: bool = False) -> Bundle:
+    """``generate`` through the on-disk bundle cache."""
+    kind = kind_of(model)
+    return _cached_bundle(model, numeric or kind.numeric_only, kind.generate)

@@ -11,7 +11,7 @@ from kinegen.model import numeric_chain
 from kinegen.pipeline import derive
 from kinegen.reference import dynamics as rd
 
-from conftest import relative_error
+from helpers import relative_error
 
 DATA = Path(__file__).resolve().parents[1] / "data"
 WITH_INERTIA = ["puma560", "planar2r", str(DATA / "mixed_modified.toml"), str(DATA / "puma560_paul_schaffa.toml")]
@@ -121,7 +121,7 @@ def _lagrange_planar2r():
 
 def test_lagrangian_check_of_a_spatial_three_link_arm():
     """M from Euler–Lagrange (kinetic energy of the dense FK) equals the CRBA kernel symbolically."""
-    from kinegen.model import parse_robot
+    from kinegen.kind import parse_robot
     arm = parse_robot("""
         name = "spatial3"
         [parameters]

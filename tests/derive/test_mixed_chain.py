@@ -8,7 +8,7 @@ import kinegen
 from kinegen import reference
 from kinegen.model import numeric_chain
 
-from conftest import relative_error
+from helpers import relative_error
 
 PATH = Path(__file__).resolve().parents[1] / "data" / "mixed_modified.toml"
 

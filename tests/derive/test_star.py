@@ -6,11 +6,12 @@ import pytest
 import sympy as sp
 
 import kinegen
-from kinegen.model import builtin_names, numeric_chain
+from kinegen.kind import builtin_names
+from kinegen.model import numeric_chain
 from kinegen.pipeline import derive
 from kinegen.reference import differential as rd
 
-from conftest import relative_error
+from helpers import relative_error
 
 DATA = Path(__file__).resolve().parents[1] / "data"
 ROBOTS = builtin_names("serial") + [str(DATA / "mixed_modified.toml"), str(DATA / "puma560_paul_schaffa.toml")]
@@ -86,7 +87,7 @@ def test_statics_recursion_equals_virtual_work(serial, rng):
 
 
 def test_statics_of_a_one_link_arm_by_hand():
-    from kinegen.model import parse_robot
+    from kinegen.kind import parse_robot
     arm = parse_robot('name = "one"\n[[joints]]\ntype = "R"\nalpha = 0\na = 0.5\nd = 0\n')
     k = kinegen.load(arm)
     # a downward force f on the tip (the link's COM is the frame origin, at the tip) needs +f l to hold

@@ -14,6 +14,7 @@ import re
 import shutil
 import subprocess
 import tokenize
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
@@ -25,7 +26,7 @@ import kinegen
 from kinegen.emit.render import environment
 from kinegen.emit.safe_text import Safe, UnsafeTextError, c_comment, py_comment, py_docstring
 from kinegen.errors import ModelError
-from kinegen.model import parse_robot
+from kinegen.kind import parse_robot
 from kinegen.pipeline import generate
 
 ROBOTS = Path(kinegen.__file__).parent / "robots"
@@ -184,37 +185,43 @@ def check_header(bundle) -> None:
         assert not re.search("[\x00-\x08\x0b-\x1f\x7f\x85\u2028\u2029\u202a-\u202e]", text)
 
 
+def compile_shared(c_file: Path) -> Path:
+    so = c_file.with_suffix(".so")
+    subprocess.run([CC, "-std=c99", "-trigraphs", "-O0", "-shared", "-fPIC", str(c_file), "-lm", "-o", str(so)],
+                   check=True, capture_output=True)
+    return so
+
+
 @pytest.mark.skipif(CC is None, reason="no C compiler")
 @pytest.mark.parametrize("kind", list(KINDS))
 def test_hostile_free_text_runs_nothing_and_changes_no_number(kind, tmp_path, plain):
     marker = tmp_path / "PWNED"
-    make = KINDS[kind]
-    checked = 0
+    cases = []
     for i, text in enumerate(hostile_strings(marker)):
         folder = tmp_path / f"case{i}"
         folder.mkdir()
         try:
-            robot = make(text, folder)
+            robot = KINDS[kind](text, folder)
         except ModelError:
             # only URDF attribute values that XML cannot hold at all (NUL, C0 controls, U+FFFE) are refused
             assert kind == "urdf-name" and re.search("[\x00-\x08\x0b\x0c\x0e-\x1f\ufffe]", text), repr(text[:40])
             continue
         bundle = generate(robot)
         check_header(bundle)
-        c_file, py_file, so = folder / "k.c", folder / "k_numpy.py", folder / "k.so"
-        c_file.write_text(bundle.c_source, encoding="utf-8")
-        py_file.write_text(bundle.numpy_source, encoding="utf-8")
-        with open(py_file, "rb") as f:
+        (folder / "k.c").write_text(bundle.c_source, encoding="utf-8")
+        (folder / "k_numpy.py").write_text(bundle.numpy_source, encoding="utf-8")
+        with open(folder / "k_numpy.py", "rb") as f:
             assert tokenize.detect_encoding(f.readline)[0] == "utf-8"
-        subprocess.run([CC, "-std=c99", "-trigraphs", "-O0", "-shared", "-fPIC", str(c_file), "-lm", "-o", str(so)],
-                       check=True, capture_output=True)
+        cases.append((text, robot, bundle, folder))
+    assert len(cases) >= 20
+    with ThreadPoolExecutor(2) as pool:  # gcc in parallel: the files differ in their headers only
+        libraries = list(pool.map(compile_shared, [folder / "k.c" for *_, folder in cases]))
+    for (text, robot, bundle, folder), so in zip(cases, libraries):
         c_results = run_c(so, bundle, robot, 7)
-        np_results = run_numpy(py_file, bundle, robot, 7)
+        np_results = run_numpy(folder / "k_numpy.py", bundle, robot, 7)
         assert not marker.exists(), f"payload ran: {text[:60]!r}"
         for got_c, got_np, want in zip(c_results, np_results, plain[kind], strict=True):
             assert np.allclose(got_c, want, rtol=1e-12, atol=1e-12) and np.allclose(got_np, want, rtol=1e-12, atol=1e-12)
-        checked += 1
-    assert checked >= 20
 
 
 @pytest.mark.skipif(CC is None, reason="no C compiler")

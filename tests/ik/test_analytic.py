@@ -7,8 +7,9 @@ import pytest
 
 import kinegen
 from kinegen.errors import ModelError
-from kinegen.ik._common import wrap
-from kinegen.model import numeric_chain, parse_robot
+from kinegen.spatial import wrap
+from kinegen.kind import parse_robot
+from kinegen.model import numeric_chain
 from kinegen.reference import kinematics as rk
 
 DATA = Path(__file__).resolve().parents[1] / "data"

@@ -9,7 +9,7 @@ from kinegen.errors import ModelError, SingularError
 from kinegen.model import numeric_chain
 from kinegen.reference import differential as rd
 
-from conftest import relative_error
+from helpers import relative_error
 
 DATA = Path(__file__).resolve().parents[1] / "data"
 ARMS = ["puma560", "puma560_report", "handbook6r", str(DATA / "puma_variant.toml")]

@@ -6,7 +6,7 @@ import pytest
 
 import kinegen
 from kinegen.errors import ShapeError
-from kinegen.ik._common import wrap
+from kinegen.spatial import wrap
 
 DATA = Path(__file__).resolve().parents[1] / "data"
 TDES = np.array([[-0.707106, 0, 0.707106, 12], [0, -1, 0, 12], [0.707106, 0, 0.707106, -12], [0, 0, 0, 1]])

@@ -3,9 +3,9 @@ import numpy as np
 import pytest
 
 import kinegen
-from kinegen import denoc
+from kinegen import planar
 from kinegen.errors import ModelError, SingularError
-from kinegen.model import parse_robot
+from kinegen.kind import parse_robot
 from kinegen.reference.planar import ThreeRRR
 
 T = np.linspace(0.0, 3.0, 61)
@@ -18,7 +18,7 @@ def robot():
 
 @pytest.fixture(scope="module", params=["c", "numpy"])
 def result(request, robot):
-    return denoc.inverse_dynamics(robot, T, backend=request.param)
+    return planar.inverse_dynamics(robot, T, backend=request.param)
 
 
 def test_assumptions_reproduce_the_printed_initial_configuration(robot, result):
@@ -56,7 +56,7 @@ def test_loop_closure_residual(result):
 def test_working_wrench_and_amplitudes(robot):
     ref = ThreeRRR(robot.numbers)
     wrench = np.array([0.5, 3.0, -2.0])
-    res = denoc.inverse_dynamics(robot, [0.0, 1.3], amplitude=[0.1, 0.1, 0.1], wrench=wrench)
+    res = planar.inverse_dynamics(robot, [0.0, 1.3], amplitude=[0.1, 0.1, 0.1], wrench=wrench)
     q = ref.initial(res.theta[0], np.array(robot.pose0))
     for i in range(2):
         q = ref.solve_position(res.theta[i], q)
@@ -65,27 +65,27 @@ def test_working_wrench_and_amplitudes(robot):
 
 
 def test_times_in_any_order_follow_one_assembly_mode(robot, result):
-    shuffled = denoc.inverse_dynamics(robot, T[::-1])
+    shuffled = planar.inverse_dynamics(robot, T[::-1])
     assert np.allclose(shuffled.tau[::-1], result.tau, atol=1e-10)
-    one = denoc.inverse_dynamics(robot, 1.5)
+    one = planar.inverse_dynamics(robot, 1.5)
     assert one.tau.shape == (1, 3) and np.allclose(one.tau[0], result.tau[30], atol=1e-10)
 
 
 def test_singular_configurations_raise_with_time_and_leg(robot):
     # huge amplitudes stretch a leg out (or reach a type II singularity) within the period
     with pytest.raises(SingularError, match=r"t = 1\.19 s: the loops cannot be closed .* K is singular"):
-        denoc.inverse_dynamics(robot, np.linspace(0, 3, 301), amplitude=[1.5, -1.5, 1.5])
-    from kinegen.denoc.solve import _elbow_sines, _why_stuck
+        planar.inverse_dynamics(robot, np.linspace(0, 3, 301), amplitude=[1.5, -1.5, 1.5])
+    from kinegen.planar.solve import elbow_sines, why_stuck
     n = robot.numbers  # leg 1 folded back: elbow angle pi, the vertex on the proximal link
     theta = n["theta0"].copy()
     A, u = n["base"][0], np.array([np.cos(theta[0]), np.sin(theta[0])])
     vertex = A + (n["L1"] - n["L2"]) * u
     phi = 0.3
     pose = np.r_[vertex - n["r"] * np.array([np.cos(phi + n["attach"][0]), np.sin(phi + n["attach"][0])]), phi]
-    assert abs(_elbow_sines(robot, theta, pose)[0]) < 1e-12
-    assert "leg 1 is stretched out or folded" in _why_stuck(robot, theta, pose, "c")
+    assert abs(elbow_sines(robot, theta, pose)[0]) < 1e-12
+    assert "leg 1 is stretched out or folded" in why_stuck(robot, theta, pose, "c")
     with pytest.raises(ValueError, match="t must be"):
-        denoc.inverse_dynamics(robot, [-1.0])
+        planar.inverse_dynamics(robot, [-1.0])
 
 
 def test_bad_planar_files_name_the_field():
@@ -132,7 +132,7 @@ def _leg_inertia(n, q, alpha, h=1e-4):
 
 
 def test_leg_generalized_inertia_and_coriolis_matrices(robot, rng):
-    from kinegen.denoc.solve import load
+    from kinegen.planar.solve import load
     k = load(robot)
     n = robot.numbers
     for _ in range(5):

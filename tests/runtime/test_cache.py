@@ -9,35 +9,22 @@ import numpy as np
 import pytest
 
 import kinegen
-from kinegen.build import compile as compile_mod
+from kinegen.runtime import compile as compile_mod, kernels as runtime_kernels
 from kinegen.errors import BuildError
 from kinegen.pipeline import generate
 
-ROBOT = textwrap.dedent("""
-    name = "cachearm{tag}"
-    [parameters]
-    l = 0.5
-    [[joints]]
-    type = "R"
-    alpha = "pi/2"
-    a = "l"
-    d = {d}
-    [[joints]]
-    type = "P"
-    alpha = 0
-    a = 0.1
-""")
+from helpers import TINY_ARM
+
 
 
 def robot_file(tmp_path: Path, tag: str, d: float = 0.2) -> Path:
     path = tmp_path / f"arm{tag}.toml"
-    path.write_text(ROBOT.format(tag=tag, d=d))
+    path.write_text(TINY_ARM.format(name=f"cachearm{tag}", d=d))
     return path
 
 
 def fresh_build(tmp_path, robot):
     bundle = generate(robot)
-    compile_mod._LOADED.clear()
     return compile_mod.build(robot.name, bundle.c_source, bundle.cdef, tmp_path / "cache")
 
 
@@ -95,7 +82,7 @@ def test_missing_compiler_raises_build_error_suggesting_numpy(tmp_path, monkeypa
     r = kinegen.robot(robot_file(tmp_path, "d"))
     monkeypatch.setenv("CC", str(tmp_path / "no-such-cc"))
     monkeypatch.setenv("KINEGEN_CACHE", str(tmp_path / "nocc"))
-    compile_mod._LOADED.clear()
+    monkeypatch.setattr(runtime_kernels, "_LOADED", {})
     with pytest.raises(BuildError) as info:
         kinegen.load(r)
     assert "backend='numpy'" in str(info.value) and "compiler" in str(info.value)

@@ -5,7 +5,6 @@ import dataclasses
 import errno
 import os
 import stat
-import textwrap
 import threading
 import time
 from pathlib import Path
@@ -14,37 +13,26 @@ import numpy as np
 import pytest
 
 import kinegen
-from kinegen.build import compile as compile_mod
+from kinegen.runtime import compile as compile_mod, kernels as runtime_kernels
 from kinegen.errors import BuildError, InputTypeError, KinegenError, ShapeError
-from kinegen.pipeline import atomic_write, cache_name, cached_bundle, generate, write_bundle
+from kinegen.cache import atomic_write, cache_name, write_bundle
+from kinegen.pipeline import cached_bundle, generate
 
-TINY = textwrap.dedent("""
-    name = "{name}"
-    [parameters]
-    l = 0.5
-    [[joints]]
-    type = "R"
-    alpha = "pi/2"
-    a = "l"
-    d = {d}
-    [[joints]]
-    type = "P"
-    alpha = 0
-    a = 0.1
-""")
+from helpers import TINY_ARM
+
 
 
 def tiny_robot(tmp_path: Path, name: str, d: float = 0.2):
     """A two-joint robot that compiles in a few seconds (a new ``d`` gives new C source)."""
     path = tmp_path / f"{name}.toml"
-    path.write_text(TINY.format(name=name, d=d))
+    path.write_text(TINY_ARM.format(name=name, d=d))
     return kinegen.robot(path)
 
 
 @pytest.fixture
 def fresh_modules(monkeypatch):
-    """No compiled module is reused from this process: ``build`` has to go to the cache folder."""
-    monkeypatch.setattr(compile_mod, "_LOADED", {})
+    """No loaded module is reused from this process: ``build`` has to go to the cache folder."""
+    monkeypatch.setattr(runtime_kernels, "_LOADED", {})
 
 
 # 1. inputs that are not real numbers
@@ -331,7 +319,7 @@ def test_compiler_from_pythons_configuration_is_named(tmp_path, monkeypatch, fre
     monkeypatch.delenv("CC", raising=False)
     monkeypatch.setenv("PATH", str(tmp_path / "empty"))  # nothing to run: the configured cc is not found
     bundle = generate(tiny_robot(tmp_path, "nocc2"))
-    compiler = compile_mod._compiler()[0]
+    compiler = compile_mod.compiler()[0]
     with pytest.raises(BuildError, match="from Python's build configuration") as info:
         compile_mod.build(bundle.robot, bundle.c_source, bundle.cdef, tmp_path / "cache")
     assert f"'{compiler}'" in str(info.value)

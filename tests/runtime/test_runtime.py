@@ -6,7 +6,7 @@ from kinegen import reference
 from kinegen.errors import ShapeError
 from kinegen.model import numeric_chain
 
-from conftest import relative_error
+from helpers import relative_error
 
 REFERENCE = {"fk": reference.fk, "link_transforms": reference.link_transforms, "points": reference.points}
 

@@ -1,11 +1,10 @@
-"""Platforms for the Gough–Stewart tests: the built-in TSSM and random 3-6 and 6-6 geometries."""
+"""Platforms for the Gough–Stewart tests: random 3-6 and 6-6 geometries and poses (the built-in TSSM's
+fixtures are in conftest.py)."""
 from __future__ import annotations
 
 import numpy as np
-import pytest
 
-import kinegen
-from kinegen.model import parse_robot
+from kinegen.kind import parse_robot
 
 
 def platform_text(base, plat, name="rand", limits=None, extra="") -> str:
@@ -23,20 +22,6 @@ def random_platform(seed: int, paired: bool = True, name: str | None = None):
     plat = np.repeat(rng.uniform(-8, 8, (3, 3)), 2, axis=0) if paired else rng.uniform(-8, 8, (6, 3))
     return parse_robot(platform_text(base, plat, name or f"rand{seed}{'p' if paired else 's'}"))
 
-
-@pytest.fixture(scope="session")
-def tssm():
-    return kinegen.robot("tssm_merlet")
-
-
-@pytest.fixture(scope="session")
-def tssm_c(tssm):
-    return kinegen.stewart.load(tssm, "c")
-
-
-@pytest.fixture(scope="session")
-def tssm_numpy(tssm):
-    return kinegen.stewart.load(tssm, "numpy")
 
 
 def random_poses(rng, n: int, tilt: float = 15.0) -> np.ndarray:

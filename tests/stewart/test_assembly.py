@@ -7,7 +7,7 @@ from kinegen import stewart
 from kinegen.errors import ModelError
 from kinegen.reference import parallel as ref
 
-from platforms import random_platform, random_poses, tssm, tssm_c, tssm_numpy  # noqa: F401 (fixtures)
+from platforms import random_platform, random_poses
 
 
 def _pose(x):

@@ -9,7 +9,7 @@ import pytest
 from kinegen import stewart
 from kinegen.pipeline import generate, write_bundle
 
-from platforms import tssm, tssm_c  # noqa: F401 (fixtures)
+
 
 CC = shutil.which("cc") or shutil.which("gcc")
 pytestmark = pytest.mark.skipif(CC is None, reason="no C compiler")

@@ -66,5 +66,5 @@ def test_serial_only_entry_points_refuse_other_kinds(capsys):
         with pytest.raises(UnknownQuantityError, match=f"kinegen ops {name}"):
             kinegen.count(name, "fk")
         assert main(["plan", name, "--from", "0", "0", "0", "0", "0", "0", "--to", "0", "0", "0", "0", "0", "0"]) == 2
-        assert "takes a serial arm" in capsys.readouterr().err
+        assert "takes serial robots" in capsys.readouterr().err
         assert main(["export", name]) == 2

@@ -6,7 +6,7 @@ from kinegen import stewart
 from kinegen.errors import PoseError, ShapeError
 from kinegen.reference import parallel as ref
 
-from platforms import random_poses, tssm, tssm_c, tssm_numpy  # noqa: F401 (fixtures)
+from platforms import random_poses
 
 ITERATIVE = ("newton", "newton-constant", "euler-constant", "reduced")
 

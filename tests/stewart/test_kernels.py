@@ -5,8 +5,8 @@ import pytest
 from kinegen import stewart
 from kinegen.reference import parallel as ref
 
-from conftest import relative_error
-from platforms import random_platform, random_poses, tssm, tssm_c, tssm_numpy  # noqa: F401 (fixtures)
+from helpers import relative_error
+from platforms import random_platform, random_poses
 
 BACKENDS = ("tssm_c", "tssm_numpy")
 

@@ -2,10 +2,10 @@ import pytest
 
 import kinegen
 from kinegen.errors import ModelError
-from kinegen.model import builtin_names, parse_robot
+from kinegen.kind import builtin_names, parse_robot
 from kinegen.stewart import Platform
 
-from platforms import platform_text, random_platform, tssm, tssm_c, tssm_numpy  # noqa: F401 (fixtures)
+from platforms import platform_text, random_platform
 
 BASE = [[9.7, 9.1, 0], [12.76, 3.9, 0], [3, -13, 0], [-3, -13, 0], [-12.76, 3.9, 0], [-9.7, 9.1, 0]]
 PLAT = [[0, 7.3, 0]] * 2 + [[4.822, -5.480722, 0]] * 2 + [[-4.822, -5.480722, 0]] * 2

@@ -22,10 +22,6 @@ from .transforms import param_subs
 Vec = sp.Matrix
 
 
-def _skew(v: Vec) -> sp.Matrix:
-    return sp.Matrix([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
-
-
 def denoc(robot: Robot, numeric: bool = False) -> Kernel:
     n = robot.dof
     qd, qdd = joint_symbols("qd", n), joint_symbols("qdd", n)

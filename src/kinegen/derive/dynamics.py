@@ -25,6 +25,7 @@ from ..model import Robot
 from ..model.types import joint_symbols
 from ..opcount import cheapest
 from .transforms import constant_frames, inputs, joint_matrix, param_subs
+from .spatial import skew3, skew4
 
 Vec = sp.Matrix
 ZERO3 = lambda: sp.zeros(3, 1)
@@ -143,7 +144,7 @@ def group_parameters(robot: Robot, links):
         fixed = transform.xreplace({q: 0})
         rot, t = fixed[:3, :3], fixed[:3, 3]
         hr = rot * sym_h
-        st, sh = _skew(t), _skew(hr)
+        st, sh = skew3(t), skew3(hr)
         moved_i = (rot * sym_i * rot.T - m * st * st - st * sh - sh * st).applyfunc(sp.expand)
         parent = links[k - 1]
         parent[2] = parent[2] + m
@@ -295,7 +296,7 @@ def mass_matrix_entries(b: Builder, robot: Robot, subs, grouped: bool = False) -
         et = body.E.T
         hr = let(et * h)
         p = body.p
-        sp_, sh = _skew(p), _skew(hr)
+        sp_, sh = skew3(p), skew3(hr)
         moved = (et * inert * body.E - m * sp_ * sp_ - sp_ * sh - sh * sp_).applyfunc(sp.expand)
         pm, ph, pi = comp[k - 1]
         comp[k - 1] = (pm + m, let(ph + hr + m * p), let(pi + moved))
@@ -310,10 +311,6 @@ def mass_matrix_entries(b: Builder, robot: Robot, subs, grouped: bool = False) -
             fn, ff = links[j + 1].force_out(b, fn, ff)
             M[i, j] = M[j, i] = b.let(links[j].torque(fn, ff))
     return M
-
-
-def _skew(v: Vec) -> sp.Matrix:
-    return sp.Matrix([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
 
 
 def mass_matrix(robot: Robot, numeric: bool = False) -> Kernel:
@@ -470,8 +467,8 @@ def rnea_action(robot: Robot, numeric: bool = False) -> Kernel:
     b, subs = c.b, c.subs
     let = lambda m: m.applyfunc(b.let)
     qd, qdd = joint_symbols("qd", n), joint_symbols("qdd", n)
-    vel = star._velocity_recursion(c, qd)
-    acc = star._acceleration_recursion(c, vel, qd, qdd)
+    vel = star.velocity_recursion(c, qd)
+    acc = star.acceleration_recursion(c, vel, qd, qdd)
     g = Vec([sp.sympify(x) for x in robot.gravity])
     g = g.xreplace(subs) if subs else g
     h_g = sp.zeros(4, 4)
@@ -482,8 +479,8 @@ def rnea_action(robot: Robot, numeric: bool = False) -> Kernel:
     for k in range(n, 0, -1):
         j = robot.joints[k - 1]
         (om, d), (al, e) = vel[k - 1], acc[k - 1]
-        D = _skew4(om, d)
-        H = let(_skew4(al, e) + D * D)
+        D = skew4(om, d)
+        H = let(skew4(al, e) + D * D)
         pseudo = let(c.T[k] * _pseudo_inertia(j, val) * c.T[k].T)
         a = let((h_g - H) * pseudo)
         total = let(total + a - a.T)
@@ -494,10 +491,6 @@ def rnea_action(robot: Robot, numeric: bool = False) -> Kernel:
     return optimize(Kernel("rnea_action", star.rate_inputs(robot, numeric, "qd", "qdd"),
                            (Tensor("tau", (n,), tuple(tau)),), tuple(b.assignments),
                            doc="Inverse dynamics by action matrices (Legnani; PUMA report Section 4.1)."))
-
-
-def _skew4(w: Vec, t: Vec) -> sp.Matrix:
-    return sp.Matrix([[0, -w[2], w[1], t[0]], [w[2], 0, -w[0], t[1]], [-w[1], w[0], 0, t[2]], [0, 0, 0, 0]])
 
 
 def _pseudo_inertia(joint, val) -> sp.Matrix:

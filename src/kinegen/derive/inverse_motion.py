@@ -19,7 +19,7 @@ from ..ir import Builder, Kernel, Tensor
 from ..model import Robot
 from .analytic_ik import _inverse, structure
 from .simplify import compact
-from .star import Chain, Vec, _acceleration_recursion, _kernel, _point_motion, _velocity_recursion, rate_inputs
+from .star import Chain, Vec, acceleration_recursion, optimized_kernel, point_motion, rate_inputs, velocity_recursion
 from .transforms import joint_matrix, param_subs
 from ..model.types import joint_symbols
 
@@ -32,9 +32,9 @@ def _tool(c: Chain) -> Vec:
 def _bias(c: Chain, qd) -> tuple[Vec, Vec]:
     """J̇ q̇ at the tool point: its acceleration with q̈ = 0, [a; α] (Rosa & Paul eq. 54)."""
     zero = [sp.Integer(0)] * c.n
-    vel = _velocity_recursion(c, qd)
-    acc = _acceleration_recursion(c, vel, qd, zero)
-    _, a = _point_motion(c, vel, acc, c.n, _tool(c), True)
+    vel = velocity_recursion(c, qd)
+    acc = acceleration_recursion(c, vel, qd, zero)
+    _, a = point_motion(c, vel, acc, c.n, _tool(c), True)
     return a, acc[c.n - 1][0]
 
 
@@ -43,7 +43,7 @@ def jacobian_bias(robot: Robot, numeric: bool = False) -> Kernel:
     c = Chain(robot, numeric)
     qd = joint_symbols("qd", robot.dof)
     a, alpha = _bias(c, qd)
-    return _kernel("jacobian_bias", rate_inputs(robot, numeric, "qd"), [Tensor("b", (6,), tuple(a) + tuple(alpha))],
+    return optimized_kernel("jacobian_bias", rate_inputs(robot, numeric, "qd"), [Tensor("b", (6,), tuple(a) + tuple(alpha))],
                    c.b, "Bias acceleration J̇ q̇ of the tool point, rows [a; alpha], base frame (eq. 54 with q̈ = 0).")
 
 
@@ -104,7 +104,7 @@ def inverse_velocity(robot: Robot, numeric: bool = False) -> Kernel:
     V = joint_symbols("V", 6)
     qd = _block_solve(c, robot, numeric, Vec(V[:3]), Vec(V[3:]))
     ins = rate_inputs(robot, numeric, "V")
-    return _kernel("inverse_velocity", ins, [Tensor("qd", (6,), tuple(qd))], c.b,
+    return optimized_kernel("inverse_velocity", ins, [Tensor("qd", (6,), tuple(qd))], c.b,
                    "Joint rates q̇ = J⁻¹ V of a tool twist V = [v; omega] (block-triangular solve at the wrist centre).")
 
 
@@ -116,5 +116,5 @@ def inverse_acceleration(robot: Robot, numeric: bool = False) -> Kernel:
     lin, ang = c.let(Vec(A[:3]) - a), c.let(Vec(A[3:]) - alpha)
     qdd = _block_solve(c, robot, numeric, lin, ang)
     ins = rate_inputs(robot, numeric, "qd", "A")
-    return _kernel("inverse_acceleration", ins, [Tensor("qdd", (6,), tuple(qdd))], c.b,
+    return optimized_kernel("inverse_acceleration", ins, [Tensor("qdd", (6,), tuple(qdd))], c.b,
                    "Joint accelerations q̈ = J⁻¹ (A − J̇ q̇) of a tool acceleration A = [a; alpha].")

@@ -23,6 +23,7 @@ import sympy as sp
 from ..ir import Builder, Kernel, Tensor
 from ..ir.passes import propagate_copies, remove_dead
 from ..opcount import OpCount, count_kernel
+from .spatial import skew4
 
 CASES = ("1", "2", "3A", "3B", "3C", "3D")
 PHASES = ("P", "V", "A")
@@ -189,10 +190,6 @@ class _Method:
         self.outputs["A"] += [e for d in self.Dd[1:] for e in d] + [e for al, e2 in self.DA[1:] for e in al.col_join(e2)]
 
 
-def _skew(w: sp.Matrix, t: sp.Matrix) -> sp.Matrix:
-    return sp.Matrix([[0, -w[2], w[1], t[0]], [w[2], 0, -w[0], t[1]], [-w[1], w[0], 0, t[2]], [0, 0, 0, 0]])
-
-
 @lru_cache(maxsize=None)
 def method_counts(chain: GenericChain, method: str) -> dict[str, OpCount]:
     """Incremental operation counts of position, velocity and acceleration by one method."""
@@ -213,7 +210,7 @@ def star_matrix_count(method: str) -> OpCount:
         qs = _mul(b, _mul(b, t, g.matrix(4, 4)), g.matrix(4, 4))
     else:
         t = g.matrix(4, 4, "row4")
-        qs = _skew(t[:3, 2], t[:3, 3].cross(t[:3, 2]).applyfunc(b.let))
+        qs = skew4(t[:3, 2], t[:3, 3].cross(t[:3, 2]).applyfunc(b.let))
     return _finish(b, list(qs))
 
 
@@ -222,7 +219,7 @@ def star_rate_count(part: str = "dual") -> OpCount:
     g, b = _Symbols(), Builder()
     om, w, t, d = (sp.Matrix([g.scalar() for _ in range(3)]) for _ in range(4))
     dual = om.cross(w).applyfunc(b.let)
-    values = list(dual) if part == "dual" else list(_skew(dual, (om.cross(t) - w.cross(d)).applyfunc(b.let)))
+    values = list(dual) if part == "dual" else list(skew4(dual, (om.cross(t) - w.cross(d)).applyfunc(b.let)))
     return _finish(b, values)
 
 
@@ -300,9 +297,9 @@ def robot_phase_counts(robot, numeric: bool = False, cse: bool = True) -> dict[s
     ins = star.rate_inputs(robot, numeric, "qd", "qdd")
     pts = [c.global_point(n, c.com(n)) for n in range(1, c.n + 1)]
     outputs = {"P": [e for t in c.T[1:] for e in t[:3, :]] + [e for x in pts for e in x]}
-    vel = star._velocity_recursion(c, qd)
-    acc = star._acceleration_recursion(c, vel, qd, qdd)
-    motion = [star._point_motion(c, vel, acc, n, pts[n - 1], True) for n in range(1, c.n + 1)]
+    vel = star.velocity_recursion(c, qd)
+    acc = star.acceleration_recursion(c, vel, qd, qdd)
+    motion = [star.point_motion(c, vel, acc, n, pts[n - 1], True) for n in range(1, c.n + 1)]
     outputs["V"] = [e for om, d in vel for e in list(om) + list(d)] + [e for v, _ in motion for e in v]
     outputs["A"] = [e for al, ee in acc for e in list(al) + list(ee)] + [e for _, a in motion for e in a]
     totals = {}

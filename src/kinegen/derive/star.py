@@ -26,7 +26,8 @@ from ..ir import Builder, Kernel, Tensor, optimize
 from ..model import Robot
 from ..model.types import joint_symbols
 from ..opcount import cheapest
-from .transforms import _link_recursion, constant_frames, inputs, joint_matrix, param_subs
+from .transforms import constant_frames, inputs, joint_matrix, link_recursion, param_subs
+from .spatial import skew4
 
 Vec = sp.Matrix
 
@@ -39,7 +40,7 @@ class Chain:
         self.b = b or Builder()
         self.subs = param_subs(robot, numeric)
         base, self.tool = constant_frames(robot, self.subs)
-        self.T = [base if base is not None else sp.eye(4)] + _link_recursion(self.b, robot, self.subs, base)
+        self.T = [base if base is not None else sp.eye(4)] + link_recursion(self.b, robot, self.subs, base)
         self._star: dict[int, tuple[Vec, Vec]] = {}
         self._A: dict[int, sp.Matrix] = {}
 
@@ -92,7 +93,7 @@ class Chain:
         return self.n, self.tool[:3, 3]
 
 
-def _kernel(name: str, ins, outputs, b: Builder, doc: str, **meta) -> Kernel:
+def optimized_kernel(name: str, ins, outputs, b: Builder, doc: str, **meta) -> Kernel:
     return optimize(Kernel(name, tuple(ins), tuple(outputs), tuple(b.assignments), doc=doc, meta=meta))
 
 
@@ -102,23 +103,19 @@ def rate_inputs(robot: Robot, numeric: bool, *names: str) -> tuple[Tensor, ...]:
     return base[:1] + extra + base[1:]
 
 
-def _skew4(w: Vec, t: Vec) -> list[sp.Expr]:
-    return [0, -w[2], w[1], t[0], w[2], 0, -w[0], t[1], -w[1], w[0], 0, t[2], 0, 0, 0, 0]
-
-
 # -- star matrices ---------------------------------------------------------------------------------
 def star_matrices(robot: Robot, numeric: bool = False) -> Kernel:
     """Q*_1 … Q*_N in the base frame, shape (N, 4, 4): skew 3x3 block and translation column."""
     c = Chain(robot, numeric)
     entries = []
     for k in range(1, c.n + 1):
-        entries += _skew4(*c.star(k))
-    return _kernel("star_matrices", inputs(robot, numeric),
+        entries += skew4(*c.star(k))
+    return optimized_kernel("star_matrices", inputs(robot, numeric),
                    [Tensor("Qs", (c.n, 4, 4), tuple(entries))], c.b,
                    "Star matrices Q*_k = T Q_k T^-1 through their dual vectors (Rosa & Paul eq. 36A, 98).")
 
 
-def _velocity_recursion(c: Chain, qd) -> list[tuple[Vec, Vec]]:
+def velocity_recursion(c: Chain, qd) -> list[tuple[Vec, Vec]]:
     """(omega_m, d_m), the dual vector and translation of D_m, for m = 1..N (Eq. 38)."""
     omega, d = sp.zeros(3, 1), sp.zeros(3, 1)
     out = []
@@ -143,14 +140,14 @@ def star_rates(robot: Robot, numeric: bool = False) -> Kernel:
     """Qdot*_1 … Qdot*_N in the base frame, shape (N, 4, 4)."""
     c = Chain(robot, numeric)
     qd = joint_symbols("qd", robot.dof)
-    rates = _star_rates(c, _velocity_recursion(c, qd))
-    entries = [e for u, s in rates for e in _skew4(u, s)]
-    return _kernel("star_rates", rate_inputs(robot, numeric, "qd"),
+    rates = _star_rates(c, velocity_recursion(c, qd))
+    entries = [e for u, s in rates for e in skew4(u, s)]
+    return optimized_kernel("star_rates", rate_inputs(robot, numeric, "qd"),
                    [Tensor("Qsd", (c.n, 4, 4), tuple(entries))], c.b,
                    "Star-matrix rates Qdot*_k = D_{k-1} Q*_k - Q*_k D_{k-1} (Rosa & Paul eq. 63).")
 
 
-def _acceleration_recursion(c: Chain, vel, qd, qdd) -> list[tuple[Vec, Vec]]:
+def acceleration_recursion(c: Chain, vel, qd, qdd) -> list[tuple[Vec, Vec]]:
     """(alpha_m, e_m), dual vector and translation of Ddot_m (Eqs. 55A, 55B)."""
     alpha, e = sp.zeros(3, 1), sp.zeros(3, 1)
     out = []
@@ -162,7 +159,7 @@ def _acceleration_recursion(c: Chain, vel, qd, qdd) -> list[tuple[Vec, Vec]]:
     return out
 
 
-def _point_motion(c: Chain, vel, acc, link: int, x: Vec, with_acc: bool):
+def point_motion(c: Chain, vel, acc, link: int, x: Vec, with_acc: bool):
     """Velocity V = D_m X and acceleration A = Ddot_m X + D_m V of global point x on ``link``."""
     if link == 0:
         zero = sp.zeros(3, 1)
@@ -178,18 +175,18 @@ def _point_motion(c: Chain, vel, acc, link: int, x: Vec, with_acc: bool):
 def _motion_kernel(robot: Robot, numeric: bool, name: str, what: str, accel: bool) -> Kernel:
     c = Chain(robot, numeric)
     qd, qdd = joint_symbols("qd", robot.dof), joint_symbols("qdd", robot.dof)
-    vel = _velocity_recursion(c, qd)
-    acc = _acceleration_recursion(c, vel, qd, qdd) if accel else None
+    vel = velocity_recursion(c, qd)
+    acc = acceleration_recursion(c, vel, qd, qdd) if accel else None
     entries = []
     if what == "links":
         for m in range(1, c.n + 1):
-            v, a = _point_motion(c, vel, acc, m, c.T[m][:3, 3], accel)
+            v, a = point_motion(c, vel, acc, m, c.T[m][:3, 3], accel)
             entries += list(a) + list(acc[m - 1][0]) if accel else list(v) + list(vel[m - 1][0])
         out = Tensor("va" if accel else "v", (c.n, 6), tuple(entries))
     else:
         for p in robot.points:
             x = c.global_point(p.link, c.local(p.xyz))
-            v, a = _point_motion(c, vel, acc, p.link, x, accel)
+            v, a = point_motion(c, vel, acc, p.link, x, accel)
             entries += list(a if accel else v)
         out = Tensor("a" if accel else "v", (len(robot.points), 3), tuple(entries))
     names = ("qd", "qdd") if accel else ("qd",)
@@ -199,7 +196,7 @@ def _motion_kernel(robot: Robot, numeric: bool, name: str, what: str, accel: boo
         ("points", False): "Velocities V = D_m X of the points of interest, (npoints, 3) (eq. 39).",
         ("points", True): "Accelerations A = Ddot_m X + D_m V of the points of interest (eq. 54).",
     }
-    return _kernel(name, rate_inputs(robot, numeric, *names), [out], c.b, docs[what, accel])
+    return optimized_kernel(name, rate_inputs(robot, numeric, *names), [out], c.b, docs[what, accel])
 
 
 def link_velocities(robot: Robot, numeric: bool = False) -> Kernel:
@@ -268,7 +265,7 @@ def _jacobian_kernel(robot: Robot, numeric: bool, name: str, targets, doc: str) 
             cols = SCHEMES[scheme](c, link, local)
             entries += [cols[k][r] for r in range(6) for k in range(c.n)]
         shape = (6, c.n) if name == "jacobian" else (len(tlist), 6, c.n)
-        return _kernel(name, inputs(robot, numeric), [Tensor("J", shape, tuple(entries))], c.b, doc, scheme=scheme)
+        return optimized_kernel(name, inputs(robot, numeric), [Tensor("J", shape, tuple(entries))], c.b, doc, scheme=scheme)
     return cheapest(build(s) for s in SCHEMES)
 
 
@@ -314,7 +311,7 @@ def statics(robot: Robot, numeric: bool = False) -> Kernel:
         w, t = c.star(n)
         tau[n - 1] = c.b.let(-(w.dot(moment) + t.dot(force)))
     ins = inputs(robot, numeric)
-    return _kernel("statics", ins[:1] + (w_in,) + ins[1:], [Tensor("tau", (c.n,), tuple(tau))],
+    return optimized_kernel("statics", ins[:1] + (w_in,) + ins[1:], [Tensor("tau", (c.n,), tuple(tau))],
                    c.b, "Static actuator torques for wrenches [F; M] at each link COM (eqs. 72-78).")
 
 
@@ -330,7 +327,7 @@ def statics_virtual_work(robot: Robot, numeric: bool = False) -> Kernel:
             for k, col in enumerate(SCHEMES[scheme](c, n, c.com(n))):
                 tau[k] = tau[k] - col.dot(wrench)
         ins = inputs(robot, numeric)
-        return _kernel("statics_virtual_work", ins[:1] + (w_in,) + ins[1:],
+        return optimized_kernel("statics_virtual_work", ins[:1] + (w_in,) + ins[1:],
                        [Tensor("tau", (c.n,), tuple(c.b.let(t) for t in tau))], c.b,
                        "Static actuator torques by virtual work, -sum J_n^T [F_n; M_n] (eq. 89).", scheme=scheme)
     return cheapest(build(s) for s in SCHEMES)

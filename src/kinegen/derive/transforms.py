@@ -172,7 +172,7 @@ def link_transforms(robot: Robot, numeric: bool = False) -> Kernel:
     b = Builder()
     subs = param_subs(robot, numeric)
     base, _ = constant_frames(robot, subs)
-    transforms = _link_recursion(b, robot, subs, base)
+    transforms = link_recursion(b, robot, subs, base)
     entries = tuple(e for t in transforms for e in t)
     out = Tensor("T", (robot.dof, 4, 4), entries)
     k = Kernel("link_transforms", inputs(robot, numeric), (out,), tuple(b.assignments),
@@ -180,7 +180,7 @@ def link_transforms(robot: Robot, numeric: bool = False) -> Kernel:
     return optimize(k)
 
 
-def _link_recursion(b: Builder, robot: Robot, subs, base: sp.Matrix | None) -> list[sp.Matrix]:
+def link_recursion(b: Builder, robot: Robot, subs, base: sp.Matrix | None) -> list[sp.Matrix]:
     """T_k for every link; inside a parallel run T_k = T_{start-1} (A_start … A_k) in closed form."""
     transforms: list[sp.Matrix] = []
     previous = base
@@ -198,7 +198,7 @@ def points(robot: Robot, numeric: bool = False) -> Kernel:
     b = Builder()
     subs = param_subs(robot, numeric)
     base, _ = constant_frames(robot, subs)
-    transforms = _link_recursion(b, robot, subs, base)
+    transforms = link_recursion(b, robot, subs, base)
     entries = []
     for p in robot.points:
         x = sp.Matrix(list(p.xyz) + [1])

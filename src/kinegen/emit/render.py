@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from functools import lru_cache
 from pathlib import Path
 
 import jinja2
@@ -126,7 +127,10 @@ def _unravel(flat: int, shape: tuple[int, ...]) -> tuple[int, ...]:
     return tuple(reversed(idx))
 
 
+@lru_cache(maxsize=512)
 def view(kernel: Kernel, prefix: str, language: str) -> KernelView:
+    """What the templates need of one kernel in one language (printed once per kernel, prefix and
+    language: regenerating a bundle with another header reuses the printed arithmetic)."""
     printer = CPrinter() if language == "c" else NumpyPrinter()
     mapping = {}
     for t in kernel.inputs:

@@ -20,7 +20,8 @@ import numpy as np
 from ..derive.analytic_ik import BRANCHES, structure
 from ..errors import ShapeError
 from ..model import Robot
-from ._common import check_pose, kernels_for, robot_of, wrap
+from ..spatial import check_pose, wrap
+from .common import kernels_for, robot_of
 
 LABELS = tuple(f"{'shoulder+' if s > 0 else 'shoulder-'} {'elbow+' if e > 0 else 'elbow-'} "
                f"{'noflip' if w > 0 else 'flip'}" for s, e, w in BRANCHES)

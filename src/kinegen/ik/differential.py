@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ModelError, ShapeError, SingularError
-from ._common import kernels_for, robot_of
+from .common import kernels_for, robot_of
 
 
 def condition_number(robot, q, backend: str = "c", params=None) -> np.ndarray:

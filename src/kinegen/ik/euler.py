@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._common import check_pose, kernels_for, wrap
+from ..spatial import check_pose, wrap
+from .common import kernels_for
 
 
 def zyz_to_matrix(angles) -> np.ndarray:

@@ -19,7 +19,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from ..errors import ShapeError
-from ._common import kernels_for, robot_of
+from .common import kernels_for, robot_of
 
 
 @dataclass(frozen=True)

@@ -30,10 +30,6 @@ from ..ir import Builder, Kernel, Tensor, optimize
 from .model import PlanarParallel
 
 X_SYMS = sp.symbols("th1 th2 th3 xP yP phi thd1 thd2 thd3 thdd1 thdd2 thdd3 nW fWx fWy", real=True)
-OUTPUTS = (["tau1", "tau2", "tau3"]
-           + [f"{w}{j}" for j in (1, 2, 3) for w in ("qd_elbow", "qd_platform")]
-           + [f"{w}{j}" for j in (1, 2, 3) for w in ("qdd_elbow", "qdd_platform")]
-           + ["wP", "vPx", "vPy", "dwP", "aPx", "aPy", "detK", "s_elbow1", "s_elbow2", "s_elbow3"])
 E = sp.Matrix([[0, -1], [1, 0]])
 
 
@@ -51,8 +47,8 @@ def gen(d: sp.Matrix) -> sp.Matrix:
 
 def inverse_dynamics(p: PlanarParallel) -> Kernel:
     """x = [θ_1..3 (actuated, absolute), x_P, y_P, φ, θ̇_1..3, θ̈_1..3, working wrench n, f_x, f_y at P]
-    -> y = [τ_a (3), passive rates (leg 1 elbow, leg 1 platform, ...), passive accelerations, t_P,
-    ṫ_P, det K, sin of the three elbow angles]."""
+    -> named outputs tau (τ_a), passive_d, passive_dd ((3, 2): [elbow, platform joint] of each leg),
+    twist (t_P), twist_rate (ṫ_P), detK (det K) and s_elbow (sin of the three elbow angles)."""
     th, (xP, yP, phi), thd, thdd = X_SYMS[0:3], X_SYMS[3:6], X_SYMS[6:9], X_SYMS[9:12]
     wW = sp.Matrix(X_SYMS[12:15])
     b = Builder()
@@ -134,13 +130,16 @@ def inverse_dynamics(p: PlanarParallel) -> Kernel:
     rho_sum = let(rho_sum)
     lam = let(Kinv.T * rho_sum)
     tau_a = [b.let(leg["tau"][0] - leg["rho"].dot(leg["g"][0]) + (leg["Phi2"] * leg["g"][0]).dot(lam)) for leg in legs]
-    out = (tau_a + [q for leg in legs for q in leg["qd"]] + [q for leg in legs for q in leg["qdd"]]
-           + list(tP) + list(dtP) + [detK] + [leg["s_elbow"] for leg in legs])
-    return optimize(Kernel("inverse_dynamics", (Tensor("x", (15,), X_SYMS),), (Tensor("y", (len(out),), tuple(out)),),
-                           tuple(b.assignments),
-                           doc="DeNOC inverse dynamics of the planar 3-RRR (Khan et al. 2003): "
-                               "y = [tau_a, passive rates, passive accelerations, t_P, dt_P, det K, sin elbow] "
-                               "of x = [theta_a, x_P, y_P, phi, thetad_a, thetadd_a, working wrench at P]."))
+    outputs = (Tensor("tau", (3,), tau_a),
+               Tensor("passive_d", (3, 2), [q for leg in legs for q in leg["qd"]]),
+               Tensor("passive_dd", (3, 2), [q for leg in legs for q in leg["qdd"]]),
+               Tensor("twist", (3,), list(tP)), Tensor("twist_rate", (3,), list(dtP)),
+               Tensor("detK", (1,), [detK]), Tensor("s_elbow", (3,), [leg["s_elbow"] for leg in legs]))
+    return optimize(Kernel("inverse_dynamics", (Tensor("x", (15,), X_SYMS),), outputs, tuple(b.assignments),
+                           doc="DeNOC inverse dynamics of the planar 3-RRR (Khan et al. 2003): tau_a, the passive "
+                               "rates and accelerations [elbow, platform joint] per leg, t_P, dt_P, det K and the "
+                               "sines of the elbow angles of x = [theta_a, x_P, y_P, phi, thetad_a, thetadd_a, "
+                               "working wrench at P]."))
 
 
 LEG_SYMS = sp.symbols("q1 q2 q3 qd1 qd2 qd3 alpha", real=True)
@@ -151,14 +150,14 @@ def leg_dynamics(p: PlanarParallel) -> Kernel:
     I = N_dᵀ N_lᵀ M N_l N_d and Coriolis matrix C = N_dᵀ N_lᵀ M (Ṅ_l N_d + N_l Ṅ_d) (Eq. 54; planar,
     so W M = 0). Column k of N_l N_d holds, for every link i ≥ k, B_ik p_k = [1; E(C_i − O_k)], the
     twist of link i at its mass centre for a unit rate of joint k; its rate is [0; E(v_Ci − v_Ok)].
-    x = [θ_1 (absolute), θ_2, θ_3 (relative), θ̇_1..3, α (the leg's platform-vertex angle)] -> y (2, 3, 3) = [I, C]."""
+    x = [θ_1 (absolute), θ_2, θ_3 (relative), θ̇_1..3, α (the leg's platform-vertex angle)] -> I (3, 3), C (3, 3)."""
     q, qd, alpha = LEG_SYMS[0:3], LEG_SYMS[3:6], LEG_SYMS[6]
     b = Builder()
     let = b.let_matrix
     L1, L2 = p.proximal.length, p.distal.length
     r = p.side / sp.sqrt(3)
     a1, a2 = q[0], q[0] + q[1]
-    phi = q[0] + q[1] + q[2]     # φ = θ_1 + θ_2 + θ_3 with the relative angles of kinegen.denoc
+    phi = q[0] + q[1] + q[2]     # φ = θ_1 + θ_2 + θ_3 with the relative angles of kinegen.planar
     u1 = sp.Matrix([b.let(sp.cos(a1)), b.let(sp.sin(a1))])
     u2 = sp.Matrix([b.let(sp.cos(a2)), b.let(sp.sin(a2))])
     u3 = sp.Matrix([b.let(sp.cos(phi + alpha)), b.let(sp.sin(phi + alpha))])
@@ -182,8 +181,7 @@ def leg_dynamics(p: PlanarParallel) -> Kernel:
     MN = let(M * N)
     I = N.T * MN
     Cm = MN.T * Ndot
-    out = [b.let(e) for e in list(I) + list(Cm)]
-    return optimize(Kernel("leg_dynamics", (Tensor("x", (7,), LEG_SYMS),), (Tensor("IC", (2, 3, 3), tuple(out)),),
-                           tuple(b.assignments),
+    outputs = (Tensor("I", (3, 3), [b.let(e) for e in I]), Tensor("C", (3, 3), [b.let(e) for e in Cm]))
+    return optimize(Kernel("leg_dynamics", (Tensor("x", (7,), LEG_SYMS),), outputs, tuple(b.assignments),
                            doc="One open leg with a third of the platform: generalized inertia I = Nd^T Nl^T M Nl Nd "
                                "and Coriolis matrix C (Khan et al. Eq. 54) of x = [theta1..3, thetad1..3, alpha]."))

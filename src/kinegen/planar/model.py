@@ -14,7 +14,7 @@ import numpy as np
 import sympy as sp
 
 from ..errors import ModelError
-from ..model.expr import ExprError, check_identifier, parse_value
+from ..model.expr import ExprError, check_identifier, evaluate, parse_value
 
 KIND = "planar-parallel"
 TOP = {"kind", "name", "description", "gravity", "base", "proximal", "distal", "platform", "attach", "motion"}
@@ -48,8 +48,8 @@ class PlanarParallel:
 
     kind = KIND
     dof = 3
-    convention = KIND
     length_unit = "m"
+    parameters: tuple = ()  # geometry and inertia are baked into the kernels
 
     @property
     def legs(self) -> int:
@@ -57,7 +57,13 @@ class PlanarParallel:
 
     @cached_property
     def fingerprint(self) -> str:
-        canon = (KIND, self.name, self.description, self.gravity, self.base, self.proximal, self.distal, self.side,
+        """Everything that determines the generated files, the description (header text) included."""
+        return hashlib.sha256(repr((self.model_fingerprint, self.name, self.description)).encode()).hexdigest()[:16]
+
+    @cached_property
+    def model_fingerprint(self) -> str:
+        """What determines the kernels' arithmetic: derivations are memoized by it."""
+        canon = (KIND, self.gravity, self.base, self.proximal, self.distal, self.side,
                  self.platform_mass, self.platform_inertia, self.attach)
         return hashlib.sha256(repr(canon).encode()).hexdigest()[:16]
 
@@ -86,13 +92,12 @@ def parse_planar(data: dict, text: str, source: str) -> PlanarParallel:
     def val(raw, fld, positive=False, nonneg=False):
         try:
             v = parse_value(raw, {})
+            number = evaluate(v)  # a finite real float, bounded
         except ExprError as exc:
             raise fail(exc.reason, fld, raw, exc.expected) from None
-        if v.free_symbols or not v.is_real:
-            raise fail("not a real constant", fld, raw, "a number")
-        if positive and not float(v) > 0:
+        if positive and not number > 0:
             raise fail("must be positive", fld, raw, "a value > 0")
-        if nonneg and float(v) < 0:
+        if nonneg and number < 0:
             raise fail("must not be negative", fld, raw, "a value >= 0")
         return v
 
@@ -118,9 +123,12 @@ def parse_planar(data: dict, text: str, source: str) -> PlanarParallel:
     motion = data.get("motion", {})
     if not isinstance(motion, dict) or set(motion) - {"theta0", "amplitude", "period", "pose0"}:
         raise fail("bad motion table", "motion", motion, "theta0, amplitude, period, pose0")
+    description = data.get("description", "")
+    if not isinstance(description, str):
+        raise fail("not a string", "description", description, "a string")
     period = float(val(motion.get("period", 3), "motion.period", positive=True))
     return PlanarParallel(
-        name=name, description=str(data.get("description", "")), gravity=vec(data.get("gravity", [0, -9.81]), 2, "gravity"),
+        name=name, description=description, gravity=vec(data.get("gravity", [0, -9.81]), 2, "gravity"),
         base=base, proximal=link("proximal"), distal=link("distal"),
         side=val(plat["side"], "platform.side", positive=True), platform_mass=val(plat["mass"], "platform.mass", nonneg=True),
         platform_inertia=val(plat["inertia"], "platform.inertia", nonneg=True),

@@ -1,4 +1,4 @@
 """Reports: operation-count tables and model summaries (Markdown, JSON)."""
-from .tables import markdown_table, ops_json, ops_markdown, robot_summary
+from .tables import markdown_table, ops_json, ops_markdown, planar_summary, platform_summary, serial_summary
 
-__all__ = ["markdown_table", "ops_json", "ops_markdown", "robot_summary"]
+__all__ = ["markdown_table", "ops_json", "ops_markdown", "planar_summary", "platform_summary", "serial_summary"]

@@ -4,6 +4,7 @@ from __future__ import annotations
 import json
 
 from ..errors import SingularError
+from ..kind import kind_of
 from ..model import Robot
 from ..opcount import count_kernel
 from .tables import markdown_table
@@ -22,7 +23,7 @@ KERNELS = ("rnea", "gravity", "coriolis", "mass_matrix", "kinetic_energy", "forw
 
 
 def compute(robot: Robot) -> dict:
-    from ..pipeline import derive
+    derive = kind_of(robot).derive
     out = {}
     for name in KERNELS:
         row = {}

@@ -10,6 +10,7 @@ import dataclasses
 import json
 
 from ..derive import rosa_paul as rp
+from ..kind import kind_of
 from ..model import Robot
 from ..model.types import Point
 from ..opcount import count_kernel
@@ -39,7 +40,7 @@ def with_com_points(robot: Robot) -> Robot:
 
 def compute(robot: Robot, numeric: bool = False) -> dict:
     """All numbers of the report as plain data (JSON-ready)."""
-    from ..pipeline import derive
+    derive = kind_of(robot).derive
     n = robot.dof
     rev = rp.GenericChain(("R",) * n, (0,) * n)
     table1 = {}

@@ -34,12 +34,8 @@ def ops_json(robot: Robot, counts: dict[str, OpCount], numeric: bool) -> str:
 _s = show_value
 
 
-def robot_summary(robot: Robot) -> str:
+def serial_summary(robot: Robot) -> str:
     """The parsed model: DH table, parameters, inertial and drive data, frames and points."""
-    if getattr(robot, "kind", None) == "gough-stewart":
-        return platform_summary(robot)
-    if getattr(robot, "kind", None) == "planar-parallel":
-        return planar_summary(robot)
     out = [f"{robot.name}: {robot.description}",
            f"source: {robot.source}", f"convention: {robot.convention}   dof: {robot.dof}   "
            f"length unit: {robot.length_unit}   gravity: [{', '.join(map(_s, robot.gravity))}]", ""]

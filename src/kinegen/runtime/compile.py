@@ -23,9 +23,8 @@ import tempfile
 from pathlib import Path
 
 from ..errors import BuildError
-from ..pipeline import cache_name, remove_stale
+from ..cache import cache_name, remove_stale
 
-_LOADED: dict[str, object] = {}
 BUILD_TEMPORARIES = (".*-*.*", ".trash-*")  # mkdtemp folders of builds and of replaced entries
 BUNDLE_TEMPORARIES = (".*.tmp",)  # atomic_write's files
 
@@ -86,7 +85,7 @@ def _valid(entry: Path) -> Path | None:
         return None
 
 
-def _compiler() -> tuple[str, str]:
+def compiler() -> tuple[str, str]:
     """The C compiler command setuptools runs, and where that choice comes from."""
     env = os.environ.get("CC", "").strip()
     if env:
@@ -109,10 +108,10 @@ def _compile(tmp: Path, module_name: str, c_source: str, cdef: str) -> Path:
     try:
         built = Path(ffi.compile(tmpdir=str(tmp), verbose=False))
     except Exception as exc:  # cffi wraps distutils/setuptools compile and link errors
-        compiler, origin = _compiler()
-        found = shutil.which(compiler.split()[0]) if compiler.split() else None
-        hint = (f"no C compiler: '{compiler}' (from {origin}) was not found; install gcc or set CC"
-                if found is None else f"the compiler '{compiler}' (from {origin}) failed")
+        command, origin = compiler()
+        found = shutil.which(command.split()[0]) if command.split() else None
+        hint = (f"no C compiler: '{command}' (from {origin}) was not found; install gcc or set CC"
+                if found is None else f"the compiler '{command}' (from {origin}) failed")
         raise BuildError(f"building the C kernels failed: {hint}: {exc}. "
                          "Use kinegen.load(..., backend='numpy') to run without a compiler.") from None
     final = tmp / built.name
@@ -132,8 +131,6 @@ def build(robot: str, c_source: str, cdef: str, root: Path) -> tuple[object, Pat
     key = build_key(robot, c_source, cdef)
     module_name = "_kinegen_" + key.replace("-", "_")
     entry = root / "build" / key
-    if module_name in _LOADED:
-        return _LOADED[module_name], entry
     module_file = _valid(entry)
     if module_file is None:
         try:
@@ -169,5 +166,4 @@ def build(robot: str, c_source: str, cdef: str, root: Path) -> tuple[object, Pat
         spec.loader.exec_module(module)
     except ImportError as exc:
         raise BuildError(f"cannot import the compiled kernels {module_file}: {exc}") from None
-    _LOADED[module_name] = module
     return module, entry

@@ -8,6 +8,7 @@ from typing import Callable
 import numpy as np
 
 from ..errors import SingularError
+from ..ik.common import kernels_for
 
 
 @dataclass(frozen=True)
@@ -34,8 +35,7 @@ def simulate(robot, tau: Callable[[float, np.ndarray, np.ndarray], np.ndarray] |
     """
     from scipy.integrate import solve_ivp
 
-    from ..build import load
-    k = load(robot, backend=backend, params=params)
+    k = kernels_for(robot, backend=backend, params=params)
     if "forward_dynamics" not in k.quantities:
         raise SingularError(f"robot '{k.robot.name}' has no forward dynamics (its mass matrix is singular)")
     n = k.dof

@@ -18,13 +18,13 @@ import math
 
 import numpy as np
 
-from ..errors import ShapeError, SingularError
-from ..ik._common import check_pose
-from ..model import load_robot
+from ..errors import SingularError
+from ..spatial import check_pose
+from ..kind import expect_kind, robot as load_robot
 from .assembly import assembly_modes
 from .derive import ELIMINATING, REMAINING
 from .kernels import PlatformKernels, load
-from .model import Platform
+from .model import KIND, Platform
 from .newton import DirectResult, check_guess, check_legs, newton, newton_c, result, solve, why
 from .poses import euler_from_pose, pose_from_euler, pose_from_rotvec, rotvec_from_pose
 
@@ -32,12 +32,10 @@ METHODS = ("newton", "newton-constant", "euler-constant", "reduced", "all")
 
 
 def platform_of(robot) -> Platform:
+    """The platform: of its kernels, itself, or a built-in name / robot file loaded."""
     if isinstance(robot, PlatformKernels):
         return robot.platform
-    p = robot if isinstance(robot, Platform) else load_robot(robot)
-    if not isinstance(p, Platform):
-        raise ShapeError(f"robot '{p.name}' is a serial arm, not a Gough-Stewart platform")
-    return p
+    return expect_kind(load_robot(robot) if isinstance(robot, str) else robot, KIND, "kinegen.stewart")
 
 
 def kernels_of(robot, backend: str = "c") -> PlatformKernels:

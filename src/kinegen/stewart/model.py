@@ -16,14 +16,14 @@ import numpy as np
 import sympy as sp
 
 from ..errors import ModelError
-from ..model.expr import ExprError, check_identifier, parse_value
+from ..model.expr import ExprError, check_identifier, evaluate, parse_value
+from ..model.types import LENGTH_UNITS
 
 KIND = "gough-stewart"
 TOP_KEYS = {"kind", "name", "description", "length_unit", "euler", "leg_limits", "nominal_kinematic",
             "nominal_euler", "legs", "notes"}
 LEG_KEYS = {"base", "platform"}
 EULER = ("zxz",)
-LENGTH_UNITS = ("m", "cm", "mm", "in", "ft")
 
 
 @dataclass(frozen=True, eq=False)
@@ -44,7 +44,7 @@ class Platform:
 
     kind = KIND
     dof = 6
-    convention = KIND
+    parameters: tuple = ()  # geometry is baked into the kernels: no run-time parameters
 
     @cached_property
     def base(self) -> np.ndarray:
@@ -77,7 +77,13 @@ class Platform:
 
     @cached_property
     def fingerprint(self) -> str:
-        canon = (KIND, self.name, self.description, self.base_exact, self.platform_exact, self.leg_limits, self.euler)
+        """Everything that determines the generated files, the description (header text) included."""
+        return hashlib.sha256(repr((self.model_fingerprint, self.name, self.description)).encode()).hexdigest()[:16]
+
+    @cached_property
+    def model_fingerprint(self) -> str:
+        """What determines the kernels' arithmetic: derivations are memoized by it."""
+        canon = (KIND, self.base_exact, self.platform_exact, self.leg_limits, self.euler)
         return hashlib.sha256(repr(canon).encode()).hexdigest()[:16]
 
 
@@ -102,19 +108,19 @@ def parse_platform(data: dict, text: str, source: str) -> Platform:
         if not isinstance(v, str):
             raise fail("not a string", key, v, "a string")
     unit = data.get("length_unit", "m")
-    if unit not in LENGTH_UNITS:
+    if not isinstance(unit, str) or unit not in LENGTH_UNITS:
         raise fail("unknown length unit", "length_unit", unit, "one of " + ", ".join(LENGTH_UNITS))
     euler = data.get("euler", "zxz")
-    if euler not in EULER:
+    if not isinstance(euler, str) or euler not in EULER:
         raise fail("unsupported Euler convention", "euler", euler, " or ".join(map(repr, EULER)))
 
     def number(raw: Any, field: str, leg: int | None = None) -> sp.Expr:
+        """An exact constant that evaluates to a finite real number (bounded by parse_value)."""
         try:
             v = parse_value(raw, {})
+            evaluate(v)
         except ExprError as exc:
             raise fail(exc.reason, field, raw, exc.expected, leg) from None
-        if not v.is_real or v.free_symbols:
-            raise fail("not a real constant", field, raw, "a number", leg)
         return v
 
     def vector(raw: Any, n: int, field: str, leg: int | None = None) -> tuple[sp.Expr, ...]:
@@ -143,11 +149,9 @@ def parse_platform(data: dict, text: str, source: str) -> Platform:
             if base[i] == base[j]:
                 raise fail(f"legs {j + 1} and {i + 1} share a base point", "base", list(map(float, base[i])),
                            "six distinct base points", i + 1)
-    limits = data.get("leg_limits", [0, float("inf")])
-    if not (isinstance(limits, list) and len(limits) == 2 and all(isinstance(v, (int, float)) and not
-                                                                   isinstance(v, bool) for v in limits)
-            and 0 <= limits[0] < limits[1]):
-        raise fail("bad leg-length limits", "leg_limits", limits, "[min, max] with 0 <= min < max")
+    limits = _leg_limits(data.get("leg_limits", [0, float("inf")]))
+    if limits is None:
+        raise fail("bad leg-length limits", "leg_limits", data.get("leg_limits"), "[min, max] with 0 <= min < max")
     nominal = {}
     for key, default in (("nominal_kinematic", None), ("nominal_euler", None)):
         raw = data.get(key)
@@ -155,10 +159,23 @@ def parse_platform(data: dict, text: str, source: str) -> Platform:
             raise fail("missing field", key, expected="[x, y, z, psi, theta, phi] (length unit, degrees)")
         nominal[key] = tuple(float(v) for v in vector(raw, 6, key))
     p = Platform(name=name, description=description, length_unit=unit, base_exact=tuple(base),
-                 platform_exact=tuple(plat), leg_limits=(float(limits[0]), float(limits[1])),
+                 platform_exact=tuple(plat), leg_limits=limits,
                  nominal_kinematic=nominal["nominal_kinematic"], nominal_euler=nominal["nominal_euler"],
                  euler=euler, notes=notes, source=source, text=text)
     pl = p.platform
     if np.linalg.matrix_rank(pl - pl.mean(axis=0), tol=1e-9 * (1 + np.abs(pl).max())) < 2:
         raise fail("platform points are collinear", "legs", None, "a platform spanning a plane")
     return p
+
+
+def _leg_limits(raw: Any) -> tuple[float, float] | None:
+    """[min, max] TOML numbers (max may be inf) as floats with 0 <= min < max, else None."""
+    if not isinstance(raw, list) or len(raw) != 2:
+        return None
+    if any(isinstance(v, bool) or not isinstance(v, (int, float)) for v in raw):
+        return None
+    try:
+        lo, hi = float(raw[0]), float(raw[1])
+    except OverflowError:  # an integer beyond the range of doubles
+        return None
+    return (lo, hi) if 0 <= lo < hi else None

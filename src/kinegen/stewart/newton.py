@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import PoseError, ShapeError, SingularError
-from ..ik._common import check_pose
+from ..spatial import check_pose
 from .kernels import PlatformKernels
 from .model import Platform
 from .poses import euler_from_pose, pose_from_rotvec

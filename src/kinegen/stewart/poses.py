@@ -9,7 +9,7 @@ import warnings
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from ..ik._common import check_pose
+from ..spatial import check_pose
 
 
 def pose_from_euler(X, degrees: bool = False) -> np.ndarray:

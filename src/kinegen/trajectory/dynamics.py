@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..ik._common import kernels_for
+from ..ik.common import kernels_for
 from ..solvers import simulate
 from .planning import Profile
 

@@ -11,7 +11,8 @@ from scipy.spatial.transform import Rotation
 
 from ..errors import SingularError, UnreachableError
 from ..ik import analytic, inverse_acceleration
-from ..ik._common import check_pose, kernels_for, robot_of, wrap
+from ..ik.common import kernels_for, robot_of
+from ..spatial import check_pose, wrap
 from .kernels import load as load_kernels
 from .profiles import PROFILES, constants
 

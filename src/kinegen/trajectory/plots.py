@@ -7,7 +7,7 @@ import os
 
 import numpy as np
 
-from ..ik._common import kernels_for
+from ..ik.common import kernels_for
 from .planning import Profile
 
 

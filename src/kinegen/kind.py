@@ -1,0 +1,194 @@
+"""Robot kinds as plug-ins: the one place that knows which kinds exist.
+
+A :class:`Kind` says how its robot files are parsed, which quantities it derives (name → derivation)
+and which of them a given model has, the header and summary text, the runtime class that wraps its
+loaded kernels, an optional C template kept beside its kernels, and what ``kinegen demo`` shows.
+Everything else (the loader, the bundle and kernel caches, the runtime, the CLI, reports and tools)
+looks a model's kind up here once, ``kind_of(model)``, and never branches on it.
+
+Kinds are registered by :mod:`kinegen.kinds` (one line per kind); a model names its kind by its
+``kind`` attribute and carries ``name``, ``description``, ``dof``, ``parameters``, ``fingerprint``
+(everything in the generated files) and ``model_fingerprint`` (what the arithmetic depends on).
+"""
+from __future__ import annotations
+
+import importlib.resources
+import os
+import tomllib
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .derive.memo import memoized
+from .emit.bundle import Bundle, render_bundle
+from .errors import KinegenError, ModelError, SingularError, UnknownQuantityError
+from .ir import Kernel
+from .model.files import MAX_ROBOT_FILE, read_text_bounded
+from .opcount import OpCount, count_kernel
+
+
+@dataclass(frozen=True)
+class Kind:
+    """One kind of robot. ``parse(data, text, source, folder)`` turns a robot file's TOML table
+    into a model; ``derivations`` maps quantity names to ``(model, numeric) -> Kernel``;
+    ``available(model)`` lists the quantities of one model in order; ``header(model, numeric,
+    kernels)`` gives the generated files' header lines; ``runtime(model, bundle, backend, module,
+    params)`` wraps loaded kernels; ``summary(model)`` is ``kinegen show``; ``demo(kernels)`` the
+    lines ``kinegen demo`` prints after the counts."""
+    name: str
+    parse: Callable
+    derivations: Mapping[str, Callable[..., Kernel]]
+    available: Callable[[object], list[str]]
+    header: Callable[[object, bool, list[Kernel]], list[str]]
+    runtime: Callable
+    summary: Callable[[object], str]
+    demo: Callable[[object], list[str]] | None = None
+    describe: Callable[[object], str] = lambda model: model.kind  # one line for `kinegen list`
+    file_kinds: Mapping[str, Callable] = field(default_factory=dict)  # other robot-file `kind` values -> parse
+    importers: Mapping[str, Callable] = field(default_factory=dict)  # file suffix -> load(path, **options)
+    c_extra: str | None = None  # C template appended to the kernels (solvers that call them)
+    numeric_only: bool = False  # geometry baked in: no symbolic-parameter kernels
+    commands: frozenset[str] = frozenset()  # kind-specific CLI commands it supports ("plan", "plot", ...)
+
+    def quantities(self, model) -> list[str]:
+        return list(self.available(model))
+
+    def derive(self, model, quantity: str, numeric: bool = False) -> Kernel:
+        """The optimized kernel of one quantity, memoized by model fingerprint and options."""
+        names = self.quantities(model)
+        if quantity not in names:
+            raise UnknownQuantityError(f"robot '{model.name}' ({self.name}) has no quantity '{quantity}'; "
+                                       f"expected one of {', '.join(names)} (counted by `kinegen ops {model.name}`)")
+        return memoized(model, quantity, self.derivations[quantity], numeric or self.numeric_only)
+
+    def counts(self, model, numeric: bool = False) -> dict[str, OpCount]:
+        """{quantity: operation count of the emitted kernel}."""
+        return {q: count_kernel(self.derive(model, q, numeric)) for q in self.quantities(model)}
+
+    def generate(self, model, numeric: bool = False) -> Bundle:
+        """Derive, optimize, count and render every quantity of ``model``; byte-for-byte deterministic.
+        A quantity whose derivation meets a singular case (forward dynamics of massless links) is
+        left out and named in the header."""
+        numeric = numeric or self.numeric_only
+        kernels, skipped = [], []
+        for q in self.quantities(model):
+            try:
+                kernels.append(self.derive(model, q, numeric))
+            except SingularError as exc:
+                skipped.append(f"{q}: not generated: {exc}")
+        head = self.header(model, numeric, kernels) + skipped
+        return render_bundle(model.name, head, kernels, numeric, [p.name for p in model.parameters], model.dof,
+                             self.c_extra)
+
+
+KINDS: dict[str, Kind] = {}
+
+
+def register(kind: Kind) -> Kind:
+    """Add a kind (a model whose ``kind`` attribute is ``kind.name`` is then handled by it)."""
+    for other in KINDS.values():
+        clash = ({other.name, *other.file_kinds} & {kind.name, *kind.file_kinds}) if other.name != kind.name else set()
+        if clash:
+            raise KinegenError(f"robot kind {kind.name!r}: file kind(s) {sorted(clash)} already belong to {other.name!r}")
+    KINDS[kind.name] = kind
+    return kind
+
+
+def kind_of(model) -> Kind:
+    """The registered kind of a model."""
+    try:
+        return KINDS[model.kind]
+    except (KeyError, AttributeError):
+        raise KinegenError(f"{model!r:.80} is not a model of a registered robot kind "
+                           f"({', '.join(KINDS) or 'none registered'})") from None
+
+
+def kind_for_file(file_kind: object, source: str) -> tuple[Kind, Callable]:
+    """The kind that parses robot files saying ``kind = file_kind``, and its parser for them."""
+    for kind in KINDS.values():
+        if file_kind == kind.name:
+            return kind, kind.parse
+        if isinstance(file_kind, str) and file_kind in kind.file_kinds:
+            return kind, kind.file_kinds[file_kind]
+    known = [n for k in KINDS.values() for n in (k.name, *k.file_kinds)]
+    raise ModelError("unknown robot kind", source=source, field="kind", value=file_kind,
+                     expected=" or ".join(repr(n) for n in known) + " ('serial' is the default)")
+
+
+DEFAULT_FILE_KIND = "serial"
+BUILTINS = "kinegen.robots"
+
+
+def parse_robot(text: str, source: str = "<string>", folder=None, **options):
+    """Parse and validate the text of a robot file of any kind (``folder``: where files it names,
+    such as a ``kind = "urdf"`` file's URDF, are looked for; ``options`` go to the kind's parser)."""
+    if not isinstance(text, str):
+        raise ModelError("a robot file's text is not a string", source=source, value=type(text).__name__,
+                         expected="the TOML text")
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ModelError(f"not valid TOML: {exc}", source=source) from None
+    except RecursionError:  # arrays or inline tables nested thousands deep
+        raise ModelError("not valid TOML: nested too deeply", source=source) from None
+    _, parse = kind_for_file(data.get("kind", DEFAULT_FILE_KIND), source)
+    return parse(data, text, source, folder, **options)
+
+
+def builtin_names(kind: str | None = None) -> list[str]:
+    """Names of the robot files shipped with kinegen; ``kind`` keeps those of one robot kind."""
+    folder = importlib.resources.files(BUILTINS)
+    names = sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml"))
+    if kind is None:
+        return names
+    file_kind = lambda n: tomllib.loads((folder / f"{n}.toml").read_text(encoding="utf-8")).get("kind", DEFAULT_FILE_KIND)
+    return [n for n in names if kind_for_file(file_kind(n), n)[0].name == kind]
+
+
+def robot(name_or_path: str | os.PathLike, **options):
+    """``kinegen.robot``: a built-in robot by name, a robot file (TOML) by path, or a file a kind
+    imports by its suffix (``.urdf``, with that importer's ``options``: base, tip, …)."""
+    text_name = str(name_or_path)
+    path = Path(text_name)
+    importer = next((imp for k in KINDS.values() for suffix, imp in k.importers.items()
+                     if path.suffix.lower() == suffix or (suffix == ".urdf" and text_name.lstrip().startswith("<"))),
+                    None)
+    if importer is not None:
+        return importer(name_or_path, **options)
+    if options:
+        raise TypeError(f"options {sorted(options)} apply to imported files ({', '.join(_suffixes())}) only")
+    if text_name in builtin_names():
+        folder = importlib.resources.files(BUILTINS)
+        text = (folder / f"{text_name}.toml").read_text(encoding="utf-8")
+        return parse_robot(text, source=f"<builtin {text_name}>", folder=folder)
+    if not path.suffix and not os.path.lexists(path):
+        raise ModelError(f"no built-in robot or file named '{text_name}'",
+                         expected="one of " + ", ".join(builtin_names()) + ", or a path to a .toml file")
+    text = read_text_bounded(path, MAX_ROBOT_FILE, what="robot file")
+    return parse_robot(text, source=str(path), folder=path.parent)
+
+
+def _suffixes() -> list[str]:
+    return [s for k in KINDS.values() for s in k.importers]
+
+
+def expect_kind(model, name: str, what: str = "this function"):
+    """``model`` itself when it is a model of kind ``name``; else a ModelError saying what it is."""
+    actual = getattr(model, "kind", None)
+    if actual != name or actual not in KINDS:
+        label = f"a {actual} robot" if actual in KINDS else f"not a robot model ({type(model).__name__})"
+        raise ModelError(f"{what} takes a {name} robot; '{getattr(model, 'name', model)!s:.60}' is {label}",
+                         source=getattr(model, "source", None), field="kind", value=actual, expected=name)
+    return model
+
+
+def supporting(model, command: str) -> Kind:
+    """The model's kind, which must offer ``command`` (a kind-specific CLI command such as "plan")."""
+    kind = kind_of(model)
+    if command not in kind.commands:
+        offering = [k.name for k in KINDS.values() if command in k.commands]
+        raise ModelError(f"`kinegen {command}` takes {' or '.join(offering) or 'no'} robots; "
+                         f"'{model.name}' is a {kind.name} robot",
+                         source=getattr(model, "source", None), field="kind", value=kind.name,
+                         expected=" or ".join(offering) + " robots" if offering else "no kind offers it")
+    return kind

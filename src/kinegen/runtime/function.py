@@ -1,0 +1,240 @@
+"""One generated quantity as a Python callable over its compiled (cffi) or NumPy kernel: one
+sample ``(dof,)`` or a batch ``(n, dof)``, with ``out=`` to write into given arrays. A kernel with
+several outputs returns a named tuple of arrays (``result.tau``, ``result.detK``)."""
+from __future__ import annotations
+
+import math
+from collections import namedtuple
+
+import numpy as np
+
+from ..emit.bundle import KernelInfo
+from ..errors import InputTypeError, ShapeError
+
+
+class KernelFunction:
+    """One quantity: ``f(q)`` with q of shape (dof,) gives one result, (n, dof) gives n results."""
+
+    def __init__(self, owner, info: KernelInfo, one=None, batch=None, ffi=None, py=None):
+        self.__name__ = self.name = info.name
+        self._owner = owner
+        self.info = info
+        self.data_inputs = [(n, tuple(s)) for n, s in info.inputs if n != "params"]
+        self.takes_params = any(n == "params" for n, _ in info.inputs)
+        self.outputs = [(n, tuple(s)) for n, s in info.outputs]
+        self.output_shape = self.outputs[0][1]
+        self.result = namedtuple(f"{info.name}_result", [n for n, _ in self.outputs]) if len(self.outputs) > 1 else None
+        self._one, self._batch, self._ffi, self._py = one, batch, ffi, py
+        self._shape0 = self.data_inputs[0][1] if self.data_inputs else ()
+        self._buf = ffi.from_buffer if ffi is not None else None
+        self._extra: tuple = ()
+        self._call = self._fast_call() if one is not None and self.result is None else None
+        returns = (f"array of shape {self.output_shape}" if self.result is None else
+                   f"({', '.join(f'{n} {s}' for n, s in self.outputs)}), a named tuple")
+        self.__doc__ = (f"{info.name}({', '.join(n for n, _ in self.data_inputs)}) -> {returns} "
+                        f"(or (n, ...) for a batch); {info.ops['mul']} Mu, {info.ops['add']} Ad")
+
+    def __repr__(self) -> str:
+        return f"<kinegen kernel {self.info.cname} ({self._owner.backend})>"
+
+    def _arrays(self, args) -> tuple[list[np.ndarray], int | None]:
+        if len(args) != len(self.data_inputs):
+            names = ", ".join(n for n, _ in self.data_inputs)
+            raise TypeError(f"{self.name}() takes {len(self.data_inputs)} array(s) ({names}), got {len(args)}")
+        arrays, batch = [], None
+        for (name, shape), arg in zip(self.data_inputs, args):
+            a = self._real(name, shape, arg)
+            if a.shape == shape:
+                n = None
+            elif a.ndim == len(shape) + 1 and a.shape[1:] == shape:
+                n = a.shape[0]
+            else:
+                raise ShapeError(f"{self.name}: {name} has shape {a.shape}; expected {shape} "
+                                 f"or (n, {', '.join(map(str, shape))})")
+            if arrays and n != batch:
+                raise ShapeError(f"{self.name}: {name} has shape {a.shape} but the first input has "
+                                 f"{'no batch axis' if batch is None else f'{batch} samples'}")
+            batch = n
+            arrays.append(a)
+        return arrays, batch
+
+    def _real(self, name: str, shape: tuple, arg) -> np.ndarray:
+        """``arg`` as a C-contiguous float64 array of one dimension or more: int and float dtypes only."""
+        expected = f"{shape} or (n, {', '.join(map(str, shape))})"
+        try:
+            a = np.asarray(arg)
+        except (TypeError, ValueError):  # ragged nesting, objects numpy cannot take
+            raise ShapeError(f"{self.name}: {name} must be an array of real numbers of shape {expected}") from None
+        if a.dtype.kind not in _REAL_KINDS:
+            raise InputTypeError(f"{self.name}: {name} must be an array of real numbers, got "
+                                 f"{_KIND_NAMES.get(a.dtype.kind, a.dtype.name)}")
+        if a.ndim == 0:
+            raise ShapeError(f"{self.name}: {name} is a scalar; expected shape {expected}")
+        return np.ascontiguousarray(a, dtype=np.float64)
+
+    def _out(self, out, n: int | None) -> np.ndarray:
+        """``out`` checked for a single-output kernel (a new array when None)."""
+        return self._outs(out, n)[0]
+
+    def _outs(self, out, n: int | None) -> list[np.ndarray]:
+        """The output arrays: new ones when ``out`` is None, else ``out`` checked (one array, or a
+        sequence of arrays in output order for a kernel with several outputs)."""
+        shapes = [s if n is None else (n,) + s for _, s in self.outputs]
+        if out is None:
+            return [np.empty(s) for s in shapes]
+        given = [out] if self.result is None else out
+        if self.result is not None and not (isinstance(out, (tuple, list)) and len(out) == len(shapes)):
+            raise ShapeError(f"{self.name}: out must be a sequence of {len(shapes)} arrays "
+                             f"({', '.join(n for n, _ in self.outputs)})")
+        for (name, _), o, shape in zip(self.outputs, given, shapes):
+            if not (isinstance(o, np.ndarray) and o.dtype == np.float64 and o.shape == shape
+                    and o.flags.c_contiguous and o.flags.writeable):
+                raise ShapeError(f"{self.name}: out{'' if self.result is None else f' ({name})'} must be a "
+                                 f"writable C-contiguous float64 array of shape {shape}")
+        return list(given)
+
+    def __call__(self, *args, out: np.ndarray | None = None) -> np.ndarray:
+        """Evaluate; ``out`` (optional) receives the result without allocating."""
+        return self._general(args, out)
+
+    def public(self):
+        """The callable users get as ``kernels.<quantity>``: the fast closure where there is one."""
+        f = self._call or self
+        if f is not self:
+            f.__name__ = f.__qualname__ = self.name
+            f.__doc__ = self.__doc__
+            f.kernel = self
+        return f
+
+    def _general(self, args, out):
+        arrays, n = self._arrays(args)
+        if self._py is not None:
+            result = self._py(*arrays, *((self._owner.params,) if self.takes_params else ()))
+            results = (result,) if self.result is None else result
+            if out is None:
+                return results[0] if self.result is None else self.result(*results)
+            for o, r in zip(self._outs(out, n), results):
+                o[...] = r
+            return out
+        outs = self._outs(out, n)
+        if out is not None:  # the C kernels take restrict pointers: no input may alias an output
+            arrays = [a.copy() if any(np.may_share_memory(a, o) for o in outs) else a for a in arrays]
+        buf = self._buf
+        ptrs = [buf(x) for x in arrays] + list(self._extra) + [buf(o) for o in outs]
+        if n is None:
+            self._one(*ptrs)
+        elif n:
+            self._batch(n, *ptrs)
+        if out is not None:
+            return out
+        return outs[0] if self.result is None else self.result(*outs)
+
+    def _fast_call(self):
+        """A closure for the common case: one float64 C-contiguous sample of every input.
+
+        It keeps the cdata pointers of the last input arrays and ``out`` it saw, so a control loop
+        that refills the same arrays pays for argument checks and the C call only (the arrays are
+        held, so their memory cannot move while cached). The cached ``out`` shares no memory with
+        the cached inputs: that is checked once, when one of them is new; a call whose ``out``
+        overlaps an input takes the general path, which copies that input first. The one-input and
+        three-input forms are unrolled; all three share one output path.
+        """
+        general, buf, one, empty = self._general, self._buf, self._one, np.empty
+        shapes = tuple(shape for _, shape in self.data_inputs)
+        count, out_shape = len(shapes), self.output_shape
+        seen: list = [_UNSET] * count  # last arrays (never ``is`` an argument at first)
+        ptrs: list = [None] * count  # and their pointers
+        last_out = [None, None, None]  # last out, its pointer and its end
+        admit, admit_out = self._admitters(shapes, seen, ptrs, last_out)
+
+        def finish(args, pa, out):
+            """The output path: a new result, or ``out`` (checked once against the cached inputs)."""
+            if out is None:
+                res = empty(out_shape)
+                one(*pa, *self._extra, buf(res))
+                return res
+            if out is not last_out[0] and admit_out(out) is None:
+                return general(args, out)
+            one(*pa, *self._extra, last_out[1])
+            return out
+
+        def call(*args, out=None):
+            if len(args) != count:
+                return general(args, out)
+            pa = []
+            for i, a in enumerate(args):
+                p = ptrs[i] if a is seen[i] else admit(i, a, out)
+                if p is None:
+                    return general(args, out)
+                pa.append(p)
+            return finish(args, pa, out)
+
+        def call1(*args, out=None):  # the one-input kernels (fk, jacobian, ...): no loop
+            if len(args) != 1:
+                return general(args, out)
+            q = args[0]
+            pq = ptrs[0] if q is seen[0] else admit(0, q, out)
+            if pq is None:
+                return general(args, out)
+            return finish(args, (pq,), out)
+
+        def call3(*args, out=None):  # the three-input kernels (rnea, forward dynamics, ...)
+            if len(args) != 3:
+                return general(args, out)
+            a, b, c = args
+            pa = ptrs[0] if a is seen[0] else admit(0, a, out)
+            pb = ptrs[1] if b is seen[1] else admit(1, b, out)
+            pc = ptrs[2] if c is seen[2] else admit(2, c, out)
+            if pa is None or pb is None or pc is None:
+                return general(args, out)
+            return finish(args, (pa, pb, pc), out)
+
+        return {1: call1, 3: call3}.get(count, call)
+
+    def _admitters(self, shapes, seen, ptrs, last_out):
+        """The fast path's cache-miss steps: take a new input, take a new ``out``.
+
+        Both keep the memory of ``last_out[0]`` apart from that of every array in ``seen``; either
+        returns None to send the call to the general path (not one plain float64 sample, or an
+        overlap). Every array here is C-contiguous, so comparing the byte ranges of the cdata
+        pointers is exact (and several times cheaper than ``np.may_share_memory``).
+        """
+        buf, f64, ndarray = self._buf, _F64, np.ndarray
+        sizes = [8 * math.prod(shape) for shape in shapes]
+        out_size = 8 * math.prod(self.output_shape)
+
+        def admit(i: int, a, out):
+            """Cache input ``a`` in slot ``i``; its pointer, or None."""
+            if type(a) is not ndarray or a.dtype is not f64 or a.shape != shapes[i]:
+                return None
+            try:
+                p = buf(a)  # raises for a non-contiguous view
+            except (BufferError, ValueError, TypeError):
+                return None
+            cached = last_out[0]
+            if cached is not None:
+                if out is not cached:
+                    last_out[0] = None  # never checked against a: checked when it is next used
+                elif p < last_out[2] and last_out[1] < p + sizes[i]:
+                    return None
+            seen[i], ptrs[i] = a, p
+            return p
+
+        def admit_out(out):
+            """Cache ``out`` (validated) beside the cached inputs; its pointer, or None on overlap."""
+            res = self._out(out, None)
+            start = buf(res)
+            end = start + out_size
+            for p, size in zip(ptrs, sizes):
+                if p < end and start < p + size:
+                    return None
+            last_out[:] = res, start, end
+            return start
+
+        return admit, admit_out
+
+
+_F64 = np.dtype(np.float64)
+_REAL_KINDS = frozenset("iuf")  # int, unsigned and float dtypes; bool is refused (True is no angle)
+_UNSET = object()
+_KIND_NAMES = {"U": "str", "S": "bytes", "V": "void", "O": "object"}
