@@ -28,7 +28,7 @@ class KernelFunction:
         self._shape0 = self.data_inputs[0][1] if self.data_inputs else ()
         self._buf = ffi.from_buffer if ffi is not None else None
         self._extra: tuple = ()
-        self._call = self._fast_call() if one is not None and self.result is None else None
+        self._call = self._fast_call() if one is not None and self.result is None and self.data_inputs else None
         returns = (f"array of shape {self.output_shape}" if self.result is None else
                    f"({', '.join(f'{n} {s}' for n, s in self.outputs)}), a named tuple")
         self.__doc__ = (f"{info.name}({', '.join(n for n, _ in self.data_inputs)}) -> {returns} "
@@ -136,60 +136,20 @@ class KernelFunction:
         that refills the same arrays pays for argument checks and the C call only (the arrays are
         held, so their memory cannot move while cached). The cached ``out`` shares no memory with
         the cached inputs: that is checked once, when one of them is new; a call whose ``out``
-        overlaps an input takes the general path, which copies that input first. The one-input and
-        three-input forms are unrolled; all three share one output path.
+        overlaps an input takes the general path, which copies that input first. The closure is
+        :data:`FAST_CALL` specialized to the kernel's number of inputs, so every kernel shares one
+        output path without paying a Python call for it (that costs ~100 ns, a sixth of a call).
         """
-        general, buf, one, empty = self._general, self._buf, self._one, np.empty
         shapes = tuple(shape for _, shape in self.data_inputs)
-        count, out_shape = len(shapes), self.output_shape
-        seen: list = [_UNSET] * count  # last arrays (never ``is`` an argument at first)
-        ptrs: list = [None] * count  # and their pointers
+        seen: list = [_UNSET] * len(shapes)  # last arrays (never ``is`` an argument at first)
+        ptrs: list = [None] * len(shapes)  # and their pointers
         last_out = [None, None, None]  # last out, its pointer and its end
         admit, admit_out = self._admitters(shapes, seen, ptrs, last_out)
-
-        def finish(args, pa, out):
-            """The output path: a new result, or ``out`` (checked once against the cached inputs)."""
-            if out is None:
-                res = empty(out_shape)
-                one(*pa, *self._extra, buf(res))
-                return res
-            if out is not last_out[0] and admit_out(out) is None:
-                return general(args, out)
-            one(*pa, *self._extra, last_out[1])
-            return out
-
-        def call(*args, out=None):
-            if len(args) != count:
-                return general(args, out)
-            pa = []
-            for i, a in enumerate(args):
-                p = ptrs[i] if a is seen[i] else admit(i, a, out)
-                if p is None:
-                    return general(args, out)
-                pa.append(p)
-            return finish(args, pa, out)
-
-        def call1(*args, out=None):  # the one-input kernels (fk, jacobian, ...): no loop
-            if len(args) != 1:
-                return general(args, out)
-            q = args[0]
-            pq = ptrs[0] if q is seen[0] else admit(0, q, out)
-            if pq is None:
-                return general(args, out)
-            return finish(args, (pq,), out)
-
-        def call3(*args, out=None):  # the three-input kernels (rnea, forward dynamics, ...)
-            if len(args) != 3:
-                return general(args, out)
-            a, b, c = args
-            pa = ptrs[0] if a is seen[0] else admit(0, a, out)
-            pb = ptrs[1] if b is seen[1] else admit(1, b, out)
-            pc = ptrs[2] if c is seen[2] else admit(2, c, out)
-            if pa is None or pb is None or pc is None:
-                return general(args, out)
-            return finish(args, (pa, pb, pc), out)
-
-        return {1: call1, 3: call3}.get(count, call)
+        scope = {"general": self._general, "buf": self._buf, "one": self._one, "empty": np.empty,
+                 "out_shape": self.output_shape, "seen": seen, "ptrs": ptrs, "last_out": last_out,
+                 "admit": admit, "admit_out": admit_out, "kernel": self}
+        exec(_fast_call_source(len(shapes)), scope)  # kinegen's own template, specialized by an int
+        return scope["call"]
 
     def _admitters(self, shapes, seen, ptrs, last_out):
         """The fast path's cache-miss steps: take a new input, take a new ``out``.
@@ -232,6 +192,35 @@ class KernelFunction:
             return start
 
         return admit, admit_out
+
+
+FAST_CALL = """
+def call(*args, out=None):
+    if len(args) != {n}:
+        return general(args, out)
+    {names}, = args
+{pointers}
+    if {missing}:
+        return general(args, out)
+    if out is None:
+        res = empty(out_shape)
+        one({ptrs}, *kernel._extra, buf(res))
+        return res
+    if out is not last_out[0] and admit_out(out) is None:
+        return general(args, out)
+    one({ptrs}, *kernel._extra, last_out[1])
+    return out
+"""
+
+
+def _fast_call_source(n: int) -> str:
+    """The fast closure's source for a kernel of ``n`` data inputs (n >= 1): the one output path,
+    with the inputs unrolled."""
+    names = [f"a{i}" for i in range(n)]
+    pointers = "\n".join(f"    p{i} = ptrs[{i}] if a{i} is seen[{i}] else admit({i}, a{i}, out)" for i in range(n))
+    return FAST_CALL.format(n=n, names=", ".join(names), pointers=pointers,
+                            missing=" or ".join(f"p{i} is None" for i in range(n)),
+                            ptrs=", ".join(f"p{i}" for i in range(n)))
 
 
 _F64 = np.dtype(np.float64)
