@@ -114,3 +114,17 @@ def test_handles_do_not_share_parameters():
     assert not np.allclose(a.fk(q), b.fk(q))
     b.params = {"l1": 3.0}
     assert a.params[0] == 2.0
+
+
+def test_solvers_share_one_frozen_handle_per_parameter_set():
+    from kinegen.ik.common import kernels_for
+    a, b = kernels_for("planar2r"), kernels_for("planar2r")
+    assert a is b and a.frozen
+    with pytest.raises(ValueError, match="shared"):
+        a.params = {"l1": 2.0}
+    other = kernels_for("planar2r", params={"l1": 2.0})
+    assert other is not a and other.params[0] == 2.0 and a.params[0] == 1.0
+    mine = kinegen.load("planar2r")
+    assert mine is not a and not mine.frozen
+    with pytest.raises(AttributeError, match="no attribute or quantity 'nope'"):
+        mine.nope

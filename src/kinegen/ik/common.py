@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from ..kind import robot as load_robot
 from ..model import Robot
-from ..runtime import KernelSet, load
+from ..runtime import KernelSet, shared
 
 
 def robot_of(robot) -> Robot:
@@ -15,8 +15,8 @@ def robot_of(robot) -> Robot:
 
 
 def kernels_for(robot, backend: str = "c", params=None) -> KernelSet:
-    """Loaded kernels: ``robot`` itself when it is a kernel set, else a new handle (the compiled
-    code is loaded once per process) with ``params``."""
+    """Loaded kernels: ``robot`` itself when it is a kernel set, else the shared (frozen) handle of
+    the model, backend and ``params``."""
     if isinstance(robot, KernelSet):
         return robot
-    return load(robot_of(robot), backend=backend, params=params)
+    return shared(robot_of(robot), backend=backend, params=params)

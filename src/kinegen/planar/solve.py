@@ -11,7 +11,7 @@ from ..errors import SingularError
 from ..ir import Kernel
 from ..kind import expect_kind, robot as load_robot
 from ..opcount import count_kernel
-from ..runtime import KernelSet, load as load_kernels
+from ..runtime import KernelSet, load as load_kernels, shared
 from ..spatial import wrap
 from .model import KIND, PlanarParallel
 
@@ -42,8 +42,8 @@ def load(p: PlanarParallel, backend: str = "c") -> PlanarKernels:
 
 
 def kernel(p: PlanarParallel, backend: str = "c"):
-    """The compiled (or NumPy) DeNOC inverse-dynamics kernel of ``p``."""
-    return load(p, backend).inverse_dynamics
+    """The compiled (or NumPy) DeNOC inverse-dynamics kernel of ``p`` (of the shared handle)."""
+    return shared(p, backend).inverse_dynamics
 
 
 def drivers(p: PlanarParallel, t, amplitude=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -2,6 +2,6 @@
 once per process, and wrap kernels as Python callables on a handle per user."""
 from .compile import build, build_key, compile_flags
 from .function import KernelFunction
-from .kernels import BACKENDS, KernelSet, load, load_bundle
+from .kernels import BACKENDS, KernelSet, load, load_bundle, shared
 
-__all__ = ["BACKENDS", "KernelFunction", "KernelSet", "build", "build_key", "compile_flags", "load", "load_bundle"]
+__all__ = ["BACKENDS", "KernelFunction", "KernelSet", "build", "build_key", "compile_flags", "load", "load_bundle", "shared"]

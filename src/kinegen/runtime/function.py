@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 from collections import namedtuple
+from functools import lru_cache
 
 import numpy as np
 
@@ -28,7 +29,7 @@ class KernelFunction:
         self._shape0 = self.data_inputs[0][1] if self.data_inputs else ()
         self._buf = ffi.from_buffer if ffi is not None else None
         self._extra: tuple = ()
-        self._call = self._fast_call() if one is not None and self.result is None and self.data_inputs else None
+        self._call = self._fast_call() if one is not None and self.data_inputs else None
         returns = (f"array of shape {self.output_shape}" if self.result is None else
                    f"({', '.join(f'{n} {s}' for n, s in self.outputs)}), a named tuple")
         self.__doc__ = (f"{info.name}({', '.join(n for n, _ in self.data_inputs)}) -> {returns} "
@@ -137,7 +138,7 @@ class KernelFunction:
         held, so their memory cannot move while cached). The cached ``out`` shares no memory with
         the cached inputs: that is checked once, when one of them is new; a call whose ``out``
         overlaps an input takes the general path, which copies that input first. The closure is
-        :data:`FAST_CALL` specialized to the kernel's number of inputs, so every kernel shares one
+        :data:`FAST_CALL` specialized to the kernel's numbers of inputs and outputs, so every kernel shares one
         output path without paying a Python call for it (that costs ~100 ns, a sixth of a call).
         """
         shapes = tuple(shape for _, shape in self.data_inputs)
@@ -146,9 +147,9 @@ class KernelFunction:
         last_out = [None, None, None]  # last out, its pointer and its end
         admit, admit_out = self._admitters(shapes, seen, ptrs, last_out)
         scope = {"general": self._general, "buf": self._buf, "one": self._one, "empty": np.empty,
-                 "out_shape": self.output_shape, "seen": seen, "ptrs": ptrs, "last_out": last_out,
-                 "admit": admit, "admit_out": admit_out, "kernel": self}
-        exec(_fast_call_source(len(shapes)), scope)  # kinegen's own template, specialized by an int
+                 "out_shapes": [s for _, s in self.outputs], "result": self.result, "seen": seen, "ptrs": ptrs,
+                 "last_out": last_out, "admit": admit, "admit_out": admit_out, "kernel": self}
+        exec(_fast_call_code(len(shapes), len(self.outputs)), scope)  # kinegen's own template, specialized by ints
         return scope["call"]
 
     def _admitters(self, shapes, seen, ptrs, last_out):
@@ -203,24 +204,30 @@ def call(*args, out=None):
     if {missing}:
         return general(args, out)
     if out is None:
-        res = empty(out_shape)
-        one({ptrs}, *kernel._extra, buf(res))
-        return res
-    if out is not last_out[0] and admit_out(out) is None:
+{allocate}
+        one({ptrs}, *kernel._extra, {buffers})
+        return {result}
+    if {several} or (out is not last_out[0] and admit_out(out) is None):
         return general(args, out)
     one({ptrs}, *kernel._extra, last_out[1])
     return out
 """
 
 
-def _fast_call_source(n: int) -> str:
-    """The fast closure's source for a kernel of ``n`` data inputs (n >= 1): the one output path,
-    with the inputs unrolled."""
-    names = [f"a{i}" for i in range(n)]
-    pointers = "\n".join(f"    p{i} = ptrs[{i}] if a{i} is seen[{i}] else admit({i}, a{i}, out)" for i in range(n))
-    return FAST_CALL.format(n=n, names=", ".join(names), pointers=pointers,
-                            missing=" or ".join(f"p{i} is None" for i in range(n)),
-                            ptrs=", ".join(f"p{i}" for i in range(n)))
+@lru_cache(maxsize=None)
+def _fast_call_code(n: int, m: int):
+    """The fast closure's code for a kernel of ``n`` data inputs (n >= 1) and ``m`` outputs: the one
+    output path, with the inputs and outputs unrolled (compiled once per (n, m)); ``out=`` of a
+    kernel with several outputs takes the general path."""
+    source = FAST_CALL.format(
+        n=n, names=", ".join(f"a{i}" for i in range(n)),
+        pointers="\n".join(f"    p{i} = ptrs[{i}] if a{i} is seen[{i}] else admit({i}, a{i}, out)" for i in range(n)),
+        missing=" or ".join(f"p{i} is None" for i in range(n)), ptrs=", ".join(f"p{i}" for i in range(n)),
+        allocate="\n".join(f"        r{j} = empty(out_shapes[{j}])" for j in range(m)),
+        buffers=", ".join(f"buf(r{j})" for j in range(m)),
+        result="r0" if m == 1 else "result(" + ", ".join(f"r{j}" for j in range(m)) + ")",
+        several="True" if m > 1 else "False")
+    return compile(source, f"<kinegen fast call, {n} inputs, {m} outputs>", "exec")
 
 
 _F64 = np.dtype(np.float64)

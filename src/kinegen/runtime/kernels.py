@@ -63,7 +63,10 @@ def backend_named(name: object) -> Backend:
 class KernelSet:
     """The loaded kernels of one model (or of a robot-independent bundle): one attribute per
     quantity, each taking one sample or a batch; ``robot``, ``backend``, ``numeric``,
-    ``quantities``, ``bundle``, ``cache_entry`` and the run-time ``params`` of this handle."""
+    ``quantities``, ``bundle``, ``cache_entry`` and the run-time ``params`` of this handle.
+
+    A handle is cheap: each quantity's callable is made on first use, over the code loaded once
+    per process. ``frozen`` handles (the shared ones of kinegen's own solvers) refuse new params."""
 
     def __init__(self, model, bundle: Bundle, backend: str, module, params=None, entry=None):
         self.robot = model
@@ -72,15 +75,26 @@ class KernelSet:
         self.bundle = bundle
         self.cache_entry = entry
         self.quantities = [k.name for k in bundle.kernels]
+        self.frozen = False
         self._module = module
         self._ffi = getattr(module, "ffi", None)
+        self._infos = {info.name: info for info in bundle.kernels}
         self._functions: list[KernelFunction] = []
-        make = backend_named(backend).function
-        for info in bundle.kernels:
-            f = make(self, info, module)
-            setattr(self, info.name, f.public())
-            self._functions.append(f)
+        self._extra: tuple = ()
         self.params = params
+
+    def __getattr__(self, name: str):
+        """The callable of a quantity, made when first asked for."""
+        infos = self.__dict__.get("_infos", {})
+        if name not in infos:
+            raise AttributeError(f"{type(self).__name__} of {getattr(self.robot, 'name', 'a bundle')} has no "
+                                 f"attribute or quantity {name!r}")
+        f = backend_named(self.backend).function(self, infos[name], self._module)
+        f._extra = self._extra if f.takes_params else ()
+        self._functions.append(f)
+        public = f.public()
+        setattr(self, name, public)
+        return public
 
     @property
     def params(self) -> np.ndarray:
@@ -98,10 +112,13 @@ class KernelSet:
         if self.numeric and value is not None and not np.array_equal(vec, param_vector(self.robot, None)):
             raise ValueError("these kernels were generated with numeric (baked-in) parameters; "
                              "load with numeric=False to change parameters at run time")
+        if self.frozen:
+            raise ValueError("this handle is shared by kinegen's solvers and keeps its parameters; "
+                             "kinegen.load(robot, params=...) gives one of your own")
         self._params = vec
-        extra = (self._ffi.from_buffer(vec),) if self._ffi is not None else ()
+        self._extra = (self._ffi.from_buffer(vec),) if self._ffi is not None else ()
         for f in self._functions:
-            f._extra = extra if f.takes_params else ()
+            f._extra = self._extra if f.takes_params else ()
 
     @property
     def param_names(self) -> list[str]:
@@ -137,6 +154,21 @@ def load(model, backend: str = "c", params=None, numeric: bool = False) -> Kerne
     bundle, module, entry = _loaded((model.fingerprint, backend, numeric), backend,
                                     lambda: cached_bundle(model, numeric, kind.generate))
     return kind.runtime(model, bundle, backend, module, params=params, entry=entry)
+
+
+_SHARED: dict[tuple, KernelSet] = {}
+
+
+def shared(model, backend: str = "c", params=None, numeric: bool = False) -> KernelSet:
+    """The frozen handle kinegen's own solvers use (inverse kinematics, simulation, DeNOC position
+    analysis), one per (model fingerprint, backend, numeric, params): loaded kernel sets are cached
+    by what determines their results, and nobody changes a cached one."""
+    key = (model.fingerprint, backend, bool(numeric), param_vector(model, params).tobytes())
+    if key not in _SHARED:
+        handle = load(model, backend, params, numeric)
+        handle.frozen = True
+        _SHARED[key] = handle
+    return _SHARED[key]
 
 
 def load_bundle(bundle: Bundle, backend: str = "c") -> KernelSet:

@@ -21,9 +21,10 @@ import numpy as np
 from ..errors import SingularError
 from ..spatial import check_pose
 from ..kind import expect_kind, robot as load_robot
+from ..runtime import shared
 from .assembly import assembly_modes
 from .derive import ELIMINATING, REMAINING
-from .kernels import PlatformKernels, load
+from .kernels import PlatformKernels
 from .model import KIND, Platform
 from .newton import DirectResult, check_guess, check_legs, newton, newton_c, result, solve, why
 from .poses import euler_from_pose, pose_from_euler, pose_from_rotvec, rotvec_from_pose
@@ -39,9 +40,10 @@ def platform_of(robot) -> Platform:
 
 
 def kernels_of(robot, backend: str = "c") -> PlatformKernels:
+    """The platform's kernels: ``robot`` itself when loaded, else the shared handle."""
     if isinstance(robot, PlatformKernels):
         return robot
-    return load(platform_of(robot), backend)
+    return shared(platform_of(robot), backend)
 
 
 def inverse(robot, pose) -> np.ndarray:
