@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import hashlib
 from dataclasses import dataclass
+from pathlib import Path
 from functools import cached_property
 
 import numpy as np
@@ -12,7 +13,7 @@ import sympy as sp
 
 import kinegen
 from kinegen import cli
-from kinegen.errors import ModelError, UnknownQuantityError
+from kinegen.errors import ModelError, ShapeError, UnknownQuantityError
 from kinegen.ir import Builder, Kernel, Tensor, optimize
 from kinegen.kind import KINDS, Kind, kind_of, register
 from kinegen.pipeline import generate
@@ -128,3 +129,31 @@ def test_solvers_share_one_frozen_handle_per_parameter_set():
     assert mine is not a and not mine.frozen
     with pytest.raises(AttributeError, match="no attribute or quantity 'nope'"):
         mine.nope
+
+
+def test_outputs_that_share_memory_are_refused(toy_kind, tmp_path):
+    path = tmp_path / "toy.toml"
+    path.write_text(TOY_FILE.format(name="toy3", gain=2))
+    for backend in ("c", "numpy"):
+        k = kinegen.load(kinegen.robot(path), backend=backend)
+        y = np.empty(1)
+        with pytest.raises(ShapeError, match="share memory"):
+            k.scale(np.array([1.0]), out=(y, y))
+
+
+def test_parameters_named_like_derivation_names_change_nothing():
+    """A parameter called like a named intermediate (w2_z, the angular velocity of link 2) is a
+    different symbol from it (it used to send the scheduler into a loop); one called like a kernel
+    input (tau1) is refused."""
+    from kinegen.kind import parse_robot
+    text = (Path(kinegen.__file__).parent / "robots" / "planar2r.toml").read_text()
+    renamed = parse_robot(text.replace('m2 = 1.5', 'w2_z = 1.5').replace('mass = "m2"', 'mass = "w2_z"'))
+    plain = kinegen.robot("planar2r")
+    q, qd, qdd = np.array([0.3, -0.4]), np.array([0.5, 0.2]), np.array([-0.1, 0.7])
+    from kinegen.pipeline import derive
+    names = [lhs.name for lhs, _ in derive(renamed, "rnea").assignments]
+    assert "w2_z" not in names and "wd2_z" in names  # the intermediate steps aside for the parameter
+    a, b = kinegen.load(renamed, backend="numpy"), kinegen.load(plain, backend="numpy")
+    assert np.allclose(a.rnea(q, qd, qdd), b.rnea(q, qd, qdd), rtol=1e-13, atol=1e-13)
+    with pytest.raises(ModelError, match="reserved"):
+        parse_robot(text.replace('m2 = 1.5', 'tau1 = 1.5').replace('mass = "m2"', 'mass = "tau1"'))

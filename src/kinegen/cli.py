@@ -9,6 +9,7 @@ import numpy as np
 
 from . import __version__
 from .cache import atomic_write, cache_root, write_bundle
+from .emit.safe_text import printable
 from .errors import KinegenError
 from .kind import builtin_names, kind_of, robot as load_robot, supporting
 from .report import markdown_table, ops_json, ops_markdown
@@ -106,7 +107,7 @@ def _list(args) -> int:
     rows = []
     for name in builtin_names():
         r = load_robot(name)
-        rows.append([name, r.dof, kind_of(r).describe(r), r.description])
+        rows.append([name, r.dof, kind_of(r).describe(r), printable(r.description)])
     print(markdown_table(("robot", "dof", "convention", "description"), rows))
     return 0
 
@@ -164,7 +165,7 @@ def _ops(args) -> int:
 
 def _demo(args) -> int:
     robot = _robot(args)
-    print(f"== kinegen {__version__}: {robot.name} ({robot.description})\n")
+    print(f"== kinegen {__version__}: {robot.name} ({printable(robot.description)})\n")
     args.out = args.out or Path("out") / robot.name
     _generate(args)
     print()

@@ -321,3 +321,21 @@ def test_names_must_be_identifiers(field, value):
         text = text.replace("l1 = 1.0", f"{toml_string(value)} = 1.0")
     with pytest.raises(ModelError):
         parse_robot(text)
+
+
+def test_header_fields_are_in_the_fingerprint():
+    text = (ROBOTS / "planar2r.toml").read_text(encoding="utf-8")
+    metres, centimetres = parse_robot(text), parse_robot(text.replace('convention = "standard"', 'convention = "standard"\nlength_unit = "cm"'))
+    assert metres.fingerprint != centimetres.fingerprint and metres.model_fingerprint == centimetres.model_fingerprint
+    platform_text = (ROBOTS / "tssm_merlet.toml").read_text(encoding="utf-8")
+    moved = re.sub(r"^nominal_kinematic = \[[^\]]*\]", "nominal_kinematic = [0, 0, 45, 0, 0, 0]", platform_text, flags=re.M)
+    assert moved != platform_text and parse_robot(moved).fingerprint != parse_robot(platform_text).fingerprint
+
+
+def test_summaries_and_listings_escape_terminal_controls(tmp_path, capsys):
+    from kinegen import cli
+    path = tmp_path / "arm.toml"
+    path.write_text(with_description("planar2r", "\x1b]0;owned\x07\x1b[2J text"), encoding="utf-8")
+    assert cli.main(["show", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "\x1b" not in out and "\x07" not in out and "<U+001B>]0;owned<U+0007><U+001B>[2J text" in out

@@ -86,3 +86,15 @@ def test_random_six_six_platform_kernels_match_reference(rng):
     T = ref.pose_zxz([1, -2, 38, 0.2, 0.3, -0.1])
     assert relative_error(k.inverse_kinematics(T)[:, 3], ref.leg_lengths(p.base, p.platform, T)) < 1e-13
     assert relative_error(k.inverse_jacobian(T), ref.inverse_jacobian(p.base, p.platform, T)) < 1e-9
+
+
+def test_compiled_newton_checks_its_arrays(tssm_c):
+    import pytest
+    from kinegen.errors import ShapeError
+    opts = tssm_c.newton_options(0.01, 10)
+    rho, T0, T, info = np.full(6, 40.0), np.eye(4), np.empty((4, 4)), np.empty(3)
+    for bad in (dict(T=np.empty(3)), dict(info=np.empty(1)), dict(rho=np.full(6, 40, dtype=np.int64)),
+                dict(T0=np.eye(4)[:, ::-1])):
+        args = dict(rho=rho, T0=T0, opts=opts, T=T, info=info) | bad
+        with pytest.raises(ShapeError):
+            tssm_c.newton_c(**args)

@@ -21,7 +21,7 @@ from __future__ import annotations
 import re
 import unicodedata
 
-__all__ = ["Safe", "UnsafeTextError", "c_comment", "code", "identifier", "py_comment", "py_docstring"]
+__all__ = ["Safe", "UnsafeTextError", "c_comment", "code", "identifier", "printable", "py_comment", "py_docstring"]
 
 MAX_COMMENT = 2000  # characters of user text kept per line; the rest is cut with a note
 
@@ -103,3 +103,9 @@ def py_docstring(text: object) -> Safe:
     """Text inside a triple-quoted docstring: no quote or backslash that could end or escape it."""
     s = _printable(text, extra="\\\"")
     return Safe(_CODING.sub(r"\1 \2", s))
+
+
+def printable(text: object) -> str:
+    """Free text for a terminal or a report: controls, escapes (ANSI/OSC sequences) and separators
+    written as <U+XXXX>, so a robot file cannot drive the user's terminal."""
+    return _printable(text)

@@ -95,11 +95,10 @@ class Builder:
         if is_trivial(expr):
             return expr
         if name is None:
-            name = f"{self.prefix}{self._count}"
+            sym = sp.Symbol(f"{self.prefix}{self._count}", real=True)
             self._count += 1
-        else:
-            name = self._unique(name)
-        sym = sp.Symbol(name, real=True)
+        else:  # a Dummy: never equal to a robot's parameter symbol of the same name (renaming makes it plain)
+            sym = sp.Dummy(self._unique(name), real=True)
         self.assignments.append((sym, expr))
         return sym
 

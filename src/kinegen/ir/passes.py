@@ -144,8 +144,8 @@ def rename(k: Kernel) -> Kernel:
     mapping: dict[sp.Symbol, sp.Symbol] = {}
     counter = 0
     for lhs, _ in k.assignments:
-        if lhs.name in kept:
-            mapping[lhs] = lhs
+        if lhs.name in kept:  # a derivation's name (a Dummy while building): the plain symbol of that name
+            mapping[lhs] = sp.Symbol(lhs.name, real=True)
             continue
         if lhs.name.startswith(("_s", "_c")):
             name = lhs.name[1:]

@@ -10,12 +10,12 @@ import numpy as np
 import sympy as sp
 
 from ..errors import ModelError
-from .expr import JOINT_VARIABLE, RESERVED, ExprError, check_identifier, evaluate, parse_value
+from .expr import KERNEL_INPUT, RESERVED, ExprError, check_identifier, evaluate, parse_value
 from .files import MAX_URDF_FILE, inside_folder, read_text_bounded
 from .general import convert, unit_axis
 from .inertia_check import check_inertia, half_unit
 from .types import CONVENTIONS, JOINT_TYPES, LENGTH_UNITS, Drive, Frame, Inertia, Joint, Parameter, Point, Robot
-from .urdf import MAX_SNAP_TOL, load_urdf
+from .urdf import MAX_JOINTS, MAX_SNAP_TOL, load_urdf
 
 TOP_KEYS = {"name", "description", "convention", "gravity", "parameters", "joints", "base", "tool",
             "points", "length_unit", "inertia_check"}
@@ -23,7 +23,6 @@ JOINT_KEYS = {"type", "name", "alpha", "a", "d", "theta", "offset", "mass", "com
               "motor_inertia", "gear_ratio", "viscous", "coulomb", "limits"}
 PS_KEYS = (JOINT_KEYS - {"alpha", "a", "d", "theta"}) | {"xyz", "rpy"}
 URDF_KEYS = PS_KEYS | {"axis"}
-MAX_JOINTS = 100
 MAX_PARAMETERS = 256
 MAX_POINTS = 256
 MAX_EXPRESSION_TEXT = 20000  # characters of expression strings in one file (each is bounded in time)
@@ -184,8 +183,9 @@ class _Reader:
         out = []
         for name, raw in table.items():
             why = check_identifier(name)
-            if why is None and (name in RESERVED or JOINT_VARIABLE.match(name)):
-                why = "reserved (pi, function names, joint variables q1.., qd1.., qdd1..)"
+            if why is None and (name in RESERVED or KERNEL_INPUT.match(name)):
+                why = ("reserved (pi, function names, and the kernels' input names q1.., qd1.., qdd1.., tau1.., f1.., "
+                       "V1.., A1.., g1.., w1_1.., T_0_0..)")
             if why:
                 raise self.fail(f"parameter name is {why}", field=f"parameters.{name}", value=name,
                                 expected="a C identifier that is not a keyword or reserved name")

@@ -140,9 +140,9 @@ class Robot:
 
     @cached_property
     def fingerprint(self) -> str:
-        """A hash of everything that determines the generated files, header text included (not the
-        robot file's comments): cached bundles are keyed by it."""
-        return hashlib.sha256(repr((_canonical(self), self.description)).encode()).hexdigest()[:16]
+        """A hash of everything that determines the generated files, header text included (description,
+        length unit; not the robot file's comments): cached bundles are keyed by it."""
+        return hashlib.sha256(repr((_canonical(self), self.description, self.length_unit)).encode()).hexdigest()[:16]
 
     @cached_property
     def model_fingerprint(self) -> str:

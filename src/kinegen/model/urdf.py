@@ -38,6 +38,7 @@ MOVABLE = {"revolute": "R", "continuous": "R", "prismatic": "P"}
 KNOWN = set(MOVABLE) | {"fixed", "floating", "planar"}
 MAX_NUMBER = 64  # characters of one number in an attribute
 MAX_NAME = 64  # characters of a robot name (it prefixes generated functions and file names)
+MAX_JOINTS = 100  # movable joints of an imported chain, the TOML files' limit
 MAX_SNAP_TOL = 0.1  # rad; snapping is for rounding of k·π/2, not for moving joints
 INERTIA_CHECKS = ("physical", "psd")  # see kinegen.model.inertia_check
 # a plain ASCII decimal (float() also takes "nan", "1_0" and other scripts' digits); unambiguous: linear time
@@ -521,6 +522,9 @@ def load_urdf(path_or_text: str | os.PathLike, base: str | None = None, tip: str
     chain = _Chain(rd, tree, base, tip, options["lock"], missing_inertial)
     _check_lock(chain, source)
     general, tool_placement = chain.joints()
+    if len(general) > MAX_JOINTS:
+        raise ModelError(f"the chain {_clip(base, 60)} -> {_clip(tip, 60)} has {len(general)} movable joints",
+                         source=source, field="tip", expected=f"at most {MAX_JOINTS} (as for TOML robot files)")
     if not general:
         raise ModelError(f"no movable joint between '{_clip(base, 60)}' and '{_clip(tip, 60)}'", source=source,
                          expected="at least one revolute, continuous or prismatic joint")

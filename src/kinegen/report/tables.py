@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import json
 
+from ..emit.safe_text import printable
 from ..model import Robot
 from ..model.expr import show_value
 from ..opcount import OpCount
@@ -36,8 +37,8 @@ _s = show_value
 
 def serial_summary(robot: Robot) -> str:
     """The parsed model: DH table, parameters, inertial and drive data, frames and points."""
-    out = [f"{robot.name}: {robot.description}",
-           f"source: {robot.source}", f"convention: {robot.convention}   dof: {robot.dof}   "
+    out = [f"{robot.name}: {printable(robot.description)}",
+           f"source: {printable(robot.source)}", f"convention: {robot.convention}   dof: {robot.dof}   "
            f"length unit: {robot.length_unit}   gravity: [{', '.join(map(_s, robot.gravity))}]", ""]
     limits = lambda j: "" if j.limits is None else f"[{_s(j.limits[0])}, {_s(j.limits[1])}]"
     if robot.convention == "paul-schaffa":
@@ -72,7 +73,7 @@ def serial_summary(robot: Robot) -> str:
         out += ["Points of interest", markdown_table(("name", "link", "xyz"),
                 [[p.name, p.link, "[" + ", ".join(map(_s, p.xyz)) + "]"] for p in robot.points])]
     if robot.notes:
-        out += [""] + [f"note: {n}" for n in robot.notes]
+        out += [""] + [f"note: {printable(n)}" for n in robot.notes]
     return "\n".join(out).rstrip() + "\n"
 
 
@@ -80,7 +81,7 @@ def platform_summary(p) -> str:
     """A Gough–Stewart platform: architecture, leg table (base and platform points), limits, nominal poses."""
     rows = [[i + 1, "[" + ", ".join(map(_s, a)) + "]", "[" + ", ".join(map(_s, b)) + "]"]
             for i, (a, b) in enumerate(zip(p.base_exact, p.platform_exact))]
-    out = [f"{p.name}: {p.description}", f"source: {p.source}",
+    out = [f"{p.name}: {printable(p.description)}", f"source: {printable(p.source)}",
            f"kind: gough-stewart {p.architecture}   length unit: {p.length_unit}   "
            f"Euler angles: {p.euler} (R = Rz(psi) Rx(theta) Rz(phi))", "",
            "Legs (A_i in the base frame, B_i in the platform frame)",
@@ -89,7 +90,7 @@ def platform_summary(p) -> str:
            f"nominal pose, kinematic Jacobian: {list(p.nominal_kinematic)} (x y z, deg)",
            f"nominal pose, Euler-angle Jacobian: {list(p.nominal_euler)}"]
     if p.notes:
-        out.append(f"notes: {p.notes}")
+        out.append(f"notes: {printable(p.notes)}")
     return "\n".join(out) + "\n"
 
 
@@ -100,7 +101,7 @@ def planar_summary(p) -> str:
     links = [["proximal (joint 1 actuated)", _s(p.proximal.length), _s(p.proximal.mass), _s(p.proximal.inertia)],
              ["distal", _s(p.distal.length), _s(p.distal.mass), _s(p.distal.inertia)],
              ["platform (side)", _s(p.side), _s(p.platform_mass), _s(p.platform_inertia)]]
-    out = [f"{p.name}: {p.description}", f"source: {p.source}",
+    out = [f"{p.name}: {printable(p.description)}", f"source: {printable(p.source)}",
            f"kind: planar-parallel, 3 RRR legs   gravity: [{', '.join(map(_s, p.gravity))}]", "",
            markdown_table(("leg", "base pivot", "platform vertex angle", "theta0", "amplitude c"), rows), "",
            markdown_table(("body", "length", "mass", "inertia about COM"), links), "",

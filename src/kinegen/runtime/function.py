@@ -92,6 +92,11 @@ class KernelFunction:
                     and o.flags.c_contiguous and o.flags.writeable):
                 raise ShapeError(f"{self.name}: out{'' if self.result is None else f' ({name})'} must be a "
                                  f"writable C-contiguous float64 array of shape {shape}")
+        for i in range(len(given)):  # the C kernels take restrict pointers: outputs may not overlap
+            for j in range(i):
+                if np.may_share_memory(given[i], given[j]):
+                    raise ShapeError(f"{self.name}: out arrays {self.outputs[j][0]} and {self.outputs[i][0]} "
+                                     "share memory; give each output its own array")
         return list(given)
 
     def __call__(self, *args, out: np.ndarray | None = None) -> np.ndarray:

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import hashlib
 import types
+from collections import OrderedDict
 from typing import Protocol
 
 import numpy as np
@@ -156,7 +157,8 @@ def load(model, backend: str = "c", params=None, numeric: bool = False) -> Kerne
     return kind.runtime(model, bundle, backend, module, params=params, entry=entry)
 
 
-_SHARED: dict[tuple, KernelSet] = {}
+_SHARED: OrderedDict[tuple, KernelSet] = OrderedDict()
+SHARED_HANDLES = 64  # the most recently used ones are kept (a parameter sweep does not grow memory)
 
 
 def shared(model, backend: str = "c", params=None, numeric: bool = False) -> KernelSet:
@@ -164,11 +166,14 @@ def shared(model, backend: str = "c", params=None, numeric: bool = False) -> Ker
     analysis), one per (model fingerprint, backend, numeric, params): loaded kernel sets are cached
     by what determines their results, and nobody changes a cached one."""
     key = (model.fingerprint, backend, bool(numeric), param_vector(model, params).tobytes())
-    if key not in _SHARED:
+    handle = _SHARED.pop(key, None)
+    if handle is None:
         handle = load(model, backend, params, numeric)
         handle.frozen = True
-        _SHARED[key] = handle
-    return _SHARED[key]
+    _SHARED[key] = handle
+    while len(_SHARED) > SHARED_HANDLES:
+        _SHARED.popitem(last=False)
+    return handle
 
 
 def load_bundle(bundle: Bundle, backend: str = "c") -> KernelSet:

@@ -6,6 +6,7 @@ import numpy as np
 
 from .. import __version__
 from ..emit.bundle import Bundle
+from ..errors import ShapeError
 from ..ir import Kernel
 from ..opcount import count_kernel
 from ..runtime import KernelSet, load as load_kernels
@@ -54,8 +55,13 @@ class PlatformKernels(KernelSet):
     def newton_c(self, rho: np.ndarray, T0: np.ndarray, opts: np.ndarray, T: np.ndarray, info: np.ndarray) -> int:
         """One compiled Newton solve; float64 C-contiguous rho (6,), T0 (4, 4), opts (5,) from
         ``newton_options``, T (4, 4) and info (3,) written. Returns the status."""
-        if opts.shape != (5,):
-            raise ValueError(f"opts has shape {opts.shape}; expected (5,) from newton_options()")
+        for name, a, shape in (("rho", rho, (6,)), ("T0", T0, (4, 4)), ("opts", opts, (5,)), ("T", T, (4, 4)),
+                               ("info", info, (3,))):
+            if not (isinstance(a, np.ndarray) and a.dtype == np.float64 and a.shape == shape and a.flags.c_contiguous):
+                raise ShapeError(f"newton_c: {name} must be a C-contiguous float64 array of shape {shape}"
+                                 + (" (opts from newton_options())" if name == "opts" else ""))
+        if not (T.flags.writeable and info.flags.writeable):
+            raise ShapeError("newton_c: T and info must be writable")
         buf = self._ffi.from_buffer
         return self._newton(buf(rho), buf(T0), buf(opts), buf(T), buf(info))
 

@@ -77,8 +77,11 @@ class Platform:
 
     @cached_property
     def fingerprint(self) -> str:
-        """Everything that determines the generated files, the description (header text) included."""
-        return hashlib.sha256(repr((self.model_fingerprint, self.name, self.description)).encode()).hexdigest()[:16]
+        """Everything that determines the generated files (the header's description and unit included)
+        and the solvers' results (the nominal poses of the constant-Jacobian schemes)."""
+        canon = (self.model_fingerprint, self.name, self.description, self.length_unit, self.nominal_kinematic,
+                 self.nominal_euler)
+        return hashlib.sha256(repr(canon).encode()).hexdigest()[:16]
 
     @cached_property
     def model_fingerprint(self) -> str:
