@@ -147,23 +147,23 @@ class KernelFunction:
         output path without paying a Python call for it (that costs ~100 ns, a sixth of a call).
         """
         shapes = tuple(shape for _, shape in self.data_inputs)
-        seen: list = [_UNSET] * len(shapes)  # last arrays (never ``is`` an argument at first)
-        ptrs: list = [None] * len(shapes)  # and their pointers
-        last_out = [None, None, None]  # last out, its pointer and its end
-        admit, admit_out = self._admitters(shapes, seen, ptrs, last_out)
+        slots: list = [(_UNSET, None)] * len(shapes)  # (last array, its pointer) per input, one tuple each
+        last: list = [(None, None, None)]  # (last out, its pointer, its end), one tuple
+        admit, admit_out = self._admitters(shapes, slots, last)
         scope = {"general": self._general, "buf": self._buf, "one": self._one, "empty": np.empty,
-                 "out_shapes": [s for _, s in self.outputs], "result": self.result, "seen": seen, "ptrs": ptrs,
-                 "last_out": last_out, "admit": admit, "admit_out": admit_out, "kernel": self}
+                 "out_shapes": [s for _, s in self.outputs], "result": self.result, "slots": slots,
+                 "last": last, "admit": admit, "admit_out": admit_out, "kernel": self}
         exec(_fast_call_code(len(shapes), len(self.outputs)), scope)  # kinegen's own template, specialized by ints
         return scope["call"]
 
-    def _admitters(self, shapes, seen, ptrs, last_out):
+    def _admitters(self, shapes, slots, last):
         """The fast path's cache-miss steps: take a new input, take a new ``out``.
 
-        Both keep the memory of ``last_out[0]`` apart from that of every array in ``seen``; either
+        Both keep the memory of the cached ``out`` apart from that of every cached input; either
         returns None to send the call to the general path (not one plain float64 sample, or an
         overlap). Every array here is C-contiguous, so comparing the byte ranges of the cdata
-        pointers is exact (and several times cheaper than ``np.may_share_memory``).
+        pointers is exact (and several times cheaper than ``np.may_share_memory``). An array and its
+        pointer are stored as one tuple, so no thread ever pairs an array with another's pointer.
         """
         buf, f64, ndarray = self._buf, _F64, np.ndarray
         sizes = [8 * math.prod(shape) for shape in shapes]
@@ -177,13 +177,13 @@ class KernelFunction:
                 p = buf(a)  # raises for a non-contiguous view
             except (BufferError, ValueError, TypeError):
                 return None
-            cached = last_out[0]
+            cached, start, end = last[0]
             if cached is not None:
                 if out is not cached:
-                    last_out[0] = None  # never checked against a: checked when it is next used
-                elif p < last_out[2] and last_out[1] < p + sizes[i]:
+                    last[0] = (None, None, None)  # never checked against a: checked when it is next used
+                elif p < end and start < p + sizes[i]:
                     return None
-            seen[i], ptrs[i] = a, p
+            slots[i] = (a, p)
             return p
 
         def admit_out(out):
@@ -191,10 +191,10 @@ class KernelFunction:
             res = self._out(out, None)
             start = buf(res)
             end = start + out_size
-            for p, size in zip(ptrs, sizes):
-                if p < end and start < p + size:
+            for (_, p), size in zip(slots, sizes):
+                if p is not None and p < end and start < p + size:
                     return None
-            last_out[:] = res, start, end
+            last[0] = (res, start, end)
             return start
 
         return admit, admit_out
@@ -212,9 +212,14 @@ def call(*args, out=None):
 {allocate}
         one({ptrs}, *kernel._extra, {buffers})
         return {result}
-    if {several} or (out is not last_out[0] and admit_out(out) is None):
-        return general(args, out)
-    one({ptrs}, *kernel._extra, last_out[1])
+    cached = last[0]
+    if out is cached[0] and not {several}:
+        po = cached[1]
+    else:
+        po = None if {several} else admit_out(out)
+        if po is None:
+            return general(args, out)
+    one({ptrs}, *kernel._extra, po)
     return out
 """
 
@@ -226,7 +231,8 @@ def _fast_call_code(n: int, m: int):
     kernel with several outputs takes the general path."""
     source = FAST_CALL.format(
         n=n, names=", ".join(f"a{i}" for i in range(n)),
-        pointers="\n".join(f"    p{i} = ptrs[{i}] if a{i} is seen[{i}] else admit({i}, a{i}, out)" for i in range(n)),
+        pointers="\n".join(f"    s{i} = slots[{i}]\n    p{i} = s{i}[1] if a{i} is s{i}[0] else admit({i}, a{i}, out)"
+                           for i in range(n)),
         missing=" or ".join(f"p{i} is None" for i in range(n)), ptrs=", ".join(f"p{i}" for i in range(n)),
         allocate="\n".join(f"        r{j} = empty(out_shapes[{j}])" for j in range(m)),
         buffers=", ".join(f"buf(r{j})" for j in range(m)),
