@@ -7,7 +7,7 @@ import sympy as sp
 
 from .derive.simplify import compact
 from .derive.singular import singularities as _singularities
-from .kind import kind_of, robot as _read_robot
+from .kind import kind_of, model_of as _model, robot as _read_robot
 from .opcount import OpCount, count_kernel
 from .runtime import KernelSet, load as _load
 
@@ -16,11 +16,6 @@ def robot(name_or_path: str | os.PathLike, **options):
     """A built-in robot by name (``kinegen list``), a robot file (TOML) by path, or a URDF file
     (``kinegen.robot("arm.urdf", base="base_link", tip="tool0")``; options of ``load_urdf``)."""
     return _read_robot(name_or_path, **options)
-
-
-def _model(r):
-    """A model: a name or path is read, a model is itself."""
-    return _read_robot(r) if isinstance(r, (str, os.PathLike)) else r
 
 
 def load(robot_or_name, backend: str = "c", params=None, numeric: bool = False) -> KernelSet:

@@ -35,6 +35,7 @@ def cache_name(name: str, limit: int = 64) -> str:
     return raw[:limit - 13].decode(errors="ignore") + "_" + hashlib.sha256(raw).hexdigest()[:12]
 
 
+WRITE_TEMPORARIES = (".*.tmp",)  # atomic_write's files (a killed write leaves one)
 STALE_AFTER = 3600.0  # seconds: a temporary this old was left by a killed build or write
 
 
@@ -91,7 +92,7 @@ def cached_bundle(model, numeric: bool, generate: Callable[[object, bool], Bundl
         pass  # missing or corrupt: derive again
     bundle = generate(model, numeric)
     try:
-        remove_stale(path.parent, (".*.tmp",))
+        remove_stale(path.parent, WRITE_TEMPORARIES)
         atomic_write(path, json.dumps(bundle.to_dict(), sort_keys=True))
     except OSError:
         _UNSAVED[path] = bundle

@@ -168,6 +168,11 @@ def robot(name_or_path: str | os.PathLike, **options):
     return parse_robot(text, source=str(path), folder=path.parent)
 
 
+def model_of(robot_or_name):
+    """A model: a built-in name or a path is read (``robot``), a model is itself."""
+    return robot(robot_or_name) if isinstance(robot_or_name, (str, os.PathLike)) else robot_or_name
+
+
 def _suffixes() -> list[str]:
     return [s for k in KINDS.values() for s in k.importers]
 

@@ -2,7 +2,7 @@
 loaded kernels) and its loaded kernels."""
 from __future__ import annotations
 
-from ..kind import robot as load_robot
+from ..kind import expect_kind, model_of
 from ..model import Robot
 from ..runtime import KernelSet, shared
 
@@ -11,7 +11,7 @@ def robot_of(robot) -> Robot:
     """The model: of loaded kernels, itself, or a built-in name / robot file loaded."""
     if isinstance(robot, KernelSet):
         return robot.robot
-    return robot if isinstance(robot, Robot) else load_robot(robot)
+    return expect_kind(model_of(robot), "serial", "kinegen.ik")
 
 
 def kernels_for(robot, backend: str = "c", params=None) -> KernelSet:

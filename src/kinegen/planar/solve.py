@@ -9,7 +9,7 @@ from scipy.optimize import root
 from .. import __version__
 from ..errors import SingularError
 from ..ir import Kernel
-from ..kind import expect_kind, robot as load_robot
+from ..kind import expect_kind, model_of
 from ..opcount import count_kernel
 from ..runtime import KernelSet, load as load_kernels, shared
 from ..spatial import wrap
@@ -130,7 +130,7 @@ def inverse_dynamics(robot, t, *, amplitude=None, wrench=None, backend: str = "c
     (a number or an array in [0, ∞)); ``wrench`` = [n, f_x, f_y] working on the platform at P
     (constant, or (n, 3) per time). The assembly mode is followed by continuity from the robot
     file's ``pose0`` at t = 0."""
-    p = expect_kind(load_robot(robot) if isinstance(robot, str) else robot, KIND, "kinegen.planar.inverse_dynamics")
+    p = expect_kind(model_of(robot), KIND, "kinegen.planar.inverse_dynamics")
     t = np.atleast_1d(np.asarray(t, dtype=float))
     if t.ndim != 1 or not np.all(np.isfinite(t)) or np.any(t < 0):
         raise ValueError("t must be finite times >= 0 (a number or a 1-d array)")

@@ -26,7 +26,6 @@ from ..errors import BuildError
 from ..cache import cache_name, remove_stale
 
 BUILD_TEMPORARIES = (".*-*.*", ".trash-*")  # mkdtemp folders of builds and of replaced entries
-BUNDLE_TEMPORARIES = (".*.tmp",)  # atomic_write's files
 
 
 def _cpu_tag() -> str:
@@ -136,7 +135,6 @@ def build(robot: str, c_source: str, cdef: str, root: Path) -> tuple[object, Pat
         try:
             entry.parent.mkdir(parents=True, exist_ok=True)
             remove_stale(entry.parent, BUILD_TEMPORARIES)
-            remove_stale(root / "bundles", BUNDLE_TEMPORARIES)
             tmp = Path(tempfile.mkdtemp(prefix=f".{key}.", dir=entry.parent))
         except OSError as exc:
             raise _unwritable(entry.parent, exc) from None

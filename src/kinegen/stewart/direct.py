@@ -20,7 +20,7 @@ import numpy as np
 
 from ..errors import SingularError
 from ..spatial import check_pose
-from ..kind import expect_kind, robot as load_robot
+from ..kind import expect_kind, model_of
 from ..runtime import shared
 from .assembly import assembly_modes
 from .derive import ELIMINATING, REMAINING
@@ -36,7 +36,7 @@ def platform_of(robot) -> Platform:
     """The platform: of its kernels, itself, or a built-in name / robot file loaded."""
     if isinstance(robot, PlatformKernels):
         return robot.platform
-    return expect_kind(load_robot(robot) if isinstance(robot, str) else robot, KIND, "kinegen.stewart")
+    return expect_kind(model_of(robot), KIND, "kinegen.stewart")
 
 
 def kernels_of(robot, backend: str = "c") -> PlatformKernels:
