@@ -25,8 +25,7 @@ class KernelFunction:
         self.outputs = [(n, tuple(s)) for n, s in info.outputs]
         self.output_shape = self.outputs[0][1]
         self.result = namedtuple(f"{info.name}_result", [n for n, _ in self.outputs]) if len(self.outputs) > 1 else None
-        self._one, self._batch, self._ffi, self._py = one, batch, ffi, py
-        self._shape0 = self.data_inputs[0][1] if self.data_inputs else ()
+        self._one, self._batch, self._py = one, batch, py
         self._buf = ffi.from_buffer if ffi is not None else None
         self._extra: tuple = ()
         self._call = self._fast_call() if one is not None and self.data_inputs else None
