@@ -18,10 +18,11 @@ def robot(name_or_path: str | os.PathLike, **options):
     return _read_robot(name_or_path, **options)
 
 
-def load(robot_or_name, backend: str = "c", params=None, numeric: bool = False) -> KernelSet:
+def load(robot_or_name, backend: str = "c", params=None, numeric: bool = False, kernels=None) -> KernelSet:
     """Build (cached) and load the kernels of a robot of any kind; ``params`` overrides parameter
-    values on the returned handle only."""
-    return _load(_model(robot_or_name), backend=backend, params=params, numeric=numeric)
+    values on the returned handle only; ``kernels=["regressor", ...]`` builds just those quantities
+    (default: every quantity but the optional ones, see ``kinegen ops``)."""
+    return _load(_model(robot_or_name), backend=backend, params=params, numeric=numeric, kernels=kernels)
 
 
 def count(robot_or_name, quantity: str, numeric: bool = False) -> OpCount:

@@ -74,15 +74,17 @@ _CODE_HASH: str | None = None
 _UNSAVED: dict[Path, Bundle] = {}  # bundles the cache could not take, by the file they belong in
 
 
-def cached_bundle(model, numeric: bool, generate: Callable[[object, bool], Bundle]) -> Bundle:
+def cached_bundle(model, numeric: bool, generate: Callable[..., Bundle], kernels: list[str] | None = None) -> Bundle:
     """``generate(model, numeric)`` with an on-disk cache keyed by the model's fingerprint (which
-    includes its description), the options and kinegen's code.
+    includes its description), the options, the quantities asked for (``kernels``: None for the
+    default set, else ``generate(model, numeric, kernels)``) and kinegen's code.
 
     A cache that cannot be written (read-only, full, under a file) keeps the bundle in memory."""
     global _CODE_HASH
     if _CODE_HASH is None:
         _CODE_HASH = code_hash()
-    key = hashlib.sha256(f"{model.fingerprint}|{numeric}|{_CODE_HASH}".encode()).hexdigest()[:24]
+    chosen = "" if kernels is None else "|" + ",".join(kernels)
+    key = hashlib.sha256(f"{model.fingerprint}|{numeric}{chosen}|{_CODE_HASH}".encode()).hexdigest()[:24]
     path = cache_root() / "bundles" / f"{cache_name(model.name)}-{key}.json"
     if path in _UNSAVED:
         return _UNSAVED[path]
@@ -90,7 +92,7 @@ def cached_bundle(model, numeric: bool, generate: Callable[[object, bool], Bundl
         return Bundle.from_dict(json.loads(path.read_text(encoding="utf-8")))
     except (OSError, ValueError, TypeError, KeyError):
         pass  # missing or corrupt: derive again
-    bundle = generate(model, numeric)
+    bundle = generate(model, numeric) if kernels is None else generate(model, numeric, kernels)
     try:
         remove_stale(path.parent, WRITE_TEMPORARIES)
         atomic_write(path, json.dumps(bundle.to_dict(), sort_keys=True))

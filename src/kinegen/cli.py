@@ -13,6 +13,7 @@ from .emit.safe_text import printable
 from .errors import KinegenError
 from .kind import builtin_names, kind_of, robot as load_robot, supporting
 from .report import markdown_table, ops_json, ops_markdown
+from .opcount import count_kernel
 from .runtime import load
 
 
@@ -36,6 +37,12 @@ def _parser() -> argparse.ArgumentParser:
         _urdf_options(s)
         s.add_argument("--numeric", action="store_true",
                        help="bake parameter values in (default: symbolic, taken at run time in params)")
+        if name in ("generate", "build", "ops"):
+            s.add_argument("--kernels", nargs="+", default=None, metavar="NAME",
+                           help="only these quantities (default: all but the optional ones, which "
+                                "`kinegen ops ROBOT` names)")
+        if name == "ops":
+            s.add_argument("--all", action="store_true", help="count the optional quantities too")
         if name in ("generate", "demo"):
             s.add_argument("--out", type=Path, default=None,
                            help="output folder (default generated/<robot>; demo: out/<robot>)")
@@ -134,13 +141,13 @@ def _export(args) -> int:
 def _generate(args) -> int:
     robot = _robot(args)
     out = args.out or Path("generated") / robot.name
-    for path in write_bundle(kind_of(robot).generate(robot, args.numeric), out):
+    for path in write_bundle(kind_of(robot).generate(robot, args.numeric, getattr(args, "kernels", None)), out):
         print(f"wrote {path}")
     return 0
 
 
 def _build(args) -> int:
-    k = load(_robot(args), numeric=args.numeric)
+    k = load(_robot(args), numeric=args.numeric, kernels=args.kernels)
     print(f"built {k.robot.name} ({', '.join(k.quantities)}) into {k.cache_entry}")
     print(f"cache root: {cache_root()} (set KINEGEN_CACHE to move it)")
     return 0
@@ -158,8 +165,11 @@ def _ops(args) -> int:
         return 0
     kind = kind_of(robot)
     numeric = args.numeric or kind.numeric_only
-    counts = kind.counts(robot, numeric)
-    print(ops_json(robot, counts, numeric) if args.format == "json" else ops_markdown(robot, counts, numeric))
+    names = kind.quantities(robot) if getattr(args, "all", False) else kind.selection(robot, getattr(args, "kernels", None))
+    counts = {q: count_kernel(kind.derive(robot, q, numeric)) for q in names}
+    optional = [q for q in kind.quantities(robot) if q in kind.optional and q not in counts]
+    print(ops_json(robot, counts, numeric, optional) if args.format == "json"
+          else ops_markdown(robot, counts, numeric, optional))
     return 0
 
 
@@ -171,7 +181,8 @@ def _demo(args) -> int:
     print()
     k = load(robot, numeric=args.numeric)
     print(f"built into {k.cache_entry}\n")
-    _ops(argparse.Namespace(robot=args.robot, numeric=args.numeric, format="md", base=args.base, tip=args.tip))
+    _ops(argparse.Namespace(robot=args.robot, numeric=args.numeric, format="md", base=args.base, tip=args.tip,
+                            kernels=None, all=False))
     demo = kind_of(robot).demo
     for line in demo(k) if demo is not None else ():
         print(line)

@@ -49,9 +49,27 @@ class Kind:
     c_extra: str | None = None  # C template appended to the kernels (solvers that call them)
     numeric_only: bool = False  # geometry baked in: no symbolic-parameter kernels
     commands: frozenset[str] = frozenset()  # kind-specific CLI commands it supports ("plan", "plot", ...)
+    optional: frozenset[str] = frozenset()  # quantities built only when asked for (``kernels=[...]``)
 
     def quantities(self, model) -> list[str]:
+        """Every quantity this model has (``kinegen ops`` counts them all), in a fixed order."""
         return list(self.available(model))
+
+    def selection(self, model, kernels=None) -> list[str]:
+        """The quantities a bundle holds: the default set (all but the optional ones) when ``kernels``
+        is None, else the named ones in the fixed order (each named once, unknown names refused)."""
+        names = self.quantities(model)
+        if kernels is None:
+            return [q for q in names if q not in self.optional]
+        if isinstance(kernels, str) or not all(isinstance(k, str) for k in kernels):
+            raise UnknownQuantityError(f"kernels: expected a list of quantity names, got {kernels!r}")
+        unknown = sorted(set(kernels) - set(names))
+        if unknown:
+            raise UnknownQuantityError(f"robot '{model.name}' ({self.name}) has no quantity "
+                                       f"{', '.join(repr(u) for u in unknown)}; expected some of {', '.join(names)}")
+        if not kernels:
+            raise UnknownQuantityError("kernels: expected at least one quantity name, got an empty list")
+        return [q for q in names if q in set(kernels)]
 
     def derive(self, model, quantity: str, numeric: bool = False) -> Kernel:
         """The optimized kernel of one quantity, memoized by model fingerprint and options."""
@@ -65,13 +83,14 @@ class Kind:
         """{quantity: operation count of the emitted kernel}."""
         return {q: count_kernel(self.derive(model, q, numeric)) for q in self.quantities(model)}
 
-    def generate(self, model, numeric: bool = False) -> Bundle:
-        """Derive, optimize, count and render every quantity of ``model``; byte-for-byte deterministic.
-        A quantity whose derivation meets a singular case (forward dynamics of massless links) is
-        left out and named in the header."""
+    def generate(self, model, numeric: bool = False, kernels=None) -> Bundle:
+        """Derive, optimize, count and render the quantities of ``model`` (the default set, or the
+        ``kernels`` named); byte-for-byte deterministic. A quantity whose derivation meets a singular
+        case (forward dynamics of massless links) is left out and named in the header."""
         numeric = numeric or self.numeric_only
+        selected = self.selection(model, kernels)
         kernels, skipped = [], []
-        for q in self.quantities(model):
+        for q in selected:
             try:
                 kernels.append(self.derive(model, q, numeric))
             except SingularError as exc:

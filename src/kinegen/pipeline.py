@@ -24,12 +24,14 @@ def derive(model, quantity: str, numeric: bool = False) -> Kernel:
     return kind_of(model).derive(model, quantity, numeric)
 
 
-def generate(model, numeric: bool = False) -> Bundle:
-    """Every kernel of ``model`` rendered as C, header, cffi declarations and NumPy; deterministic."""
-    return kind_of(model).generate(model, numeric)
+def generate(model, numeric: bool = False, kernels=None) -> Bundle:
+    """The kernels of ``model`` (default set, or those named) rendered as C, header, cffi declarations
+    and NumPy; deterministic."""
+    return kind_of(model).generate(model, numeric, kernels)
 
 
-def cached_bundle(model, numeric: bool = False) -> Bundle:
+def cached_bundle(model, numeric: bool = False, kernels=None) -> Bundle:
     """``generate`` through the on-disk bundle cache."""
     kind = kind_of(model)
-    return _cached_bundle(model, numeric or kind.numeric_only, kind.generate)
+    chosen = None if kernels is None else kind.selection(model, kernels)
+    return _cached_bundle(model, numeric or kind.numeric_only, kind.generate, chosen)

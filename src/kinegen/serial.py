@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import __version__
-from .derive.registry import DERIVATIONS, quantities
+from .derive.registry import DERIVATIONS, OPTIONAL, quantities
 from .ik import analytic
 from .ir import Kernel
 from .kind import Kind
@@ -77,4 +77,4 @@ KIND = Kind(
     name="serial", parse=parse_serial, derivations=DERIVATIONS, available=quantities, header=header,
     runtime=Kernels, summary=serial_summary, demo=demo, describe=lambda robot: robot.convention,
     file_kinds={"urdf": parse_urdf_wrapper}, importers={".urdf": load_urdf},
-    commands=frozenset({"export", "plan", "paper"}))
+    commands=frozenset({"export", "plan", "paper"}), optional=OPTIONAL)

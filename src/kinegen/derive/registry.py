@@ -39,6 +39,9 @@ DERIVATIONS = {
     "drive_torques": dynamics.drive_torques,
     "actuator_torques": dynamics.actuator_torques,
 }
+# built only when asked for (kinegen.load(robot, kernels=[...]), kinegen build --kernels): the
+# identification and derivative kernels are large and most users of a robot never call them
+OPTIONAL: frozenset[str] = frozenset()
 NEEDS_POINTS = {"points", "point_jacobians", "point_velocities", "point_accelerations"}
 NEEDS_DRIVES = {"drive_torques", "actuator_torques"}
 NEEDS_WRIST = {"analytic_ik", "inverse_velocity", "inverse_acceleration"}  # 6R with a spherical wrist

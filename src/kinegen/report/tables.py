@@ -20,15 +20,18 @@ def markdown_table(headings, rows) -> str:
     return "\n".join([line(cells[0]), rule] + [line(r) for r in cells[1:]])
 
 
-def ops_markdown(robot: Robot, counts: dict[str, OpCount], numeric: bool) -> str:
+def ops_markdown(robot: Robot, counts: dict[str, OpCount], numeric: bool, optional: list[str] = ()) -> str:
+    """The ``kinegen ops`` table; ``optional`` names the quantities built only on request (not counted)."""
     mode = "numeric parameters" if numeric else "symbolic parameters"
     rows = [[f"{robot.name}_{name}", *(c.asdict()[k] for k in COLUMNS)] for name, c in counts.items()]
+    tail = ("\n\nBuilt on request (`kinegen ops ... --all` counts them; `kinegen build ... --kernels NAME ...`, "
+            f"`kinegen.load(robot, kernels=[...])`): {', '.join(optional)}.") if optional else ""
     return (f"Operation counts of the emitted kernels of {robot.name} ({mode}); "
-            f"calls are sin/cos and other functions.\n\n" + markdown_table(("kernel",) + HEADINGS, rows))
+            f"calls are sin/cos and other functions.\n\n" + markdown_table(("kernel",) + HEADINGS, rows) + tail)
 
 
-def ops_json(robot: Robot, counts: dict[str, OpCount], numeric: bool) -> str:
-    return json.dumps({"robot": robot.name, "numeric": numeric,
+def ops_json(robot: Robot, counts: dict[str, OpCount], numeric: bool, optional: list[str] = ()) -> str:
+    return json.dumps({"robot": robot.name, "numeric": numeric, "optional": list(optional),
                        "kernels": {name: c.asdict() for name, c in counts.items()}}, indent=2, sort_keys=True)
 
 

@@ -146,14 +146,16 @@ def _loaded(key: tuple, backend: str, make_bundle) -> tuple[Bundle, object, obje
     return _LOADED[key]
 
 
-def load(model, backend: str = "c", params=None, numeric: bool = False) -> KernelSet:
+def load(model, backend: str = "c", params=None, numeric: bool = False, kernels=None) -> KernelSet:
     """Generate (cached on disk), build or execute (once per process) and wrap the kernels of a
-    model of any registered kind; a new handle each call, with its own ``params``."""
+    model of any registered kind; a new handle each call, with its own ``params``. ``kernels``
+    names the quantities to build (default: the kind's default set, without its optional ones)."""
     backend_named(backend)
     kind = kind_of(model)
     numeric = bool(numeric) or kind.numeric_only
-    bundle, module, entry = _loaded((model.fingerprint, backend, numeric), backend,
-                                    lambda: cached_bundle(model, numeric, kind.generate))
+    chosen = None if kernels is None else kind.selection(model, kernels)
+    bundle, module, entry = _loaded((model.fingerprint, backend, numeric, tuple(chosen or ())), backend,
+                                    lambda: cached_bundle(model, numeric, kind.generate, chosen))
     return kind.runtime(model, bundle, backend, module, params=params, entry=entry)
 
 
@@ -161,14 +163,15 @@ _SHARED: OrderedDict[tuple, KernelSet] = OrderedDict()
 SHARED_HANDLES = 64  # the most recently used ones are kept (a parameter sweep does not grow memory)
 
 
-def shared(model, backend: str = "c", params=None, numeric: bool = False) -> KernelSet:
+def shared(model, backend: str = "c", params=None, numeric: bool = False, kernels=None) -> KernelSet:
     """The frozen handle kinegen's own solvers use (inverse kinematics, simulation, DeNOC position
     analysis), one per (model fingerprint, backend, numeric, params): loaded kernel sets are cached
     by what determines their results, and nobody changes a cached one."""
-    key = (model.fingerprint, backend, bool(numeric), param_vector(model, params).tobytes())
+    key = (model.fingerprint, backend, bool(numeric), param_vector(model, params).tobytes(),
+           None if kernels is None else tuple(kernels))
     handle = _SHARED.pop(key, None)
     if handle is None:
-        handle = load(model, backend, params, numeric)
+        handle = load(model, backend, params, numeric, kernels)
         handle.frozen = True
     _SHARED[key] = handle
     while len(_SHARED) > SHARED_HANDLES:
