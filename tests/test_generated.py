@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 import kinegen
-from kinegen.kind import builtin_names
+from kinegen.kind import builtin_names, kind_of
 from kinegen.pipeline import generate, quantities
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -52,7 +52,8 @@ def test_headers_name_robot_options_version_and_counts():
         assert "robot 'puma560'" in head and f"kinegen {kinegen.__version__}" in head
         assert "symbolic parameters" in head
         assert re.search(rf"puma560_fk +{re.escape(str(fk))}", head), fname
-        for quantity in quantities(kinegen.robot("puma560")):
+        robot = kinegen.robot("puma560")
+        for quantity in kind_of(robot).selection(robot):  # the default set: optional kernels are built on request
             assert f"puma560_{quantity} " in head
     numeric = generate(kinegen.robot("puma560"), numeric=True)
     assert "Options: numeric" in numeric.c_source

@@ -15,7 +15,7 @@
  *   handbook6r_statics               103 Mu + 92 Ad, 0 Div, 0 sqrt, 10 calls
  *   handbook6r_statics_virtual_work  116 Mu + 103 Ad, 0 Div, 0 sqrt, 10 calls
  *   handbook6r_jacobian_det          8 Mu + 4 Ad, 0 Div, 0 sqrt, 6 calls
- *   handbook6r_analytic_ik           277 Mu + 176 Ad, 10 Div, 10 sqrt, 40 calls
+ *   handbook6r_analytic_ik           261 Mu + 152 Ad, 10 Div, 10 sqrt, 44 calls
  *   handbook6r_jacobian_bias         187 Mu + 124 Ad, 0 Div, 0 sqrt, 10 calls
  *   handbook6r_inverse_velocity      66 Mu + 33 Ad, 2 Div, 0 sqrt, 10 calls
  *   handbook6r_inverse_acceleration  249 Mu + 162 Ad, 2 Div, 0 sqrt, 12 calls

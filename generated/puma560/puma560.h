@@ -19,7 +19,7 @@
  *   puma560_statics               140 Mu + 125 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_statics_virtual_work  198 Mu + 143 Ad, 0 Div, 0 sqrt, 12 calls
  *   puma560_jacobian_det          8 Mu + 4 Ad, 0 Div, 0 sqrt, 6 calls
- *   puma560_analytic_ik           273 Mu + 178 Ad, 10 Div, 10 sqrt, 40 calls
+ *   puma560_analytic_ik           257 Mu + 154 Ad, 10 Div, 10 sqrt, 44 calls
  *   puma560_jacobian_bias         198 Mu + 131 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_inverse_velocity      69 Mu + 34 Ad, 2 Div, 0 sqrt, 10 calls
  *   puma560_inverse_acceleration  263 Mu + 170 Ad, 2 Div, 0 sqrt, 12 calls

@@ -15,7 +15,7 @@
  *   puma560_report_statics               114 Mu + 103 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_report_statics_virtual_work  157 Mu + 112 Ad, 0 Div, 0 sqrt, 12 calls
  *   puma560_report_jacobian_det          8 Mu + 4 Ad, 0 Div, 0 sqrt, 6 calls
- *   puma560_report_analytic_ik           278 Mu + 181 Ad, 10 Div, 10 sqrt, 44 calls
+ *   puma560_report_analytic_ik           262 Mu + 157 Ad, 10 Div, 10 sqrt, 48 calls
  *   puma560_report_jacobian_bias         201 Mu + 134 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_report_inverse_velocity      99 Mu + 59 Ad, 2 Div, 0 sqrt, 12 calls
  *   puma560_report_inverse_acceleration  271 Mu + 182 Ad, 2 Div, 0 sqrt, 12 calls

@@ -80,8 +80,8 @@ class Kind:
         return memoized(model, quantity, self.derivations[quantity], numeric or self.numeric_only)
 
     def counts(self, model, numeric: bool = False) -> dict[str, OpCount]:
-        """{quantity: operation count of the emitted kernel}."""
-        return {q: count_kernel(self.derive(model, q, numeric)) for q in self.quantities(model)}
+        """{quantity: operation count of the emitted kernel} of the default set."""
+        return {q: count_kernel(self.derive(model, q, numeric)) for q in self.selection(model)}
 
     def generate(self, model, numeric: bool = False, kernels=None) -> Bundle:
         """Derive, optimize, count and render the quantities of ``model`` (the default set, or the

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import kinegen
+import kinegen.pipeline
 from kinegen.errors import ModelError
 from kinegen.spatial import wrap
 from kinegen.kind import parse_robot

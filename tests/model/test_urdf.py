@@ -306,3 +306,60 @@ def test_locked_gripper_joints_are_merged():
     values = {**dict(zip(locked.q, q)), **dict(zip(joint_symbols("qd", 7), qd)), **dict(zip(joint_symbols("qdd", 7), qdd))}
     ours = np.array(rnea.xreplace(values).evalf().tolist(), dtype=float).ravel()
     assert relative_error(ours, pin.rnea(reduced, data, q, qd, qdd)) < 1e-9
+
+
+def _branchy_urdf() -> str:
+    """world -(fixed)-> base; the chain base -> a1 -> a2 (snapped rpy on a_j1); a second arm b_j1, b_j2
+    and a camera on the base; a joint up_j above the base; fingers f_j1, f_j2 below a2; a joint wcf_j
+    below the left-out joint wc_j on a1."""
+    body = '<inertial><mass value="1"/><inertia ixx="0.1" iyy="0.1" izz="0.1" ixy="0" ixz="0" iyz="0"/></inertial>'
+    links = ["world", "base", "a1", "a2", "b1", "b2", "cam", "up", "f1", "f2", "wc", "wcf"]
+
+    def joint(name, jtype, parent, child, rpy="0 0 0"):
+        limit = '<limit lower="-1" upper="1" effort="1" velocity="1"/>' if jtype != "fixed" else ""
+        return (f'<joint name="{name}" type="{jtype}"><parent link="{parent}"/><child link="{child}"/>'
+                f'<origin xyz="0 0 0.1" rpy="{rpy}"/><axis xyz="0 0 1"/>{limit}</joint>')
+    joints = [joint("fix_world", "fixed", "world", "base", "1.57079632679 0 0"),
+              joint("up_j", "revolute", "world", "up", "0 1.57079632679 0"),
+              joint("a_j1", "revolute", "base", "a1", "1.57079632679 0 0"), joint("a_j2", "revolute", "a1", "a2"),
+              joint("b_j1", "revolute", "base", "b1", "0 1.57079632679 0"),
+              joint("b_j2", "revolute", "b1", "b2", "0 0 1.57079632679"),
+              joint("cam_j", "fixed", "base", "cam", "0 0 3.14159265359"),
+              joint("f_j1", "prismatic", "a2", "f1", "0 0 1.57079632679"), joint("f_j2", "revolute", "f1", "f2"),
+              joint("wc_j", "revolute", "a1", "wc"), joint("wcf_j", "prismatic", "wc", "wcf")]
+    return ('<robot name="branchy">' + "".join(f'<link name="{n}">{body}</link>' for n in links)
+            + "".join(joints) + "</robot>")
+
+
+def test_notes_concern_the_imported_chain_only():
+    robot = load_urdf(_branchy_urdf(), "base", "a2")
+    notes = "\n".join(robot.notes)
+    assert "a_j1 rpy[0]: 1.57079632679 -> pi/2" in notes  # a snapped angle of the chain
+    assert "'f_j1' (prismatic) is off the chain" in notes and "'wc_j' (revolute) is off the chain" in notes
+    for other in ("b_j1", "b_j2", "cam_j", "up_j", "fix_world", "f_j2", "wcf_j"):  # other branches, or below
+        assert other not in notes, other                                       # a joint already listed
+    assert sum("snapped" in n for n in robot.notes) == 1
+    locked = load_urdf(_branchy_urdf(), "base", "a2", lock={"f_j1": 0.01, "f_j2": 0.2})
+    assert [n for n in locked.notes if "locked" in n] == ["joint 'f_j1' locked at 0.01: link 'f1' merged",
+                                                           "joint 'f_j2' locked at 0.2: link 'f2' merged"]
+    assert "f_j1 rpy[2]: 1.57079632679 -> pi/2" in "\n".join(locked.notes)  # now read: it is merged
+    assert float(locked.joints[1].inertia.mass) == 3  # a2 with f1 and f2
+
+
+@pytest.mark.parametrize("joint, why", [
+    ("a_j1", "it is a joint of the chain base -> a2"),
+    ("up_j", "it is not in a subtree hanging from the chain base -> a2"),
+    ("b_j2", "it is in a subtree hanging from link 'base', which is fixed to the base"),
+    ("b_j1", "it is in a subtree hanging from link 'base', which is fixed to the base"),
+    ("wcf_j", "it hangs below joint 'wc_j', which is left out"),
+    ("cam_j", "a fixed joint, not a movable one"),
+    ("nope", "no joint of that name"),
+])
+def test_lock_refuses_joints_the_chain_does_not_carry(joint, why):
+    with pytest.raises(ModelError) as info:
+        load_urdf(_branchy_urdf(), "base", "a2", lock={joint: 0.1})
+    err = info.value
+    assert f"cannot lock joint '{joint}': {why}" in str(err)
+    assert err.field == "lock" and err.value == joint and err.source == "<urdf string>"
+    assert "hangs from a link it moves" in err.expected
+    load_urdf(_branchy_urdf(), "base", "a2", lock={"wc_j": 0.0, "wcf_j": 0.1})  # with its parent locked too

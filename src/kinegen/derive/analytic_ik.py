@@ -12,16 +12,23 @@ solution needs is then found and checked symbolically, never typed in:
   second equation a C₃ + b S₃ = d, two roots.
 * θ₂ (eqs. 1.3, 1.4): A₂(θ₂) w = v with w = A₃c₃ known is P₀ + C₂P₁ + S₂P₂ = v, where P₁ ⟂ P₂ and
   |P₁| = |P₂|: C₂ ∝ P₁·(v − P₀), S₂ ∝ P₂·(v − P₀).
-* wrist (eqs. 1.5-1.10): R₃₆ = R₀₃ᵀR₀₆ = R₄R₅R₆ has one entry κC₅, and the rest of its row and
-  column are S₅ times an orthogonal map of (C₆, S₆) and of (C₄, S₄): two roots (flip, no flip).
+* wrist (eqs. 1.5-1.10): R₃₆ = R₀₃ᵀR₀₆ = R₄R₅R₆ has one entry κC₅, and the rest of its column
+  is S₅ times an orthogonal map of (C₄, S₄): θ₄ and θ₅, two roots (flip, no flip).
+* θ₆ from the rotation that remains once θ₄ is known (eq. 1.10 in the textbook order): R₃₆ is
+  an Euler-angle product P Rz(θ₄) R(±θ₅) Rz(θ₆) P', so two fixed projections of its nine entries
+  are (1 + σC₅)(cos φ, sin φ) with φ = θ₄ + ε_σ θ₆ and σ = sign C₅, exactly for every θ₅ on that
+  side of the wrist lock (checked symbolically, :func:`phi_projection`); then
+  θ₆ = ε_σ (φ − θ₄), evaluated as the atan2 of the pair (S₅C₄, S₅S₄) rotated by φ. θ₄ + ε_σ θ₆ is
+  φ to rounding however small S₅ is: the error of θ₄ (about ε/|S₅|) is cancelled by θ₆ instead of
+  adding an independent one, so the pose is met to rounding down to the lock (issue #23).
 
 a C + b S = d is solved without trigonometric calls: with r² = a² + b² and ρ = √(r² − d²),
 C = (a d ∓ b ρ)/r², S = (b d ± a ρ)/r². The joint angles are atan2 of rotated (S, C) pairs, so every
 angle lies in (−π, π]. One output row per branch:
 ``[q1 … q6, shoulder margin, elbow margin, S5, φ]``; a margin (1 − d²/r²) below zero means out of
-reach (ρ is clamped at 0 there); φ is θ₄ + ε θ₆, the only wrist combination defined at a wrist lock
-(S5 = 0), for the caller's split (report Section 1.5, wrist lock). Only the unflipped wrist costs
-atan2 calls: the flipped one is θ₄ + π, −θ₅, θ₆ + π.
+reach (ρ is clamped at 0 there); φ is θ₄ + ε_σ θ₆, the only wrist combination defined at a wrist
+lock (S5 = 0), for the caller's split (report Section 1.5, wrist lock). Only the unflipped wrist
+costs atan2 calls: the flipped one is θ₄ + π, −θ₅, θ₆ + π (same C₅, so the same φ).
 """
 from __future__ import annotations
 
@@ -196,6 +203,76 @@ def _pq_split(m: sp.Matrix, k: int) -> tuple[sp.Matrix, sp.Matrix, sp.Matrix]:
     return parts[2], parts[0], parts[1]
 
 
+@dataclass(frozen=True)
+class PhiProjection:
+    """φ = θ4 + ε_σ θ6 from R36 (σ = sign C5): cos-part Σ (c0_i + σ c1_i) r_i, sin-part likewise.
+
+    ``eps0 + σ eps1`` is ε_σ. The projections are the coefficients of C4 and S4 in R36 at the lock
+    of each sign (S5 = 0, C5 = σ, θ6 = 0), split into their mean and half difference so that one
+    copysign selects the side.
+    """
+    c0: tuple[sp.Expr, ...]
+    c1: tuple[sp.Expr, ...]
+    s0: tuple[sp.Expr, ...]
+    s1: tuple[sp.Expr, ...]
+    eps0: sp.Expr
+    eps1: sp.Expr
+
+
+def phi_projection(robot: Robot, st: Structure, r36: sp.Matrix) -> PhiProjection:
+    """The projections of R36 onto the wrist angle φ, checked exactly for every θ5.
+
+    For R36 = P Rz(θ4) R(±θ5) Rz(θ6) P' (P, P' constant and orthogonal) the C4 and S4 coefficients
+    L_c, L_s of R36 at the lock C5 = σ give ⟨L_c, R36⟩ = λ(1 + σC5) cos φ and ⟨L_s, R36⟩ =
+    λ(1 + σC5) sin φ, φ = θ4 + ε_σ θ6 (for ZYZ angles: r11 + r22 = (1 + cos β) cos(α + γ)); the
+    identity is verified here with C_k, S_k as unknowns (S_k² = 1 − C_k²), else ModelError.
+    """
+    c4, s4 = cs(4)
+    c5, s5 = cs(5)
+    c6, s6 = cs(6)
+    maps = {}
+    for sign in (1, -1):
+        _, lc, ls = _pq_split(r36.xreplace({c5: sign, s5: 0, c6: 1, s6: 0}), 4)
+        eps = st.epsilon[sign]
+        scale = sum((x * x for x in lc), sp.Integer(0)) / 2
+        cph = sum((lc[i] * r36[i] for i in range(9)), sp.Integer(0))
+        sph = sum((ls[i] * r36[i] for i in range(9)), sp.Integer(0))
+        want_c = scale * (1 + sign * c5) * (c4 * c6 - eps * s4 * s6)
+        want_s = scale * (1 + sign * c5) * (s4 * c6 + eps * c4 * s6)
+        if scale == 0 or reduce(cph - want_c, (4, 5, 6)) != 0 or reduce(sph - want_s, (4, 5, 6)) != 0:
+            raise _fail(robot, "R36 is not of the Euler-angle form (no exact projection onto θ4 ± θ6)")
+        maps[sign] = (list(lc), list(ls))
+    (cp, sp_), (cm, sm) = maps[1], maps[-1]
+    mean = lambda u, v: tuple((x + y) / 2 for x, y in zip(u, v))
+    half_diff = lambda u, v: tuple((x - y) / 2 for x, y in zip(u, v))
+    e_plus, e_minus = st.epsilon[1], st.epsilon[-1]
+    return PhiProjection(mean(cp, cm), half_diff(cp, cm), mean(sp_, sm), half_diff(sp_, sm),
+                         sp.Rational(e_plus + e_minus, 2), sp.Rational(e_plus - e_minus, 2))
+
+
+def _wrist(b: Builder, robot: Robot, proj: PhiProjection, r36n: sp.Matrix, f4: sp.Matrix,
+           c5v: sp.Expr) -> tuple[sp.Expr, sp.Expr, sp.Expr, sp.Expr, sp.Expr]:
+    """(q4, q5, q6, |S5|, φ) of the unflipped wrist from the numeric R36 (eqs. 1.5-1.10).
+
+    f4 = S5 (C4, S4) (S5 ≥ 0) gives θ4 and |S5|; φ = atan2 of the projections of ``proj`` on the
+    side σ = copysign(1, C5); θ6 = ε_σ (φ − θ4) is the atan2 of (C_φ, S_φ) rotated by −θ4 through
+    f4: cos(φ − θ4) ∝ C_φ f4c + S_φ f4s, sin(φ − θ4) ∝ S_φ f4c − C_φ f4s (f4's scale S5 > 0 drops out).
+    """
+    sigma = b.let(copysign(sp.Integer(1), c5v))
+    flat = list(r36n)
+    cph = b.let(sum(((proj.c0[i] + sigma * proj.c1[i]) * flat[i] for i in range(9)), sp.Integer(0)))
+    sph = b.let(sum(((proj.s0[i] + sigma * proj.s1[i]) * flat[i] for i in range(9)), sp.Integer(0)))
+    phi = b.let(sp.atan2(sph, cph))
+    eps = proj.eps0 + sigma * proj.eps1
+    cos_d = b.let(cph * f4[0] + sph * f4[1])
+    sin_d = b.let(eps * b.let(sph * f4[0] - cph * f4[1]))
+    s5abs = b.let(sp.sqrt(f4[0] ** 2 + f4[1] ** 2))
+    q4 = b.let(_angle(robot, 4, f4[0], f4[1]))
+    q5 = b.let(_angle(robot, 5, c5v, s5abs))
+    q6 = b.let(_angle(robot, 6, cos_d, sin_d))
+    return q4, q5, q6, s5abs, phi
+
+
 def analytic_ik(robot: Robot, numeric: bool = False) -> Kernel:
     """All eight branches of the inverse position problem, rows (shoulder ±, elbow ±, wrist ±)."""
     st = structure(robot, numeric)
@@ -245,12 +322,9 @@ def analytic_ik(robot: Robot, numeric: bool = False) -> Kernel:
         if check != sp.zeros(2, 1) or sp.simplify(m.T * m) != sp.eye(2):
             raise _fail(robot, "R36 is not of the Euler-angle form")
         return m.T  # the inverse
-    m6 = wrist_map([r36[i5, j] for j in row_idx], 6)
+    wrist_map([r36[i5, j] for j in row_idx], 6)  # the row: checked to be of the Euler-angle form too
     m4 = wrist_map([r36[i, j5] for i in col_idx], 4)
-    lock = {}
-    for sign in (1, -1):
-        m = r36.xreplace({c5s: sign, s5s: 0, cs(6)[0]: 1, cs(6)[1]: 0})
-        lock[sign] = _pq_split(m, 4)
+    proj = phi_projection(robot, st, r36)
 
     rows = []
     cache: dict = {}
@@ -276,20 +350,10 @@ def analytic_ik(robot: Robot, numeric: bool = False) -> Kernel:
             r03 = (A[1] * A[2] * A[3])[:3, :3]
             r03 = r03.applyfunc(lambda e: b.let(sp.expand(e).xreplace(vals)))
             r36n = (r03.T * r06).applyfunc(b.let)
-            f6 = m6 * sp.Matrix([r36n[i5, j] for j in row_idx])
-            f4 = m4 * sp.Matrix([r36n[i, j5] for i in col_idx])
-            # φ at a wrist lock: the (C4, S4) map of R36 at S5 = 0, blended between C5 = ±1 (exact there)
+            f4 = (m4 * sp.Matrix([r36n[i, j5] for i in col_idx])).applyfunc(b.let)
             c5v = b.let(st.kappa * r36n[i5, j5])
-            wp, wm = b.let((1 + c5v) / 2), b.let((1 - c5v) / 2)
-            (_, lp1, lp2), (_, lm1, lm2) = lock[1], lock[-1]
-            cph = sum(((wp * lp1[i] + wm * lm1[i]) * r36n[i] for i in range(9)), sp.Integer(0))
-            sph = sum(((wp * lp2[i] + wm * lm2[i]) * r36n[i] for i in range(9)), sp.Integer(0))
-            phi = b.let(sp.atan2(sph, cph))
             q123 = [b.let(_angle(robot, 1, C1, S1)), b.let(_angle(robot, 2, C2, S2)), b.let(_angle(robot, 3, C3, S3))]
-            s5abs = b.let(sp.sqrt(f6[0] ** 2 + f6[1] ** 2))
-            q4 = b.let(_angle(robot, 4, f4[0], f4[1]))
-            q5 = b.let(_angle(robot, 5, c5v, s5abs))
-            q6 = b.let(_angle(robot, 6, f6[0], f6[1]))
+            q4, q5, q6, s5abs, phi = _wrist(b, robot, proj, r36n, f4, c5v)
             # the flipped wrist: θ4 + π, −θ5, θ6 + π
             q5f = -q5 if robot.joints[4].offset == 0 else b.let(_angle(robot, 5, c5v, -s5abs))
             flipped = (b.let(q4 - copysign(sp.pi, q4)), q5f, b.let(q6 - copysign(sp.pi, q6)))

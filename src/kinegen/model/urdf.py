@@ -9,9 +9,10 @@ is a loop, so chains of any length load without recursion.
 
 Revolute, continuous, prismatic and fixed joints are supported; links hung on the chain by fixed
 joints (on the path to the tip or not) are merged into their movable parent with their inertia
-(one pass per movable link: :class:`_Lump`); movable joints off the path are left out and listed in
-the robot's notes. Bodies fixed to the base are not read. Angles within ``snap_tol`` of k·π/2
-become exact (listed too).
+(one pass per movable link: :class:`_Lump`); movable joints off the path that hang from a moving
+link are left out and listed in the robot's notes. Bodies fixed to the base, and joints hanging
+from them, are not read (nor listed: the notes concern the imported chain only). Angles within
+``snap_tol`` of k·π/2 become exact (listed too; only angles the chain reads are ever snapped).
 """
 from __future__ import annotations
 
@@ -402,31 +403,25 @@ class _Chain:
         self.on_path = {id(j) for j in self.path}
         self.notes: list[str] = []
 
-    def walk(self, start: str, X: _Affine, lump: _Lump | None) -> None:
-        """Link ``start`` and everything fixed (or locked) to it off the path, in document preorder:
-        with ``lump``, their bodies are merged in the frame X maps ``start`` into; without, only the
-        notes on joints left out or locked are written (bodies fixed to the base are not read)."""
-        merging = lump is not None
-        todo: list[tuple[str | _Element, _Affine | None]] = [(start, X if merging else None)]
+    def walk(self, start: str, X: _Affine, lump: _Lump) -> None:
+        """Link ``start`` (moved by the chain) and everything fixed (or locked) to it off the path, in
+        document preorder: their bodies are merged into ``lump`` in the frame X maps ``start`` into,
+        and the joints left out or locked are noted."""
+        todo: list[tuple[str | _Element, _Affine]] = [(start, X)]
         while todo:
             item, X = todo.pop()
             if isinstance(item, str):
-                if merging:
-                    self.add_link(lump, item, X)
+                self.add_link(lump, item, X)
                 todo.extend((j, X) for j in reversed(self.tree.children.get(item, [])) if id(j) not in self.on_path)
                 continue
             jname, jtype, child = item.attrib["name"], item.attrib["type"], self.tree.child(item)
             if jtype == "fixed":
-                todo.append((child, X * self.rd.origin(item.find("origin"), f"joint {_clip(jname, 40)}")
-                             if merging else None))
+                todo.append((child, X * self.rd.origin(item.find("origin"), f"joint {_clip(jname, 40)}")))
             elif jname in self.lock:
                 value = sp.Rational(repr(self.lock[jname]))
                 self.notes.append(f"joint '{_clip(jname)}' locked at {float(value)!r}: link '{_clip(child)}' merged")
-                moved = None
-                if merging:
-                    moved = (X * self.rd.origin(item.find("origin"), f"joint {_clip(jname, 40)}")
-                             * _Affine.of(_motion(jtype, _axis(self.rd, item), value)))
-                todo.append((child, moved))
+                todo.append((child, X * self.rd.origin(item.find("origin"), f"joint {_clip(jname, 40)}")
+                             * _Affine.of(_motion(jtype, _axis(self.rd, item), value))))
             else:
                 self.notes.append(f"joint '{_clip(jname)}' ({jtype}) is off the chain {_clip(self.base)} -> "
                                   f"{_clip(self.tip)}: left out with link '{_clip(child)}' and what hangs on it")
@@ -441,13 +436,13 @@ class _Chain:
         """The movable joints of the path with their merged bodies, and the fixed transform after the last."""
         pending: list[tuple[_Element, GeneralJoint, _Lump]] = []
         since = _IDENTITY  # fixed transforms since the last movable joint's link frame
-        self.walk(self.base, since, None)
         for j in self.path:
             jname, jtype, child = j.attrib["name"], j.attrib["type"], self.tree.child(j)
             origin = self.rd.origin(j.find("origin"), f"joint {_clip(jname, 40)}")
             if jtype == "fixed":
                 since = since * origin
-                self.walk(child, since, pending[-1][2] if pending else None)
+                if pending:  # links fixed to the base carry nothing the chain moves
+                    self.walk(child, since, pending[-1][2])
                 continue
             joint = self.movable(j, (since * origin).matrix())
             lump = _Lump()
@@ -623,12 +618,49 @@ def _known(links: dict, link: str, option: str, source: str) -> str:
 
 
 def _check_lock(chain: _Chain, source: str) -> None:
-    """Only movable joints off the chain can be locked."""
+    """Only movable joints the chain carries can be locked: off the path, in a subtree hanging from
+    a link the chain moves, reached from it through fixed or locked joints only. Anything else
+    (unknown, fixed, on the path, above the base or on another branch, fixed to the base, below a
+    joint left out) is a ModelError naming the joint and why."""
     for jn in chain.lock:
-        j = chain.tree.joints.get(jn)
-        if j is None or j.attrib["type"] not in MOVABLE or id(j) in chain.on_path:
-            raise ModelError(f"cannot lock joint '{_clip(jn, 60)}'", source=source, field="lock", value=_clip(jn),
-                             expected=f"a movable joint off the chain {_clip(chain.base)} -> {_clip(chain.tip)}")
+        problem = _lock_problem(chain, jn)
+        if problem:
+            raise ModelError(f"cannot lock joint '{_clip(jn, 60)}': {problem}", source=source, field="lock",
+                             value=_clip(jn), expected=f"a movable joint off the chain {_clip(chain.base)} -> "
+                             f"{_clip(chain.tip)} that hangs from a link it moves")
+
+
+def _lock_problem(chain: _Chain, jn: str) -> str | None:
+    """Why joint ``jn`` cannot be locked (None if it can): it is followed up the tree to the chain."""
+    tree = chain.tree
+    j = tree.joints.get(jn)
+    if j is None:
+        return "no joint of that name"
+    if j.attrib["type"] not in MOVABLE:
+        return f"a {_clip(j.attrib['type'], 20)} joint, not a movable one"
+    if id(j) in chain.on_path:
+        return f"it is a joint of the chain {_clip(chain.base)} -> {_clip(chain.tip)}"
+    moving = _moving_links(chain)
+    fixed = {chain.base} | {tree.child(p) for p in chain.path} - moving
+    blocker, link = None, j.find("parent").attrib["link"]
+    while link not in moving:
+        if link in fixed:
+            return f"it is in a subtree hanging from link '{_clip(link, 60)}', which is fixed to the base (not read)"
+        above = tree.parent_of.get(link)
+        if above is None:
+            return f"it is not in a subtree hanging from the chain {_clip(chain.base)} -> {_clip(chain.tip)}"
+        if above.attrib["type"] != "fixed" and above.attrib["name"] not in chain.lock:
+            blocker = above.attrib["name"]
+        link = above.find("parent").attrib["link"]
+    if blocker is not None:
+        return f"it hangs below joint '{_clip(blocker, 60)}', which is left out (lock that joint too)"
+    return None
+
+
+def _moving_links(chain: _Chain) -> set[str]:
+    """The links of the path from the first movable joint on (those the chain moves)."""
+    first = next((i for i, j in enumerate(chain.path) if j.attrib["type"] != "fixed"), len(chain.path))
+    return {chain.tree.child(j) for j in chain.path[first:]}
 
 
 def _float_or_none(text: str) -> float | None:
