@@ -9,6 +9,8 @@
 
     python tools/bench.py --robot planar3rrr    # DeNOC inverse dynamics per time step vs Lagrange multipliers
 
+    python tools/bench.py --robot panda --quantity rnea_derivatives forward_dynamics_derivatives
+
 Rows: kinegen C (one call from Python at n = 1, the batch kernel at n = N), the NumPy kernel, the
 plain-NumPy reference, ``sympy.lambdify`` of the expanded product, and, when installed, Pinocchio
 (Python calls, and its compiled C++ through tools/peers/pinocchio_bench.cpp when its headers are
@@ -133,9 +135,22 @@ def table(rows, n: int) -> str:
 
 KINEMATICS = ("fk", "link_transforms", "jacobian", "link_jacobians")
 DYNAMICS = ("rnea", "mass_matrix", "forward_dynamics")
+DERIVATIVES = ("rnea_derivatives", "forward_dynamics_derivatives")  # optional kernels: built when asked for
 CPP_NAME = {"fk": "forwardKinematics", "link_transforms": "forwardKinematics", "jacobian": "computeJointJacobians",
             "link_jacobians": "computeJointJacobians", "rnea": "rnea", "mass_matrix": "crba",
-            "forward_dynamics": "aba"}
+            "forward_dynamics": "aba", "rnea_derivatives": "computeRNEADerivatives",
+            "forward_dynamics_derivatives": "computeABADerivatives"}
+
+
+def central(f, x: np.ndarray, h: float = 1e-6) -> np.ndarray:
+    """d f / d x by central differences (the reference's derivative kernels), derivative index last."""
+    return np.stack([(f(x + e) - f(x - e)) / (2 * h) for e in np.eye(x.size) * h], axis=-1)
+
+
+def flat(result) -> np.ndarray:
+    """One array of a kernel's result (the outputs of a multi-output kernel concatenated)."""
+    parts = result if isinstance(result, tuple) else (result,)
+    return np.concatenate([np.ravel(p) for p in parts])
 
 
 def reference_function(quantity: str, robot, chain):
@@ -150,6 +165,15 @@ def reference_function(quantity: str, robot, chain):
     if quantity == "link_jacobians":
         return lambda x: np.array([differential.jacobian(chain, x, m, np.zeros(3)) for m in range(1, robot.dof + 1)])
     m, i, g = chain.masses, chain.inertias, chain.gravity
+    if quantity in DERIVATIVES:  # central differences of the textbook Newton-Euler / its solve
+        base = reference_function(quantity.replace("_derivatives", ""), robot, chain)
+
+        def derivatives(x, v, a):
+            parts = [central(lambda y: base(y, v, a), x), central(lambda y: base(x, y, a), v)]
+            if quantity == "forward_dynamics_derivatives":
+                parts += [central(lambda y: base(x, v, y), a), base(x, v, a)]
+            return flat(tuple(parts))
+        return derivatives
     if quantity == "rnea":
         return lambda x, v, a: dynamics.rnea(chain, m, i, x, v, a, g)
     if quantity == "mass_matrix":
@@ -161,9 +185,9 @@ def reference_function(quantity: str, robot, chain):
 def sample_inputs(robot, quantity: str, n: int, k) -> list[np.ndarray]:
     rng = np.random.default_rng(0)
     q = rng.uniform(-np.pi, np.pi, (n, robot.dof))
-    if quantity in ("rnea",):
+    if quantity in ("rnea", "rnea_derivatives"):
         return [q, rng.uniform(-1, 1, (n, robot.dof)), rng.uniform(-1, 1, (n, robot.dof))]
-    if quantity == "forward_dynamics":
+    if quantity in ("forward_dynamics", "forward_dynamics_derivatives"):
         qd = rng.uniform(-1, 1, (n, robot.dof))
         return [q, qd, k.rnea(q, qd, rng.uniform(-1, 1, (n, robot.dof)))]
     return [q]
@@ -199,6 +223,12 @@ def pinocchio_rows(robot, quantity, one, many, k) -> list:
     elif quantity == "mass_matrix":
         call = bare = lambda x: pin.crba(model, data, x)
         reads = " (upper triangle)"
+    elif quantity == "rnea_derivatives":
+        call = bare = lambda x, v, a: pin.computeRNEADerivatives(model, data, x, v, a)
+        reads = ""
+    elif quantity == "forward_dynamics_derivatives":
+        call = bare = lambda x, v, t: pin.computeABADerivatives(model, data, x, v, t)
+        reads = " (M^-1 upper triangle)"
     else:
         call = bare = lambda x, v, t: pin.aba(model, data, x, v, t)
         reads = ""
@@ -212,6 +242,13 @@ def pinocchio_rows(robot, quantity, one, many, k) -> list:
         assert all(np.allclose(got[j][3:], ours[j][3:], atol=1e-12) for j in range(n))
     elif quantity == "mass_matrix":
         assert np.allclose(np.triu(got), np.triu(k.mass_matrix(*one)), atol=1e-10)
+    elif quantity == "rnea_derivatives":
+        ours = k.rnea_derivatives(*one)
+        assert np.allclose(got[0], ours.dtau_dq, atol=1e-9) and np.allclose(got[1], ours.dtau_dqd, atol=1e-9)
+    elif quantity == "forward_dynamics_derivatives":
+        ours = k.forward_dynamics_derivatives(*one)
+        assert np.allclose(got[0], ours.dqdd_dq, atol=1e-9) and np.allclose(got[1], ours.dqdd_dqd, atol=1e-9)
+        assert np.allclose(np.triu(got[2]), np.triu(ours.dqdd_dtau), atol=1e-9)
     else:
         assert np.allclose(got, getattr(k, quantity)(*one), atol=1e-9)
     label = {"fk": "forwardKinematics", "link_transforms": "forwardKinematics"}.get(quantity, CPP_NAME[quantity])
@@ -224,20 +261,22 @@ def pinocchio_rows(robot, quantity, one, many, k) -> list:
 
 
 def bench(robot, n: int, quantity: str, cpp: dict | None) -> None:
-    kc, kn = kinegen.load(robot), kinegen.load(robot, backend="numpy")
+    kernels = [quantity, "rnea"] if quantity in DERIVATIVES else None
+    kc, kn = kinegen.load(robot, kernels=kernels), kinegen.load(robot, backend="numpy", kernels=kernels)
     chain = numeric_chain(robot)
     fc, fn = getattr(kc, quantity), getattr(kn, quantity)
     many = sample_inputs(robot, quantity, n, kc)
     one = [np.ascontiguousarray(a[0]) for a in many]
     ref = reference_function(quantity, robot, chain)
-    assert np.allclose(fc(*one), ref(*one), atol=1e-8)
-    out = np.empty(fc(*one).shape)
-    m_ref = 2000 if quantity in ("fk", "link_transforms") else 100
+    assert np.allclose(flat(fc(*one)), ref(*one), atol=1e-6 if quantity in DERIVATIVES else 1e-8)
+    first = fc(*one)
+    out = tuple(np.empty(r.shape) for r in first) if isinstance(first, tuple) else np.empty(first.shape)
+    m_ref = 2000 if quantity in ("fk", "link_transforms") else 3 if quantity in DERIVATIVES else 100
     rows = [
         (f"kinegen C ({quantity})", best(lambda: fc(*one), 20000), best(lambda: fc(*many), 3) / n),
         ("kinegen C, out= reused", best(lambda: fc(*one, out=out), 20000), None),
         ("kinegen NumPy kernel", best(lambda: fn(*one), 2000), best(lambda: fn(*many), 3) / n),
-        ("reference (plain NumPy: dense 4x4, finite differences, textbook Newton-Euler)", best(lambda: ref(*one), 20),
+        ("reference (plain NumPy: dense 4x4, finite differences, textbook Newton-Euler)", best(lambda: ref(*one), 20 if quantity not in DERIVATIVES else 2),
          best(lambda: [ref(*xs) for xs in zip(*(a[:m_ref] for a in many))], 1, 3) / m_ref),
     ]
     if quantity in KINEMATICS:  # naive: lambdify of the expanded closed form, no intermediates, no CSE

@@ -3,7 +3,8 @@
 // from stdin: "n_joints n_samples", one row per joint "type r00 r01 r02 r10 r11 r12 r20 r21 r22
 // px py pz" (type 0 revolute, 1 prismatic; the placement from the previous link frame), one row
 // "m cx cy cz Ixx Iyy Izz Ixy Ixz Iyz" per link (its frame, inertia about the COM), the tool
-// placement (12 numbers) and the gravity vector. Prints "<name> <ns per sample>" per algorithm,
+// placement (12 numbers) and the gravity vector. Prints "<name> <ns per sample>" per algorithm
+// (kinematics, rnea, crba, aba and the RNEA / ABA derivatives),
 // then cross-checks at q = 0.1..0.6: "pose <16 numbers>" and "rnea_check <n numbers>".
 #include <chrono>
 #include <iomanip>
@@ -11,9 +12,11 @@
 #include <random>
 #include <vector>
 
+#include <pinocchio/algorithm/aba-derivatives.hpp>
 #include <pinocchio/algorithm/aba.hpp>
 #include <pinocchio/algorithm/crba.hpp>
 #include <pinocchio/algorithm/jacobian.hpp>
+#include <pinocchio/algorithm/rnea-derivatives.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
 #include <pinocchio/algorithm/kinematics.hpp>
 #include <pinocchio/multibody.hpp>
@@ -80,6 +83,15 @@ int main() {
   time("rnea", [&](const Eigen::VectorXd &q) { pinocchio::rnea(model, data, q, v, acc); });
   time("crba", [&](const Eigen::VectorXd &q) { pinocchio::crba(model, data, q); });
   time("aba", [&](const Eigen::VectorXd &q) { pinocchio::aba(model, data, q, v, acc); });
+  // Carpentier & Mansard 2018: dtau/dq, dtau/dv (and M) in data; ddq/dq, ddq/dv, Minv in data
+  time("computeRNEADerivatives", [&](const Eigen::VectorXd &q) {
+    pinocchio::computeRNEADerivatives(model, data, q, v, acc);
+    sink += data.dtau_dq(n - 1, 0);
+  });
+  time("computeABADerivatives", [&](const Eigen::VectorXd &q) {
+    pinocchio::computeABADerivatives(model, data, q, v, acc);
+    sink += data.ddq_dq(n - 1, 0);
+  });
   Eigen::VectorXd q(n);
   for (int k = 0; k < n; ++k) q[k] = 0.1 + 0.5 * k / std::max(1, n - 1);
   pinocchio::forwardKinematics(model, data, q);

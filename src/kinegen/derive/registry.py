@@ -3,7 +3,8 @@ given robot has (points of interest, drives, a square Jacobian, a spherical wris
 from __future__ import annotations
 
 from ..model import Robot
-from . import analytic_ik, denoc_serial, dynamics, inverse_motion, singular, star, transforms
+from . import (analytic_ik, denoc_serial, derivatives, dynamics, inverse_motion, singular, star,
+               transforms)
 
 DERIVATIONS = {
     "fk": transforms.fk,
@@ -38,10 +39,15 @@ DERIVATIONS = {
     "link_kinetic_energy": dynamics.link_kinetic_energy,
     "drive_torques": dynamics.drive_torques,
     "actuator_torques": dynamics.actuator_torques,
+    "rnea_derivatives": derivatives.rnea_derivatives,
+    "forward_dynamics_derivatives": derivatives.forward_dynamics_derivatives,
+    "jacobian_derivative": derivatives.jacobian_derivative,
+    "fk_derivatives": derivatives.fk_derivatives,
 }
 # built only when asked for (kinegen.load(robot, kernels=[...]), kinegen build --kernels): the
 # identification and derivative kernels are large and most users of a robot never call them
-OPTIONAL: frozenset[str] = frozenset()
+OPTIONAL: frozenset[str] = frozenset({"rnea_derivatives", "forward_dynamics_derivatives", "jacobian_derivative",
+                                      "fk_derivatives"})
 NEEDS_POINTS = {"points", "point_jacobians", "point_velocities", "point_accelerations"}
 NEEDS_DRIVES = {"drive_torques", "actuator_torques"}
 NEEDS_WRIST = {"analytic_ik", "inverse_velocity", "inverse_acceleration"}  # 6R with a spherical wrist

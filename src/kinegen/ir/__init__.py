@@ -1,6 +1,9 @@
 """Kernel IR and the passes over it."""
+from .compose import splice
 from .kernel import Builder, Kernel, Tensor, is_trivial
 from .passes import cse, optimize, propagate_copies, remove_dead, rename, schedule, share_trig
+from .tangent import derivative_name, inlined_size, jacobian_by_inlining, tangent, tangent_body
 
-__all__ = ["Builder", "Kernel", "Tensor", "cse", "is_trivial", "optimize", "propagate_copies",
-           "remove_dead", "rename", "schedule", "share_trig"]
+__all__ = ["Builder", "Kernel", "Tensor", "cse", "derivative_name", "inlined_size", "is_trivial",
+           "jacobian_by_inlining", "optimize", "propagate_copies", "remove_dead", "rename", "schedule",
+           "share_trig", "splice", "tangent", "tangent_body"]

@@ -1,0 +1,170 @@
+"""Forward-mode (tangent) differentiation of a kernel's straight-line program.
+
+For a program v_k = phi_k(v_1, …, v_(k-1), x) and directions x_1 … x_D, tangent mode (Griewank &
+Walther, *Evaluating Derivatives*, 2nd ed., Section 3.1, Table 3.4) carries beside every v_k its
+tangents
+
+    vdot_k^(j) = sum_(i used by phi_k) (d phi_k / d v_i) vdot_i^(j),      vdot_(x_j)^(j) = 1,
+
+so each right-hand side is differentiated *alone* with respect to the few symbols it reads (SymPy
+``diff`` of one assignment), and the partials d phi_k / d v_i are named once and shared by every
+direction. The primal assignments stay as they are; the tangents reuse them, so nothing is inlined
+and the program grows linearly in the number of directions. Tangents are stored sparsely: a
+tangent that is structurally zero (the assignment reads nothing that depends on x_j) is never
+created, so the exact zero structure of the primal (d tau_1 / d q_1 = 0 for a vertical first axis)
+survives into the derivative kernel. The result goes through the usual :func:`~kinegen.ir.optimize`.
+
+:func:`jacobian_by_inlining` is the other way, ``sympy.Matrix.jacobian`` of the inlined outputs,
+worth trying only where :func:`inlined_size` is moderate; ``kinegen.derive.derivatives.differentiate``
+keeps whichever counts cheaper (``kernel.meta["method"]`` says which).
+"""
+from __future__ import annotations
+
+from collections.abc import Sequence
+from itertools import count
+
+import sympy as sp
+
+from .kernel import Kernel, Tensor, is_trivial
+from .passes import optimize
+
+Direction = Tensor | str
+INLINE_LIMIT = 6000  # expression-tree nodes of the inlined outputs beyond which the Jacobian is not tried
+
+
+def _directions(kernel: Kernel, wrt: Sequence[Direction]) -> list[Tensor]:
+    by_name = {t.name: t for t in kernel.inputs}
+    out = []
+    for w in wrt:
+        name = w if isinstance(w, str) else w.name
+        if name not in by_name:
+            raise ValueError(f"kernel {kernel.name}: no input named {name!r} to differentiate by "
+                             f"(inputs: {', '.join(by_name)})")
+        out.append(by_name[name])
+    return out
+
+
+def derivative_name(output: str, wrt: str) -> str:
+    """``dtau_dq``: the name of d output / d wrt."""
+    return f"d{output}_d{wrt}"
+
+
+def _trig_names(kernel: Kernel) -> dict[sp.Expr, sp.Symbol]:
+    """sin(q1) -> s1, cos(q1) -> c1 for the primal's shared sines and cosines (d s1/d q1 = c1)."""
+    return {rhs: lhs for lhs, rhs in kernel.assignments if rhs.func in (sp.sin, sp.cos)}
+
+
+def _partial(rhs: sp.Expr, s: sp.Symbol, trig: dict) -> sp.Expr:
+    d = sp.diff(rhs, s)
+    if d.has(sp.Derivative, sp.Subs):
+        raise ValueError(f"cannot differentiate {rhs} with respect to {s}: not a differentiable elementary function")
+    return d.xreplace(trig) if trig else d
+
+
+def tangent_body(kernel: Kernel, wrt: Sequence[Direction], prefix: str = "_d"):
+    """The primal assignments interleaved with their tangents, and the tangents of every output entry.
+
+    Returns ``(assignments, tangents)``: ``tangents[o][e]`` maps the index ``j`` of a direction (the
+    entries of the ``wrt`` tensors, in order) to d output_o[e] / d x_j; an absent ``j`` is an exact zero.
+    """
+    xs = [s for t in _directions(kernel, wrt) for s in t.entries]
+    if len(set(xs)) != len(xs):
+        raise ValueError(f"kernel {kernel.name}: a direction is named twice")
+    tan: dict[sp.Symbol, dict[int, sp.Expr]] = {x: {j: sp.Integer(1)} for j, x in enumerate(xs)}
+    trig = _trig_names(kernel)
+    fresh = (sp.Symbol(f"{prefix}{i}", real=True) for i in count())
+    body: list[tuple[sp.Symbol, sp.Expr]] = []
+
+    def let(e: sp.Expr) -> sp.Expr:
+        if is_trivial(e):
+            return e
+        sym = next(fresh)
+        body.append((sym, e))
+        return sym
+
+    def tangents_of(rhs: sp.Expr) -> dict[int, sp.Expr]:
+        used = sorted(rhs.free_symbols & tan.keys(), key=sp.default_sort_key)
+        if not used:
+            return {}
+        partials = {s: let(_partial(rhs, s, trig)) for s in used}
+        out: dict[int, sp.Expr] = {}
+        for j in sorted({j for s in used for j in tan[s]}):
+            e = sp.Add(*(partials[s] * tan[s][j] for s in used if j in tan[s]))
+            if e != 0:
+                out[j] = let(e)
+        return out
+
+    for lhs, rhs in kernel.assignments:
+        body.append((lhs, rhs))
+        t = tangents_of(rhs)
+        if t:
+            tan[lhs] = t
+    outputs = [[tangents_of(e) for e in o.entries] for o in kernel.outputs]
+    return body, outputs
+
+
+def tangent(kernel: Kernel, wrt: Sequence[Direction], name: str | None = None, keep_primal: bool = False,
+            doc: str | None = None, run_optimize: bool = True) -> Kernel:
+    """A kernel of the derivatives of ``kernel``'s outputs with respect to the inputs ``wrt`` by
+    tangent mode (Griewank & Walther, Section 3.1): one output ``d<out>_d<x>`` of shape
+    ``out.shape + x.shape`` per output and direction tensor (``[..., j]`` is d out / d x_j), after
+    the primal outputs when ``keep_primal``; inputs are the primal's."""
+    directions = _directions(kernel, wrt)
+    body, tangents = tangent_body(kernel, directions)
+    outs: list[Tensor] = list(kernel.outputs) if keep_primal else []
+    offset = 0
+    blocks = []
+    for d in directions:
+        blocks.append((d, offset))
+        offset += d.size
+    for o, per_entry in zip(kernel.outputs, tangents):
+        for d, start in blocks:
+            entries = [per_entry[e].get(start + j, sp.Integer(0)) for e in range(o.size) for j in range(d.size)]
+            outs.append(Tensor(derivative_name(o.name, d.name), o.shape + d.shape, tuple(entries)))
+    k = Kernel(name or f"{kernel.name}_tangent", kernel.inputs, tuple(outs), tuple(body),
+               doc=doc or f"Derivatives of {kernel.name} by tangent mode.", meta={**kernel.meta, "method": "tangent"})
+    return optimize(k) if run_optimize else k
+
+
+def inlined_size(kernel: Kernel, limit: int = INLINE_LIMIT) -> int:
+    """Nodes of the expression trees of the outputs with every intermediate substituted back,
+    computed without inlining (each symbol counts as the size of its definition); stops counting
+    past ``limit`` (returns a number > limit then)."""
+    size: dict[sp.Symbol, int] = {}
+
+    def tree(e: sp.Expr) -> int:
+        if e.is_Symbol:
+            return size.get(e, 1)
+        if not e.args:
+            return 1
+        return 1 + sum(min(tree(a), limit + 1) for a in e.args)
+
+    for lhs, rhs in kernel.assignments:
+        size[lhs] = min(tree(rhs), limit + 1)
+    total = 0
+    for t in kernel.outputs:
+        for e in t.entries:
+            total += tree(e)
+            if total > limit:
+                return total
+    return total
+
+
+def jacobian_by_inlining(kernel: Kernel, wrt: Sequence[Direction], name: str | None = None,
+                         keep_primal: bool = False, doc: str | None = None) -> Kernel:
+    """The same outputs as :func:`tangent` by ``sympy.Matrix.jacobian`` of the inlined outputs,
+    then the usual passes (the derivation every other closed form gets)."""
+    directions = _directions(kernel, wrt)
+    inlined = kernel.inlined()
+    outs: list[Tensor] = []
+    if keep_primal:
+        outs += [Tensor(o.name, o.shape, tuple(m)) for o, m in zip(kernel.outputs, inlined)]
+    for o, m in zip(kernel.outputs, inlined):
+        flat = sp.Matrix(list(m))
+        for d in directions:
+            jac = flat.jacobian(list(d.entries))
+            outs.append(Tensor(derivative_name(o.name, d.name), o.shape + d.shape, tuple(jac)))
+    k = Kernel(name or f"{kernel.name}_jacobian", kernel.inputs, tuple(outs), (),
+               doc=doc or f"Derivatives of {kernel.name} by sympy.Matrix.jacobian.",
+               meta={**kernel.meta, "method": "jacobian"})
+    return optimize(k)
