@@ -9,7 +9,7 @@ import pytest
 
 import kinegen
 from kinegen.kind import builtin_names, kind_of
-from kinegen.pipeline import generate, quantities
+from kinegen.pipeline import generate
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -11,5 +11,6 @@ from . import kinds  # noqa: E402,F401  (registers the robot kinds)
 from .api import closed_form, count, load, robot, singularities  # noqa: E402
 from . import denoc, ik, planar, stewart, trajectory  # noqa: E402
 from .solvers import simulate  # noqa: E402
+from .identification import base_parameters, identify  # noqa: E402
 
-__all__ = ["__version__", "closed_form", "count", "denoc", "errors", "ik", "planar", "stewart", "trajectory", "load", "robot", "simulate", "singularities"]
+__all__ = ["__version__", "base_parameters", "identify", "closed_form", "count", "denoc", "errors", "ik", "planar", "stewart", "trajectory", "load", "robot", "simulate", "singularities"]

@@ -1,4 +1,5 @@
-"""``kinegen list / show / export / generate / build / ops / demo / plan / plot``: the only module that prints."""
+"""``kinegen list / show / export / generate / build / ops / demo / plan / plot / identify / excite``: the only
+module that prints."""
 from __future__ import annotations
 
 import argparse
@@ -71,7 +72,78 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--plot", type=Path, help="PNG of q, qd, qdd, jerk, the TCP path and torques")
     s.add_argument("--compare", type=Path, help="PNG comparing the three profiles (report Fig. 3.3)")
     s.add_argument("--csv", type=Path, help="CSV of t, q, qd, qdd, jerk, TCP position and torques")
+    _identification_commands(sub)
     return p
+
+
+def _identification_commands(sub) -> None:
+    s = sub.add_parser("identify", help="estimate the base inertial parameters from measured data (CSV)")
+    s.add_argument("robot", help="built-in name or path to a serial robot file")
+    s.add_argument("data", type=Path, help="CSV with t, q1..qN, [qd1..qN, qdd1..qN,] tau1..tauN")
+    s.add_argument("--weighted", action="store_true", help="weighted least squares (weights 1/sigma per joint)")
+    s.add_argument("--physical", action="store_true", help="also a physically consistent estimate")
+    s.add_argument("--cutoff", type=float, default=None,
+                   help="Hz of the zero-phase filter when q must be differentiated (default: rate / 10)")
+    s.add_argument("--plot", type=Path, help="PNG: measured vs predicted torques, residuals, %%sigma")
+    s.add_argument("--json", type=Path, help="write the estimate as JSON")
+    _urdf_options(s)
+    s = sub.add_parser("excite", help="optimize a Fourier excitation trajectory for identification")
+    s.add_argument("robot", help="built-in name or path to a serial robot file")
+    s.add_argument("--harmonics", type=int, default=5)
+    s.add_argument("--period", type=float, default=10.0, help="seconds (default 10)")
+    s.add_argument("--qd-max", type=float, default=1.0, help="joint speed limit, rad/s (default 1)")
+    s.add_argument("--qdd-max", type=float, default=2.0, help="joint acceleration limit, rad/s^2 (default 2)")
+    s.add_argument("--rate", type=float, default=100.0, help="CSV sample rate, Hz (default 100)")
+    s.add_argument("--seed", type=int, default=0)
+    s.add_argument("--out", type=Path, required=True, help="CSV of t, q, qd, qdd")
+    s.add_argument("--plot", type=Path, help="PNG of q, qd, qdd")
+    _urdf_options(s)
+
+
+def _identify(args) -> int:
+    import json
+    from . import identification as ident
+    robot = _robot(args)
+    supporting(robot, "identify")
+    data = ident.read_measurements(args.data, robot.dof, args.cutoff)
+    res = ident.identify(robot, data.q, data.qd, data.qdd, data.tau, weighted=args.weighted,
+                         physical=args.physical, source=str(args.data))
+    if data.differentiated:
+        print(f"qd, qdd from q: zero-phase Butterworth low pass and central differences ({len(data.t)} samples)")
+    print(res.summary())
+    if args.json:
+        out = {"robot": robot.name, "method": res.method, "condition": res.condition,
+               "relative_residual": res.relative_residual, "residual_rms": res.residual_rms.tolist(),
+               "parameters": {n: {"estimate": float(b), "sigma_percent": float(s)}
+                              for n, b, s in zip(res.names, res.beta, res.sigma_rel)},
+               "expressions": {n: str(e) for n, e in zip(res.base.names, res.base.expressions)}}
+        if res.physical is not None:
+            out["physical_standard"] = dict(zip(res.base.standard, res.physical.tolist()))
+        atomic_write(args.json, json.dumps(out, indent=2, sort_keys=True) + "\n")
+        print(f"wrote {args.json}")
+    if args.plot:
+        ident.plots.plot_identification(res, data.t, data.tau, data.q, data.qd, data.qdd, args.plot)
+        print(f"wrote {args.plot}")
+    return 0
+
+
+def _excite(args) -> int:
+    from . import identification as ident
+    robot = _robot(args)
+    supporting(robot, "identify")
+    print(f"[excite] optimizing {args.harmonics} harmonics per joint over {args.period:g} s for {robot.name}",
+          file=sys.stderr, flush=True)
+    traj = ident.optimize_excitation(robot, args.harmonics, args.period, qd_max=args.qd_max, qdd_max=args.qdd_max,
+                                     seed=args.seed)
+    ident.write_trajectory(traj, args.out, args.rate)
+    t = np.linspace(0, traj.period, 200, endpoint=False)
+    w = ident.stacked_regressor(robot, *traj.evaluate(t), kernel="regressor_base")
+    print(f"condition number of the base regressor over one period: {np.linalg.cond(w):.4g}")
+    print(f"wrote {args.out}")
+    if args.plot:
+        ident.plots.plot_excitation(traj, args.plot)
+        print(f"wrote {args.plot}")
+    return 0
 
 
 def _urdf_options(s: argparse.ArgumentParser) -> None:
@@ -260,4 +332,4 @@ def _plan(args) -> int:
     return 0
 
 
-_COMMANDS = {"plan": _plan, "plot": _plot, "export": _export, "list": _list, "show": _show, "generate": _generate, "build": _build, "ops": _ops, "demo": _demo}
+_COMMANDS = {"identify": _identify, "excite": _excite, "plan": _plan, "plot": _plot, "export": _export, "list": _list, "show": _show, "generate": _generate, "build": _build, "ops": _ops, "demo": _demo}

@@ -59,3 +59,8 @@ class InputTypeError(KinegenError, TypeError, ValueError):
 
     Also a ``ValueError``, as wrong inputs were before this class existed (``except ValueError``
     keeps catching them)."""
+
+
+class IdentificationError(KinegenError, ValueError):
+    """Identification data or an excitation that cannot give an estimate (wrong columns, NaN rows, too
+    few samples for the rank, a rank-deficient excitation): says which and what was expected."""

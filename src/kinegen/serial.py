@@ -77,4 +77,4 @@ KIND = Kind(
     name="serial", parse=parse_serial, derivations=DERIVATIONS, available=quantities, header=header,
     runtime=Kernels, summary=serial_summary, demo=demo, describe=lambda robot: robot.convention,
     file_kinds={"urdf": parse_urdf_wrapper}, importers={".urdf": load_urdf},
-    commands=frozenset({"export", "plan", "paper"}), optional=OPTIONAL)
+    commands=frozenset({"export", "plan", "paper", "identify"}), optional=OPTIONAL)

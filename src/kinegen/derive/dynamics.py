@@ -17,6 +17,8 @@ table and of the inertial data vanish in the passes, which is what makes the mod
 """
 from __future__ import annotations
 
+from collections.abc import Iterator
+
 import sympy as sp
 
 from ..errors import SingularError
@@ -36,7 +38,8 @@ class Body:
     F_(k-1) (E = R^T, p), the motion subspace [e_z; 0] (R) or [0; e_z] (P), and the spatial inertia
     at the origin (m, h = m c, I_o = I_c + m (c.c 1 - c c^T))."""
 
-    def __init__(self, b: Builder, transform: sp.Matrix, jtype: str, m, h: Vec, i_o: sp.Matrix):
+    def __init__(self, b: Builder, transform: sp.Matrix, jtype: str, m, h: Vec, i_o: sp.Matrix,
+                 com: bool = True):
         a = transform.applyfunc(b.let)
         self.E = a[:3, :3].T
         self.p = a[:3, 3]
@@ -46,9 +49,9 @@ class Body:
         self.h = h.applyfunc(sp.expand).applyfunc(b.let)
         self.I = i_o.applyfunc(sp.expand).applyfunc(b.let)
         # at the centre of mass (only when the mass is not zero): c = h / m, I_c = I_o - m (c.c 1 - c c^T)
-        self.c = (h / m).applyfunc(sp.simplify) if m != 0 else None
+        self.c = (h / m).applyfunc(sp.simplify) if m != 0 and com else None
         self.Ic = (i_o - m * (self.c.dot(self.c) * sp.eye(3) - self.c * self.c.T)).applyfunc(sp.simplify) \
-            if m != 0 else None
+            if self.c is not None else None
 
     def motion_in(self, b: Builder, w: Vec, v: Vec) -> tuple[Vec, Vec]:
         """^kX_(k-1) [w; v]: from frame k-1 to frame k."""
@@ -91,6 +94,25 @@ def _distal_constant(j) -> sp.Matrix:
     return m
 
 
+def link_frames(robot: Robot, subs) -> list[tuple[sp.Matrix, sp.Matrix | None]]:
+    """(transform F_(k-1) -> F_k, K_k) of every link: the motion between proximal frames and, for a
+    standard DH link, the constant K_k = Tz(d)Tx(a)Rx(alpha) that places the robot file's frame k
+    in F_k (None where frame k is F_k: modified DH, Paul–Schaffa)."""
+    val = (lambda e: sp.sympify(e).xreplace(subs)) if subs else sp.sympify
+    out = []
+    previous = sp.eye(4)
+    for k, j in enumerate(robot.joints, start=1):
+        if robot.convention == "standard":
+            q = robot.q[k - 1]
+            motion = _rz(q + j.offset) if j.type == "R" else _rz(j.theta) * _tz(q + j.offset)
+            transform = (previous * motion).applyfunc(val)
+            previous = _distal_constant(j)
+            out.append((transform, previous.applyfunc(val)))
+        else:
+            out.append((joint_matrix(robot, k, subs), None))
+    return out
+
+
 def link_inertias(robot: Robot, subs) -> list[tuple[sp.Matrix, str, sp.Expr, Vec, sp.Matrix]]:
     """(transform F_(k-1) -> F_k, joint type, m, h, I_o) of every link in its proximal frame F_k.
 
@@ -100,28 +122,30 @@ def link_inertias(robot: Robot, subs) -> list[tuple[sp.Matrix, str, sp.Expr, Vec
     the constant K_k, exactly, once, at derivation time."""
     val = (lambda e: sp.sympify(e).xreplace(subs)) if subs else sp.sympify
     out = []
-    previous = sp.eye(4)
-    for k, j in enumerate(robot.joints, start=1):
+    for j, (transform, kk) in zip(robot.joints, link_frames(robot, subs)):
         m = val(j.inertia.mass)
         com = Vec([val(x) for x in j.inertia.com])
         inertia = j.inertia.matrix().applyfunc(val)
-        if robot.convention == "standard":
-            q = robot.q[k - 1]
-            motion = _rz(q + j.offset) if j.type == "R" else _rz(j.theta) * _tz(q + j.offset)
-            transform = (previous * motion).applyfunc(val)
-            previous = _distal_constant(j)
-            kk = previous.applyfunc(val)
+        if kk is not None:
             rot = kk[:3, :3]
             com = rot * com + kk[:3, 3]
             inertia = (rot * inertia * rot.T).applyfunc(sp.expand)
-        else:
-            transform = joint_matrix(robot, k, subs)
         i_o = (inertia + m * (com.dot(com) * sp.eye(3) - com * com.T)).applyfunc(sp.expand)
         out.append((transform, j.type, m, (m * com).applyfunc(sp.expand), i_o))
     return out
 
 
-def group_parameters(robot: Robot, links):
+def shift_parameters(rot: sp.Matrix, t: Vec, m, h: Vec, i_o: sp.Matrix) -> tuple[sp.Expr, Vec, sp.Matrix]:
+    """A body's (m, h, I_o) about a frame's origin re-expressed in a frame in which that frame has
+    rotation ``rot`` and origin ``t``: (m, R h + m t, R I_o R^T - m [t]x[t]x - [t]x[R h]x - [R h]x[t]x),
+    the parallel-axis theorem for first moments (linear in the parameters)."""
+    hr = rot * h
+    st, sh = skew3(t), skew3(hr)
+    moved = (rot * i_o * rot.T - m * st * st - st * sh - sh * st).applyfunc(sp.expand)
+    return m, (hr + m * t).applyfunc(sp.expand), moved
+
+
+def group_parameters(robot: Robot, links, prismatic: bool = False):
     """Regroup the inertial parameters without changing any joint torque (base parameters).
 
     For a revolute joint k the part of link k's inertia that is invariant under rotation about its
@@ -129,10 +153,20 @@ def group_parameters(robot: Robot, links):
     transform of F_k in F_(k-1) (for k = 1 onto the fixed base, where it drops out); link k keeps
     I_xx - I_yy, I_xy, I_xz, I_yz, I_zz, h_x, h_y and no mass. Torques, the mass matrix and the total
     kinetic energy are unchanged (the moved part's energy and moments about the axis do not depend
-    on the joint angle); operations on the zeros vanish. Applied from the tip to the base."""
+    on the joint angle); operations on the zeros vanish. Applied from the tip to the base.
+
+    ``prismatic``: for a prismatic joint k, link k's rotation relative to link k-1 is constant and
+    its whole I_o moves onto link k-1 (the energy term 1/2 w^T I_o w is the same), keeping m and h
+    (Khalil & Dombre 2002, Sec. 9.5.2)."""
     links = [list(x) for x in links]
     for k in range(len(links) - 1, -1, -1):
         transform, jtype, m, h, i_o = links[k]
+        if prismatic and jtype == "P" and any(e != 0 for e in i_o):
+            links[k][4] = sp.zeros(3, 3)
+            if k:
+                rot = transform.xreplace({robot.q[k]: 0})[:3, :3]
+                links[k - 1][4] = (links[k - 1][4] + rot * i_o * rot.T).applyfunc(sp.expand)
+            continue
         if jtype != "R" or (m == 0 and h[2] == 0 and i_o[1, 1] == 0):
             continue
         sym_h = Vec([0, 0, h[2]])
@@ -140,15 +174,11 @@ def group_parameters(robot: Robot, links):
         links[k][2:] = [sp.Integer(0), Vec([h[0], h[1], 0]), (i_o - sym_i).applyfunc(sp.expand)]
         if k == 0:
             continue
-        q = robot.q[k]
-        fixed = transform.xreplace({q: 0})
-        rot, t = fixed[:3, :3], fixed[:3, 3]
-        hr = rot * sym_h
-        st, sh = skew3(t), skew3(hr)
-        moved_i = (rot * sym_i * rot.T - m * st * st - st * sh - sh * st).applyfunc(sp.expand)
+        fixed = transform.xreplace({robot.q[k]: 0})
+        m, moved_h, moved_i = shift_parameters(fixed[:3, :3], fixed[:3, 3], m, sym_h, sym_i)
         parent = links[k - 1]
         parent[2] = parent[2] + m
-        parent[3] = (parent[3] + hr + m * t).applyfunc(sp.expand)
+        parent[3] = (parent[3] + moved_h).applyfunc(sp.expand)
         parent[4] = (parent[4] + moved_i).applyfunc(sp.expand)
     return [tuple(x) for x in links]
 
@@ -184,14 +214,54 @@ def rnea_torques(b: Builder, robot: Robot, subs, qd, qdd, with_gravity: bool = T
     Gravity enters as an acceleration -g of the base. ``form='com'`` writes the link's force and
     moment at its centre of mass instead (F = m (a + U c), N = I_c omegad + omega x I_c omega + c x F),
     which is cheaper when the inertia about the COM is diagonal; derivations try both."""
+    links = link_inertias(robot, subs)
+    if form == "grouped":
+        links = group_parameters(robot, links)
+    return rnea_from_links(b, robot, subs, links, qd, qdd, with_gravity, form)
+
+
+def rnea_from_links(b: Builder, robot: Robot, subs, link_data: list[tuple], qd, qdd, with_gravity: bool = True,
+                    form: str = "origin") -> list[sp.Expr]:
+    """The Newton–Euler recursion of :func:`rnea_torques` over given link data (transform, joint type,
+    m, h, I_o) per link in its proximal frame (the robot file's, regrouped, or base parameters)."""
     let = lambda v: v.applyfunc(b.let)
-    links = bodies(b, robot, subs, grouped=form == "grouped")
+    links = [Body(b, *link, com=form == "com") for link in link_data]
+    named = lambda v, name: b.let_vector(v, name)  # the equations' names survive into the C: w2_x, F3_z
+    forces = []
+    for k, (body, (w, dw, a, u)) in enumerate(zip(links, link_motions(b, robot, links, subs, qd, qdd, with_gravity))):
+        i = k + 1
+        if form != "com" or body.c is None:  # first moments and inertia about the frame origin
+            force = named(body.m * a + u * body.h, f"F{i}")
+            iw = let(body.I * w)
+            moment = named(body.I * dw + w.cross(iw) + body.h.cross(a), f"N{i}")
+        else:  # at the centre of mass (cheaper when I_c is diagonal and c sparse), moved to the origin
+            force = named(body.m * (a + u * body.c), f"F{i}")
+            iw = let(body.Ic * w)
+            moment = named(body.Ic * dw + w.cross(iw) + body.c.cross(force), f"N{i}")
+        forces.append((moment, force))
+    tau = [None] * robot.dof
+    n_child, f_child = ZERO3(), ZERO3()
+    for k in range(robot.dof - 1, -1, -1):
+        n, f = forces[k]
+        n, f = named(n + n_child, f"n{k + 1}"), named(f + f_child, f"f{k + 1}")
+        tau[k] = b.let(n[2] if robot.joints[k].type == "R" else f[2])
+        if k:
+            n_child, f_child = links[k].force_out(b, n, f)
+    return tau
+
+
+def link_motions(b: Builder, robot: Robot, links: list[Body], subs, qd, qdd,
+                 with_gravity: bool = True) -> Iterator[tuple[Vec, Vec, Vec, sp.Matrix]]:
+    """The forward recursion of Newton–Euler (Khalil & Kleinfinger): per link, in its proximal frame,
+    (omega_k, omegad_k, a_k, U_k) with a_k the acceleration of the frame origin (gravity as a base
+    acceleration -g) and U_k = [omegad_k]x + [omega_k]x [omega_k]x; yielded link by link, so a
+    caller's per-link work is emitted beside that link's motion."""
+    let = lambda v: v.applyfunc(b.let)
+    named = lambda v, name: b.let_vector(v, name)
     ez = Vec([0, 0, 1])
     w, dw = ZERO3(), ZERO3()
     a = -gravity_in_base(robot, subs) if with_gravity else ZERO3()
     u_prev = sp.zeros(3, 3)
-    forces = []
-    named = lambda v, name: b.let_vector(v, name)  # the equations' names survive into the C: w2_x, F3_z
     for k, body in enumerate(links):
         i, revolute = k + 1, robot.joints[k].type == "R"
         a = body.E * (a + u_prev * body.p)
@@ -203,26 +273,8 @@ def rnea_torques(b: Builder, robot: Robot, subs, qd, qdd, with_gravity: bool = T
         else:
             w, dw = ew, edw
             a = named(a + ez * qdd[k] + 2 * w.cross(ez) * qd[k], f"a{i}")
-        u = _u_matrix(b, w, dw)
-        if form != "com" or body.c is None:  # first moments and inertia about the frame origin
-            force = named(body.m * a + u * body.h, f"F{i}")
-            iw = let(body.I * w)
-            moment = named(body.I * dw + w.cross(iw) + body.h.cross(a), f"N{i}")
-        else:  # at the centre of mass (cheaper when I_c is diagonal and c sparse), moved to the origin
-            force = named(body.m * (a + u * body.c), f"F{i}")
-            iw = let(body.Ic * w)
-            moment = named(body.Ic * dw + w.cross(iw) + body.c.cross(force), f"N{i}")
-        forces.append((moment, force))
-        u_prev = u
-    tau = [None] * robot.dof
-    n_child, f_child = ZERO3(), ZERO3()
-    for k in range(robot.dof - 1, -1, -1):
-        n, f = forces[k]
-        n, f = named(n + n_child, f"n{k + 1}"), named(f + f_child, f"f{k + 1}")
-        tau[k] = b.let(n[2] if robot.joints[k].type == "R" else f[2])
-        if k:
-            n_child, f_child = links[k].force_out(b, n, f)
-    return tau
+        u_prev = _u_matrix(b, w, dw)
+        yield w, dw, a, u_prev
 
 
 def _u_matrix(b: Builder, w: Vec, dw: Vec) -> sp.Matrix:

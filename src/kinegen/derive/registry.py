@@ -3,7 +3,7 @@ given robot has (points of interest, drives, a square Jacobian, a spherical wris
 from __future__ import annotations
 
 from ..model import Robot
-from . import (analytic_ik, denoc_serial, derivatives, dynamics, inverse_motion, singular, star,
+from . import (analytic_ik, denoc_serial, derivatives, dynamics, inverse_motion, regressor, singular, star,
                transforms)
 
 DERIVATIONS = {
@@ -43,11 +43,14 @@ DERIVATIONS = {
     "forward_dynamics_derivatives": derivatives.forward_dynamics_derivatives,
     "jacobian_derivative": derivatives.jacobian_derivative,
     "fk_derivatives": derivatives.fk_derivatives,
+    "regressor": regressor.regressor,
+    "regressor_base": regressor.regressor_base,
+    "rnea_base": regressor.rnea_base,
 }
 # built only when asked for (kinegen.load(robot, kernels=[...]), kinegen build --kernels): the
 # identification and derivative kernels are large and most users of a robot never call them
 OPTIONAL: frozenset[str] = frozenset({"rnea_derivatives", "forward_dynamics_derivatives", "jacobian_derivative",
-                                      "fk_derivatives"})
+                                      "fk_derivatives", "regressor", "regressor_base", "rnea_base"})
 NEEDS_POINTS = {"points", "point_jacobians", "point_velocities", "point_accelerations"}
 NEEDS_DRIVES = {"drive_torques", "actuator_torques"}
 NEEDS_WRIST = {"analytic_ik", "inverse_velocity", "inverse_acceleration"}  # 6R with a spherical wrist

@@ -14,10 +14,10 @@ from .expr import KERNEL_INPUT, RESERVED, ExprError, check_identifier, evaluate,
 from .files import MAX_URDF_FILE, inside_folder, read_text_bounded
 from .general import convert, unit_axis
 from .inertia_check import check_inertia, half_unit
-from .types import CONVENTIONS, JOINT_TYPES, LENGTH_UNITS, Drive, Frame, Inertia, Joint, Parameter, Point, Robot
+from .types import CONVENTIONS, FRICTION_PARAMETERS, JOINT_TYPES, LENGTH_UNITS, Drive, Frame, Inertia, Joint, Parameter, Point, Robot
 from .urdf import MAX_JOINTS, MAX_SNAP_TOL, load_urdf
 
-TOP_KEYS = {"name", "description", "convention", "gravity", "parameters", "joints", "base", "tool",
+TOP_KEYS = {"friction", "name", "description", "convention", "gravity", "parameters", "joints", "base", "tool",
             "points", "length_unit", "inertia_check"}
 JOINT_KEYS = {"type", "name", "alpha", "a", "d", "theta", "offset", "mass", "com", "inertia",
               "motor_inertia", "gear_ratio", "viscous", "coulomb", "limits"}
@@ -127,6 +127,7 @@ class _Reader:
         base = self.frame(data["base"], "base") if "base" in data else None
         tool = self.frame(data["tool"], "tool") if "tool" in data else None
         points = self.points(data.get("points", []), len(joints))
+        friction = self.friction(data.get("friction", []))
         notes, frames = (), ()
         if convention == "urdf":  # general placements: the same chain with joint axes along z
             axes = [self.axis(raw, i + 1) for i, raw in enumerate(joints_raw)]
@@ -136,7 +137,19 @@ class _Reader:
             notes = ("convention urdf: link frames are the joint-axis frames C_k R_k (z along each axis)",)
         return Robot(name=name, description=description, convention=convention, gravity=gravity,
                      parameters=parameters, joints=joints, base=base, tool=tool, points=points,
-                     length_unit=unit, source=self.source, text=text, notes=notes, axis_frames=frames)
+                     length_unit=unit, friction=friction, source=self.source, text=text, notes=notes,
+                     axis_frames=frames)
+
+    def friction(self, raw: Any) -> tuple[str, ...]:
+        """``friction = ["Fv", "Fc", ...]``: the friction and drive parameters the regressor gets per joint."""
+        expected = "a list of some of " + ", ".join(repr(f) for f in FRICTION_PARAMETERS)
+        items = self.bounded_list(raw, len(FRICTION_PARAMETERS), field="friction", expected=expected)
+        for item in items:
+            if not isinstance(item, str) or item not in FRICTION_PARAMETERS:
+                raise self.fail("unknown friction parameter", field="friction", value=item, expected=expected)
+        if len(set(items)) != len(items):
+            raise self.fail("a friction parameter is named twice", field="friction", value=raw, expected=expected)
+        return tuple(f for f in FRICTION_PARAMETERS if f in items)
 
     def choice(self, data: dict, key: str, default: str, allowed: tuple[str, ...]) -> str:
         """A string field with a fixed set of values."""

@@ -41,6 +41,11 @@ class Drive:
     coulomb: tuple[sp.Expr, sp.Expr] = (sp.Integer(0), sp.Integer(0))  # (positive, negative direction)
 
 
+# the identification model's friction and drive parameters per joint, in column order (Khalil &
+# Dombre 2002, Sec. 9.3): drive inertia Ia (G^2 Jm), viscous Fv, Coulomb Fc sign(qd), offset Fo
+FRICTION_PARAMETERS = ("Ia", "Fv", "Fc", "Fo")
+
+
 @dataclass(frozen=True)
 class Joint:
     """One joint. DH row: R has theta = q + offset and d constant, P has d = q + offset and theta
@@ -113,6 +118,7 @@ class Robot:
     tool: Frame | None = None
     points: tuple[Point, ...] = ()
     length_unit: str = "m"
+    friction: tuple[str, ...] = ()  # friction/drive parameters the regressor gets per joint (FRICTION order)
     source: str = ""
     text: str = field(default="", repr=False, compare=False)
     notes: tuple[str, ...] = field(default=(), compare=False)  # what an import did (snapped angles, merged links)
@@ -157,4 +163,4 @@ def joint_symbols(prefix: str, n: int) -> tuple[sp.Symbol, ...]:
 
 def _canonical(robot: Robot) -> tuple:
     return (robot.name, robot.convention, robot.gravity, robot.parameters, robot.joints,
-            robot.base, robot.tool, robot.points)
+            robot.base, robot.tool, robot.points) + ((robot.friction,) if robot.friction else ())

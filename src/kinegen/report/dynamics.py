@@ -18,8 +18,16 @@ LITERATURE = [
     ("SymPyBotics, PUMA tau (measured)", "rnea", (499, 401)),
     ("SymPyBotics, PUMA M (measured)", "mass_matrix", (407, 323)),
     ("Khalil, customized NE with grouped parameters (to be confirmed)", "rnea", (160, 113)),
+    ("Khalil, customized NE with grouped parameters (to be confirmed)", "rnea_base", (160, 113)),
+    ("ARM, symbolically simplified PUMA RNE (Corke's manual)", "rnea_base", (224, 174)),
 ]
-KERNELS = ("rnea", "gravity", "coriolis", "mass_matrix", "kinetic_energy", "forward_dynamics")
+KERNELS = ("rnea", "gravity", "coriolis", "mass_matrix", "kinetic_energy", "forward_dynamics", "rnea_base",
+           "regressor", "regressor_base")
+NOTES = {
+    "rnea_base": "rnea_base: the base parameters are run-time inputs (beta), so no inertial zero of the robot file "
+                 "is exploited; rnea uses the file's data, grouped, with its zeros folded.",
+    "regressor": "regressor / regressor_base: Y (N x 10N) and Y_b (N x b, kinegen.base_parameters).",
+}
 
 
 def compute(robot: Robot) -> dict:
@@ -55,6 +63,7 @@ def markdown(data: dict) -> str:
     out.append(markdown_table(("published", "kernel", "Mu / Ad", "kinegen numeric", "Mu+Ad"), lit))
     errors = sorted({c["error"] for v in ours.values() for c in v.values() if "error" in c})
     out += ["", *errors] if errors else []
+    out += ["", *(NOTES[k] for k in NOTES if k in ours)]
     return "\n".join(out) + "\n"
 
 
