@@ -11,7 +11,7 @@ import numpy as np
 from . import __version__
 from .cache import atomic_write, cache_root, write_bundle
 from .emit.safe_text import printable
-from .errors import KinegenError
+from .errors import KinegenError, SingularError
 from .kind import builtin_names, kind_of, robot as load_robot, supporting
 from .report import markdown_table, ops_json, ops_markdown
 from .opcount import count_kernel
@@ -238,10 +238,15 @@ def _ops(args) -> int:
     kind = kind_of(robot)
     numeric = args.numeric or kind.numeric_only
     names = kind.quantities(robot) if getattr(args, "all", False) else kind.selection(robot, getattr(args, "kernels", None))
-    counts = {q: count_kernel(kind.derive(robot, q, numeric)) for q in names}
-    optional = [q for q in kind.quantities(robot) if q in kind.optional and q not in counts]
-    print(ops_json(robot, counts, numeric, optional) if args.format == "json"
-          else ops_markdown(robot, counts, numeric, optional))
+    counts, skipped = {}, {}
+    for q in names:
+        try:
+            counts[q] = count_kernel(kind.derive(robot, q, numeric))
+        except SingularError as exc:  # forward dynamics of massless links: not generated either
+            skipped[q] = str(exc)
+    optional = [q for q in kind.quantities(robot) if q in kind.optional and q not in counts and q not in skipped]
+    print(ops_json(robot, counts, numeric, optional, skipped) if args.format == "json"
+          else ops_markdown(robot, counts, numeric, optional, skipped))
     return 0
 
 

@@ -47,3 +47,10 @@ def test_cli_ops_and_build_take_kernels(capsys):
     assert "built planar2r (fk)" in capsys.readouterr().out
     assert main(["ops", "planar2r", "--kernels", "nope"]) != 0
     assert "nope" in capsys.readouterr().err
+
+
+def test_ops_names_a_kernel_it_cannot_derive_instead_of_failing(capsys):
+    """handbook6r has no inertial data: forward dynamics is singular, the rest is counted."""
+    assert main(["ops", "handbook6r"]) == 0
+    out = capsys.readouterr().out
+    assert "handbook6r_rnea " in out and "handbook6r_forward_dynamics: not derived: " in out
