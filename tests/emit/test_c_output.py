@@ -60,3 +60,19 @@ def test_header_is_valid_cplusplus(tmp_path):
     subprocess.run([cxx, "-Wall", "-Werror", str(tmp_path / "use.cpp"), str(tmp_path / "k.o"), "-lm",
                     "-o", str(tmp_path / "use")], check=True)
     assert subprocess.run([str(tmp_path / "use")]).returncode == 0
+
+
+@pytest.mark.parametrize("backend", ["c", "numpy"])
+def test_two_names_for_the_sine_of_one_angle_are_both_declared(backend):
+    """A spliced kernel may compute sin(q1) twice under two names: each gets its own trig slot."""
+    import sympy as sp
+    from kinegen.emit.bundle import render_bundle
+    from kinegen.ir import Kernel, Tensor
+    from kinegen.runtime.kernels import load_bundle
+    q1 = sp.Symbol("q1", real=True)
+    sa, sb, ca = (sp.Symbol(n, real=True) for n in ("sa", "sb", "ca"))
+    k = Kernel("two_sines", (Tensor("q", (1,), (q1,)),), (Tensor("y", (3,), (sa, 2 * sb, ca)),),
+               ((sa, sp.sin(q1)), (ca, sp.cos(q1)), (sb, sp.sin(q1))))
+    bundle = render_bundle("twosines", ["test"], [k], dof=1)
+    f = load_bundle(bundle, backend).two_sines
+    assert np.allclose(f(np.array([0.3])), [np.sin(0.3), 2 * np.sin(0.3), np.cos(0.3)], rtol=0, atol=1e-15)

@@ -184,12 +184,18 @@ def _needed(defs: dict, exprs) -> list:
 
 def _trig_slots(head, show) -> tuple[tuple[str, str, str], ...]:
     """(sin name, cos name, argument) per distinct angle among the sin/cos assignments."""
-    slots: dict[sp.Expr, list[str]] = {}
+    slots: list[tuple[sp.Expr, list[str]]] = []
     for lhs, rhs in head:
         if _is_trig(rhs):
-            slot = slots.setdefault(rhs.args[0], ["", ""])
-            slot[0 if rhs.func is sp.sin else 1] = lhs.name
-    return tuple((Safe(sn and identifier(sn)), Safe(cn and identifier(cn)), show(arg)) for arg, (sn, cn) in slots.items())
+            side = 0 if rhs.func is sp.sin else 1
+            # the slot of this argument whose sin (cos) is still free; a second sin of the same argument
+            # under another name gets a slot of its own, so every name is declared
+            slot = next((names for arg, names in slots if arg == rhs.args[0] and not names[side]), None)
+            if slot is None:
+                slot = ["", ""]
+                slots.append((rhs.args[0], slot))
+            slot[side] = lhs.name
+    return tuple((Safe(sn and identifier(sn)), Safe(cn and identifier(cn)), show(arg)) for arg, (sn, cn) in slots)
 
 
 def render(template: str, **context) -> str:
