@@ -49,9 +49,9 @@ FUNCTIONS: dict[str, Callable[[sp.Expr], sp.Expr]] = {
 }
 RESERVED = frozenset({"pi", "params", "out", "n", "i", "np", "math"} | set(FUNCTIONS))
 JOINT_VARIABLE = re.compile(r"(q|qd|qdd)\d+\Z")
-# names of the generated kernels' inputs (joint rates, torques, wrenches, twists, poses): a parameter
+# names of the generated kernels' inputs (joint rates, torques, wrenches, twists, poses, base parameters): a parameter
 # of one of these names would be the same SymPy symbol as that input
-KERNEL_INPUT = re.compile(r"((q|qd|qdd|tau|f|V|A|g)\d+|w\d+_\d+|T_\d+_\d+)\Z")
+KERNEL_INPUT = re.compile(r"((q|qd|qdd|tau|f|V|A|g|beta)\d+|w\d+_\d+|T_\d+_\d+)\Z")
 LANGUAGE = "numbers, parameter names, + - * / **, (), pi, sqrt, sin, cos, deg"
 BOUNDED = f"numerator and denominator at most 10**{MAX_DIGITS} (fewer digits, or another unit)"
 UNDEFINED = (sp.zoo, sp.oo, -sp.oo, sp.nan)

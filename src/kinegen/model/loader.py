@@ -198,7 +198,7 @@ class _Reader:
             why = check_identifier(name)
             if why is None and (name in RESERVED or KERNEL_INPUT.match(name)):
                 why = ("reserved (pi, function names, and the kernels' input names q1.., qd1.., qdd1.., tau1.., f1.., "
-                       "V1.., A1.., g1.., w1_1.., T_0_0..)")
+                       "V1.., A1.., g1.., beta1.., w1_1.., T_0_0..)")
             if why:
                 raise self.fail(f"parameter name is {why}", field=f"parameters.{name}", value=name,
                                 expected="a C identifier that is not a keyword or reserved name")
