@@ -13,7 +13,7 @@
  *   ur5_link_accelerations    286 Mu + 228 Ad, 0 Div, 0 sqrt, 10 calls
  *   ur5_statics               117 Mu + 109 Ad, 0 Div, 0 sqrt, 10 calls
  *   ur5_statics_virtual_work  153 Mu + 100 Ad, 0 Div, 0 sqrt, 14 calls
- *   ur5_jacobian_det          0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ *   ur5_jacobian_det          6 Mu + 4 Ad, 0 Div, 0 sqrt, 5 calls
  *   ur5_jacobian_bias         190 Mu + 131 Ad, 0 Div, 0 sqrt, 10 calls
  *   ur5_rnea                  185 Mu + 133 Ad, 0 Div, 0 sqrt, 10 calls
  *   ur5_denoc                 563 Mu + 426 Ad, 0 Div, 0 sqrt, 12 calls
@@ -2033,29 +2033,61 @@ void ur5_statics_virtual_work_batch(size_t n, const double *restrict q_all, cons
 }
 
 /* Determinant of the manipulator Jacobian, factored.
- * 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ * 6 Mu + 4 Ad, 0 Div, 0 sqrt, 5 calls
  * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
  * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
-static inline void ur5_jacobian_det_core(const double *restrict q, double *restrict det)
+static inline void ur5_jacobian_det_core(const double *restrict q, double *restrict det, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
 {
     (void)q;
-    det[0] = 0.0;
+    (void)kg_sin;
+    (void)kg_cos;
+    const double s3 = kg_sin[0 * ks];
+    const double s5 = kg_sin[1 * ks];
+    const double s234 = kg_sin[2 * ks];
+    const double c2 = kg_cos[3 * ks];
+    const double c23 = kg_cos[4 * ks];
+    const double t1 = -8500.0*c2 - 7845.0*c23 + 1893.0*s234;
+    const double t2 = 8.3353125e-06*s3*s5*t1;
+    det[0] = t2;
 }
 
 void ur5_jacobian_det(const double *restrict q, double *restrict det)
 {
-    ur5_jacobian_det_core(q, det);
+    const double t0 = q[1] + q[2];
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[2], q[4], q[3] + t0, q[1], t0};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    ur5_jacobian_det_core(q, det, kg_sin, kg_cos, 1);
 }
 
 /* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
  * each sample's arithmetic straight into its place in the output. */
 void ur5_jacobian_det_batch(size_t n, const double *restrict q_all, double *restrict det_all)
 {
+    double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
+    double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict q = q_all + 6 * (i0 + i);
+            const double t0 = q[1] + q[2];
+            kg_arg[0 * KINEGEN_BLOCK + i] = q[2];
+            kg_arg[1 * KINEGEN_BLOCK + i] = q[4];
+            kg_arg[2 * KINEGEN_BLOCK + i] = q[3] + t0;
+            kg_arg[3 * KINEGEN_BLOCK + i] = q[1];
+            kg_arg[4 * KINEGEN_BLOCK + i] = t0;
+        }
+        for (size_t j = 0; j < 5 * KINEGEN_BLOCK; ++j) {
+            kg_sin[j] = sin(kg_arg[j]);
+            kg_cos[j] = cos(kg_arg[j]);
+        }
         for (size_t i = 0; i < m; ++i)
-            ur5_jacobian_det_core(q_all + 6 * (i0 + i), det_all + 1 * (i0 + i));
+            ur5_jacobian_det_core(q_all + 6 * (i0 + i), det_all + 1 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
     }
 }
 

@@ -13,7 +13,7 @@
  *   ur5_link_accelerations    286 Mu + 228 Ad, 0 Div, 0 sqrt, 10 calls
  *   ur5_statics               117 Mu + 109 Ad, 0 Div, 0 sqrt, 10 calls
  *   ur5_statics_virtual_work  153 Mu + 100 Ad, 0 Div, 0 sqrt, 14 calls
- *   ur5_jacobian_det          0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+ *   ur5_jacobian_det          6 Mu + 4 Ad, 0 Div, 0 sqrt, 5 calls
  *   ur5_jacobian_bias         190 Mu + 131 Ad, 0 Div, 0 sqrt, 10 calls
  *   ur5_rnea                  185 Mu + 133 Ad, 0 Div, 0 sqrt, 10 calls
  *   ur5_denoc                 563 Mu + 426 Ad, 0 Div, 0 sqrt, 12 calls

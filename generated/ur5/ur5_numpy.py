@@ -13,7 +13,7 @@
 #   ur5_link_accelerations    286 Mu + 228 Ad, 0 Div, 0 sqrt, 10 calls
 #   ur5_statics               117 Mu + 109 Ad, 0 Div, 0 sqrt, 10 calls
 #   ur5_statics_virtual_work  153 Mu + 100 Ad, 0 Div, 0 sqrt, 14 calls
-#   ur5_jacobian_det          0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
+#   ur5_jacobian_det          6 Mu + 4 Ad, 0 Div, 0 sqrt, 5 calls
 #   ur5_jacobian_bias         190 Mu + 131 Ad, 0 Div, 0 sqrt, 10 calls
 #   ur5_rnea                  185 Mu + 133 Ad, 0 Div, 0 sqrt, 10 calls
 #   ur5_denoc                 563 Mu + 426 Ad, 0 Div, 0 sqrt, 12 calls
@@ -1558,9 +1558,17 @@ def statics_virtual_work(q, w):
 
 
 def jacobian_det(q):
-    """Determinant of the manipulator Jacobian, factored. 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls."""
+    """Determinant of the manipulator Jacobian, factored. 6 Mu + 4 Ad, 0 Div, 0 sqrt, 5 calls."""
+    s3 = sin(q[..., 2])
+    s5 = sin(q[..., 4])
+    t0 = q[..., 1] + q[..., 2]
+    s234 = sin(q[..., 3] + t0)
+    c2 = cos(q[..., 1])
+    c23 = cos(t0)
+    t1 = -8500.0*c2 - 7845.0*c23 + 1893.0*s234
+    t2 = 8.3353125e-06*s3*s5*t1
     det = np.empty(q.shape[:-1] + (1,))
-    det[..., 0] = 0.0
+    det[..., 0] = t2
     return det
 
 

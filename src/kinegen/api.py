@@ -5,6 +5,7 @@ import os
 
 import sympy as sp
 
+from .derive.budget import CLOSED_FORM_EXPANDED, within
 from .derive.simplify import compact
 from .derive.singular import singularities as _singularities
 from .kind import kind_of, model_of as _model, robot as _read_robot
@@ -36,17 +37,21 @@ def closed_form(robot_or_name, quantity: str) -> sp.Matrix:
 
     Intermediates are substituted back, products expanded, sin² + cos² reduced, and sums of
     products of sines and cosines folded into functions of angle sums (c23 = cos(q2 + q3)).
+    An entry that would expand to more than ``kinegen.derive.budget.CLOSED_FORM_EXPANDED`` terms
+    (a generic arm's fk, most arms' dynamics, a straight-line det J) is returned inlined but not
+    expanded or compacted, since that could take minutes.
     """
     model = _model(robot_or_name)
     kernel = kind_of(model).derive(model, quantity, numeric=False)
     (matrix, *_) = kernel.inlined()
     shape = kernel.outputs[0].shape
-    simplified = matrix.applyfunc(compact)
+    simplified = matrix.applyfunc(lambda e: compact(e) if within(e, CLOSED_FORM_EXPANDED) else e)
     if len(shape) == 2:
         return simplified.reshape(*shape)
     return simplified
 
 
 def singularities(robot_or_name):
-    """The factors of det J of a six-joint arm, named wrist / elbow / shoulder where they are."""
+    """The factors of det J of a six-joint arm, named wrist / elbow / shoulder where they are; a list
+    with ``.complete``, ``.statement`` and ``.kernel`` (det J), see ``kinegen.derive.singular``."""
     return _singularities(_model(robot_or_name))

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import __version__
+from . import __version__, progress
 from .cache import atomic_write, cache_root, write_bundle
 from .emit.safe_text import printable
 from .errors import KinegenError, SingularError
@@ -38,6 +38,8 @@ def _parser() -> argparse.ArgumentParser:
         _urdf_options(s)
         s.add_argument("--numeric", action="store_true",
                        help="bake parameter values in (default: symbolic, taken at run time in params)")
+        s.add_argument("--quiet", action="store_true",
+                       help="no progress lines on stderr (shown when stderr is a terminal; KINEGEN_PROGRESS=1 forces them)")
         if name in ("generate", "build", "ops"):
             s.add_argument("--kernels", nargs="+", default=None, metavar="NAME",
                            help="only these quantities (default: all but the optional ones, which "
@@ -161,6 +163,7 @@ def _robot(args):
 
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
+    progress.configure(False if getattr(args, "quiet", False) else None)
     try:
         return _COMMANDS[args.command](args)
     except (KinegenError, ValueError) as exc:
@@ -238,15 +241,19 @@ def _ops(args) -> int:
     kind = kind_of(robot)
     numeric = args.numeric or kind.numeric_only
     names = kind.quantities(robot) if getattr(args, "all", False) else kind.selection(robot, getattr(args, "kernels", None))
-    counts, skipped = {}, {}
+    counts, skipped, forms = {}, {}, {}
     for q in names:
         try:
-            counts[q] = count_kernel(kind.derive(robot, q, numeric))
+            kernel = kind.derive(robot, q, numeric)
         except SingularError as exc:  # forward dynamics of massless links: not generated either
             skipped[q] = str(exc)
+            continue
+        counts[q] = count_kernel(kernel)
+        if "why" in kernel.meta:  # a derivation budget chose this kernel's form (kinegen.derive.budget)
+            forms[q] = (kernel.meta["form"], kernel.meta["why"])
     optional = [q for q in kind.quantities(robot) if q in kind.optional and q not in counts and q not in skipped]
-    print(ops_json(robot, counts, numeric, optional, skipped) if args.format == "json"
-          else ops_markdown(robot, counts, numeric, optional, skipped))
+    print(ops_json(robot, counts, numeric, optional, skipped, forms) if args.format == "json"
+          else ops_markdown(robot, counts, numeric, optional, skipped, forms))
     return 0
 
 

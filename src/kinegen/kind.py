@@ -25,6 +25,7 @@ from .errors import KinegenError, ModelError, SingularError, UnknownQuantityErro
 from .ir import Kernel
 from .model.files import MAX_ROBOT_FILE, read_text_bounded
 from .opcount import OpCount, count_kernel
+from .progress import Steps
 
 
 @dataclass(frozen=True)
@@ -90,7 +91,9 @@ class Kind:
         numeric = numeric or self.numeric_only
         selected = self.selection(model, kernels)
         kernels, skipped = [], []
+        steps = Steps(model.name, len(selected))  # progress lines on stderr (kinegen.progress)
         for q in selected:
+            steps.step("deriving", q)
             try:
                 kernels.append(self.derive(model, q, numeric))
             except SingularError as exc:

@@ -21,22 +21,25 @@ def markdown_table(headings, rows) -> str:
 
 
 def ops_markdown(robot: Robot, counts: dict[str, OpCount], numeric: bool, optional: list[str] = (),
-                 skipped: dict[str, str] | None = None) -> str:
+                 skipped: dict[str, str] | None = None, forms: dict[str, tuple[str, str]] | None = None) -> str:
     """The ``kinegen ops`` table; ``optional`` names the quantities built only on request (not counted),
-    ``skipped`` the ones whose derivation met a singular case (with why)."""
+    ``skipped`` the ones whose derivation met a singular case (with why), ``forms`` the form a
+    derivation budget chose for a kernel and why (``kernel.meta["form"]``, ``["why"]``)."""
     mode = "numeric parameters" if numeric else "symbolic parameters"
     rows = [[f"{robot.name}_{name}", *(c.asdict()[k] for k in COLUMNS)] for name, c in counts.items()]
     tail = ("\n\nBuilt on request (`kinegen ops ... --all` counts them; `kinegen build ... --kernels NAME ...`, "
             f"`kinegen.load(robot, kernels=[...])`): {', '.join(optional)}.") if optional else ""
     tail += "".join(f"\n\n{robot.name}_{name}: not derived: {why}" for name, why in (skipped or {}).items())
+    tail += "".join(f"\n\n{robot.name}_{name}: {form}: {why}" for name, (form, why) in (forms or {}).items())
     return (f"Operation counts of the emitted kernels of {robot.name} ({mode}); "
             f"calls are sin/cos and other functions.\n\n" + markdown_table(("kernel",) + HEADINGS, rows) + tail)
 
 
 def ops_json(robot: Robot, counts: dict[str, OpCount], numeric: bool, optional: list[str] = (),
-             skipped: dict[str, str] | None = None) -> str:
+             skipped: dict[str, str] | None = None, forms: dict[str, tuple[str, str]] | None = None) -> str:
     return json.dumps({"robot": robot.name, "numeric": numeric, "optional": list(optional),
                        "not_derived": dict(skipped or {}),
+                       "forms": {name: {"form": form, "why": why} for name, (form, why) in (forms or {}).items()},
                        "kernels": {name: c.asdict() for name, c in counts.items()}}, indent=2, sort_keys=True)
 
 

@@ -24,6 +24,7 @@ from pathlib import Path
 
 from ..errors import BuildError
 from ..cache import cache_name, remove_stale
+from ..progress import say
 
 BUILD_TEMPORARIES = (".*-*.*", ".trash-*")  # mkdtemp folders of builds and of replaced entries
 
@@ -139,6 +140,7 @@ def build(robot: str, c_source: str, cdef: str, root: Path) -> tuple[object, Pat
         except OSError as exc:
             raise _unwritable(entry.parent, exc) from None
         try:
+            say(f"{robot}: compiling the C kernels with {compiler()[0]} (cffi)")  # stderr, kinegen.progress
             _compile(tmp, module_name, c_source, cdef)
             if entry.exists() and _valid(entry) is None:  # corrupt: move it aside, then replace
                 trash = Path(tempfile.mkdtemp(prefix=f".trash-{key}.", dir=entry.parent))
