@@ -1,5 +1,5 @@
 """``kinegen list / show / export / generate / build / ops / demo / plan / plot / identify / excite``: the only
-module that prints."""
+module that prints results (progress lines on a terminal come from :mod:`kinegen.progress`)."""
 from __future__ import annotations
 
 import argparse

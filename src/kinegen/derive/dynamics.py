@@ -36,10 +36,11 @@ ZERO3 = lambda: sp.zeros(3, 1)
 class Body:
     """Link k in its proximal frame F_k (z along joint k's axis, origin on it): the transform from
     F_(k-1) (E = R^T, p), the motion subspace [e_z; 0] (R) or [0; e_z] (P), and the spatial inertia
-    at the origin (m, h = m c, I_o = I_c + m (c.c 1 - c c^T))."""
+    at the origin (m, h = m c, I_o = I_c + m (c.c 1 - c c^T)); ``com`` also gives c and I_c (the
+    centre-of-mass form of Newton–Euler)."""
 
     def __init__(self, b: Builder, transform: sp.Matrix, jtype: str, m, h: Vec, i_o: sp.Matrix,
-                 com: bool = True):
+                 com: bool = False):
         a = transform.applyfunc(b.let)
         self.E = a[:3, :3].T
         self.p = a[:3, 3]
@@ -49,8 +50,10 @@ class Body:
         self.h = h.applyfunc(sp.expand).applyfunc(b.let)
         self.I = i_o.applyfunc(sp.expand).applyfunc(b.let)
         # at the centre of mass (only when the mass is not zero): c = h / m, I_c = I_o - m (c.c 1 - c c^T)
-        self.c = (h / m).applyfunc(sp.simplify) if m != 0 and com else None
-        self.Ic = (i_o - m * (self.c.dot(self.c) * sp.eye(3) - self.c * self.c.T)).applyfunc(sp.simplify) \
+        # (only for the centre-of-mass form: h = m c expanded, so cancelling m is exact and cheap, and
+        # I_c is a polynomial once c is: expand, not simplify, which stalls on generic geometry)
+        self.c = (h / m).applyfunc(sp.cancel) if m != 0 and com else None
+        self.Ic = (i_o - m * (self.c.dot(self.c) * sp.eye(3) - self.c * self.c.T)).applyfunc(sp.expand) \
             if self.c is not None else None
 
     def motion_in(self, b: Builder, w: Vec, v: Vec) -> tuple[Vec, Vec]:
