@@ -14,6 +14,7 @@ from .emit.safe_text import printable
 from .errors import KinegenError, SingularError
 from .kind import builtin_names, kind_of, robot as load_robot, supporting
 from .report import markdown_table, ops_json, ops_markdown
+from .report.tables import describe_form
 from .opcount import count_kernel
 from .runtime import load
 
@@ -241,7 +242,7 @@ def _ops(args) -> int:
     kind = kind_of(robot)
     numeric = args.numeric or kind.numeric_only
     names = kind.quantities(robot) if getattr(args, "all", False) else kind.selection(robot, getattr(args, "kernels", None))
-    counts, skipped, forms = {}, {}, {}
+    counts, skipped, forms, chosen = {}, {}, {}, {}
     for q in names:
         try:
             kernel = kind.derive(robot, q, numeric)
@@ -249,11 +250,12 @@ def _ops(args) -> int:
             skipped[q] = str(exc)
             continue
         counts[q] = count_kernel(kernel)
+        chosen[q] = describe_form(kernel.meta)
         if "why" in kernel.meta:  # a derivation budget chose this kernel's form (kinegen.derive.budget)
             forms[q] = (kernel.meta["form"], kernel.meta["why"])
     optional = [q for q in kind.quantities(robot) if q in kind.optional and q not in counts and q not in skipped]
-    print(ops_json(robot, counts, numeric, optional, skipped, forms) if args.format == "json"
-          else ops_markdown(robot, counts, numeric, optional, skipped, forms))
+    print(ops_json(robot, counts, numeric, optional, skipped, forms, chosen) if args.format == "json"
+          else ops_markdown(robot, counts, numeric, optional, skipped, forms, chosen))
     return 0
 
 

@@ -3,6 +3,7 @@ import numpy as np
 import pytest
 
 import kinegen
+import kinegen.pipeline
 from kinegen.cli import main
 from kinegen.errors import UnknownQuantityError
 from kinegen.kind import kind_of
@@ -54,3 +55,19 @@ def test_ops_names_a_kernel_it_cannot_derive_instead_of_failing(capsys):
     assert main(["ops", "handbook6r"]) == 0
     out = capsys.readouterr().out
     assert "handbook6r_rnea " in out and "handbook6r_forward_dynamics: not derived: " in out
+
+
+def test_ops_says_which_form_each_kernel_got(capsys):
+    assert main(["ops", "puma560", "--kernels", "rnea", "mass_matrix", "jacobian_det"]) == 0
+    out = capsys.readouterr().out
+    rows = {line.split("|")[1].strip(): line.split("|")[-2].strip() for line in out.splitlines() if line.startswith("| puma560_")}
+    kernels = {q: kinegen.pipeline.derive(kinegen.robot("puma560"), q) for q in rows_names(rows)}
+    assert rows["puma560_rnea"] == kernels["rnea"].meta["form"]
+    assert rows["puma560_jacobian_det"] == "factored"
+    assert main(["ops", "puma560", "--kernels", "rnea", "--format", "json"]) == 0
+    import json
+    assert json.loads(capsys.readouterr().out)["chosen_form"]["rnea"] == kernels["rnea"].meta["form"]
+
+
+def rows_names(rows):
+    return [name.removeprefix("puma560_") for name in rows]

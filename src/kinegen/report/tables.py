@@ -20,24 +20,48 @@ def markdown_table(headings, rows) -> str:
     return "\n".join([line(cells[0]), rule] + [line(r) for r in cells[1:]])
 
 
+def describe_form(meta: dict) -> str:
+    """The form a derivation kept among its candidates, from ``kernel.meta``: the Newton–Euler form
+    (origin, com, grouped), grouped inertial parameters, the Jacobian scheme, the derivative method,
+    a budget's choice (factored / straight-line)."""
+    parts = []
+    if isinstance(meta.get("form"), str):
+        parts.append(meta["form"])
+    if meta.get("grouped") is True:
+        parts.append("grouped parameters")
+    if isinstance(meta.get("scheme"), str):
+        parts.append(f"scheme {meta['scheme']}")
+    if isinstance(meta.get("method"), str):
+        parts.append(f"by {meta['method']}")
+    return ", ".join(parts)
+
+
 def ops_markdown(robot: Robot, counts: dict[str, OpCount], numeric: bool, optional: list[str] = (),
-                 skipped: dict[str, str] | None = None, forms: dict[str, tuple[str, str]] | None = None) -> str:
+                 skipped: dict[str, str] | None = None, forms: dict[str, tuple[str, str]] | None = None,
+                 chosen: dict[str, str] | None = None) -> str:
     """The ``kinegen ops`` table; ``optional`` names the quantities built only on request (not counted),
     ``skipped`` the ones whose derivation met a singular case (with why), ``forms`` the form a
-    derivation budget chose for a kernel and why (``kernel.meta["form"]``, ``["why"]``)."""
+    derivation budget chose for a kernel and why (``kernel.meta["form"]``, ``["why"]``), ``chosen``
+    the form each kernel got (:func:`describe_form`), a last column when any kernel has one."""
     mode = "numeric parameters" if numeric else "symbolic parameters"
-    rows = [[f"{robot.name}_{name}", *(c.asdict()[k] for k in COLUMNS)] for name, c in counts.items()]
+    chosen = chosen or {}
+    column = any(chosen.values())
+    rows = [[f"{robot.name}_{name}", *(c.asdict()[k] for k in COLUMNS), *([chosen.get(name, "")] if column else [])]
+            for name, c in counts.items()]
     tail = ("\n\nBuilt on request (`kinegen ops ... --all` counts them; `kinegen build ... --kernels NAME ...`, "
             f"`kinegen.load(robot, kernels=[...])`): {', '.join(optional)}.") if optional else ""
     tail += "".join(f"\n\n{robot.name}_{name}: not derived: {why}" for name, why in (skipped or {}).items())
     tail += "".join(f"\n\n{robot.name}_{name}: {form}: {why}" for name, (form, why) in (forms or {}).items())
     return (f"Operation counts of the emitted kernels of {robot.name} ({mode}); "
-            f"calls are sin/cos and other functions.\n\n" + markdown_table(("kernel",) + HEADINGS, rows) + tail)
+            f"calls are sin/cos and other functions; form: the candidate each derivation kept (the cheapest)."
+            f"\n\n" + markdown_table(("kernel",) + HEADINGS + (("form",) if column else ()), rows) + tail)
 
 
 def ops_json(robot: Robot, counts: dict[str, OpCount], numeric: bool, optional: list[str] = (),
-             skipped: dict[str, str] | None = None, forms: dict[str, tuple[str, str]] | None = None) -> str:
+             skipped: dict[str, str] | None = None, forms: dict[str, tuple[str, str]] | None = None,
+             chosen: dict[str, str] | None = None) -> str:
     return json.dumps({"robot": robot.name, "numeric": numeric, "optional": list(optional),
+                       "chosen_form": {name: f for name, f in (chosen or {}).items() if f},
                        "not_derived": dict(skipped or {}),
                        "forms": {name: {"form": form, "why": why} for name, (form, why) in (forms or {}).items()},
                        "kernels": {name: c.asdict() for name, c in counts.items()}}, indent=2, sort_keys=True)
