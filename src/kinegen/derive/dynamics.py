@@ -218,7 +218,7 @@ def rnea_torques(b: Builder, robot: Robot, subs, qd, qdd, with_gravity: bool = T
     moment at its centre of mass instead (F = m (a + U c), N = I_c omegad + omega x I_c omega + c x F),
     which is cheaper when the inertia about the COM is diagonal; derivations try both."""
     links = link_inertias(robot, subs)
-    if form == "grouped":
+    if form.startswith("grouped"):
         links = group_parameters(robot, links)
     return rnea_from_links(b, robot, subs, links, qd, qdd, with_gravity, form)
 
@@ -233,7 +233,10 @@ def rnea_from_links(b: Builder, robot: Robot, subs, link_data: list[tuple], qd, 
     forces = []
     for k, (body, (w, dw, a, u)) in enumerate(zip(links, link_motions(b, robot, links, subs, qd, qdd, with_gravity))):
         i = k + 1
-        if form != "com" or body.c is None:  # first moments and inertia about the frame origin
+        if form in LINEAR_FORMS:  # Euler's equation linear in the inertia entries (Khalil's K form)
+            force = named(body.m * a + u * body.h, f"F{i}")
+            moment = named(euler_linear(body.I, w, dw) + body.h.cross(a), f"N{i}")
+        elif form != "com" or body.c is None:  # first moments and inertia about the frame origin
             force = named(body.m * a + u * body.h, f"F{i}")
             iw = let(body.I * w)
             moment = named(body.I * dw + w.cross(iw) + body.h.cross(a), f"N{i}")
@@ -280,6 +283,26 @@ def link_motions(b: Builder, robot: Robot, links: list[Body], subs, qd, qdd,
         yield w, dw, a, u_prev
 
 
+def euler_linear(inertia: sp.Matrix, w: Vec, dw: Vec) -> Vec:
+    """I dw + w x (I w) written linear in the six entries of I, over the products p_ij = w_i w_j that
+    U already holds (Khalil & Dombre 2002, Sec. 9.3.3, the K vector):
+
+        x: XX wd_x + XY (wd_y - p_xz) + XZ (wd_z + p_xy) + YZ (p_yy - p_zz) + (ZZ - YY) p_yz
+        y: YY wd_y + XY (wd_x + p_yz) + YZ (wd_z - p_xy) + XZ (p_zz - p_xx) + (XX - ZZ) p_xz
+        z: ZZ wd_z + XZ (wd_x - p_yz) + YZ (wd_y + p_xz) + XY (p_xx - p_yy) + (YY - XX) p_xy
+
+    five products per component instead of I w, I dw and a cross product (seven)."""
+    xx, xy, xz, yy, yz, zz = (inertia[0, 0], inertia[0, 1], inertia[0, 2], inertia[1, 1], inertia[1, 2],
+                              inertia[2, 2])
+    p = lambda i, j: w[i] * w[j]
+    return Vec([xx * dw[0] + xy * (dw[1] - p(0, 2)) + xz * (dw[2] + p(0, 1)) + yz * (p(1, 1) - p(2, 2))
+                + (zz - yy) * p(1, 2),
+                yy * dw[1] + xy * (dw[0] + p(1, 2)) + yz * (dw[2] - p(0, 1)) + xz * (p(2, 2) - p(0, 0))
+                + (xx - zz) * p(0, 2),
+                zz * dw[2] + xz * (dw[0] - p(1, 2)) + yz * (dw[1] + p(0, 2)) + xy * (p(0, 0) - p(1, 1))
+                + (yy - xx) * p(0, 1)])
+
+
 def _u_matrix(b: Builder, w: Vec, dw: Vec) -> sp.Matrix:
     """U = [dw]x + [w]x [w]x (Khalil): its nine entries from six products of w."""
     xx, yy, zz = b.let(w[0] * w[0]), b.let(w[1] * w[1]), b.let(w[2] * w[2])
@@ -301,6 +324,7 @@ def _ins(robot: Robot, numeric: bool, *names: str) -> tuple[Tensor, ...]:
 
 
 FORMS = ("origin", "com", "grouped")
+LINEAR_FORMS = ("linear", "grouped-linear")  # Euler's equation by euler_linear
 
 
 def cheapest_form(build) -> Kernel:

@@ -272,10 +272,16 @@ def beta_symbols(count: int) -> tuple[sp.Symbol, ...]:
 
 
 def rnea_base(robot: Robot, numeric: bool = False) -> Kernel:
-    """Inverse dynamics in the base parameters: Newton–Euler (origin form, Khalil & Kleinfinger) over
-    links whose proximal inertial data are the base parameters beta, every other slot zero (no effect,
-    or folded into a kept one), plus the joints' base friction terms."""
-    from .dynamics import rnea_from_links  # the one Newton–Euler backward pass
+    """Inverse dynamics in the base parameters: Newton–Euler (Khalil & Kleinfinger) over links whose
+    proximal inertial data are the base parameters beta, every other slot zero (no effect, or folded
+    into a kept one), plus the joints' base friction terms; Euler's equation about the origin as
+    I wd + w x I w or linear in the inertia entries (``euler_linear``), whichever counts cheaper."""
+    from ..opcount import cheapest
+    return cheapest(_rnea_base(robot, numeric, form) for form in ("origin", "linear"))
+
+
+def _rnea_base(robot: Robot, numeric: bool, form: str) -> Kernel:
+    from .dynamics import rnea_from_links  # the one Newton–Euler recursion
     group = base_grouping(robot, numeric)
     beta = beta_symbols(len(group.slots))
     slots = dict(zip(group.slots, beta))
@@ -286,7 +292,7 @@ def rnea_base(robot: Robot, numeric: bool = False) -> Kernel:
     n = robot.dof
     qd, qdd = joint_symbols("qd", n), joint_symbols("qdd", n)
     links = _slot_links(robot, subs, values)
-    tau = rnea_from_links(b, robot, subs, links, qd, qdd)
+    tau = rnea_from_links(b, robot, subs, links, qd, qdd, form=form)
     blocks = _link_blocks(values, robot)
     for k in range(n):
         extra = sum((blocks[k][len(STANDARD) + i] * e for i, e in enumerate(friction_terms(robot, k, qd, qdd).values())),
@@ -294,4 +300,5 @@ def rnea_base(robot: Robot, numeric: bool = False) -> Kernel:
         tau[k] = b.let(tau[k] + extra)
     ins = _ins(robot, numeric, Tensor("beta", (len(beta),), beta))
     return optimize(Kernel("rnea_base", ins, (Tensor("tau", (n,), tuple(tau)),), tuple(b.assignments),
-                           doc="Inverse dynamics in the base parameters beta (regrouped Newton-Euler)."))
+                           doc="Inverse dynamics in the base parameters beta (regrouped Newton-Euler).",
+                           meta={"form": form}))
