@@ -202,7 +202,7 @@ def test_counts_and_selection():
     assert set(NEW) <= set(kind.quantities(robot))
     for name in NEW:
         k = derive(robot, name)
-        assert k.meta["method"] in ("tangent", "jacobian")
+        assert k.meta["method"] in ("tangent", "adjoint", "jacobian")
         assert kinegen.count(robot, name).flops > 0
 
 

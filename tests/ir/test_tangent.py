@@ -6,7 +6,8 @@ import pytest
 import sympy as sp
 
 import kinegen
-from kinegen.ir import Builder, Kernel, Tensor, inlined_size, jacobian_by_inlining, optimize, splice, tangent
+from kinegen.ir import (Builder, Kernel, Tensor, adjoint, inlined_size, jacobian_by_inlining, optimize, splice,
+                        tangent)
 from kinegen.opcount import count_kernel
 
 x1, x2, y1, p = sp.symbols("x1 x2 y1 p", real=True)
@@ -55,6 +56,42 @@ def test_keep_primal_and_errors():
         tangent(k, ["x", "x"])
 
 
+def test_adjoint_equals_the_tangent():
+    """Reverse mode gives the tangent's outputs (same names, shapes, exact zeros) and the closed form's Jacobian."""
+    k = small_kernel()
+    a, t = adjoint(k, ["x", "y"]), tangent(k, ["x", "y"])
+    assert [(o.name, o.shape) for o in a.outputs] == [(o.name, o.shape) for o in t.outputs]
+    assert a.meta["method"] == "adjoint"
+    (closed,) = k.inlined()
+    inl = a.inlined()
+    assert sp.simplify(inl[0].reshape(3, 2) - closed.jacobian([x1, x2])) == sp.zeros(3, 2)
+    assert sp.simplify(inl[1].reshape(3, 1) - closed.jacobian([y1])) == sp.zeros(3, 1)
+    dx = a.outputs[0].entries
+    assert dx[4] == 0 and dx[5] == 0 and a.outputs[1].entries[0] == 0
+    assert count_kernel(a).trig <= 2
+    both = adjoint(k, ["x"], keep_primal=True)
+    assert [o.name for o in both.outputs] == ["f", "df_dx"]
+    with pytest.raises(ValueError, match="named twice"):
+        adjoint(k, ["x", "x"])
+
+
+def test_adjoint_reads_sines_and_cosines_through_to_the_angle():
+    """A rotation by q: d/dq of (c u + s v, c v - s u) is the other component, which the primal holds,
+    so the partial through s = sin q and c = cos q costs nothing and the result is exact."""
+    q, u, v = sp.symbols("q u v", real=True)
+    b = Builder()
+    y1 = b.let(sp.cos(q) * u + sp.sin(q) * v)
+    y2 = b.let(sp.cos(q) * v - sp.sin(q) * u)
+    k = optimize(Kernel("rot", (Tensor("q", (1,), (q,)), Tensor("x", (2,), (u, v))),
+                        (Tensor("y", (2,), (y1 * y1 + u, y2 * v)),), tuple(b.assignments)))
+    a = adjoint(k, ["q", "x"])
+    (closed,) = k.inlined()
+    got = a.inlined()
+    assert sp.simplify(got[0].reshape(2, 1) - closed.jacobian([q])) == sp.zeros(2, 1)
+    assert sp.simplify(got[1].reshape(2, 2) - closed.jacobian([u, v])) == sp.zeros(2, 2)
+    assert count_kernel(a).flops <= count_kernel(tangent(k, ["q", "x"])).flops
+
+
 def test_second_order_by_tangent_over_tangent():
     k = small_kernel()
     h = tangent(tangent(k, ["x"]), ["x"])
@@ -95,6 +132,8 @@ def test_derivative_kernels_are_deterministic():
     """Deriving twice gives the same program, name for name (generation is byte-identical)."""
     from kinegen.derive import derivatives
     robot = kinegen.robot("planar2r")
+    k = small_kernel()
+    assert adjoint(k, ["x", "y"]).assignments == adjoint(k, ["x", "y"]).assignments
     for f in (derivatives.rnea_derivatives, derivatives.jacobian_derivative, derivatives.fk_derivatives,
               derivatives.forward_dynamics_derivatives):
         a, b = f(robot), f(robot)

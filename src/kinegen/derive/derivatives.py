@@ -1,9 +1,21 @@
 """Exact partial derivatives of the dynamics and kinematics for optimal control (issue 17).
 
 Every kernel here is an existing derivation (the primal) put through the tangent-mode pass of
-:mod:`kinegen.ir.tangent` (Griewank & Walther, *Evaluating Derivatives*, Section 3.1), and, where the
-inlined closed form is of moderate size, through ``sympy.Matrix.jacobian`` of the inlined outputs;
-the cheaper after the passes is kept (``kinegen.opcount.cheapest``; ``meta["method"]`` says which).
+:mod:`kinegen.ir.tangent` (Griewank & Walther, *Evaluating Derivatives*, Section 3.1), through its
+reverse-mode (adjoint) pass (Section 3.2, vector form: one adjoint sweep per output entry, sharing
+the partials), and, where the inlined closed form is of moderate size, through
+``sympy.Matrix.jacobian`` of the inlined outputs; the cheapest after the passes is kept
+(``kinegen.opcount.cheapest``; ``meta["method"]`` says which: "tangent", "adjoint" or "jacobian").
+
+For inverse dynamics reverse mode wins: the adjoint of tau_i reaches only the forces of links
+i..N (tau_i = S_i^T f_i, f_i the force of the subtree of link i), so the expensive link-force
+part (N_k = I_k omegad_k + omega_k x I_k omega_k + h_k x a_k with full inertia tensors) is swept
+for the N(N+1)/2 pairs k >= i, where tangent mode sweeps it for every (direction, link) pair
+with k >= j over 2N directions (q and qd), about twice as many; and the tangents of the backward
+recursion d f_i / d q_j run down to the base for every j, the adjoints only up to the tip. This
+is the structure of Carpentier & Mansard's Algorithm 1 (the j <= i and j > i blocks handled by
+different sweeps), obtained here from the straight-line program of the customized Newton–Euler
+recursion instead of world-frame spatial algebra, so the zeros of the local frames survive.
 
 * ``rnea_derivatives(q, qd, qdd)``: d tau / d q and d tau / d qd (N x N each) of the Newton–Euler
   torques, for every Newton–Euler form (d tau / d qdd = M(q) is ``mass_matrix``). These are the
@@ -32,7 +44,7 @@ from math import prod
 import sympy as sp
 
 from ..errors import SingularError
-from ..ir import Builder, Kernel, Tensor, inlined_size, jacobian_by_inlining, optimize, splice, tangent
+from ..ir import Builder, Kernel, Tensor, adjoint, inlined_size, jacobian_by_inlining, optimize, splice, tangent
 from ..ir.tangent import INLINE_LIMIT
 from ..model import Robot
 from ..model.types import joint_symbols
@@ -45,11 +57,13 @@ from .transforms import fk, inputs, param_subs
 def differentiate(primals: Iterable[Kernel], wrt: Sequence[str], name: str, doc: str, keep_primal: bool = False,
                   limit: int = INLINE_LIMIT, arrange: Callable[[Kernel], tuple[Tensor, ...]] | None = None) -> Kernel:
     """The cheapest, over the ``primals`` (candidate forms of one quantity), of the tangent-mode
-    kernel and, where the inlined outputs have at most ``limit`` nodes, the inlined Jacobian.
+    kernel, the reverse-mode (adjoint) kernel and, where the inlined outputs have at most ``limit``
+    nodes, the inlined Jacobian.
     ``arrange(kernel) -> outputs`` reorders or reshapes the outputs before the final passes."""
     candidates = []
     for p in primals:
-        ways = [tangent(p, wrt, name, keep_primal, doc, run_optimize=arrange is None)]
+        ways = [tangent(p, wrt, name, keep_primal, doc, run_optimize=arrange is None),
+                adjoint(p, wrt, name, keep_primal, doc, run_optimize=arrange is None)]
         if inlined_size(p, limit) <= limit:
             ways.append(jacobian_by_inlining(p, wrt, name, keep_primal, doc))
         for k in ways:
@@ -69,10 +83,12 @@ def _rnea_primal(robot: Robot, numeric: bool, form: str) -> Kernel:
 
 def rnea_derivatives(robot: Robot, numeric: bool = False) -> Kernel:
     """d tau / d q and d tau / d qd of inverse dynamics (Carpentier & Mansard 2018), (N, N) each:
-    ``dtau_dq[i, j] = d tau_i / d q_j``; the tangent pass over every Newton–Euler form."""
+    ``dtau_dq[i, j] = d tau_i / d q_j``; the tangent and adjoint passes over every Newton–Euler
+    form, the cheapest kept (``meta["form"]``, ``meta["method"]``)."""
     return differentiate((_rnea_primal(robot, numeric, f) for f in dynamics.FORMS), ["q", "qd"],
                          "rnea_derivatives",
-                         "Partial derivatives of inverse dynamics: dtau_dq, dtau_dqd (tangent mode over Newton-Euler).")
+                         "Partial derivatives of inverse dynamics: dtau_dq, dtau_dqd "
+                         "(tangent or reverse mode over Newton-Euler).")
 
 
 def ldlt(b: Builder, M: sp.Matrix, robot: Robot):

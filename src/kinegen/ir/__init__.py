@@ -2,8 +2,8 @@
 from .compose import splice
 from .kernel import Builder, Kernel, Tensor, is_trivial
 from .passes import cse, optimize, propagate_copies, remove_dead, rename, schedule, share_trig
-from .tangent import derivative_name, inlined_size, jacobian_by_inlining, tangent, tangent_body
+from .tangent import adjoint, adjoint_body, derivative_name, inlined_size, jacobian_by_inlining, tangent, tangent_body
 
 __all__ = ["Builder", "Kernel", "Tensor", "cse", "derivative_name", "inlined_size", "is_trivial",
            "jacobian_by_inlining", "optimize", "propagate_copies", "remove_dead", "rename", "schedule",
-           "share_trig", "splice", "tangent", "tangent_body"]
+           "share_trig", "splice", "tangent", "tangent_body", "adjoint", "adjoint_body"]

@@ -14,9 +14,13 @@ tangent that is structurally zero (the assignment reads nothing that depends on 
 created, so the exact zero structure of the primal (d tau_1 / d q_1 = 0 for a vertical first axis)
 survives into the derivative kernel. The result goes through the usual :func:`~kinegen.ir.optimize`.
 
-:func:`jacobian_by_inlining` is the other way, ``sympy.Matrix.jacobian`` of the inlined outputs,
-worth trying only where :func:`inlined_size` is moderate; ``kinegen.derive.derivatives.differentiate``
-keeps whichever counts cheaper (``kernel.meta["method"]`` says which).
+:func:`adjoint` gives the same outputs by reverse mode (Griewank & Walther, Section 3.2): one
+adjoint per (active intermediate, output entry), so its cost grows with the number of outputs
+instead of the number of directions, and an output that reads only part of the program (tau_i of
+Newton–Euler reads the links i..N) sweeps only that part. :func:`jacobian_by_inlining` is the third
+way, ``sympy.Matrix.jacobian`` of the inlined outputs, worth trying only where :func:`inlined_size`
+is moderate; ``kinegen.derive.derivatives.differentiate`` keeps whichever counts cheapest
+(``kernel.meta["method"]`` says which).
 """
 from __future__ import annotations
 
@@ -168,3 +172,125 @@ def jacobian_by_inlining(kernel: Kernel, wrt: Sequence[Direction], name: str | N
                doc=doc or f"Derivatives of {kernel.name} by sympy.Matrix.jacobian.",
                meta={**kernel.meta, "method": "jacobian"})
     return optimize(k)
+
+
+def adjoint_body(kernel: Kernel, wrt: Sequence[Direction], prefix: str = "_r"):
+    """The primal assignments followed by the vector reverse sweep, and the derivatives of every output entry.
+
+    Reverse (adjoint) mode (Griewank & Walther, Section 3.2, Table 3.5, vector form of Section 3.3):
+    with every output entry y_e given an adjoint seed ybar_e = e_e, a backward sweep over the program
+    accumulates
+
+        vbar_i^(e) = sum_(k: phi_k uses v_i) (d phi_k / d v_i) vbar_k^(e),
+
+    one adjoint per (intermediate, output entry) pair, and d y_e / d x_j = xbar_j^(e). The partials
+    d phi_k / d v_i are named once and shared by every output, as in :func:`tangent_body`. Only
+    *active* intermediates (those depending on a direction) get adjoints, and an adjoint that no
+    output reaches is never created, so structural zeros stay exact zeros. The cost grows with the
+    number of output entries instead of the number of directions: for inverse dynamics the adjoint
+    of tau_i only runs over the links i..N of the backward recursion, where each tangent d/dq_j
+    runs over all of them.
+
+    Shared sines and cosines of a direction (s = sin(q), c = cos(q)) get no adjoints of their own:
+    an assignment that reads them is differentiated with respect to q itself, by the chain rule
+    d phi / d q = (d phi / d s) c - (d phi / d c) s, named once for every output. For a rotated
+    component y_1 = c x_1 + s x_2 that partial is -s x_1 + c x_2, the other rotated component
+    y_2 the primal already holds, so it is reused (a partial equal to a primal right-hand side, or
+    to its negative, is that symbol): each output then pays one product per rotated component
+    instead of two products into sbar and cbar.
+
+    Returns ``(assignments, derivatives)`` shaped like :func:`tangent_body`'s: ``derivatives[o][e]``
+    maps a direction index ``j`` to d output_o[e] / d x_j (absent: an exact zero).
+    """
+    xs = [s for t in _directions(kernel, wrt) for s in t.entries]
+    if len(set(xs)) != len(xs):
+        raise ValueError(f"kernel {kernel.name}: a direction is named twice")
+    index = {x: j for j, x in enumerate(xs)}
+    active: set[sp.Symbol] = set(xs)
+    for lhs, rhs in kernel.assignments:
+        if rhs.free_symbols & active:
+            active.add(lhs)
+    trig = _trig_names(kernel)
+    # s = sin(arg), c = cos(arg) of an angle that depends on the directions: read through, to arg's symbols
+    through = {lhs: rhs for lhs, rhs in kernel.assignments if rhs.func in (sp.sin, sp.cos) and lhs in active}
+    known: dict[sp.Expr, sp.Symbol] = {rhs: lhs for lhs, rhs in kernel.assignments}
+    fresh = (sp.Symbol(f"{prefix}{i}", real=True) for i in count())
+    body: list[tuple[sp.Symbol, sp.Expr]] = list(kernel.assignments)
+
+    def let(e: sp.Expr) -> sp.Expr:
+        if is_trivial(e):
+            return e
+        if e in known:
+            return known[e]
+        if -e in known:
+            return -known[-e]
+        sym = next(fresh)
+        body.append((sym, e))
+        known[e] = sym
+        return sym
+
+    # contributions[s][e]: the terms (d phi_k / d s) vbar_k^(e) collected from the users of s
+    contributions: dict[sp.Symbol, dict[int, list[sp.Expr]]] = {}
+    entries = [(o, i, e) for o, t in enumerate(kernel.outputs) for i, e in enumerate(t.entries)]
+
+    def partials(rhs: sp.Expr) -> dict[sp.Symbol, sp.Expr]:
+        used = rhs.free_symbols & active
+        out: dict[sp.Symbol, sp.Expr] = {}
+        for s in sorted(used - through.keys(), key=sp.default_sort_key):
+            out[s] = _partial(rhs, s, trig)
+        for t in sorted(used & through.keys(), key=sp.default_sort_key):
+            d = _partial(rhs, t, trig)
+            for x in sorted(through[t].free_symbols & active, key=sp.default_sort_key):
+                out[x] = out.get(x, sp.Integer(0)) + d * _partial(through[t], x, trig)
+        return {s: let(d) for s, d in out.items()}
+
+    def spread(rhs: sp.Expr, bar: dict[int, sp.Expr]) -> None:
+        for s, p in partials(rhs).items():
+            if p == 0:
+                continue
+            into = contributions.setdefault(s, {})
+            for e, b in bar.items():
+                into.setdefault(e, []).append(p * b)
+
+    for flat, (_, _, e) in enumerate(entries):
+        spread(sp.sympify(e), {flat: sp.Integer(1)})
+    for lhs, rhs in reversed(kernel.assignments):
+        terms = contributions.pop(lhs, None)
+        if not terms:
+            continue
+        bar = {}
+        for e in sorted(terms):
+            v = let(sp.Add(*terms[e]))
+            if v != 0:
+                bar[e] = v
+        if bar:
+            spread(rhs, bar)
+    out: list[list[dict[int, sp.Expr]]] = [[{} for _ in t.entries] for t in kernel.outputs]
+    for x, j in index.items():
+        for e, terms in sorted(contributions.get(x, {}).items()):
+            v = sp.Add(*terms)
+            if v != 0:
+                o, i, _ = entries[e]
+                out[o][i][j] = v
+    return body, out
+
+
+def adjoint(kernel: Kernel, wrt: Sequence[Direction], name: str | None = None, keep_primal: bool = False,
+            doc: str | None = None, run_optimize: bool = True) -> Kernel:
+    """The kernel of :func:`tangent` (same outputs, same layout) by reverse mode
+    (:func:`adjoint_body`); ``meta["method"] = "adjoint"``."""
+    directions = _directions(kernel, wrt)
+    body, derivatives = adjoint_body(kernel, directions)
+    outs: list[Tensor] = list(kernel.outputs) if keep_primal else []
+    offset = 0
+    blocks = []
+    for d in directions:
+        blocks.append((d, offset))
+        offset += d.size
+    for o, per_entry in zip(kernel.outputs, derivatives):
+        for d, start in blocks:
+            entries = [per_entry[e].get(start + j, sp.Integer(0)) for e in range(o.size) for j in range(d.size)]
+            outs.append(Tensor(derivative_name(o.name, d.name), o.shape + d.shape, tuple(entries)))
+    k = Kernel(name or f"{kernel.name}_adjoint", kernel.inputs, tuple(outs), tuple(body),
+               doc=doc or f"Derivatives of {kernel.name} by reverse mode.", meta={**kernel.meta, "method": "adjoint"})
+    return optimize(k) if run_optimize else k
