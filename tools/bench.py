@@ -10,6 +10,7 @@
     python tools/bench.py --robot planar3rrr    # DeNOC inverse dynamics per time step vs Lagrange multipliers
 
     python tools/bench.py --robot panda --quantity rnea_derivatives forward_dynamics_derivatives
+    python tools/bench.py --quantity regressor regressor_base --n 20000   # vs computeJointTorqueRegressor
 
 Rows: kinegen C (one call from Python at n = 1, the batch kernel at n = N), the NumPy kernel, the
 plain-NumPy reference, ``sympy.lambdify`` of the expanded product, and, when installed, Pinocchio
@@ -96,6 +97,8 @@ def pinocchio_cpp(robot, n: int) -> dict[str, float] | None:
     exe = Path(tempfile.mkdtemp()) / "pinocchio_bench"
     cmd = ["g++", "-std=c++17", "-O3", "-DNDEBUG", "-DBOOST_MPL_LIMIT_LIST_SIZE=30",
            "-DBOOST_MPL_LIMIT_VECTOR_SIZE=30", "-DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS",
+           "-DBOOST_FUSION_INVOKE_MAX_ARITY=12", "-DBOOST_FUSION_INVOKE_PROCEDURE_MAX_ARITY=12",  # the regressor's visitor
+           "-DBOOST_FUSION_INVOKE_FUNCTION_OBJECT_MAX_ARITY=12",
            "-DPINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION", f"-I{prefix / 'include'}",
            f"-I{prefix / 'include' / 'eigen3'}", str(ROOT / "tools" / "peers" / "pinocchio_bench.cpp"),
            f"-L{prefix / 'lib'}", "-lpinocchio_default", f"-Wl,-rpath,{prefix / 'lib'}", "-o", str(exe)]
@@ -136,10 +139,12 @@ def table(rows, n: int) -> str:
 KINEMATICS = ("fk", "link_transforms", "jacobian", "link_jacobians")
 DYNAMICS = ("rnea", "mass_matrix", "forward_dynamics")
 DERIVATIVES = ("rnea_derivatives", "forward_dynamics_derivatives")  # optional kernels: built when asked for
+IDENTIFICATION = ("regressor", "regressor_base")  # optional too; checked as Y pi = the reference torques
 CPP_NAME = {"fk": "forwardKinematics", "link_transforms": "forwardKinematics", "jacobian": "computeJointJacobians",
             "link_jacobians": "computeJointJacobians", "rnea": "rnea", "mass_matrix": "crba",
             "forward_dynamics": "aba", "rnea_derivatives": "computeRNEADerivatives",
-            "forward_dynamics_derivatives": "computeABADerivatives"}
+            "forward_dynamics_derivatives": "computeABADerivatives", "regressor": "computeJointTorqueRegressor",
+            "regressor_base": "computeJointTorqueRegressor"}
 
 
 def central(f, x: np.ndarray, h: float = 1e-6) -> np.ndarray:
@@ -174,7 +179,7 @@ def reference_function(quantity: str, robot, chain):
                 parts += [central(lambda y: base(x, v, y), a), base(x, v, a)]
             return flat(tuple(parts))
         return derivatives
-    if quantity == "rnea":
+    if quantity in ("rnea", *IDENTIFICATION):
         return lambda x, v, a: dynamics.rnea(chain, m, i, x, v, a, g)
     if quantity == "mass_matrix":
         return lambda x: dynamics.mass_matrix(chain, m, i, x)
@@ -185,7 +190,7 @@ def reference_function(quantity: str, robot, chain):
 def sample_inputs(robot, quantity: str, n: int, k) -> list[np.ndarray]:
     rng = np.random.default_rng(0)
     q = rng.uniform(-np.pi, np.pi, (n, robot.dof))
-    if quantity in ("rnea", "rnea_derivatives"):
+    if quantity in ("rnea", "rnea_derivatives", *IDENTIFICATION):
         return [q, rng.uniform(-1, 1, (n, robot.dof)), rng.uniform(-1, 1, (n, robot.dof))]
     if quantity in ("forward_dynamics", "forward_dynamics_derivatives"):
         qd = rng.uniform(-1, 1, (n, robot.dof))
@@ -229,6 +234,9 @@ def pinocchio_rows(robot, quantity, one, many, k) -> list:
     elif quantity == "forward_dynamics_derivatives":
         call = bare = lambda x, v, t: pin.computeABADerivatives(model, data, x, v, t)
         reads = " (M^-1 upper triangle)"
+    elif quantity in IDENTIFICATION:
+        call = bare = lambda x, v, a: pin.computeJointTorqueRegressor(model, data, x, v, a)
+        reads = f" (N x 10N; kinegen's {quantity}: {'N x 10N' if quantity == 'regressor' else 'N x b'})"
     else:
         call = bare = lambda x, v, t: pin.aba(model, data, x, v, t)
         reads = ""
@@ -249,6 +257,9 @@ def pinocchio_rows(robot, quantity, one, many, k) -> list:
         ours = k.forward_dynamics_derivatives(*one)
         assert np.allclose(got[0], ours.dqdd_dq, atol=1e-9) and np.allclose(got[1], ours.dqdd_dqd, atol=1e-9)
         assert np.allclose(np.triu(got[2]), np.triu(ours.dqdd_dtau), atol=1e-9)
+    elif quantity in IDENTIFICATION:  # Y pi with Pinocchio's own parameters is its rnea, which is ours
+        pi = np.concatenate([model.inertias[j].toDynamicParameters() for j in range(1, n + 1)])
+        assert np.allclose(got @ pi, k.rnea(*one), atol=1e-9)
     else:
         assert np.allclose(got, getattr(k, quantity)(*one), atol=1e-9)
     label = {"fk": "forwardKinematics", "link_transforms": "forwardKinematics"}.get(quantity, CPP_NAME[quantity])
@@ -261,14 +272,19 @@ def pinocchio_rows(robot, quantity, one, many, k) -> list:
 
 
 def bench(robot, n: int, quantity: str, cpp: dict | None) -> None:
-    kernels = [quantity, "rnea"] if quantity in DERIVATIVES else None
+    kernels = [quantity, "rnea"] if quantity in DERIVATIVES + IDENTIFICATION else None
     kc, kn = kinegen.load(robot, kernels=kernels), kinegen.load(robot, backend="numpy", kernels=kernels)
     chain = numeric_chain(robot)
     fc, fn = getattr(kc, quantity), getattr(kn, quantity)
     many = sample_inputs(robot, quantity, n, kc)
     one = [np.ascontiguousarray(a[0]) for a in many]
     ref = reference_function(quantity, robot, chain)
-    assert np.allclose(flat(fc(*one)), ref(*one), atol=1e-6 if quantity in DERIVATIVES else 1e-8)
+    if quantity in IDENTIFICATION:  # Y pi (pi: the robot file's data, or its base parameters) is the torque
+        from kinegen.identification import base_parameters, standard_parameters
+        pi = standard_parameters(robot) if quantity == "regressor" else base_parameters(robot).values()
+        assert np.allclose(fc(*one) @ pi, ref(*one), atol=1e-8)
+    else:
+        assert np.allclose(flat(fc(*one)), ref(*one), atol=1e-6 if quantity in DERIVATIVES else 1e-8)
     first = fc(*one)
     out = tuple(np.empty(r.shape) for r in first) if isinstance(first, tuple) else np.empty(first.shape)
     m_ref = 2000 if quantity in ("fk", "link_transforms") else 3 if quantity in DERIVATIVES else 100
@@ -279,6 +295,8 @@ def bench(robot, n: int, quantity: str, cpp: dict | None) -> None:
         ("reference (plain NumPy: dense 4x4, finite differences, textbook Newton-Euler)", best(lambda: ref(*one), 20 if quantity not in DERIVATIVES else 2),
          best(lambda: [ref(*xs) for xs in zip(*(a[:m_ref] for a in many))], 1, 3) / m_ref),
     ]
+    if quantity in IDENTIFICATION:  # the reference computes torques, not a regressor: not a comparable row
+        rows = [r for r in rows if not r[0].startswith("reference")]
     if quantity in KINEMATICS:  # naive: lambdify of the expanded closed form, no intermediates, no CSE
         (matrix,) = derive(robot, quantity).inlined()
         entries = [sp.expand(e) for e in matrix]

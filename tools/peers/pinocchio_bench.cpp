@@ -4,7 +4,7 @@
 // px py pz" (type 0 revolute, 1 prismatic; the placement from the previous link frame), one row
 // "m cx cy cz Ixx Iyy Izz Ixy Ixz Iyz" per link (its frame, inertia about the COM), the tool
 // placement (12 numbers) and the gravity vector. Prints "<name> <ns per sample>" per algorithm
-// (kinematics, rnea, crba, aba and the RNEA / ABA derivatives),
+// (kinematics, rnea, crba, aba, the RNEA / ABA derivatives and the joint-torque regressor),
 // then cross-checks at q = 0.1..0.6: "pose <16 numbers>" and "rnea_check <n numbers>".
 #include <chrono>
 #include <iomanip>
@@ -17,6 +17,7 @@
 #include <pinocchio/algorithm/crba.hpp>
 #include <pinocchio/algorithm/jacobian.hpp>
 #include <pinocchio/algorithm/rnea-derivatives.hpp>
+#include <pinocchio/algorithm/regressor.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
 #include <pinocchio/algorithm/kinematics.hpp>
 #include <pinocchio/multibody.hpp>
@@ -91,6 +92,11 @@ int main() {
   time("computeABADerivatives", [&](const Eigen::VectorXd &q) {
     pinocchio::computeABADerivatives(model, data, q, v, acc);
     sink += data.ddq_dq(n - 1, 0);
+  });
+  // tau = Y(q, v, a) pi, Pinocchio's 10 parameters per joint (m, m c, inertia about the joint origin)
+  time("computeJointTorqueRegressor", [&](const Eigen::VectorXd &q) {
+    pinocchio::computeJointTorqueRegressor(model, data, q, v, acc);
+    sink += data.jointTorqueRegressor(n - 1, 0);
   });
   Eigen::VectorXd q(n);
   for (int k = 0; k < n; ++k) q[k] = 0.1 + 0.5 * k / std::max(1, n - 1);
