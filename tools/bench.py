@@ -68,20 +68,8 @@ def machine() -> str:
 
 def pinocchio_model(robot):
     """Pinocchio model of the robot's joint frames (the frames of its URDF export): joints about z."""
-    import pinocchio as pin
-    from kinegen.model.export import joint_frames
-    jf = joint_frames(robot)
-    model = pin.Model()
-    parent = 0
-    for k, kind in enumerate(jf.types):
-        P = jf.placements[k]
-        joint = pin.JointModelRZ() if kind == "R" else pin.JointModelPZ()
-        parent = model.addJoint(parent, joint, pin.SE3(P[:3, :3], P[:3, 3]), f"j{k + 1}")
-        model.appendBodyToJoint(parent, pin.Inertia(jf.masses[k], jf.coms[k], jf.inertias[k]), pin.SE3.Identity())
-    model.gravity.linear = numeric_chain(robot).gravity
-    tool = pin.SE3(jf.tool[:3, :3], jf.tool[:3, 3])
-    fid = model.addFrame(pin.Frame("tool", parent, parent, tool, pin.FrameType.OP_FRAME))
-    return model, fid
+    from kinegen.model.export import pinocchio_model as build
+    return build(robot)
 
 
 def pinocchio_cpp(robot, n: int) -> dict[str, float] | None:

@@ -217,17 +217,8 @@ def _pinocchio_panda(pin):
 
 def _pinocchio_joint_frames(pin, robot):
     """The robot as Pinocchio joints about z of its exported link frames (as tools/bench.py builds it)."""
-    from kinegen.model.export import joint_frames
-    jf = joint_frames(robot)
-    model = pin.Model()
-    parent = 0
-    for k, kind in enumerate(jf.types):
-        P = jf.placements[k]
-        joint = pin.JointModelRZ() if kind == "R" else pin.JointModelPZ()
-        parent = model.addJoint(parent, joint, pin.SE3(P[:3, :3], P[:3, 3]), f"j{k + 1}")
-        model.appendBodyToJoint(parent, pin.Inertia(jf.masses[k], jf.coms[k], jf.inertias[k]), pin.SE3.Identity())
-    model.gravity.linear = numeric_chain(robot).gravity
-    return model
+    from kinegen.model.export import pinocchio_model
+    return pinocchio_model(robot)[0]
 
 
 @pytest.mark.parametrize("name", ["puma560", "panda"])

@@ -94,6 +94,27 @@ def joint_frames(robot: Robot, params=None) -> JointFrames:
                        np.array(coms), np.array(inertias), tool)
 
 
+def pinocchio_model(robot: Robot, params=None):
+    """The robot as a Pinocchio model (for peer checks and benchmarks; needs ``pin``): joints about z
+    of its joint frames (:func:`joint_frames`), link inertias, gravity, and an operational frame
+    "tool" at the tool point. Returns (model, tool frame id)."""
+    import pinocchio as pin
+    from .numeric import numeric_chain
+
+    jf = joint_frames(robot, params)
+    model = pin.Model()
+    parent = 0
+    for k, kind in enumerate(jf.types):
+        placement = jf.placements[k]
+        joint = pin.JointModelRZ() if kind == "R" else pin.JointModelPZ()
+        parent = model.addJoint(parent, joint, pin.SE3(placement[:3, :3], placement[:3, 3]), f"j{k + 1}")
+        model.appendBodyToJoint(parent, pin.Inertia(jf.masses[k], jf.coms[k], jf.inertias[k]), pin.SE3.Identity())
+    model.gravity.linear = numeric_chain(robot).gravity
+    tool = pin.SE3(jf.tool[:3, :3], jf.tool[:3, 3])
+    fid = model.addFrame(pin.Frame("tool", parent, parent, tool, pin.FrameType.OP_FRAME))
+    return model, fid
+
+
 def to_urdf(robot: Robot, params=None) -> str:
     """The URDF text of ``robot`` (links base_link, link1..linkN, tool; points as fixed links), built
     with ElementTree: names are escaped as attribute values, and the free text (the description)
