@@ -272,7 +272,7 @@ def bench(robot, n: int, quantity: str, cpp: dict | None) -> None:
         pi = standard_parameters(robot) if quantity == "regressor" else base_parameters(robot).values()
         assert np.allclose(fc(*one) @ pi, ref(*one), atol=1e-8)
     else:
-        assert np.allclose(flat(fc(*one)), ref(*one), atol=1e-6 if quantity in DERIVATIVES else 1e-8)
+        assert np.allclose(flat(fc(*one)), np.ravel(ref(*one)), atol=1e-6 if quantity in DERIVATIVES else 1e-8)
     first = fc(*one)
     out = tuple(np.empty(r.shape) for r in first) if isinstance(first, tuple) else np.empty(first.shape)
     m_ref = 2000 if quantity in ("fk", "link_transforms") else 3 if quantity in DERIVATIVES else 100
