@@ -63,3 +63,14 @@ def test_templates_and_robots_ship_with_the_package():
     from kinegen.emit.render import template_dir
     assert (template_dir() / "c" / "kernels.c.j2").is_file()
     assert (template_dir() / "numpy" / "kernels.py.j2").is_file()
+
+
+def test_every_subpackage_is_listed_for_the_wheel():
+    """pyproject.toml lists packages by name: a new subpackage missing there breaks `pip install .`."""
+    import tomllib
+    root = Path(__file__).resolve().parents[1]
+    listed = set(tomllib.loads((root / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"])
+    src = root / "src" / "kinegen"
+    found = {"kinegen"} | {"kinegen." + ".".join(p.parent.relative_to(src).parts)
+                           for p in src.rglob("__init__.py") if p.parent != src}
+    assert found <= listed, sorted(found - listed)
