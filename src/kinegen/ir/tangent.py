@@ -115,19 +115,22 @@ def tangent(kernel: Kernel, wrt: Sequence[Direction], name: str | None = None, k
     the primal outputs when ``keep_primal``; inputs are the primal's."""
     directions = _directions(kernel, wrt)
     body, tangents = tangent_body(kernel, directions)
+    k = _derivative_kernel(kernel, directions, body, tangents, keep_primal, name or f"{kernel.name}_tangent",
+                           doc or f"Derivatives of {kernel.name} by tangent mode.", "tangent")
+    return optimize(k) if run_optimize else k
+
+
+def _derivative_kernel(kernel: Kernel, directions: list[Tensor], body, derivatives, keep_primal: bool, name: str,
+                       doc: str, method: str) -> Kernel:
+    """The outputs ``d<out>_d<x>`` (shape out.shape + x.shape) from sparse per-entry derivatives
+    ({direction index: value}, absent = exact zero), after the primal outputs when ``keep_primal``."""
     outs: list[Tensor] = list(kernel.outputs) if keep_primal else []
-    offset = 0
-    blocks = []
-    for d in directions:
-        blocks.append((d, offset))
-        offset += d.size
-    for o, per_entry in zip(kernel.outputs, tangents):
-        for d, start in blocks:
+    starts = [sum(d.size for d in directions[:i]) for i in range(len(directions))]
+    for o, per_entry in zip(kernel.outputs, derivatives):
+        for d, start in zip(directions, starts):
             entries = [per_entry[e].get(start + j, sp.Integer(0)) for e in range(o.size) for j in range(d.size)]
             outs.append(Tensor(derivative_name(o.name, d.name), o.shape + d.shape, tuple(entries)))
-    k = Kernel(name or f"{kernel.name}_tangent", kernel.inputs, tuple(outs), tuple(body),
-               doc=doc or f"Derivatives of {kernel.name} by tangent mode.", meta={**kernel.meta, "method": "tangent"})
-    return optimize(k) if run_optimize else k
+    return Kernel(name, kernel.inputs, tuple(outs), tuple(body), doc=doc, meta={**kernel.meta, "method": method})
 
 
 def inlined_size(kernel: Kernel, limit: int = INLINE_LIMIT) -> int:
@@ -281,16 +284,6 @@ def adjoint(kernel: Kernel, wrt: Sequence[Direction], name: str | None = None, k
     (:func:`adjoint_body`); ``meta["method"] = "adjoint"``."""
     directions = _directions(kernel, wrt)
     body, derivatives = adjoint_body(kernel, directions)
-    outs: list[Tensor] = list(kernel.outputs) if keep_primal else []
-    offset = 0
-    blocks = []
-    for d in directions:
-        blocks.append((d, offset))
-        offset += d.size
-    for o, per_entry in zip(kernel.outputs, derivatives):
-        for d, start in blocks:
-            entries = [per_entry[e].get(start + j, sp.Integer(0)) for e in range(o.size) for j in range(d.size)]
-            outs.append(Tensor(derivative_name(o.name, d.name), o.shape + d.shape, tuple(entries)))
-    k = Kernel(name or f"{kernel.name}_adjoint", kernel.inputs, tuple(outs), tuple(body),
-               doc=doc or f"Derivatives of {kernel.name} by reverse mode.", meta={**kernel.meta, "method": "adjoint"})
+    k = _derivative_kernel(kernel, directions, body, derivatives, keep_primal, name or f"{kernel.name}_adjoint",
+                           doc or f"Derivatives of {kernel.name} by reverse mode.", "adjoint")
     return optimize(k) if run_optimize else k
