@@ -119,11 +119,11 @@ def numeric_base(robot, backend: str = "c") -> NumericBase:
     rank = int(np.sum(diag > RANK_TOL * diag[0])) if diag.size and diag[0] > 0 else 0
     r1, r2 = r[:rank, :rank], r[:rank, rank:]
     beta_scaled = np.linalg.solve(r1, r2) if rank else np.zeros((0, w.shape[1]))
-    p = w.shape[1]
-    kq = np.zeros((rank, p))
+    beta = beta_scaled * scale[perm[rank:]] / scale[perm[:rank], None]  # back to unscaled columns
+    kq = np.zeros((rank, w.shape[1]))
     kq[np.arange(rank), perm[:rank]] = 1.0
-    kq[:, perm[rank:]] = beta_scaled * scale[perm[rank:]] / scale[perm[:rank], None]
+    kq[:, perm[rank:]] = beta
     names = parameter_names(robot)
     return NumericBase(rank=rank, permutation=perm, independent=tuple(names[i] for i in perm[:rank]),
-                       beta=beta_scaled * scale[perm[rank:]] / scale[perm[:rank], None], matrix=kq,
+                       beta=beta, matrix=kq,
                        singular_values=np.linalg.svd(ws, compute_uv=False))

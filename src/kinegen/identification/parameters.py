@@ -11,37 +11,25 @@ from __future__ import annotations
 import numpy as np
 
 from ..derive.regressor import FRICTION, STANDARD, parameter_names
-from ..model import Robot
+from ..model import Robot, numeric_chain
 
 __all__ = ["STANDARD", "FRICTION", "parameter_names", "standard_parameters", "inertial_data"]
 
 
-def _num(e, robot: Robot) -> float:
-    values = robot.param_values
-    return float(e.xreplace(values)) if hasattr(e, "xreplace") else float(e)
-
-
 def standard_parameters(robot: Robot) -> np.ndarray:
     """The robot file's inertial (and asked-for friction) data as the standard parameter vector,
-    in :func:`parameter_names` order (parameters at their default values)."""
+    in :func:`parameter_names` order (parameters at their default values; the numbers of
+    :func:`kinegen.model.numeric_chain`)."""
+    chain = numeric_chain(robot)
     out = []
-    for j in robot.joints:
-        m = _num(j.inertia.mass, robot)
-        c = np.array([_num(x, robot) for x in j.inertia.com])
-        ixx, iyy, izz, ixy, ixz, iyz = (_num(x, robot) for x in j.inertia.inertia)
+    for m, c, (ixx, iyy, izz, ixy, ixz, iyz), drive in zip(chain.masses, chain.coms, chain.inertias, chain.drives):
         i_c = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
         i_o = i_c + m * (c @ c * np.eye(3) - np.outer(c, c))
         out += [i_o[0, 0], i_o[0, 1], i_o[0, 2], i_o[1, 1], i_o[1, 2], i_o[2, 2], *(m * c), m]
-        out += [_friction(j, f, robot) for f in robot.friction]
+        g, jm, b, pos, neg = drive  # no drive data: G = 1 and zeros, so every friction value is 0
+        values = {"Ia": g * g * jm, "Fv": g * g * b, "Fc": abs(g) * (pos - neg) / 2, "Fo": g * (pos + neg) / 2}
+        out += [values[f] for f in robot.friction]
     return np.array(out, dtype=float)
-
-
-def _friction(joint, name: str, robot: Robot) -> float:
-    if joint.drive is None:
-        return 0.0
-    g, jm, b = (_num(x, robot) for x in (joint.drive.gear_ratio, joint.drive.motor_inertia, joint.drive.viscous))
-    pos, neg = (_num(x, robot) for x in joint.drive.coulomb)
-    return {"Ia": g * g * jm, "Fv": g * g * b, "Fc": abs(g) * (pos - neg) / 2, "Fo": g * (pos + neg) / 2}[name]
 
 
 def inertial_data(robot: Robot, pi) -> list[dict]:
