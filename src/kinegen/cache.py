@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Callable
 
 from . import __version__
-from .emit.bundle import Bundle
+from .emit.bundle import Bundle, Piece
 from .emit.render import template_dir
 
 
@@ -80,11 +80,8 @@ def cached_bundle(model, numeric: bool, generate: Callable[..., Bundle], kernels
     default set, else ``generate(model, numeric, kernels)``) and kinegen's code.
 
     A cache that cannot be written (read-only, full, under a file) keeps the bundle in memory."""
-    global _CODE_HASH
-    if _CODE_HASH is None:
-        _CODE_HASH = code_hash()
     chosen = "" if kernels is None else "|" + ",".join(kernels)
-    key = hashlib.sha256(f"{model.fingerprint}|{numeric}{chosen}|{_CODE_HASH}".encode()).hexdigest()[:24]
+    key = hashlib.sha256(f"{model.fingerprint}|{numeric}{chosen}|{_code()}".encode()).hexdigest()[:24]
     path = cache_root() / "bundles" / f"{cache_name(model.name)}-{key}.json"
     if path in _UNSAVED:
         return _UNSAVED[path]
@@ -99,6 +96,44 @@ def cached_bundle(model, numeric: bool, generate: Callable[..., Bundle], kernels
     except OSError:
         _UNSAVED[path] = bundle
     return bundle
+
+
+def _code() -> str:
+    global _CODE_HASH
+    if _CODE_HASH is None:
+        _CODE_HASH = code_hash()
+    return _CODE_HASH
+
+
+_PIECES: dict[Path, dict] = {}  # pieces the cache could not take
+
+
+def piece_path(model_key: str, name: str, quantity: str, numeric: bool) -> Path:
+    """Where one kernel's rendered piece is cached: keyed by what its arithmetic depends on
+    (``model_key``, from the kind), the function prefix, the quantity, the options and kinegen's code."""
+    key = hashlib.sha256(f"{model_key}|{name}|{quantity}|{numeric}|{_code()}".encode()).hexdigest()[:24]
+    return cache_root() / "kernels" / f"{cache_name(name)}-{cache_name(quantity, 48)}-{key}.json"
+
+
+def load_piece(path: Path) -> Piece | str | None:
+    """A cached piece, the reason text of a quantity that is singular for this model, or None."""
+    data = _PIECES.get(path)
+    try:
+        data = data if data is not None else json.loads(path.read_text(encoding="utf-8"))
+        return data["singular"] if "singular" in data else Piece.from_dict(data["piece"])
+    except (OSError, ValueError, TypeError, KeyError):
+        return None  # missing or corrupt: derive again
+
+
+def save_piece(path: Path, result: Piece | str) -> None:
+    """Cache a piece (or the reason a quantity is singular) atomically; kept in memory if the cache
+    cannot be written."""
+    data = {"singular": result} if isinstance(result, str) else {"piece": result.to_dict()}
+    try:
+        remove_stale(path.parent, WRITE_TEMPORARIES)
+        atomic_write(path, json.dumps(data, sort_keys=True))
+    except OSError:
+        _PIECES[path] = data
 
 
 def atomic_write(path: str | os.PathLike, text: str) -> None:

@@ -20,12 +20,16 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .derive.memo import memoized
-from .emit.bundle import Bundle, render_bundle
+from .cache import load_piece, piece_path, save_piece
+from .emit.bundle import Bundle, Piece, render_bundle, render_piece
 from .errors import KinegenError, ModelError, SingularError, UnknownQuantityError
 from .ir import Kernel
 from .model.files import MAX_ROBOT_FILE, read_text_bounded
-from .opcount import OpCount, count_kernel
+from .opcount import OpCount
 from .progress import Steps
+from . import timing
+from .timing import kernel_row, phase
+from .workers import parallel_map
 
 
 @dataclass(frozen=True)
@@ -33,7 +37,7 @@ class Kind:
     """One kind of robot. ``parse(data, text, source, folder)`` turns a robot file's TOML table
     into a model; ``derivations`` maps quantity names to ``(model, numeric) -> Kernel``;
     ``available(model)`` lists the quantities of one model in order; ``header(model, numeric,
-    kernels)`` gives the generated files' header lines; ``runtime(model, bundle, backend, module,
+    pieces)`` gives the generated files' header lines (each piece has ``.name`` and ``.ops``); ``runtime(model, bundle, backend, module,
     params)`` wraps loaded kernels; ``summary(model)`` is ``kinegen show``; ``demo(kernels)`` the
     lines ``kinegen demo`` prints after the counts."""
     name: str
@@ -51,6 +55,14 @@ class Kind:
     numeric_only: bool = False  # geometry baked in: no symbolic-parameter kernels
     commands: frozenset[str] = frozenset()  # kind-specific CLI commands it supports ("plan", "plot", ...)
     optional: frozenset[str] = frozenset()  # quantities built only when asked for (``kernels=[...]``)
+    # drawing (`kinegen draw / animate / view`): ``coordinates(model)`` -> list of
+    # kinegen.draw.Coordinate (one per configuration value: the sliders, the CSV columns read), and
+    # ``skeleton(kernels, X)`` -> one kinegen.draw.Skeleton per row of X (n, m) in those coordinates
+    # (consecutive rows are one motion). None: the kind cannot be drawn. kinegen.draw draws any skeleton.
+    coordinates: Callable[[object], list] | None = None
+    skeleton: Callable[[object, object], list] | None = None
+    # what one quantity's arithmetic depends on (its per-kernel cache key); default: the whole model
+    kernel_key: Callable[[object, str], str] = lambda model, quantity: model.model_fingerprint
 
     def quantities(self, model) -> list[str]:
         """Every quantity this model has (``kinegen ops`` counts them all), in a fixed order."""
@@ -82,25 +94,55 @@ class Kind:
 
     def counts(self, model, numeric: bool = False) -> dict[str, OpCount]:
         """{quantity: operation count of the emitted kernel} of the default set."""
-        return {q: count_kernel(self.derive(model, q, numeric)) for q in self.selection(model)}
+        found, _ = self.pieces(model, self.selection(model), numeric)
+        return {q: piece.ops for q, piece in found.items()}
+
+    def pieces(self, model, names: list[str], numeric: bool = False) -> tuple[dict[str, Piece], dict[str, str]]:
+        """The rendered kernels of ``names`` ({quantity: piece}, in the order asked) and the singular
+        ones ({quantity: reason}). Each comes from the per-kernel cache (keyed by ``kernel_key``, so
+        a robot whose inertia changed keeps its kinematic kernels) or is derived and rendered now,
+        the missing ones in parallel worker processes (:mod:`kinegen.workers`), heaviest first."""
+        numeric = numeric or self.numeric_only
+        paths = {q: piece_path(self.kernel_key(model, q), model.name, q, numeric) for q in names}
+        results = {q: load_piece(paths[q]) for q in names}
+        missing = [q for q in names if results[q] is None]
+        steps = Steps(model.name, len(missing))  # progress lines on stderr (kinegen.progress)
+
+        def build(q: str) -> Piece | str:
+            with kernel_row(q):
+                try:
+                    return render_piece(self.derive(model, q, numeric), model.name)
+                except SingularError as exc:  # forward dynamics of massless links: named, not generated
+                    return str(exc)
+
+        def job(q: str) -> tuple[Piece | str | None, list]:
+            with timing.in_worker() as timed:
+                try:
+                    result = build(q)
+                except Exception:  # built again below, in this process, where the error is raised whole
+                    result = None
+            return result, timed
+
+        for q, (result, timed) in zip(missing[::-1], parallel_map(job, missing[::-1])):  # the heavy ones last
+            steps.step("derived", q)
+            if timing.active() is not None:
+                timing.active().merge(timed)
+            results[q] = result if result is not None else build(q)
+            save_piece(paths[q], results[q])
+        found = {q: r for q, r in results.items() if isinstance(r, Piece)}
+        return found, {q: r for q, r in results.items() if isinstance(r, str)}
 
     def generate(self, model, numeric: bool = False, kernels=None) -> Bundle:
         """Derive, optimize, count and render the quantities of ``model`` (the default set, or the
         ``kernels`` named); byte-for-byte deterministic. A quantity whose derivation meets a singular
         case (forward dynamics of massless links) is left out and named in the header."""
         numeric = numeric or self.numeric_only
-        selected = self.selection(model, kernels)
-        kernels, skipped = [], []
-        steps = Steps(model.name, len(selected))  # progress lines on stderr (kinegen.progress)
-        for q in selected:
-            steps.step("deriving", q)
-            try:
-                kernels.append(self.derive(model, q, numeric))
-            except SingularError as exc:
-                skipped.append(f"{q}: not generated: {exc}")
-        head = self.header(model, numeric, kernels) + skipped
-        return render_bundle(model.name, head, kernels, numeric, [p.name for p in model.parameters], model.dof,
-                             self.c_extra)
+        found, singular = self.pieces(model, self.selection(model, kernels), numeric)
+        pieces = list(found.values())
+        with kernel_row("(render)"), phase("render"):
+            head = self.header(model, numeric, pieces) + [f"{q}: not generated: {why}" for q, why in singular.items()]
+            return render_bundle(model.name, head, pieces, numeric, [p.name for p in model.parameters], model.dof,
+                                 self.c_extra)
 
 
 KINDS: dict[str, Kind] = {}
@@ -170,6 +212,11 @@ def builtin_names(kind: str | None = None) -> list[str]:
 def robot(name_or_path: str | os.PathLike, **options):
     """``kinegen.robot``: a built-in robot by name, a robot file (TOML) by path, or a file a kind
     imports by its suffix (``.urdf``, with that importer's ``options``: base, tip, …)."""
+    with kernel_row("(parse)"), phase("parse"):
+        return _read(name_or_path, **options)
+
+
+def _read(name_or_path: str | os.PathLike, **options):
     text_name = str(name_or_path)
     path = Path(text_name)
     importer = next((imp for k in KINDS.values() for suffix, imp in k.importers.items()

@@ -6,6 +6,7 @@ from __future__ import annotations
 from typing import Callable
 
 from ..ir import Kernel
+from ..timing import kernel_row, phase
 
 _KERNELS: dict[tuple, Kernel] = {}
 
@@ -14,5 +15,6 @@ def memoized(robot, quantity: str, derivation: Callable[..., Kernel], numeric: b
     """``derivation(robot, numeric)``, computed once per (model fingerprint, quantity, numeric)."""
     key = (robot.model_fingerprint, quantity, numeric)
     if key not in _KERNELS:
-        _KERNELS[key] = derivation(robot, numeric)
+        with kernel_row(quantity), phase("derive"):
+            _KERNELS[key] = derivation(robot, numeric)
     return _KERNELS[key]

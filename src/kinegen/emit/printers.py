@@ -5,9 +5,21 @@ print as repeated products; negative powers as one division.
 """
 from __future__ import annotations
 
+from functools import lru_cache
+
 import sympy as sp
 from sympy.printing.c import C99CodePrinter
 from sympy.printing.numpy import NumPyPrinter
+from sympy.printing.precedence import precedence
+
+
+@lru_cache(maxsize=1 << 16)
+def _ordered_terms(expr: sp.Expr, order: str) -> tuple:
+    """SymPy's print order of an Add's terms, computed once for the C and the NumPy printer."""
+    return tuple(expr.as_ordered_terms(order=order))
+
+
+_precedence = lru_cache(maxsize=1 << 17)(precedence)
 
 
 def literal(value: sp.Expr) -> str:
@@ -21,6 +33,28 @@ def literal(value: sp.Expr) -> str:
 
 
 class _PowMixin:
+    def _handle_UnevaluatedExpr(self, expr):  # rewrites re(); kernels hold none, and replace() is slow
+        return super()._handle_UnevaluatedExpr(expr) if expr.has(sp.re) else expr
+
+    def _as_ordered_terms(self, expr, order=None):  # SymPy's own order, memoized (printing's main cost)
+        order = order or self.order
+        return super()._as_ordered_terms(expr, order) if order in ("old", "none") else list(_ordered_terms(expr, order))
+
+    def parenthesize(self, item, level, strict=False):  # StrPrinter.parenthesize with a memoized precedence
+        prec = _precedence(item)
+        return f"({self._print(item)})" if prec < level or (not strict and prec <= level) else self._print(item)
+
+    def _print_Add(self, expr, order=None):  # StrPrinter._print_Add, with the memoized precedence
+        prec = _precedence(expr)
+        parts = []
+        for term in self._as_ordered_terms(expr, order=order):
+            t = self._print(term)
+            sign = "-" if t.startswith("-") and not term.is_Add else "+"
+            t = t[1:] if sign == "-" else t
+            parts += [sign, f"({t})" if _precedence(term) < prec or term.is_Add else t]
+        sign = parts.pop(0)
+        return ("" if sign == "+" else sign) + " ".join(parts)
+
     def _print(self, expr, **kwargs):
         if isinstance(expr, sp.Basic) and expr.is_number and not isinstance(expr, sp.Tuple):
             text = literal(expr)

@@ -11,6 +11,7 @@ from collections.abc import Iterable
 
 import sympy as sp
 
+from ..timing import phase
 from .kernel import Kernel, Tensor, is_trivial
 
 TRIG = (sp.sin, sp.cos)
@@ -165,11 +166,16 @@ def rename(k: Kernel) -> Kernel:
 
 def optimize(k: Kernel) -> Kernel:
     """The standard pipeline: fold, share trig, CSE, fold again, drop dead code, rename."""
-    k = remove_dead(propagate_copies(k))
-    k = share_trig(k)
-    k = cse(k)
-    k = remove_dead(propagate_copies(k))
-    return rename(k)
+    with phase("fold"):
+        k = remove_dead(propagate_copies(k))
+    with phase("share_trig"):
+        k = share_trig(k)
+    with phase("cse"):
+        k = cse(k)
+    with phase("fold"):
+        k = remove_dead(propagate_copies(k))
+    with phase("rename"):
+        return rename(k)
 
 
 def _map_outputs(outputs: tuple[Tensor, ...], f) -> tuple[Tensor, ...]:

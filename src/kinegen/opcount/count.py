@@ -11,6 +11,7 @@ from dataclasses import asdict, dataclass
 import sympy as sp
 
 from ..ir.kernel import Kernel
+from ..timing import phase
 
 
 @dataclass(frozen=True)
@@ -101,6 +102,7 @@ def cheapest(candidates) -> Kernel:
 def count_kernel(k: Kernel) -> OpCount:
     """Sum over every assignment and output entry of the kernel as emitted."""
     total = ZERO
-    for e in k.expressions():
-        total += count_expr(e)
+    with phase("count"):
+        for e in k.expressions():
+            total += count_expr(e)
     return total

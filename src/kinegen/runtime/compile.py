@@ -16,15 +16,20 @@ import importlib.util
 import json
 import os
 import platform
+import shlex
 import shutil
+import subprocess
 import sys
 import sysconfig
 import tempfile
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 from ..errors import BuildError
 from ..cache import cache_name, remove_stale
 from ..progress import say
+from ..timing import phase
+from ..workers import usable_cores
 
 BUILD_TEMPORARIES = (".*-*.*", ".trash-*")  # mkdtemp folders of builds and of replaced entries
 
@@ -44,6 +49,16 @@ def use_libmvec() -> bool:
         and ctypes.util.find_library("mvec") is not None
 
 
+DEFAULT_OPT = "3"
+
+
+def opt_level() -> str:
+    """GCC's optimization level for the kernels: ``$KINEGEN_OPT`` (0-3, s), else 3. See the README's
+    "Build time" section for what -O2 saves in compile time and costs per sample."""
+    level = os.environ.get("KINEGEN_OPT", DEFAULT_OPT).strip()
+    return level if level in ("0", "1", "2", "3", "s") else DEFAULT_OPT
+
+
 def compile_flags() -> tuple[list[str], list[str], list[tuple[str, str]]]:
     """(compile args, libraries, macros). ``$KINEGEN_CFLAGS`` replaces the compile args.
 
@@ -54,7 +69,7 @@ def compile_flags() -> tuple[list[str], list[str], list[tuple[str, str]]]:
     if env is not None:
         args = env.split()
     else:
-        args = ["-O3", "-march=native", "-fno-math-errno", "-std=c99"]
+        args = [f"-O{opt_level()}", "-march=native", "-fno-math-errno", "-std=c99"]
     libs, macros = ["m"], []
     if use_libmvec() and env is None:
         args += ["-fno-builtin-sin", "-fno-builtin-cos"]
@@ -99,21 +114,63 @@ def _unwritable(folder: Path, exc: OSError) -> BuildError:
                       "to a writable folder, or use kinegen.load(..., backend='numpy')")
 
 
-def _compile(tmp: Path, module_name: str, c_source: str, cdef: str) -> Path:
+def _compile_failed(exc: object) -> BuildError:
+    command, origin = compiler()
+    found = shutil.which(command.split()[0]) if command.split() else None
+    hint = (f"no C compiler: '{command}' (from {origin}) was not found; install gcc or set CC"
+            if found is None else f"the compiler '{command}' (from {origin}) failed")
+    return BuildError(f"building the C kernels failed: {hint}: {exc}. "
+                      "Use kinegen.load(..., backend='numpy') to run without a compiler.")
+
+
+OBJECT_TEMPORARIES = (".*.c", ".*.o")  # a killed compile of one translation unit
+
+
+def compile_unit(unit: str, root: Path) -> Path:
+    """One translation unit (a kernel's functions) compiled to ``<root>/objects/<hash>.o`` with the
+    flags of :func:`compile_flags`, reused while unit, flags, compiler and CPU stay the same."""
+    args, _, macros = compile_flags()
+    command = shlex.split(compiler()[0]) or ["cc"]
+    key = hashlib.sha256("\0".join([unit, repr((args, macros, command)), _cpu_tag()]).encode()).hexdigest()[:24]
+    folder = root / "objects"
+    path = folder / f"{key}.o"
+    if path.is_file():
+        return path
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        remove_stale(folder, OBJECT_TEMPORARIES)
+        fd, source = tempfile.mkstemp(prefix=f".{key}.", suffix=".c", dir=folder)
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(unit)
+    except OSError as exc:
+        raise _unwritable(folder, exc) from None
+    target = source[:-2] + ".o"
+    try:
+        try:
+            done = subprocess.run([*command, *args, "-fPIC", *(f"-D{k}={v}" for k, v in macros), "-c", source,
+                                   "-o", target], capture_output=True, text=True)
+        except OSError as exc:
+            raise _compile_failed(exc) from None
+        if done.returncode != 0:
+            raise _compile_failed(done.stderr.strip()[-2000:] or f"exit status {done.returncode}")
+        os.replace(target, path)
+    finally:
+        for leftover in (source, target):
+            Path(leftover).unlink(missing_ok=True)
+    return path
+
+
+def _compile(tmp: Path, module_name: str, c_source: str, cdef: str, objects: list[Path] = ()) -> Path:
     import cffi
     args, libs, macros = compile_flags()
     ffi = cffi.FFI()
     ffi.cdef(cdef)
-    ffi.set_source(module_name, c_source, extra_compile_args=args, libraries=libs, define_macros=macros)
+    ffi.set_source(module_name, c_source, extra_compile_args=args, libraries=libs, define_macros=macros,
+                   extra_objects=[str(o) for o in objects])
     try:
         built = Path(ffi.compile(tmpdir=str(tmp), verbose=False))
     except Exception as exc:  # cffi wraps distutils/setuptools compile and link errors
-        command, origin = compiler()
-        found = shutil.which(command.split()[0]) if command.split() else None
-        hint = (f"no C compiler: '{command}' (from {origin}) was not found; install gcc or set CC"
-                if found is None else f"the compiler '{command}' (from {origin}) failed")
-        raise BuildError(f"building the C kernels failed: {hint}: {exc}. "
-                         "Use kinegen.load(..., backend='numpy') to run without a compiler.") from None
+        raise _compile_failed(exc) from None
     final = tmp / built.name
     if built != final:
         shutil.move(str(built), final)
@@ -126,9 +183,12 @@ def _compile(tmp: Path, module_name: str, c_source: str, cdef: str) -> Path:
     return final
 
 
-def build(robot: str, c_source: str, cdef: str, root: Path) -> tuple[object, Path]:
-    """Compile (or reuse) and import the cffi module of ``c_source``; returns (module, cache entry)."""
-    key = build_key(robot, c_source, cdef)
+def build(robot: str, c_source: str, cdef: str, root: Path, units: list[str] = ()) -> tuple[object, Path]:
+    """Compile (or reuse) and import the cffi module of ``c_source``; returns (module, cache entry).
+
+    With ``units`` (a bundle's ``c_units``), ``c_source`` is the glue that declares them: each unit is
+    compiled on its own, in parallel (:func:`compile_unit`, cached per unit), and linked into the module."""
+    key = build_key(robot, c_source + "".join(units), cdef)
     module_name = "_kinegen_" + key.replace("-", "_")
     entry = root / "build" / key
     module_file = _valid(entry)
@@ -141,7 +201,10 @@ def build(robot: str, c_source: str, cdef: str, root: Path) -> tuple[object, Pat
             raise _unwritable(entry.parent, exc) from None
         try:
             say(f"{robot}: compiling the C kernels with {compiler()[0]} (cffi)")  # stderr, kinegen.progress
-            _compile(tmp, module_name, c_source, cdef)
+            with phase("compile"):
+                with ThreadPoolExecutor(max_workers=usable_cores()) as pool:
+                    objects = list(pool.map(lambda unit: compile_unit(unit, root), units))
+                _compile(tmp, module_name, c_source, cdef, objects)
             if entry.exists() and _valid(entry) is None:  # corrupt: move it aside, then replace
                 trash = Path(tempfile.mkdtemp(prefix=f".trash-{key}.", dir=entry.parent))
                 try:

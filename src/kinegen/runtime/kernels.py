@@ -32,6 +32,8 @@ class CBackend:
     """cffi API mode: compiled into the content-addressed cache, imported once."""
 
     def load(self, bundle: Bundle):
+        if bundle.c_units:
+            return build(bundle.robot, bundle.c_glue, bundle.cdef, cache_root(), bundle.c_units)
         return build(bundle.robot, bundle.c_source, bundle.cdef, cache_root())
 
     def function(self, owner, info, module) -> KernelFunction:
