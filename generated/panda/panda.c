@@ -16,7 +16,7 @@
  *   panda_jacobian_bias         278 Mu + 186 Ad, 0 Div, 0 sqrt, 12 calls
  *   panda_rnea                  360 Mu + 288 Ad, 0 Div, 0 sqrt, 12 calls
  *   panda_denoc                 1063 Mu + 860 Ad, 0 Div, 0 sqrt, 14 calls
- *   panda_gravity               64 Mu + 38 Ad, 0 Div, 0 sqrt, 12 calls
+ *   panda_gravity               57 Mu + 34 Ad, 0 Div, 0 sqrt, 12 calls
  *   panda_coriolis              350 Mu + 269 Ad, 0 Div, 0 sqrt, 12 calls
  *   panda_mass_matrix           265 Mu + 183 Ad, 0 Div, 0 sqrt, 12 calls
  *   panda_kinetic_energy        192 Mu + 116 Ad, 0 Div, 0 sqrt, 12 calls
@@ -3500,8 +3500,8 @@ void panda_denoc_batch(size_t n, const double *restrict q_all, const double *res
     }
 }
 
-/* Gravity torques g(q).
- * 64 Mu + 38 Ad, 0 Div, 0 sqrt, 12 calls
+/* Gravity torques g(q) = dV/dq, the gradient of the potential energy V = -sum m_i g^T c_i (Murray-Li-Sastry Sec. 4.3).
+ * 57 Mu + 34 Ad, 0 Div, 0 sqrt, 12 calls
  * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
  * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
@@ -3522,65 +3522,37 @@ static inline void panda_gravity_core(const double *restrict q, double *restrict
     const double c6 = kg_cos[4 * ks];
     const double s7 = kg_sin[5 * ks];
     const double c7 = kg_cos[5 * ks];
-    const double a2_x = -9.81*s2;
-    const double a2_y = -9.81*c2;
-    const double N2_z = 3.335020043512*a2_x - 0.002031994566*a2_y;
-    const double a3_x = a2_x*c3;
-    const double a3_y = -a2_x*s3;
-    const double N3_x = -0.028227094878*a2_y;
-    const double N3_y = 0.744382959872*a2_y;
-    const double N3_z = -0.028227094878*a3_x + 0.744382959872*a3_y;
-    const double a4_x = -a2_y*s4 + a3_x*c4;
-    const double a4_y = -a2_y*c4 - a3_x*s4;
-    const double N4_x = -2.001003553603*a3_y;
-    const double N4_y = -0.55030527465*a3_y;
-    const double N4_z = -2.001003553603*a4_x - 0.55030527465*a4_y;
-    const double a5_x = a3_y*s5 + a4_x*c5;
-    const double a5_y = a3_y*c5 - a4_x*s5;
-    const double N5_x = 0.067870631425*a4_y;
-    const double N5_y = 0.014653732538*a4_y;
-    const double N5_z = -0.067870631425*a5_x - 0.014653732538*a5_y;
-    const double a6_x = a4_y*s6 + a5_x*c6;
-    const double a6_y = a4_y*c6 - a5_x*s6;
-    const double N6_x = 0.168842705569*a5_y;
-    const double N6_y = 0.229207552695*a5_y;
-    const double N6_z = 0.168842705569*a6_x + 0.229207552695*a6_y;
-    const double a7_x = -a5_y*s7 + a6_x*c7;
-    const double a7_y = -a5_y*c7 - a6_x*s7;
-    const double N7_x = -0.002034439958661797*a6_y;
-    const double N7_y = 0.002573605371338203*a6_y;
-    const double N7_z = -0.002034439958661797*a7_x + 0.002573605371338203*a7_y;
-    const double t0 = N7_x*c7 - N7_y*s7;
-    const double t1 = N7_x*s7 + N7_y*c7;
-    const double n6_x = N6_x + t0;
-    const double n6_y = N6_y - N7_z;
-    const double n6_z = N6_z + t1;
-    const double t2 = c6*n6_x - n6_y*s6;
-    const double t3 = c6*n6_y + n6_x*s6;
-    const double n5_x = N5_x + t2;
-    const double n5_y = N5_y - n6_z;
-    const double n5_z = N5_z + t3;
-    const double t4 = c5*n5_x - n5_y*s5;
-    const double t5 = -c5*n5_y - n5_x*s5;
-    const double n4_x = N4_x + t4;
-    const double n4_y = N4_y + n5_z;
-    const double n4_z = N4_z + t5;
-    const double t6 = c4*n4_x - n4_y*s4;
-    const double t7 = c4*n4_y + n4_x*s4;
-    const double n3_x = N3_x + t6;
-    const double n3_y = N3_y - n4_z;
-    const double n3_z = N3_z + t7;
-    const double t8 = c3*n3_x - n3_y*s3;
-    const double t9 = c3*n3_y + n3_x*s3;
-    const double n2_z = N2_z + t9;
-    const double t10 = c2*n3_z - s2*t8;
-    g[0] = t10;
-    g[1] = n2_z;
-    g[2] = n3_z;
-    g[3] = n4_z;
-    g[4] = n5_z;
-    g[5] = n6_z;
-    g[6] = N7_z;
+    const double t0 = -c3*s2;
+    const double t1 = s2*s3;
+    const double t3 = c2*s4 + c4*t0;
+    const double t4 = c2*c4 - s4*t0;
+    const double t6 = c5*t3 + s5*t1;
+    const double t7 = c5*t1 - s5*t3;
+    const double t9 = c6*t6 + s6*t4;
+    const double t10 = c6*t4 - s6*t6;
+    const double t11 = c7*t9 - s7*t7;
+    const double t12 = -c7*t7 - s7*t9;
+    const double t2 = 0.066502*s2;
+    const double t5 = 0.003141*c2 - 0.02872*s2;
+    const double t8 = 0.025247068692827772*c7 - 0.019957855994472227*s7 + 2.24852609193795;
+    const double t13 = -0.019957855994472227*c7 - 0.025247068692827772*s7 + 0.66581089427925;
+    const double t14 = c6*t8 + 1.65634694163189*s6 - 0.14375311619778;
+    const double t15 = -1.65634694163189*c6 + s6*t8 + 19.62984486084543;
+    const double t16 = -c4*s2;
+    const double t17 = c5*t14 - s5*t13 - 5.3984947443165;
+    const double t18 = -s2*s4;
+    const double t19 = -0.316*s2;
+    const double t20 = c5*t13 + s5*t14 + 0.27690780075318;
+    const double t21 = c2*s3;
+    const double t22 = c4*t17 - s4*t15 + 7.30239683634432;
+    const double t23 = -c2*c3;
+    g[0] = 0.0;
+    g[1] = t15*t16 + t17*t18 + 109.62206082*t19 + 31.67260524*t2 + t20*t21 + t22*t23 + 6.34634406*t5;
+    g[2] = -t0*t20 + t1*t22;
+    g[3] = -t15*t3 + t17*t4;
+    g[4] = -t13*t6 + t14*t7;
+    g[5] = t10*t8 + 1.65634694163189*t9;
+    g[6] = -0.019957855994472227*t11 + 0.025247068692827772*t12;
 }
 
 void panda_gravity(const double *restrict q, double *restrict g)

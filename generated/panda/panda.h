@@ -16,7 +16,7 @@
  *   panda_jacobian_bias         278 Mu + 186 Ad, 0 Div, 0 sqrt, 12 calls
  *   panda_rnea                  360 Mu + 288 Ad, 0 Div, 0 sqrt, 12 calls
  *   panda_denoc                 1063 Mu + 860 Ad, 0 Div, 0 sqrt, 14 calls
- *   panda_gravity               64 Mu + 38 Ad, 0 Div, 0 sqrt, 12 calls
+ *   panda_gravity               57 Mu + 34 Ad, 0 Div, 0 sqrt, 12 calls
  *   panda_coriolis              350 Mu + 269 Ad, 0 Div, 0 sqrt, 12 calls
  *   panda_mass_matrix           265 Mu + 183 Ad, 0 Div, 0 sqrt, 12 calls
  *   panda_kinetic_energy        192 Mu + 116 Ad, 0 Div, 0 sqrt, 12 calls
@@ -86,7 +86,7 @@ void panda_rnea_batch(size_t n, const double *q, const double *qd, const double 
 void panda_denoc(const double *q, const double *qd, const double *qdd, double *tau);
 void panda_denoc_batch(size_t n, const double *q, const double *qd, const double *qdd, double *tau);
 
-/* Gravity torques g(q). q[7] -> g[7]; batch: samples contiguous, params shared. */
+/* Gravity torques g(q) = dV/dq, the gradient of the potential energy V = -sum m_i g^T c_i (Murray-Li-Sastry Sec. 4.3). q[7] -> g[7]; batch: samples contiguous, params shared. */
 void panda_gravity(const double *q, double *g);
 void panda_gravity_batch(size_t n, const double *q, double *g);
 

@@ -25,7 +25,7 @@
  *   puma560_inverse_acceleration  263 Mu + 170 Ad, 2 Div, 0 sqrt, 12 calls
  *   puma560_rnea                  225 Mu + 178 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_denoc                 669 Mu + 510 Ad, 0 Div, 0 sqrt, 12 calls
- *   puma560_gravity               31 Mu + 15 Ad, 0 Div, 0 sqrt, 8 calls
+ *   puma560_gravity               25 Mu + 11 Ad, 0 Div, 0 sqrt, 8 calls
  *   puma560_coriolis              207 Mu + 150 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_mass_matrix           148 Mu + 99 Ad, 0 Div, 0 sqrt, 8 calls
  *   puma560_kinetic_energy        114 Mu + 78 Ad, 0 Div, 0 sqrt, 8 calls
@@ -4184,8 +4184,8 @@ void puma560_denoc_batch(size_t n, const double *restrict q_all, const double *r
     }
 }
 
-/* Gravity torques g(q).
- * 31 Mu + 15 Ad, 0 Div, 0 sqrt, 8 calls
+/* Gravity torques g(q) = dV/dq, the gradient of the potential energy V = -sum m_i g^T c_i (Murray-Li-Sastry Sec. 4.3).
+ * 25 Mu + 11 Ad, 0 Div, 0 sqrt, 8 calls
  * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
  * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
@@ -4197,47 +4197,38 @@ static inline void puma560_gravity_core(const double *restrict q, const double *
     (void)kg_cos;
     const double s2 = kg_sin[0 * ks];
     const double c2 = kg_cos[0 * ks];
-    const double s3 = kg_sin[1 * ks];
-    const double c3 = kg_cos[1 * ks];
+    const double s_t0 = kg_sin[1 * ks];
+    const double c_t0 = kg_cos[1 * ks];
     const double s4 = kg_sin[2 * ks];
     const double c4 = kg_cos[2 * ks];
     const double s5 = kg_sin[3 * ks];
     const double c5 = kg_cos[3 * ks];
-    const double t0 = 23.45*params[1] - 6.33012;
-    const double t1 = 6.05*params[2] - 0.09744;
-    const double t2 = 1.25*params[4] + 0.35158;
-    const double a2_x = 9.81*s2;
-    const double a2_y = 9.81*c2;
-    const double N2_z = -0.1044*a2_x + a2_y*t0;
-    const double a3_x = a2_x*c3 + a2_y*s3;
-    const double a3_y = -a2_x*s3 + a2_y*c3;
-    const double N3_z = -a3_x*t2 + a3_y*t1;
-    const double a4_x = a3_x*c4;
-    const double a4_y = -a3_x*s4;
-    const double a5_x = a3_y*s5 + a4_x*c5;
-    const double N5_x = -0.00288*a4_y;
-    const double N5_z = -0.00288*a5_x;
-    const double t3 = N5_x*c5;
-    const double t4 = N5_x*s5;
-    const double t5 = N5_z*s4 + c4*t3;
-    const double t6 = N5_z*c4 - s4*t3;
-    const double n3_z = N3_z + t6;
-    const double t7 = c3*t5 - s3*t4;
-    const double t8 = c3*t4 + s3*t5;
-    const double n2_z = N2_z + n3_z;
-    const double t9 = c2*t8 + s2*t7;
-    g[0] = t9;
-    g[1] = n2_z;
-    g[2] = n3_z;
-    g[3] = t4;
-    g[4] = N5_z;
+    const double t5 = c4*s_t0;
+    const double t1 = -0.019*s_t0;
+    const double t2 = -0.0203*c_t0 - 0.07*s_t0;
+    const double t3 = -0.3638*c2 - 0.006*s2;
+    const double t4 = -c5*s_t0;
+    const double t6 = -c5*t5 - c_t0*s5;
+    const double t7 = -params[4]*s_t0;
+    const double t8 = -0.0282528*s5;
+    const double t9 = -s4*s_t0;
+    const double t10 = c4*c_t0;
+    const double t11 = c_t0*params[2];
+    const double t12 = c2*params[1];
+    const double t13 = 8.0442*t1 + t10*t8 + 59.3505*t11 + 47.088*t2 + 0.0282528*t4 + 12.2625*t7;
+    g[0] = 0.0;
+    g[1] = 230.0445*t12 + t13 + 170.694*t3;
+    g[2] = t13;
+    g[3] = t8*t9;
+    g[4] = 0.0282528*t6;
     g[5] = 0.0;
 }
 
 void puma560_gravity(const double *restrict q, const double *restrict params, double *restrict g)
 {
+    const double t0 = q[1] + q[2];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[1], q[2], q[3], q[4]};
+    const double kg_arg[8] = {q[1], t0, q[3], q[4]};
     double kg_sin[8], kg_cos[8];
     for (int j = 0; j < KINEGEN_TRIG(4, 8); ++j) {
         kg_sin[j] = sin(kg_arg[j]);
@@ -4256,8 +4247,9 @@ void puma560_gravity_batch(size_t n, const double *restrict q_all, const double 
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
         for (size_t i = 0; i < m; ++i) {
             const double *restrict q = q_all + 6 * (i0 + i);
+            const double t0 = q[1] + q[2];
             kg_arg[0 * KINEGEN_BLOCK + i] = q[1];
-            kg_arg[1 * KINEGEN_BLOCK + i] = q[2];
+            kg_arg[1 * KINEGEN_BLOCK + i] = t0;
             kg_arg[2 * KINEGEN_BLOCK + i] = q[3];
             kg_arg[3 * KINEGEN_BLOCK + i] = q[4];
         }

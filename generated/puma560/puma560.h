@@ -25,7 +25,7 @@
  *   puma560_inverse_acceleration  263 Mu + 170 Ad, 2 Div, 0 sqrt, 12 calls
  *   puma560_rnea                  225 Mu + 178 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_denoc                 669 Mu + 510 Ad, 0 Div, 0 sqrt, 12 calls
- *   puma560_gravity               31 Mu + 15 Ad, 0 Div, 0 sqrt, 8 calls
+ *   puma560_gravity               25 Mu + 11 Ad, 0 Div, 0 sqrt, 8 calls
  *   puma560_coriolis              207 Mu + 150 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_mass_matrix           148 Mu + 99 Ad, 0 Div, 0 sqrt, 8 calls
  *   puma560_kinetic_energy        114 Mu + 78 Ad, 0 Div, 0 sqrt, 8 calls
@@ -129,7 +129,7 @@ void puma560_rnea_batch(size_t n, const double *q, const double *qd, const doubl
 void puma560_denoc(const double *q, const double *qd, const double *qdd, const double *params, double *tau);
 void puma560_denoc_batch(size_t n, const double *q, const double *qd, const double *qdd, const double *params, double *tau);
 
-/* Gravity torques g(q). q[6] params[5] -> g[6]; batch: samples contiguous, params shared. */
+/* Gravity torques g(q) = dV/dq, the gradient of the potential energy V = -sum m_i g^T c_i (Murray-Li-Sastry Sec. 4.3). q[6] params[5] -> g[6]; batch: samples contiguous, params shared. */
 void puma560_gravity(const double *q, const double *params, double *g);
 void puma560_gravity_batch(size_t n, const double *q, const double *params, double *g);
 

@@ -25,7 +25,7 @@
 #   puma560_inverse_acceleration  263 Mu + 170 Ad, 2 Div, 0 sqrt, 12 calls
 #   puma560_rnea                  225 Mu + 178 Ad, 0 Div, 0 sqrt, 10 calls
 #   puma560_denoc                 669 Mu + 510 Ad, 0 Div, 0 sqrt, 12 calls
-#   puma560_gravity               31 Mu + 15 Ad, 0 Div, 0 sqrt, 8 calls
+#   puma560_gravity               25 Mu + 11 Ad, 0 Div, 0 sqrt, 8 calls
 #   puma560_coriolis              207 Mu + 150 Ad, 0 Div, 0 sqrt, 10 calls
 #   puma560_mass_matrix           148 Mu + 99 Ad, 0 Div, 0 sqrt, 8 calls
 #   puma560_kinetic_energy        114 Mu + 78 Ad, 0 Div, 0 sqrt, 8 calls
@@ -3232,44 +3232,35 @@ def denoc(q, qd, qdd, params):
 
 
 def gravity(q, params):
-    """Gravity torques g(q). 31 Mu + 15 Ad, 0 Div, 0 sqrt, 8 calls."""
-    c2 = cos(q[..., 1])
+    """Gravity torques g(q) = dV/dq, the gradient of the potential energy V = -sum m_i g^T c_i (Murray-Li-Sastry Sec. 4.3). 25 Mu + 11 Ad, 0 Div, 0 sqrt, 8 calls."""
     s2 = sin(q[..., 1])
-    s3 = sin(q[..., 2])
-    c3 = cos(q[..., 2])
+    c2 = cos(q[..., 1])
+    t0 = q[..., 1] + q[..., 2]
+    s_t0 = sin(t0)
+    c_t0 = cos(t0)
     c4 = cos(q[..., 3])
-    s4 = sin(q[..., 3])
-    c5 = cos(q[..., 4])
     s5 = sin(q[..., 4])
-    t0 = 23.45*params[1] - 6.33012
-    t1 = 6.05*params[2] - 0.09744
-    t2 = 1.25*params[4] + 0.35158
-    a2_x = 9.81*s2
-    a2_y = 9.81*c2
-    N2_z = -0.1044*a2_x + a2_y*t0
-    a3_x = a2_x*c3 + a2_y*s3
-    a3_y = -a2_x*s3 + a2_y*c3
-    N3_z = -a3_x*t2 + a3_y*t1
-    a4_x = a3_x*c4
-    a4_y = -a3_x*s4
-    a5_x = a3_y*s5 + a4_x*c5
-    N5_x = -0.00288*a4_y
-    N5_z = -0.00288*a5_x
-    t3 = N5_x*c5
-    t4 = N5_x*s5
-    t5 = N5_z*s4 + c4*t3
-    t6 = N5_z*c4 - s4*t3
-    n3_z = N3_z + t6
-    t7 = c3*t5 - s3*t4
-    t8 = c3*t4 + s3*t5
-    n2_z = N2_z + n3_z
-    t9 = c2*t8 + s2*t7
+    c5 = cos(q[..., 4])
+    s4 = sin(q[..., 3])
+    t5 = c4*s_t0
+    t1 = -0.019*s_t0
+    t2 = -0.0203*c_t0 - 0.07*s_t0
+    t3 = -0.3638*c2 - 0.006*s2
+    t4 = -c5*s_t0
+    t6 = -c5*t5 - c_t0*s5
+    t7 = -params[4]*s_t0
+    t8 = -0.0282528*s5
+    t9 = -s4*s_t0
+    t10 = c4*c_t0
+    t11 = c_t0*params[2]
+    t12 = c2*params[1]
+    t13 = 8.0442*t1 + t10*t8 + 59.3505*t11 + 47.088*t2 + 0.0282528*t4 + 12.2625*t7
     g = np.empty(q.shape[:-1] + (6,))
-    g[..., 0] = t9
-    g[..., 1] = n2_z
-    g[..., 2] = n3_z
-    g[..., 3] = t4
-    g[..., 4] = N5_z
+    g[..., 0] = 0.0
+    g[..., 1] = 230.0445*t12 + t13 + 170.694*t3
+    g[..., 2] = t13
+    g[..., 3] = t8*t9
+    g[..., 4] = 0.0282528*t6
     g[..., 5] = 0.0
     return g
 

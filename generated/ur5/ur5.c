@@ -17,7 +17,7 @@
  *   ur5_jacobian_bias         190 Mu + 131 Ad, 0 Div, 0 sqrt, 10 calls
  *   ur5_rnea                  185 Mu + 133 Ad, 0 Div, 0 sqrt, 10 calls
  *   ur5_denoc                 563 Mu + 426 Ad, 0 Div, 0 sqrt, 12 calls
- *   ur5_gravity               11 Mu + 5 Ad, 0 Div, 0 sqrt, 6 calls
+ *   ur5_gravity               10 Mu + 6 Ad, 0 Div, 0 sqrt, 3 calls
  *   ur5_coriolis              167 Mu + 105 Ad, 0 Div, 0 sqrt, 10 calls
  *   ur5_mass_matrix           132 Mu + 77 Ad, 0 Div, 0 sqrt, 10 calls
  *   ur5_kinetic_energy        82 Mu + 45 Ad, 0 Div, 0 sqrt, 10 calls
@@ -2825,8 +2825,8 @@ void ur5_denoc_batch(size_t n, const double *restrict q_all, const double *restr
     }
 }
 
-/* Gravity torques g(q).
- * 11 Mu + 5 Ad, 0 Div, 0 sqrt, 6 calls
+/* Gravity torques g(q) = dV/dq, the gradient of the potential energy V = -sum m_i g^T c_i (Murray-Li-Sastry Sec. 4.3).
+ * 10 Mu + 6 Ad, 0 Div, 0 sqrt, 3 calls
  * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
  * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
@@ -2835,34 +2835,29 @@ static inline void ur5_gravity_core(const double *restrict q, double *restrict g
     (void)q;
     (void)kg_sin;
     (void)kg_cos;
-    const double s2 = kg_sin[0 * ks];
-    const double c2 = kg_cos[0 * ks];
-    const double s3 = kg_sin[1 * ks];
-    const double c3 = kg_cos[1 * ks];
-    const double s4 = kg_sin[2 * ks];
-    const double c4 = kg_cos[2 * ks];
-    const double a2_x = -9.81*c2;
-    const double a2_y = 9.81*s2;
-    const double N2_z = 4.4329225*a2_x;
-    const double a3_x = a2_x*c3 + a2_y*s3;
-    const double a3_y = -a2_x*s3 + a2_y*c3;
-    const double N3_z = 1.598759275*a3_x;
-    const double a4_x = -a3_x*s4 + a3_y*c4;
-    const double N4_z = 0.017784735*a4_x;
-    const double n3_z = N3_z + N4_z;
-    const double n2_z = N2_z + n3_z;
+    const double c_t0 = kg_cos[0 * ks];
+    const double c2 = kg_cos[1 * ks];
+    const double s_q4t0 = kg_sin[2 * ks];
+    const double t1 = -0.25*c_t0;
+    const double t2 = -0.28*c2;
+    const double t3 = 0.09465*s_q4t0;
+    const double t4 = -0.39225*c_t0;
+    const double t5 = 0.425*c2;
+    const double t6 = 1.843299*t3;
+    const double t7 = 22.31775*t1 + 25.760079*t4 + t6;
     g[0] = 0.0;
-    g[1] = n2_z;
-    g[2] = n3_z;
-    g[3] = N4_z;
+    g[1] = 82.33533*t2 - 48.077829*t5 + t7;
+    g[2] = t7;
+    g[3] = t6;
     g[4] = 0.0;
     g[5] = 0.0;
 }
 
 void ur5_gravity(const double *restrict q, double *restrict g)
 {
+    const double t0 = q[1] + q[2];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[1], q[2], q[3]};
+    const double kg_arg[8] = {t0, q[1], q[3] + t0};
     double kg_sin[8], kg_cos[8];
     for (int j = 0; j < KINEGEN_TRIG(3, 8); ++j) {
         kg_sin[j] = sin(kg_arg[j]);
@@ -2881,9 +2876,10 @@ void ur5_gravity_batch(size_t n, const double *restrict q_all, double *restrict 
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
         for (size_t i = 0; i < m; ++i) {
             const double *restrict q = q_all + 6 * (i0 + i);
-            kg_arg[0 * KINEGEN_BLOCK + i] = q[1];
-            kg_arg[1 * KINEGEN_BLOCK + i] = q[2];
-            kg_arg[2 * KINEGEN_BLOCK + i] = q[3];
+            const double t0 = q[1] + q[2];
+            kg_arg[0 * KINEGEN_BLOCK + i] = t0;
+            kg_arg[1 * KINEGEN_BLOCK + i] = q[1];
+            kg_arg[2 * KINEGEN_BLOCK + i] = q[3] + t0;
         }
         for (size_t j = 0; j < 3 * KINEGEN_BLOCK; ++j) {
             kg_sin[j] = sin(kg_arg[j]);

@@ -17,7 +17,7 @@
  *   ur5_jacobian_bias         190 Mu + 131 Ad, 0 Div, 0 sqrt, 10 calls
  *   ur5_rnea                  185 Mu + 133 Ad, 0 Div, 0 sqrt, 10 calls
  *   ur5_denoc                 563 Mu + 426 Ad, 0 Div, 0 sqrt, 12 calls
- *   ur5_gravity               11 Mu + 5 Ad, 0 Div, 0 sqrt, 6 calls
+ *   ur5_gravity               10 Mu + 6 Ad, 0 Div, 0 sqrt, 3 calls
  *   ur5_coriolis              167 Mu + 105 Ad, 0 Div, 0 sqrt, 10 calls
  *   ur5_mass_matrix           132 Mu + 77 Ad, 0 Div, 0 sqrt, 10 calls
  *   ur5_kinetic_energy        82 Mu + 45 Ad, 0 Div, 0 sqrt, 10 calls
@@ -91,7 +91,7 @@ void ur5_rnea_batch(size_t n, const double *q, const double *qd, const double *q
 void ur5_denoc(const double *q, const double *qd, const double *qdd, double *tau);
 void ur5_denoc_batch(size_t n, const double *q, const double *qd, const double *qdd, double *tau);
 
-/* Gravity torques g(q). q[6] -> g[6]; batch: samples contiguous, params shared. */
+/* Gravity torques g(q) = dV/dq, the gradient of the potential energy V = -sum m_i g^T c_i (Murray-Li-Sastry Sec. 4.3). q[6] -> g[6]; batch: samples contiguous, params shared. */
 void ur5_gravity(const double *q, double *g);
 void ur5_gravity_batch(size_t n, const double *q, double *g);
 

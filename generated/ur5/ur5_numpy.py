@@ -17,7 +17,7 @@
 #   ur5_jacobian_bias         190 Mu + 131 Ad, 0 Div, 0 sqrt, 10 calls
 #   ur5_rnea                  185 Mu + 133 Ad, 0 Div, 0 sqrt, 10 calls
 #   ur5_denoc                 563 Mu + 426 Ad, 0 Div, 0 sqrt, 12 calls
-#   ur5_gravity               11 Mu + 5 Ad, 0 Div, 0 sqrt, 6 calls
+#   ur5_gravity               10 Mu + 6 Ad, 0 Div, 0 sqrt, 3 calls
 #   ur5_coriolis              167 Mu + 105 Ad, 0 Div, 0 sqrt, 10 calls
 #   ur5_mass_matrix           132 Mu + 77 Ad, 0 Div, 0 sqrt, 10 calls
 #   ur5_kinetic_energy        82 Mu + 45 Ad, 0 Div, 0 sqrt, 10 calls
@@ -2170,28 +2170,23 @@ def denoc(q, qd, qdd):
 
 
 def gravity(q):
-    """Gravity torques g(q). 11 Mu + 5 Ad, 0 Div, 0 sqrt, 6 calls."""
-    s2 = sin(q[..., 1])
+    """Gravity torques g(q) = dV/dq, the gradient of the potential energy V = -sum m_i g^T c_i (Murray-Li-Sastry Sec. 4.3). 10 Mu + 6 Ad, 0 Div, 0 sqrt, 3 calls."""
+    t0 = q[..., 1] + q[..., 2]
+    c_t0 = cos(t0)
     c2 = cos(q[..., 1])
-    s3 = sin(q[..., 2])
-    c3 = cos(q[..., 2])
-    c4 = cos(q[..., 3])
-    s4 = sin(q[..., 3])
-    a2_x = -9.81*c2
-    a2_y = 9.81*s2
-    N2_z = 4.4329225*a2_x
-    a3_x = a2_x*c3 + a2_y*s3
-    a3_y = -a2_x*s3 + a2_y*c3
-    N3_z = 1.598759275*a3_x
-    a4_x = -a3_x*s4 + a3_y*c4
-    N4_z = 0.017784735*a4_x
-    n3_z = N3_z + N4_z
-    n2_z = N2_z + n3_z
+    s_q4t0 = sin(q[..., 3] + t0)
+    t1 = -0.25*c_t0
+    t2 = -0.28*c2
+    t3 = 0.09465*s_q4t0
+    t4 = -0.39225*c_t0
+    t5 = 0.425*c2
+    t6 = 1.843299*t3
+    t7 = 22.31775*t1 + 25.760079*t4 + t6
     g = np.empty(q.shape[:-1] + (6,))
     g[..., 0] = 0.0
-    g[..., 1] = n2_z
-    g[..., 2] = n3_z
-    g[..., 3] = N4_z
+    g[..., 1] = 82.33533*t2 - 48.077829*t5 + t7
+    g[..., 2] = t7
+    g[..., 3] = t6
     g[..., 4] = 0.0
     g[..., 5] = 0.0
     return g

@@ -3,8 +3,8 @@ given robot has (points of interest, drives, a square Jacobian, a spherical wris
 from __future__ import annotations
 
 from ..model import Robot
-from . import (analytic_ik, denoc_serial, derivatives, dynamics, inverse_motion, regressor, singular, star,
-               transforms)
+from . import (analytic_ik, denoc_serial, derivatives, dynamics, inverse_motion, lagrange, regressor, screws, singular,
+               star, transforms)
 
 DERIVATIONS = {
     "fk": transforms.fk,
@@ -28,7 +28,7 @@ DERIVATIONS = {
     "inverse_acceleration": inverse_motion.inverse_acceleration,
     "rnea": dynamics.rnea,
     "denoc": denoc_serial.denoc,
-    "gravity": dynamics.gravity,
+    "gravity": lagrange.gravity,  # Newton-Euler or the potential's gradient, the cheaper
     "coriolis": dynamics.coriolis,
     "mass_matrix": dynamics.mass_matrix,
     "kinetic_energy": dynamics.kinetic_energy,
@@ -46,11 +46,27 @@ DERIVATIONS = {
     "regressor": regressor.regressor,
     "regressor_base": regressor.regressor_base,
     "rnea_base": regressor.rnea_base,
+    "spatial_jacobian": screws.spatial_jacobian,
+    "body_jacobian": screws.body_jacobian,
+    "coriolis_matrix": lagrange.coriolis_matrix,
+    "mass_matrix_lagrange": lagrange.mass_matrix_lagrange,
+    "potential_energy": lagrange.potential_energy,
+    "gravity_lagrange": lagrange.gravity_lagrange,
 }
 # built only when asked for (kinegen.load(robot, kernels=[...]), kinegen build --kernels): the
 # identification and derivative kernels are large and most users of a robot never call them
 OPTIONAL: frozenset[str] = frozenset({"rnea_derivatives", "forward_dynamics_derivatives", "jacobian_derivative",
-                                      "fk_derivatives", "regressor", "regressor_base", "rnea_base"})
+                                      "fk_derivatives", "regressor", "regressor_base", "rnea_base",
+                                      # screws and Lagrange (issue 19): Jacobians J^s, J^b, C(q, qd), the third derivation
+                                      "spatial_jacobian", "body_jacobian", "coriolis_matrix", "mass_matrix_lagrange",
+                                      "potential_energy", "gravity_lagrange"})
+# read the geometry only (never inertia, drives, friction or gravity): cached per kernel by the
+# robot's kinematic fingerprint, so editing a mass re-derives the dynamics and keeps these
+KINEMATIC: frozenset[str] = frozenset({
+    "fk", "link_transforms", "points", "star_matrices", "star_rates", "jacobian", "link_jacobians",
+    "point_jacobians", "link_velocities", "link_accelerations", "point_velocities", "point_accelerations",
+    "statics", "statics_virtual_work", "jacobian_det", "analytic_ik", "jacobian_bias", "inverse_velocity",
+    "inverse_acceleration", "jacobian_derivative", "fk_derivatives"})
 NEEDS_POINTS = {"points", "point_jacobians", "point_velocities", "point_accelerations"}
 NEEDS_DRIVES = {"drive_torques", "actuator_torques"}
 NEEDS_WRIST = {"analytic_ik", "inverse_velocity", "inverse_acceleration"}  # 6R with a spherical wrist

@@ -14,11 +14,13 @@ from .expr import KERNEL_INPUT, RESERVED, ExprError, check_identifier, evaluate,
 from .files import MAX_URDF_FILE, inside_folder, read_text_bounded
 from .general import convert, unit_axis
 from .inertia_check import check_inertia, half_unit
+from .constraints import parse_constraints
+from .poe import POE_ONLY_TOP_KEYS, read_poe
 from .types import CONVENTIONS, FRICTION_PARAMETERS, JOINT_TYPES, LENGTH_UNITS, Drive, Frame, Inertia, Joint, Parameter, Point, Robot
 from .urdf import MAX_JOINTS, MAX_SNAP_TOL, load_urdf
 
 TOP_KEYS = {"friction", "name", "description", "convention", "gravity", "parameters", "joints", "base", "tool",
-            "points", "length_unit", "inertia_check"}
+            "points", "length_unit", "inertia_check", "constraints"} | POE_ONLY_TOP_KEYS
 JOINT_KEYS = {"type", "name", "alpha", "a", "d", "theta", "offset", "mass", "com", "inertia",
               "motor_inertia", "gear_ratio", "viscous", "coulomb", "limits"}
 PS_KEYS = (JOINT_KEYS - {"alpha", "a", "d", "theta"}) | {"xyz", "rpy"}
@@ -123,6 +125,16 @@ class _Reader:
                             expected="one [[joints]] table per joint, base to tip")
         self.bounded_list(joints_raw, MAX_JOINTS, field="joints", expected=f"at most {MAX_JOINTS} joints")
         self.convention = convention
+        if convention == "poe":  # screws: the equivalent Paul–Schaffa chain (model/poe.py)
+            joints, tool, points, frames, note = read_poe(self, data, joints_raw)
+            return Robot(name=name, description=description, convention="paul-schaffa", gravity=gravity,
+                         parameters=parameters, joints=joints, tool=tool, points=points, length_unit=unit,
+                         friction=self.friction(data.get("friction", [])), source=self.source, text=text,
+                         notes=(note,), axis_frames=frames,
+                         constraints=parse_constraints(data.get("constraints", []), self.source))
+        for key in sorted(POE_ONLY_TOP_KEYS & set(data)):
+            raise self.fail("only robot files in screw form have this key", field=key, value=data[key],
+                            expected="convention = 'poe' (or [tool] for the tool frame of a DH chain)")
         joints = tuple(self.joint(i + 1, raw) for i, raw in enumerate(joints_raw))
         base = self.frame(data["base"], "base") if "base" in data else None
         tool = self.frame(data["tool"], "tool") if "tool" in data else None
@@ -138,7 +150,7 @@ class _Reader:
         return Robot(name=name, description=description, convention=convention, gravity=gravity,
                      parameters=parameters, joints=joints, base=base, tool=tool, points=points,
                      length_unit=unit, friction=friction, source=self.source, text=text, notes=notes,
-                     axis_frames=frames)
+                     axis_frames=frames, constraints=parse_constraints(data.get("constraints", []), self.source))
 
     def friction(self, raw: Any) -> tuple[str, ...]:
         """``friction = ["Fv", "Fc", ...]``: the friction and drive parameters the regressor gets per joint."""

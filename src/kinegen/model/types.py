@@ -2,12 +2,12 @@
 from __future__ import annotations
 
 import hashlib
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 
 import sympy as sp
 
-CONVENTIONS = ("standard", "modified", "paul-schaffa", "urdf")  # urdf is stored as paul-schaffa
+CONVENTIONS = ("standard", "modified", "paul-schaffa", "urdf", "poe")  # urdf and poe are stored as paul-schaffa
 JOINT_TYPES = ("R", "P")
 LENGTH_UNITS = ("m", "cm", "mm", "in", "ft")  # of every robot kind
 
@@ -123,6 +123,7 @@ class Robot:
     text: str = field(default="", repr=False, compare=False)
     notes: tuple[str, ...] = field(default=(), compare=False)  # what an import did (snapped angles, merged links)
     axis_frames: tuple[sp.Matrix, ...] = field(default=(), repr=False, compare=False)  # URDF: link k frame = C_k R_k
+    constraints: tuple = field(default=(), repr=False, compare=False)  # [[constraints]] (model.constraints.Constraint)
 
     @property
     def dof(self) -> int:
@@ -155,6 +156,14 @@ class Robot:
         """A hash of what determines the kernels' arithmetic (not the name, which only prefixes the
         generated functions, nor the description): derivations are memoized by it."""
         return hashlib.sha256(repr(_canonical(self)[1:]).encode()).hexdigest()[:16]
+
+    @cached_property
+    def kinematic_fingerprint(self) -> str:
+        """A hash of the geometry alone (no inertia, drives, friction or gravity): the kinematic
+        kernels' cache key, so a robot whose masses change keeps its compiled fk and Jacobians."""
+        joints = tuple(replace(j, inertia=Inertia(), drive=None) for j in self.joints)
+        return hashlib.sha256(repr(("kinematics", self.convention, self.parameters, joints, self.base, self.tool,
+                                    self.points)).encode()).hexdigest()[:16]
 
 
 def joint_symbols(prefix: str, n: int) -> tuple[sp.Symbol, ...]:
