@@ -407,6 +407,8 @@ def touch(robot: Any) -> None:
         robot.default_params()
     elif hasattr(robot, "numbers"):
         _ = robot.numbers
+    elif hasattr(robot, "parents"):  # a kinematic tree
+        _ = robot.parents, robot.tip_names, robot.nq, robot.nv
     else:
         _ = robot.base, robot.platform, robot.pairs
 

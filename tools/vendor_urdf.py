@@ -1,7 +1,10 @@
 #!/usr/bin/env python3
-"""Copy the URDFs of the built-in ``ur5`` and ``panda`` from example-robot-data into
-src/kinegen/robots/, keeping links, joints and inertials (visual, collision, gazebo and
-transmission elements dropped: kinegen needs no meshes). With --check, fail if they differ.
+"""Copy the URDFs of the built-in ``ur5``, ``panda``, ``solo12`` and ``talos_legs`` from
+example-robot-data into src/kinegen/robots/, keeping links, joints and inertials (visual, collision,
+gazebo and transmission elements dropped: kinegen needs no meshes). ``talos_legs`` is Talos's
+talos_reduced.urdf with every joint but the twelve leg joints made fixed at 0 (torso, head, arms and
+grippers locked, their inertia carried by the base), as example-robot-data's talos_legs loader
+locks them. With --check, fail if they differ.
 
     pip install example-robot-data   # or: pip install '.[urdf]'
     python tools/vendor_urdf.py [--check] [--wheel path/to/example_robot_data-*.whl]
@@ -17,7 +20,12 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 SOURCES = {"ur5": ("ur_description/urdf/ur5_robot.urdf", "ur_description/LICENSE", "BSD (ROS-Industrial universal_robot ur_description)"),
-           "panda": ("panda_description/urdf/panda.urdf", "panda_description/LICENSE", "Apache-2.0 (Franka Emika)")}
+           "panda": ("panda_description/urdf/panda.urdf", "panda_description/LICENSE", "Apache-2.0 (Franka Emika)"),
+           "solo12": ("solo_description/robots/solo12.urdf", "solo_description/README.md",
+                      "BSD-3-Clause (Open Dynamic Robot Initiative, solo_description)"),
+           "talos_legs": ("talos_data/robots/talos_reduced.urdf", "talos_data/README.md",
+                          "Apache-2.0 (PAL Robotics talos_robot)")}
+LOCK_ALL_BUT = {"talos_legs": "leg_"}  # joints not starting with this prefix become fixed at 0
 DROP = {"visual", "collision", "gazebo", "transmission"}
 PREFIX = "cmeel.prefix/share/example-robot-data/robots/"
 
@@ -38,11 +46,19 @@ def stripped(text: str, name: str, version: str, license_: str) -> str:
         for child in list(parent):
             if child.tag in DROP:
                 parent.remove(child)
+    keep = LOCK_ALL_BUT.get(name)
+    locked = []
+    if keep is not None:
+        for joint in root.findall("joint"):
+            if joint.get("type") != "fixed" and not joint.get("name", "").startswith(keep):
+                joint.set("type", "fixed")
+                locked.append(joint.get("name"))
     ET.indent(root, space="  ")
     body = ET.tostring(root, encoding="unicode")
     return (f'<?xml version="1.0" encoding="utf-8"?>\n<!-- {name}: from example-robot-data {version} '
             f'(robots/{SOURCES[name][0]}), license {license_};\n'
-            f'     meshes, collision, gazebo and transmission elements removed by tools/vendor_urdf.py -->\n'
+            f'     meshes, collision, gazebo and transmission elements removed by tools/vendor_urdf.py'
+            + (f';\n     joints made fixed at 0 (locked): {", ".join(locked)}' if locked else '') + ' -->\n'
             f'{body}\n')
 
 

@@ -6,7 +6,9 @@ from .planar.kind import KIND as PLANAR_PARALLEL
 from .kind import register
 from .serial import KIND as SERIAL
 from .stewart.kind import KIND as GOUGH_STEWART
+from .tree.kind import KIND as TREE
 
 register(SERIAL)
 register(GOUGH_STEWART)
 register(PLANAR_PARALLEL)
+register(TREE)

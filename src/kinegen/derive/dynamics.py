@@ -227,12 +227,24 @@ def rnea_from_links(b: Builder, robot: Robot, subs, link_data: list[tuple], qd, 
                     form: str = "origin") -> list[sp.Expr]:
     """The Newton–Euler recursion of :func:`rnea_torques` over given link data (transform, joint type,
     m, h, I_o) per link in its proximal frame (the robot file's, regrouped, or base parameters)."""
-    let = lambda v: v.applyfunc(b.let)
     links = [Body(b, *link, com=form == "com") for link in link_data]
+    return newton_euler(b, robot, links, subs, qd, qdd, with_gravity, form)[0]
+
+
+def newton_euler(b: Builder, robot, links: list[Body], subs, qd, qdd, with_gravity: bool = True,
+                 form: str = "origin", parents=None, root=None) -> tuple[list[sp.Expr], tuple[Vec, Vec], dict]:
+    """Newton–Euler over the links of a chain or, with ``parents`` (λ(k) of link k, 0-based, −1 the base),
+    of a tree (Featherstone 2008 Table 5.1): the forward pass by :func:`link_motions`, each link's force
+    and moment at its origin, and the backward pass summing every link's children into it. Returns the
+    joint torques, the wrench (n, f) the links hanging from the base exert on it (in the base frame)
+    and the links' motions {k: (ω, dω, a, U)}; ``root`` gives the base's motion (a floating base)."""
+    let = lambda v: v.applyfunc(b.let)
     named = lambda v, name: b.let_vector(v, name)  # the equations' names survive into the C: w2_x, F3_z
-    forces = []
-    for k, (body, (w, dw, a, u)) in enumerate(zip(links, link_motions(b, robot, links, subs, qd, qdd, with_gravity))):
+    forces, motions = [], {}
+    for k, (body, motion) in enumerate(zip(links, link_motions(b, robot, links, subs, qd, qdd, with_gravity,
+                                                                parents, root))):
         i = k + 1
+        w, dw, a, u = motions[k] = motion
         if form in LINEAR_FORMS:  # Euler's equation linear in the inertia entries (Khalil's K form)
             force = named(body.m * a + u * body.h, f"F{i}")
             moment = named(euler_linear(body.I, w, dw) + body.h.cross(a), f"N{i}")
@@ -245,31 +257,40 @@ def rnea_from_links(b: Builder, robot: Robot, subs, link_data: list[tuple], qd, 
             iw = let(body.Ic * w)
             moment = named(body.Ic * dw + w.cross(iw) + body.c.cross(force), f"N{i}")
         forces.append((moment, force))
-    tau = [None] * robot.dof
-    n_child, f_child = ZERO3(), ZERO3()
-    for k in range(robot.dof - 1, -1, -1):
+    n_links = len(links)
+    tau = [None] * n_links
+    child: dict[int, tuple[Vec, Vec]] = {}  # the wrench of link k's children, in frame k (the base: -1)
+    for k in range(n_links - 1, -1, -1):
         n, f = forces[k]
+        n_child, f_child = child.get(k, (ZERO3(), ZERO3()))
         n, f = named(n + n_child, f"n{k + 1}"), named(f + f_child, f"f{k + 1}")
         tau[k] = b.let(n[2] if robot.joints[k].type == "R" else f[2])
-        if k:
-            n_child, f_child = links[k].force_out(b, n, f)
-    return tau
+        parent = k - 1 if parents is None else parents[k]
+        if parent >= 0 or root is not None:
+            pn, pf = links[k].force_out(b, n, f)
+            if parent in child:
+                pn, pf = child[parent][0] + pn, child[parent][1] + pf
+            child[parent] = (pn, pf)
+    return tau, child.get(-1, (ZERO3(), ZERO3())), motions
 
 
-def link_motions(b: Builder, robot: Robot, links: list[Body], subs, qd, qdd,
-                 with_gravity: bool = True) -> Iterator[tuple[Vec, Vec, Vec, sp.Matrix]]:
+def link_motions(b: Builder, robot, links: list[Body], subs, qd, qdd, with_gravity: bool = True,
+                 parents=None, root=None) -> Iterator[tuple[Vec, Vec, Vec, sp.Matrix]]:
     """The forward recursion of Newton–Euler (Khalil & Kleinfinger): per link, in its proximal frame,
     (omega_k, omegad_k, a_k, U_k) with a_k the acceleration of the frame origin (gravity as a base
     acceleration -g) and U_k = [omegad_k]x + [omega_k]x [omega_k]x; yielded link by link, so a
-    caller's per-link work is emitted beside that link's motion."""
+    caller's per-link work is emitted beside that link's motion. ``parents`` (λ(k), 0-based, −1 the
+    base; default k − 1) makes it a tree's; ``root`` = (omega, omegad, a, U) of a moving base (default:
+    at rest, accelerating by −g)."""
     let = lambda v: v.applyfunc(b.let)
     named = lambda v, name: b.let_vector(v, name)
     ez = Vec([0, 0, 1])
-    w, dw = ZERO3(), ZERO3()
-    a = -gravity_in_base(robot, subs) if with_gravity else ZERO3()
-    u_prev = sp.zeros(3, 3)
+    if root is None:
+        root = (ZERO3(), ZERO3(), -gravity_in_base(robot, subs) if with_gravity else ZERO3(), sp.zeros(3, 3))
+    state = {-1: root}
     for k, body in enumerate(links):
         i, revolute = k + 1, robot.joints[k].type == "R"
+        w, dw, a, u_prev = state[k - 1 if parents is None else parents[k]]
         a = body.E * (a + u_prev * body.p)
         a = named(a, f"a{i}") if revolute else let(a)
         ew, edw = let(body.E * w), let(body.E * dw)
@@ -279,8 +300,8 @@ def link_motions(b: Builder, robot: Robot, links: list[Body], subs, qd, qdd,
         else:
             w, dw = ew, edw
             a = named(a + ez * qdd[k] + 2 * w.cross(ez) * qd[k], f"a{i}")
-        u_prev = _u_matrix(b, w, dw)
-        yield w, dw, a, u_prev
+        state[k] = (w, dw, a, _u_matrix(b, w, dw))
+        yield state[k]
 
 
 def euler_linear(inertia: sp.Matrix, w: Vec, dw: Vec) -> Vec:
@@ -365,11 +386,22 @@ def coriolis(robot: Robot, numeric: bool = False) -> Kernel:
 
 def mass_matrix_entries(b: Builder, robot: Robot, subs, grouped: bool = False) -> sp.Matrix:
     """Composite-rigid-body algorithm: M_ij = S_i^T (composite force of link j's subtree)."""
-    let = lambda v: v.applyfunc(b.let)
     links = bodies(b, robot, subs, grouped=grouped)
-    n = robot.dof
-    comp = [(body.m, body.h, body.I) for body in links]  # composite inertia (m, h, I_o), frame k
-    for k in range(n - 1, 0, -1):
+    return crba_columns(b, links, composite_inertias(b, links))[0]
+
+
+def composite_inertias(b: Builder, links: list[Body], parents=None, root=None) -> dict[int, tuple]:
+    """(m, h, I_o) of every link's subtree in its own frame, each link's moved into its parent's
+    (λ(k) of ``parents``, default k − 1) by the parallel-axis theorem for first moments; with ``root``
+    (the base's m, h, I_o) the whole robot's lands at index −1 (a floating base)."""
+    let = lambda v: v.applyfunc(b.let)
+    comp = {k: (body.m, body.h, body.I) for k, body in enumerate(links)}  # composite inertia, frame k
+    if root is not None:
+        comp[-1] = root
+    for k in range(len(links) - 1, -1, -1):
+        parent = k - 1 if parents is None else parents[k]
+        if parent not in comp:
+            continue
         m, h, inert = comp[k]
         body = links[k]
         et = body.E.T
@@ -377,19 +409,33 @@ def mass_matrix_entries(b: Builder, robot: Robot, subs, grouped: bool = False) -
         p = body.p
         sp_, sh = skew3(p), skew3(hr)
         moved = (et * inert * body.E - m * sp_ * sp_ - sp_ * sh - sh * sp_).applyfunc(sp.expand)
-        pm, ph, pi = comp[k - 1]
-        comp[k - 1] = (pm + m, let(ph + hr + m * p), let(pi + moved))
+        pm, ph, pi = comp[parent]
+        comp[parent] = (pm + m, let(ph + hr + m * p), let(pi + moved))
+    return comp
+
+
+def crba_columns(b: Builder, links: list[Body], comp: dict[int, tuple], parents=None):
+    """M from the composite inertias (Featherstone 2008 Table 6.2): F_i = I^c_i S_i, moved up the
+    ancestors j of i only, M_ij = S_j^T F_i; entries of links on other branches are structural zeros,
+    never computed. Returns M, {i: F_i in frame i} and {i: (the first link of i's branch, F_i there)}."""
+    let = lambda v: v.applyfunc(b.let)
+    n = len(links)
     M = sp.zeros(n, n)
+    own, top = {}, {}
     for i in range(n - 1, -1, -1):
         m, h, inert = comp[i]
         body = links[i]
         fn = let(inert * body.s_w + h.cross(body.s_v))
         ff = let(m * body.s_v - h.cross(body.s_w))
+        own[i] = (fn, ff)
         M[i, i] = b.let(body.torque(fn, ff))
-        for j in range(i - 1, -1, -1):
-            fn, ff = links[j + 1].force_out(b, fn, ff)
+        cur, j = i, i - 1 if parents is None else parents[i]
+        while j >= 0:
+            fn, ff = links[cur].force_out(b, fn, ff)
             M[i, j] = M[j, i] = b.let(links[j].torque(fn, ff))
-    return M
+            cur, j = j, j - 1 if parents is None else parents[j]
+        top[i] = (cur, fn, ff)
+    return M, own, top
 
 
 def mass_matrix(robot: Robot, numeric: bool = False) -> Kernel:
