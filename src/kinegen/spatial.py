@@ -20,10 +20,18 @@ def check_pose(T, name: str = "T", tol: float = 1e-6) -> np.ndarray:
         raise PoseError(f"{name}: the last row must be [0, 0, 0, 1]")
     r = a[..., :3, :3]
     err = np.abs(np.swapaxes(r, -1, -2) @ r - np.eye(3)).max()
-    if err > tol or np.any(np.linalg.det(r) < 0):
+    if err > tol or np.any(_det3(r) < 0):
         raise PoseError(f"{name}: the rotation part is not orthonormal with det +1 "
                          f"(max |RᵀR − I| = {err:.3g}; expected ≤ {tol:g})")
     return a
+
+
+def _det3(r: np.ndarray) -> np.ndarray:
+    """det of (..., 3, 3) matrices as the triple product of their columns (a tenth of LU's cost on a batch)."""
+    a, b, c = r[..., :, 0], r[..., :, 1], r[..., :, 2]
+    return (a[..., 0] * (b[..., 1] * c[..., 2] - b[..., 2] * c[..., 1])
+            + a[..., 1] * (b[..., 2] * c[..., 0] - b[..., 0] * c[..., 2])
+            + a[..., 2] * (b[..., 0] * c[..., 1] - b[..., 1] * c[..., 0]))
 
 
 def wrap(x):

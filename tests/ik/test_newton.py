@@ -6,6 +6,7 @@ import pytest
 
 import kinegen
 from kinegen.errors import ShapeError
+from kinegen.ik.newton import gauss_jordan_inverse
 from kinegen.spatial import wrap
 
 DATA = Path(__file__).resolve().parents[1] / "data"
@@ -62,3 +63,16 @@ def test_bad_input():
         kinegen.ik.newton("puma560", np.full((4, 4), np.nan), np.zeros(6))
     with pytest.raises(ValueError, match="jacobian"):
         kinegen.ik.newton("puma560", np.eye(4), np.zeros(6), jacobian="numeric")
+
+
+def test_the_program_as_printed_never_meets_its_eps_on_its_own_data():
+    printed = kinegen.ik.newton_as_printed("handbook6r", TDES, THETA0)
+    ours = kinegen.ik.newton("handbook6r", TDES, THETA0, jacobian="finite-difference")
+    assert not printed.converged and printed.iterations == 1000 and len(printed.history) == 1001
+    # the 12-entry error stalls at the target's own rounding (its rotation is off orthonormal by 7.8e-7)
+    assert abs(printed.residual - ours.target_deviation) < 0.05 * ours.target_deviation
+    assert np.ptp(printed.history[10:]) < 1e-12 and printed.history[3] < 1e-3
+    assert ours.converged and np.abs(printed.q - ours.q).max() < 1e-8
+    # the printed elimination is a plain inverse where no pivot vanishes
+    A = np.random.default_rng(3).uniform(-1, 1, (6, 6)) + 6 * np.eye(6)
+    assert np.abs(gauss_jordan_inverse(A) @ A - np.eye(6)).max() < 1e-12

@@ -77,3 +77,27 @@ def test_dynamics_counts_beside_the_literature(capsys):
     assert "ARM, symbolically simplified PUMA RNE" in out and "| rnea " in out
     assert main(["ops", "puma560_report", "--paper", "dynamics"]) == 0  # massless: forward dynamics absent
     assert "singular" in capsys.readouterr().out
+
+
+def test_report_says_its_cells_are_counts_and_gives_table3_in_both_kinds(puma):
+    assert "did not survive" in puma["provenance"] and "kinegen's count" in puma["provenance"]
+    t3, cum, tot = puma["table3"], puma["table3_cumulative"], puma["table3_totals"]
+    for key in ("I", "II", "customized", "emitted"):
+        running = {"mul": 0, "add": 0}
+        for p in rp.PHASES:  # incremental columns add up to the cumulative ones
+            running = {op: running[op] + t3[p][key][op] for op in running}
+            assert {op: cum[p][key][op] for op in running} == running, (key, p)
+        assert tot[key] == cum["A"][key]
+    count = kinegen.count(rosa_paul.with_com_points(kinegen.robot("puma560")), "point_accelerations")
+    assert (cum["A"]["emitted"]["mul"], cum["A"]["emitted"]["add"]) == (count.mul, count.add)
+    md = rosa_paul.markdown(puma)
+    assert md.index("did not survive") < md.index("## Table 1")
+    assert "### Incremental" in md and "### Cumulative" in md
+
+
+def test_conclusions_are_checked_beside_the_claims(puma):
+    rows = {r["claim"]: r for r in puma["stated"]}
+    factor = rows[rosa_paul.STATED["factor"][0]]
+    assert "4.5 overall" in factor["kinegen"] and "6.3 for velocity plus acceleration" in factor["kinegen"]
+    velocity = rows[rosa_paul.STATED["velocity_ratio"][0]]
+    assert velocity["kinegen"] == "92/832 = 1/9.0" and "122/832 = 1/6.8" in velocity["why"]

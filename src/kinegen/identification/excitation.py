@@ -14,6 +14,7 @@ import numpy as np
 
 from ..errors import IdentificationError
 from ..kind import expect_kind, model_of
+from ..model.numeric import joint_limits
 from .base import base_parameters, stacked_regressor
 
 
@@ -42,18 +43,8 @@ class FourierTrajectory:
 
 def joint_ranges(robot) -> tuple[np.ndarray, np.ndarray]:
     """Lower and upper joint limits from the robot file (±pi for revolute, ±0.5 length units for
-    prismatic joints without limits)."""
-    values = robot.param_values
-    lo, hi = [], []
-    for j in robot.joints:
-        if j.limits is None:
-            span = np.pi if j.type == "R" else 0.5
-            lo.append(-span)
-            hi.append(span)
-        else:
-            lo.append(float(j.limits[0].xreplace(values)) if hasattr(j.limits[0], "xreplace") else float(j.limits[0]))
-            hi.append(float(j.limits[1].xreplace(values)) if hasattr(j.limits[1], "xreplace") else float(j.limits[1]))
-    return np.array(lo), np.array(hi)
+    prismatic joints without limits): :func:`kinegen.model.numeric.joint_limits`."""
+    return joint_limits(robot, unlimited=(np.pi, 0.5))
 
 
 def optimize_excitation(robot_or_name, harmonics: int = 5, period: float = 10.0, *, qd_max=None, qdd_max=None,

@@ -22,6 +22,11 @@ taken on an angle, never on the squared margin:
   ``kinegen.derive.analytic_ik``).
 
 Each reason names the tolerance that decided it.
+
+A batch is worked in blocks of ``BLOCK`` poses with every decision an array operation: the angle
+tests |2β| ≤ tol are made on the margin against sin²(tol/2) and sinh²(tol/2) (the separation is
+monotonic in m), on the angle itself within 1e-9 of those values (:func:`_decide`), and reasons are
+integer codes made text by one table lookup.
 """
 from __future__ import annotations
 
@@ -32,6 +37,7 @@ import numpy as np
 from ..derive.analytic_ik import BRANCHES, structure
 from ..errors import ShapeError
 from ..model import Robot
+from ..model.numeric import base_matrix, joint_limits
 from ..spatial import check_pose, wrap
 from .common import kernels_for, robot_of
 
@@ -101,7 +107,7 @@ def analytic(robot, T, q_prev=None, *, lock_tol: float = LOCK_TOL, wrist_tol: fl
     tols = _tolerances(lock_tol, wrist_tol, shoulder_tol, elbow_tol)
     r = robot_of(robot)
     structure(r)  # a ModelError saying why, before anything is built, when there is no closed form
-    T = check_pose(T, "T")
+    T = _poses(T)
     k = kernels_for(robot, backend, params)
     single = T.ndim == 2
     Tb = T[None] if single else T
@@ -111,22 +117,79 @@ def analytic(robot, T, q_prev=None, *, lock_tol: float = LOCK_TOL, wrist_tol: fl
         prev = np.broadcast_to(prev, (n, 6))
     if prev.shape != (n, 6) or not np.all(np.isfinite(prev)):
         raise ShapeError(f"q_prev must be finite, of shape (6,) or ({n}, 6); got shape {np.shape(q_prev)}")
-    raw = k.analytic_ik(np.ascontiguousarray(Tb))
-    q = raw[..., :6].copy()
+    out = _Batch(n)
+    work = _Work(min(n, BLOCK))
+    limits = joint_limits(r, k.params)
+    for start in range(0, n, BLOCK):
+        rows = slice(start, min(n, start + BLOCK))
+        _solve_block(k, r, check_pose(Tb[rows], "T"), prev[rows], tols, limits, out.view(rows), work)
+    sol = AnalyticSolution(out.q, out.code == 0, _reason_table(tols)[out.code], LABELS, _ARM_NAMES[out.arm],
+                           out.within, out.wrist_lock, out.elbow_lock, out.shoulder_lock)
+    return sol._one(0) if single else sol
+
+
+BLOCK = 1024  # poses per block: a block's arrays stay in cache (a batch is memory-bound, not arithmetic-bound)
+
+
+def _poses(T) -> np.ndarray:
+    """T as a float array; a stack (n, 4, 4) is checked block by block (check_pose), anything else here."""
+    try:
+        a = np.asarray(T, dtype=float)
+    except (TypeError, ValueError):
+        return check_pose(T, "T")  # raises, saying what T must be
+    return a if a.ndim == 3 and a.shape[1:] == (4, 4) else check_pose(a, "T")
+
+
+class _Batch:
+    """The results of n poses, filled block by block; ``code`` the reason codes, ``arm`` indices
+    into ``_ARM_NAMES``."""
+
+    def __init__(self, n: int):
+        self.q = np.empty((n, 8, 6))
+        self.code = np.empty((n, 8), dtype=np.int8)
+        self.arm = np.empty((n, 8), dtype=np.int8)
+        self.within, self.wrist_lock, self.elbow_lock, self.shoulder_lock = np.empty((4, n, 8), dtype=bool)
+
+    def view(self, rows: slice) -> "_Batch":
+        part = object.__new__(_Batch)
+        part.__dict__.update({name: a[rows] for name, a in self.__dict__.items()})
+        return part
+
+
+class _Work:
+    """Scratch buffers of one block, reused: the kernels write into them (``out=``)."""
+
+    def __init__(self, m: int):
+        self.raw = np.empty((m, 8, 10))
+        self.frames = np.empty((8 * m, 6, 4, 4))
+
+
+def _solve_block(k, r: Robot, T: np.ndarray, prev: np.ndarray, tols: dict, limits, out: _Batch, work: _Work) -> None:
+    """One block of poses: the kernel, then flags, locks, reasons, limits and arm names, vectorized."""
+    m = T.shape[0]
+    raw = k.analytic_ik(np.ascontiguousarray(T), out=work.raw[:m])
+    q = out.q
+    q[...] = raw[..., :6]
     s5, phi = raw[..., 8], raw[..., 9]
-    sep_sh, sep_el = root_separation(raw[..., 6]), root_separation(raw[..., 7])
-    reason = _reach_reasons(raw[..., 6], sep_sh, sep_el, tols)
-    shoulder_lock = np.abs(sep_sh) <= tols["shoulder_tol"]
-    elbow_lock = np.abs(sep_el) <= tols["elbow_tol"]
-    wrist_lock = np.abs(s5) <= tols["wrist_tol"]
-    _split_wrist(r, q, phi, wrist_lock, prev)
-    _mark_duplicates(reason, (shoulder_lock, elbow_lock, wrist_lock), tols)
-    valid = reason == ""
-    lo, hi = _limits(r, k.params)
-    within = np.all((q >= lo - 1e-12) & (q <= hi + 1e-12), axis=-1)
-    arm = _arm_names(k, r, q, s5)
-    out = AnalyticSolution(q, valid, reason, LABELS, arm, within, wrist_lock, elbow_lock, shoulder_lock)
-    return out._one(0) if single else out
+    out.shoulder_lock[...], far_sh = _decide(raw[..., 6], tols["shoulder_tol"])
+    out.elbow_lock[...], far_el = _decide(raw[..., 7], tols["elbow_tol"])
+    code = out.code
+    code[...] = _reach_codes(raw[..., 6], far_sh, far_el)
+    np.less_equal(np.abs(s5), tols["wrist_tol"], out=out.wrist_lock)
+    _split_wrist(r, q, phi, out.wrist_lock, prev)
+    _mark_duplicates(code, (out.shoulder_lock, out.elbow_lock, out.wrist_lock))
+    _within(q, *limits, out.within)
+    out.arm[...] = _arm_index(k, r, q, s5, work.frames)
+
+
+def _within(q: np.ndarray, lo: np.ndarray, hi: np.ndarray, out: np.ndarray) -> None:
+    """Rows with lo − 1e-12 <= q <= hi + 1e-12 in every joint (NaN never is), one joint at a time:
+    a reduction over the short last axis costs more than the comparisons."""
+    out[...] = True
+    for j in range(q.shape[-1]):
+        x = q[..., j]
+        if np.isfinite(lo[j]) or np.isfinite(hi[j]) or np.isnan(x).any():
+            out &= (x >= lo[j] - 1e-12) & (x <= hi[j] + 1e-12)
 
 
 def _tolerances(lock_tol, wrist_tol, shoulder_tol, elbow_tol) -> dict[str, float]:
@@ -156,42 +219,71 @@ def root_separation(margin: np.ndarray) -> np.ndarray:
     return np.where(np.isnan(m), np.nan, np.where(m >= 0, real, imag))
 
 
-def _reach_reasons(m_sh: np.ndarray, sep_sh: np.ndarray, sep_el: np.ndarray, tols: dict) -> np.ndarray:
-    """'' or why a branch has no real solution: r = 0 in eq. 1.1, or complex shoulder or elbow
-    roots more than the tolerance apart (the reason names it)."""
-    reason = np.full(m_sh.shape, "", dtype=object)
-    reason[~np.isfinite(m_sh)] = "wrist centre on axis 1: q1 is arbitrary"
-    reason[(sep_sh < -tols["shoulder_tol"]) & (reason == "")] = (
-        "out of reach: wrist centre in the shoulder's dead zone "
-        f"(shoulder roots complex, 2|Im θ1| > shoulder_tol = {tols['shoulder_tol']:g} rad)")
-    reason[(sep_el < -tols["elbow_tol"]) & (reason == "")] = (
-        "out of reach: wrist centre beyond the arm's reach "
-        f"(elbow roots complex, 2|Im θ3| > elbow_tol = {tols['elbow_tol']:g} rad)")
-    return reason
-
-
+# Reasons are computed as small integer codes over the whole batch and turned into text once, by
+# one table lookup (a batch of n poses never compares or formats strings per row): 0 valid,
+# 1-3 the reach cases, 4 + p a duplicate of the earlier row of pair p of _PAIRS.
+_PAIRS = tuple((i, j) for i in range(8) for j in range(i))
+_REACH_WORDS = ("", "wrist centre on axis 1: q1 is arbitrary",
+                "out of reach: wrist centre in the shoulder's dead zone "
+                "(shoulder roots complex, 2|Im θ1| > shoulder_tol = {shoulder_tol:g} rad)",
+                "out of reach: wrist centre beyond the arm's reach "
+                "(elbow roots complex, 2|Im θ3| > elbow_tol = {elbow_tol:g} rad)")
 _LOCK_WORDS = ("shoulder roots within shoulder_tol = {shoulder_tol:g} rad",
                "elbow roots within elbow_tol = {elbow_tol:g} rad",
                "wrist lock, |s5| <= wrist_tol = {wrist_tol:g}")
+_DIFFER = np.array(BRANCHES)[[i for i, _ in _PAIRS]] != np.array(BRANCHES)[[j for _, j in _PAIRS]]  # (28, 3)
+_TABLES: dict[tuple, np.ndarray] = {}
 
 
-def _mark_duplicates(reason: np.ndarray, locks: tuple[np.ndarray, ...], tols: dict) -> None:
+def _reason_table(tols: dict) -> np.ndarray:
+    """The text of every reason code at these tolerances (an object array, memoized)."""
+    key = tuple(sorted(tols.items()))
+    if key not in _TABLES:
+        dup = [f"same as row {j} ({LABELS[j]}): "
+               + "; ".join(_LOCK_WORDS[w] for w in np.nonzero(_DIFFER[p])[0]) for p, (_, j) in enumerate(_PAIRS)]
+        _TABLES[key] = np.array([w.format(**tols) for w in (*_REACH_WORDS, *dup)], dtype=object)
+    return _TABLES[key]
+
+
+def _decide(m: np.ndarray, tol: float) -> tuple[np.ndarray, np.ndarray]:
+    """(lock, out of reach) per row from the margin m: |root_separation(m)| <= tol and
+    root_separation(m) < −tol, decided on m against the images of the tolerance — sin²(tol/2)
+    for real roots, sinh²(tol/2) for complex ones, the separation being monotonic in m — and on
+    the angle itself for the rows within 1e-9 of either threshold, so the decision is the angle's."""
+    with np.errstate(over="ignore", invalid="ignore"):
+        real = np.sin(tol / 2) ** 2 if tol < np.pi else np.inf  # two real roots at most π apart
+        imag = np.sinh(tol / 2) ** 2
+        lock = (m >= -imag) & (m <= real)
+        out = m < -imag
+        near = (np.abs(m - real) <= 1e-9 * real) | (np.abs(m + imag) <= 1e-9 * imag)
+    if near.any():
+        sep = root_separation(m[near])
+        lock[near] = np.abs(sep) <= tol
+        out[near] = sep < -tol
+    return lock, out
+
+
+def _reach_codes(m_sh: np.ndarray, far_sh: np.ndarray, far_el: np.ndarray) -> np.ndarray:
+    """0, or the code of why a branch has no real solution: r = 0 in eq. 1.1 (1), or complex
+    shoulder (2) or elbow (3) roots more than the tolerance apart; the first that applies."""
+    code = np.zeros(m_sh.shape, dtype=np.int8)
+    code[far_el] = 3
+    code[far_sh] = 2
+    code[~np.isfinite(m_sh)] = 1
+    return code
+
+
+def _mark_duplicates(code: np.ndarray, locks: tuple[np.ndarray, ...]) -> None:
     """Coinciding roots: row i repeats an earlier valid row j when, for each of shoulder, elbow and
-    wrist, the two take the same root or row i is locked there; the reason names row j and the
-    tolerances that made the roots one."""
+    wrist, the two take the same root or row i is locked there; the reason names row j (the first
+    such) and the tolerances that made the roots one."""
     if not any(lock.any() for lock in locks):
         return
-    signs = np.array(BRANCHES)
-    for i in range(8):
-        for j in range(i):
-            differ = signs[i] != signs[j]
-            same = np.ones(reason.shape[0], dtype=bool)
-            for which in np.nonzero(differ)[0]:
-                same &= locks[which][:, i]
-            dup = same & (reason[:, i] == "") & (reason[:, j] == "")
-            if dup.any():
-                why = "; ".join(_LOCK_WORDS[w].format(**tols) for w in np.nonzero(differ)[0])
-                reason[dup, i] = f"same as row {j} ({LABELS[j]}): {why}"
+    for p, (i, j) in enumerate(_PAIRS):
+        same = (code[:, i] == 0) & (code[:, j] == 0)
+        for which in np.nonzero(_DIFFER[p])[0]:
+            same &= locks[which][:, i]
+        code[same, i] = 4 + p
 
 
 def _split_wrist(robot: Robot, q: np.ndarray, phi: np.ndarray, lock: np.ndarray, prev: np.ndarray) -> None:
@@ -215,53 +307,55 @@ def _split_wrist(robot: Robot, q: np.ndarray, phi: np.ndarray, lock: np.ndarray,
     q[rows, cols, 5] = eps * (ph - psi) / 2 - o6
 
 
-_LIMITS: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}
+def _arm_index(k, robot: Robot, q: np.ndarray, s5: np.ndarray, buffer: np.ndarray) -> np.ndarray:
+    """Index into ``_ARM_NAMES`` ('right|left up|down noflip|flip') from the branch's own geometry
+    (frames from link_transforms, written into ``buffer``).
 
-
-def _limits(robot: Robot, params: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Joint limits at these parameter values (memoized: they are SymPy expressions)."""
-    key = (robot.fingerprint, params.tobytes())
-    if key not in _LIMITS:
-        values = dict(zip((p.symbol for p in robot.parameters), params))
-        lo, hi = np.full(6, -np.inf), np.full(6, np.inf)
-        for i, j in enumerate(robot.joints):
-            if j.limits is not None:
-                lo[i], hi[i] = (float(x.xreplace(values)) for x in j.limits)
-        _LIMITS[key] = (lo, hi)
-    return _LIMITS[key]
-
-
-def _arm_names(k, robot: Robot, q: np.ndarray, s5: np.ndarray) -> np.ndarray:
-    """'right|left up|down noflip|flip' from the branch's own geometry (frames from link_transforms)."""
+    Right and up depend on q1..q3 only (the wrist centre of a spherical wrist is fixed by them),
+    which the wrist-flip twins share: the frames are computed once per twin pair."""
     n = q.shape[0]
-    frames = k.link_transforms(q.reshape(-1, 6)).reshape(n, 8, 6, 4, 4)
-    base = _base(robot, k.params)
-    allf = np.concatenate([np.broadcast_to(base, (n, 8, 1, 4, 4)), frames], axis=2)
+    twins = _TWINS and bool((q[:, 0::2, :3] == q[:, 1::2, :3]).all())  # False on NaN: all 8 rows then
+    rows = q[:, 0::2] if twins else q
+    m = rows.shape[1]
+    frames = k.link_transforms(np.ascontiguousarray(rows.reshape(-1, 6)), out=buffer[:n * m]).reshape(n, m, 6, 4, 4)
     ax = (lambda j: j - 1) if robot.convention == "standard" else (lambda j: j)
-    z1, p1 = allf[..., ax(1), :3, 2], allf[..., ax(1), :3, 3]
-    z2, p2 = allf[..., ax(2), :3, 2], allf[..., ax(2), :3, 3]
-    p3 = allf[..., ax(3), :3, 3]
-    c = allf[..., structure(robot).wrist_frame, :3, 3]
-    right = np.einsum("...i,...i", z1, np.cross(z2, c - p1)) >= 0
-    # elbow height above the shoulder-wrist chord, in the plane normal to axis 2
-    proj = lambda x: x - np.einsum("...i,...i", x, z2)[..., None] * z2
-    e, w = proj(p3 - p2), proj(c - p2)
-    t = np.einsum("...i,...i", e, w) / np.maximum(np.einsum("...i,...i", w, w), 1e-300)
-    up = np.einsum("...i,...i", e - t[..., None] * w, z1) >= 0
-    return _ARM_NAMES[4 * right + 2 * up + (s5 >= 0)]
+    wanted = (ax(1), ax(2), ax(3), structure(robot).wrist_frame)  # frames 0 (the base) .. 6
+    moving = sorted({j for j in wanted if j > 0})
+    # one gather of the z axes and origins used, component-major: each component a contiguous row
+    cols = np.array([(j - 1) * 16 + row * 4 + col for j in moving for col in (2, 3) for row in range(3)])
+    G = np.ascontiguousarray(frames.reshape(n * m, 96)[:, cols].T).reshape(len(moving), 2, 3, n, m)
+    base = base_matrix(robot, k.params)
+    vec = lambda j, col: tuple(base[:3, 2 + col]) if j == 0 else tuple(G[moving.index(j), col])
+    z1, p1, z2, p2 = vec(wanted[0], 0), vec(wanted[0], 1), vec(wanted[1], 0), vec(wanted[1], 1)
+    p3, c = vec(wanted[2], 1), vec(wanted[3], 1)
+    right = _dot(_cross(z1, z2), _sub(c, p1)) >= 0  # z1 · (z2 × (c − p1))
+    # elbow height above the shoulder-wrist chord, in the plane normal to axis 2: with P = I − z2 z2ᵀ,
+    # e = P(p3 − p2), w = P(c − p2), the sign of (e − (e·w / w·w) w)·z1 (of e·z1 when w = 0)
+    d3, dc = _sub(p3, p2), _sub(c, p2)
+    a3, ac, a1 = _dot(d3, z2), _dot(dc, z2), _dot(z1, z2)
+    ez1, wz1 = _dot(d3, z1) - a3 * a1, _dot(dc, z1) - ac * a1
+    ew, ww = _dot(d3, dc) - a3 * ac, _dot(dc, dc) - ac * ac
+    up = np.where(ww > 0, ez1 * ww - ew * wz1, ez1) >= 0
+    index = 4 * right + 2 * up
+    if twins:
+        index = np.repeat(index, 2, axis=1)
+    return index + (s5 >= 0)
+
+
+# 3-vectors as tuples of component arrays: a batch's small vectors without per-row overhead
+_sub = lambda a, b: (a[0] - b[0], a[1] - b[1], a[2] - b[2])
+_dot = lambda a, b: a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+_cross = lambda a, b: (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def _twin_rows() -> bool:
+    """Rows 2i and 2i + 1 differ in the wrist flip only (the order of ``BRANCHES``)."""
+    b = np.array(BRANCHES)
+    return bool(np.all(b[0::2, :2] == b[1::2, :2]) and np.all(b[0::2, 2] != b[1::2, 2]))
+
+
+_TWINS = _twin_rows()
 
 
 _ARM_NAMES = np.array([f"{s} {e} {w}" for s in ("left", "right") for e in ("down", "up") for w in ("flip", "noflip")],
                       dtype=object)
-
-
-_BASES: dict[tuple, np.ndarray] = {}
-
-
-def _base(robot: Robot, params: np.ndarray) -> np.ndarray:
-    """The base frame as a float matrix at these parameter values (memoized like the limits)."""
-    key = (robot.fingerprint, params.tobytes())
-    if key not in _BASES:
-        _BASES[key] = np.eye(4) if robot.base is None else np.array(robot.base.matrix().xreplace(
-            dict(zip((p.symbol for p in robot.parameters), params)))).astype(float)
-    return _BASES[key]

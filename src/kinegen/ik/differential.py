@@ -37,12 +37,26 @@ def _prepare(robot, backend, params, arrays):
 
 
 def _check(k, q, max_condition):
-    cond = np.atleast_1d(condition_number(k, q))
+    """SingularError naming the first sample with cond₂ J > max_condition (or NaN).
+
+    A batch is screened by a bound before any SVD: with F = ‖J‖_F ≥ σ_max and |det J| = Π σ_i ≤
+    σ_min σ_max⁵, cond₂ J = σ_max/σ_min ≤ F⁶/|det J| (Golub & Van Loan 2013, Sec. 2.4). Samples
+    whose bound is within max_condition pass; the rest (near singular ones) get the exact cond₂."""
+    q2 = np.atleast_2d(q)
+    J = k.jacobian(q2)
+    det = np.abs(k.jacobian_det(q2)[:, 0]) if "jacobian_det" in k.quantities else np.abs(np.linalg.det(J))
+    F2 = np.einsum("nij,nij->n", J, J)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        unsure = np.nonzero(~(F2 ** 3 * (1 + 1e-6) <= max_condition * det))[0]  # margin: rounding of det
+    if not unsure.size:
+        return
+    with np.errstate(divide="ignore"):
+        cond = np.linalg.cond(J[unsure])
     bad = np.nonzero(~(cond <= max_condition))[0]
     if bad.size:
-        i = int(bad[0])
-        raise SingularError(f"J is singular or nearly so at sample {i}: condition number {cond[i]:.3g} "
-                            f"> max_condition {max_condition:g} (q = {np.round(np.atleast_2d(q)[i], 6).tolist()})")
+        i = int(unsure[bad[0]])
+        raise SingularError(f"J is singular or nearly so at sample {i}: condition number {cond[bad[0]]:.3g} "
+                            f"> max_condition {max_condition:g} (q = {np.round(q2[i], 6).tolist()})")
 
 
 def inverse_velocity(robot, q, V, *, max_condition: float = 1e8, check: bool = True,

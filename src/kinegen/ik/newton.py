@@ -16,7 +16,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from ..errors import ShapeError
 from .common import kernels_for, robot_of
@@ -42,6 +41,7 @@ def nearest_rotation(R: np.ndarray) -> np.ndarray:
 
 def pose_error(T: np.ndarray, T_d: np.ndarray) -> np.ndarray:
     """[p_d − p; log(R_d Rᵀ)]: the twist (base frame) that moves pose T onto T_d to first order."""
+    from scipy.spatial.transform import Rotation  # SciPy loads on first use
     rot = Rotation.from_matrix(T_d[:3, :3] @ T[:3, :3].T).as_rotvec()
     return np.concatenate([T_d[:3, 3] - T[:3, 3], rot])
 
@@ -91,3 +91,76 @@ def newton(robot, T_desired, q0, *, jacobian: str = "analytic", tol: float = 1e-
         if np.abs(e).max() < tol:
             return NewtonResult(q, it, True, float(np.abs(e).max()), deviation)
     return NewtonResult(q, max_iter, False, float(np.abs(e).max()), deviation)
+
+
+@dataclass(frozen=True)
+class PrintedRun:
+    """The Handbook program replayed: final ``q``, ``iterations``, whether EPS was met
+    (``converged``), the final max |e| over the 12 entries (``residual``) and the history of
+    max |e| per iteration (``history``)."""
+    q: np.ndarray
+    iterations: int
+    converged: bool
+    residual: float
+    history: np.ndarray
+
+
+def gauss_jordan_inverse(a: np.ndarray) -> np.ndarray:
+    """The Handbook's ``matrixinverse`` (seed 003, file B.5) as printed: Gauss–Jordan without
+    pivoting, forward reduction then back substitution."""
+    a, n = np.array(a, dtype=float), len(a)
+    y = np.eye(n)
+    for i in range(n):
+        coef = a[i, i]
+        y[i] /= coef
+        a[i] /= coef
+        for k in range(i + 1, n):
+            coef = a[k, i] / a[i, i]
+            y[k] -= coef * y[i]
+            a[k] -= coef * a[i]
+    for i in range(n - 1, -1, -1):
+        for k in range(i - 1, -1, -1):
+            coef = a[k, i] / a[i, i]
+            y[k] -= coef * y[i]
+            a[k] -= coef * a[i]
+    return y
+
+
+def newton_as_printed(robot, T_desired, q0, *, eps: float = 1e-10, max_iter: int = 1000,
+                      perturbation: float = 1e-3, diagonal_eps: float = 1e-4, backend: str = "c",
+                      params=None) -> PrintedRun:
+    """The Handbook's Newton–Raphson program (seed 003, inversekinematics.h: MAX_ITERATIONS 1000,
+    EPS 1e-10, PERTURBATION 1e-3, DIAGONAL_EPS 1e-4) replayed: the error is the 12 entries of the
+    top three rows of T_desired − T(q), with T_desired used as given (no projection of its
+    rotation); the Jacobian (12, N) by forward differences of those entries with step
+    PERTURBATION; the step J⁺ e with J⁺ = (JᵀJ + DIAGONAL_EPS I)⁻¹ Jᵀ, the inverse by the printed
+    Gauss–Jordan elimination; stop when every |e_i| < EPS or after MAX_ITERATIONS.
+
+    The seed keeps only the tail of the program (the matrix inverse and product, the header and
+    the data files), so the loop itself follows these constants and the prototypes
+    ``computejacobian``/``pseudoinverse``: the form of J⁺ with DIAGONAL_EPS on the diagonal is the
+    reconstruction (the program's ``pseudoinverse`` body did not survive)."""
+    k = kernels_for(robot, backend, params)
+    Td = np.asarray(T_desired, dtype=float)
+    if Td.shape != (4, 4) or not np.all(np.isfinite(Td)):
+        raise ShapeError(f"T_desired must be a finite (4, 4) array; got shape {Td.shape}")
+    q = np.array(q0, dtype=float)
+    if q.shape != (k.robot.dof,) or not np.all(np.isfinite(q)):
+        raise ShapeError(f"q0 must be finite, of shape ({k.robot.dof},); got {np.shape(q0)}")
+    entries = lambda x: k.fk(x)[:3, :].ravel()
+    target = Td[:3, :].ravel()
+    history = []
+    for it in range(max_iter + 1):
+        f = entries(q)
+        e = target - f
+        history.append(float(np.abs(e).max()))
+        if history[-1] < eps or it == max_iter:
+            break
+        J = np.empty((12, q.size))
+        for j in range(q.size):
+            dq = q.copy()
+            dq[j] += perturbation
+            J[:, j] = (entries(dq) - f) / perturbation
+        pinv = gauss_jordan_inverse(J.T @ J + diagonal_eps * np.eye(q.size)) @ J.T
+        q = q + pinv @ e
+    return PrintedRun(q, it, history[-1] < eps, history[-1], np.array(history))

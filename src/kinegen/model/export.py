@@ -21,7 +21,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import sympy as sp
-from scipy.spatial.transform import Rotation
 
 from ..kind import expect_kind
 from .numeric import param_vector
@@ -215,6 +214,7 @@ def _v(v) -> str:
 
 
 def _origin(m: np.ndarray) -> dict[str, str]:
+    from scipy.spatial.transform import Rotation  # SciPy loads on first use
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)  # gimbal lock: any split of the angles is the same R
         rpy = Rotation.from_matrix(m[:3, :3]).as_euler("xyz")

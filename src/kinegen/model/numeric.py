@@ -73,3 +73,45 @@ def numeric_chain(robot: Robot, params=None) -> NumericChain:
         drives=np.array([[1.0, 0.0, 0.0, 0.0, 0.0] if j.drive is None else
                          [num(j.drive.gear_ratio), num(j.drive.motor_inertia), num(j.drive.viscous),
                           num(j.drive.coulomb[0]), num(j.drive.coulomb[1])] for j in robot.joints]))
+
+
+_LIMITS: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}
+
+
+def joint_limits(robot: Robot, params=None, unlimited: tuple[float, float] | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Lower and upper joint limits (dof,) from the robot file at these parameter values (``params``
+    as for :func:`param_vector`); a joint without limits gets ±inf, or with ``unlimited = (revolute,
+    prismatic)`` the spans ±revolute and ±prismatic. Memoized per (model, params): the limits are
+    SymPy expressions, and batch callers (``kinegen.ik.analytic``) must not pay for them per call."""
+    values = param_vector(robot, params)
+    key = (robot.fingerprint, values.tobytes())
+    if key not in _LIMITS:
+        subs = {p.symbol: sp.Float(v, 17) for p, v in zip(robot.parameters, values)}
+        lo, hi = np.full(robot.dof, -np.inf), np.full(robot.dof, np.inf)
+        for i, j in enumerate(robot.joints):
+            if j.limits is not None:
+                lo[i], hi[i] = (float(sp.sympify(x).xreplace(subs).evalf(17)) for x in j.limits)
+        lo.flags.writeable = hi.flags.writeable = False
+        _LIMITS[key] = (lo, hi)
+    lo, hi = _LIMITS[key]
+    if unlimited is None:
+        return lo, hi
+    span = np.array([unlimited[0] if t == "R" else unlimited[1] for t in (j.type for j in robot.joints)])
+    free = ~np.isfinite(lo) & ~np.isfinite(hi)
+    return np.where(free, -span, lo), np.where(free, span, hi)
+
+
+_BASES: dict[tuple, np.ndarray] = {}
+
+
+def base_matrix(robot: Robot, params=None) -> np.ndarray:
+    """The base frame (4, 4) as floats at these parameter values (identity without one; memoized
+    like :func:`joint_limits`)."""
+    values = param_vector(robot, params)
+    key = (robot.fingerprint, values.tobytes())
+    if key not in _BASES:
+        m = np.eye(4) if robot.base is None else np.array(robot.base.matrix().xreplace(
+            dict(zip((p.symbol for p in robot.parameters), values)))).astype(float)
+        m.flags.writeable = False
+        _BASES[key] = m
+    return _BASES[key]

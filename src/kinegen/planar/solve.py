@@ -4,7 +4,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import root
 
 from .. import __version__
 from ..emit.bundle import Piece
@@ -97,6 +96,7 @@ def why_stuck(p: PlanarParallel, theta: np.ndarray, pose: np.ndarray, backend: s
 def platform_pose(p: PlanarParallel, theta: np.ndarray, guess: np.ndarray) -> np.ndarray:
     """The platform pose (x_P, y_P, φ) closing the three loops, by Newton (SciPy's hybrid method)
     from ``guess``: the assembly mode of the guess is kept."""
+    from scipy.optimize import root  # SciPy loads on first use
     sol = root(lambda x: _closure(p, theta, x), guess, method="hybr", options={"xtol": 1e-15})
     res = np.abs(_closure(p, theta, sol.x)).max()
     if not sol.success and res > 1e-12:

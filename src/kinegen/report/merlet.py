@@ -32,6 +32,24 @@ PAPER_MS = {  # Table III, Sun 3/60; None is the paper's dash (not convergent)
     "all": (183.49, 182.3, 186.49, 187.99, 156.83, 151.99),
 }
 METHODS = ("newton", "newton-constant", "euler-constant", "reduced", "all")
+# The second reading of Table II: its one row of angles as the real orientation of each test, the
+# estimates at orientation 0 (tests 4 and 5 then have a real orientation of 0 too).
+SECOND_READING = [((*real[:3], *est[3:]), (*est[:3], 0, 0, 0)) for real, est in TESTS]
+PAPER_DASHES = {m: tuple(v is None for v in ms) for m, ms in PAPER_MS.items()}
+
+
+def eq11_condition(platform, pose) -> float:
+    """The best condition number over every choice of three differences ρ_i² − ρ_j² (Merlet Eq. 11,
+    linear in OC: 2 (u_i − u_j)ᵀ OC = ρ_i² − ρ_j² − ‖u_i‖² + ‖u_j‖², u = R CB − OA) at a pose:
+    inf where no choice can give x, y, z (both plates planar and parallel: z drops out of all)."""
+    from itertools import combinations
+    u = platform.platform @ pose[:3, :3].T - platform.base
+    rows = np.array([u[i] - u[j] for i, j in combinations(range(6), 2)])
+    best = np.inf
+    for triple in combinations(range(len(rows)), 3):
+        with np.errstate(divide="ignore"):
+            best = min(best, float(np.linalg.cond(rows[list(triple)])))
+    return best if best < 1e15 else np.inf
 
 
 def _timed(f, repeat: int) -> float:
@@ -46,12 +64,23 @@ def _timed(f, repeat: int) -> float:
 
 
 def compute(platform="tssm_merlet", repeat: int = 200, tol: float = 0.01) -> dict:
-    """Per test and method: converged, iterations, residual, µs per solve (None when repeat = 0)."""
-    from ..stewart import forward, inverse, pose_from_euler
+    """Per test and method: converged, iterations, residual, µs per solve (None when repeat = 0);
+    the same (iterations only) for the second reading of Table II, and the condition of Eq. 11 at
+    each real pose and estimate."""
+    from ..stewart import pose_from_euler
     from ..stewart.direct import kernels_of
     k = kernels_of(platform)
+    second = _tests(k, SECOND_READING, 0, tol)
+    eq11 = [{"real": eq11_condition(k.platform, pose_from_euler(real, degrees=True)),
+             "estimate": eq11_condition(k.platform, pose_from_euler(est, degrees=True))} for real, est in TESTS]
+    return {"platform": k.platform.name, "tol": tol, "assumed_orientation_4_5": ASSUMED_ORIENTATION,
+            "tests": _tests(k, TESTS, repeat, tol), "second_reading": second, "eq11_condition": eq11}
+
+
+def _tests(k, tests, repeat: int, tol: float) -> list[dict]:
+    from ..stewart import forward, inverse, pose_from_euler
     rows = []
-    for n, (real, est) in enumerate(TESTS):
+    for n, (real, est) in enumerate(tests):
         T = pose_from_euler(real, degrees=True)
         guess = pose_from_euler(est, degrees=True)
         rho = inverse(k, T)
@@ -71,7 +100,7 @@ def compute(platform="tssm_merlet", repeat: int = 200, tol: float = 0.01) -> dic
             entry["paper_ms"] = PAPER_MS[m][n] if m in PAPER_MS else None
             row["methods"][m] = entry
         rows.append(row)
-    return {"platform": k.platform.name, "tol": tol, "assumed_orientation_4_5": ASSUMED_ORIENTATION, "tests": rows}
+    return rows
 
 
 def markdown(data: dict) -> str:
@@ -103,4 +132,27 @@ def markdown(data: dict) -> str:
              markdown_table(heads, rows), "",
              f"Test 0's leg lengths: {t[0]['methods']['all']['modes']} real assembly modes, "
              f"{t[0]['methods']['all']['above_base']} with the plate above the base."]
+    lines += ["", "Second reading of Table II, beside the one chosen above: the row of angles as the real "
+              "orientation of each test (tests 4, 5: 0), the estimates at orientation 0. Iterations "
+              "(— = not convergent); the paper's dashes in the last column of each row.", ""]
+    rows = []
+    for m in METHODS[:-1]:
+        cells = [m] + ["—" if not r["methods"][m]["converged"] else f"{r['methods'][m]['iterations']} it"
+                       for r in data["second_reading"]]
+        dashes = PAPER_DASHES.get(m)
+        cells.append("" if dashes is None else " ".join("—" if d else "ok" for d in dashes))
+        rows.append(cells)
+    lines += [markdown_table(heads + ["paper"], rows), "",
+              "Eq. 11 (x, y, z from three differences ρ_i² − ρ_j², the paper's reduced scheme): the best "
+              "condition number over every choice of three differences, at the real pose / the estimate:",
+              "", markdown_table(["test"] + [str(r["test"]) for r in t],
+                                 [["real pose"] + [_cond(c["real"]) for c in data["eq11_condition"]],
+                                  ["estimate"] + [_cond(c["estimate"]) for c in data["eq11_condition"]]]), "",
+              "singular = no choice gives x, y, z: both plates planar and parallel, z drops out of every "
+              "difference. The paper's reduced scheme is therefore not run as printed; kinegen's "
+              "\"reduced\" solves two differences for x, y as functions of z and leg 1 for z."]
     return "\n".join(lines) + "\n"
+
+
+def _cond(c: float) -> str:
+    return "singular" if not np.isfinite(c) else f"{c:.3g}"

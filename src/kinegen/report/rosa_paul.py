@@ -25,7 +25,13 @@ STATED = {
     "renaud": ("T_N: 3B slightly better than 3A, 3C only slightly better than 3B (Section 6.1)", None),
     "accel_I": ("acceleration per link, Method I (Section 6.3)", (160, 144)),
     "accel_II": ("acceleration per link, Method II (Section 6.3)", (30, 24)),
+    "factor": ("Method II reduces the computation by a factor of five or six (conclusion)", (5, 6)),
 }
+
+PROVENANCE = ("The paper's Tables 1-3 did not survive the text extraction of the seed: every table cell "
+              "below is kinegen's count of the computation the paper describes (no cell is the paper's "
+              "number). The paper's own numbers, where its text states one, are given beside kinegen's "
+              "in 'Figures stated in the text'.")
 
 CASE_TEXT = {"1": "dense 4x4 products (Eq. 91 as written)", "2": "fourth row [0 0 0 1] exploited",
              "3A": "also A31 = 0, left to right", "3B": "split in halves (Renaud)", "3C": "split in pairs",
@@ -72,12 +78,35 @@ def compute(robot: Robot, numeric: bool = False) -> dict:
     com_robot = with_com_points(robot)
     emitted = {phase: count_kernel(derive(com_robot, q, numeric))
                for phase, q in zip(rp.PHASES, ("points", "point_velocities", "point_accelerations"))}
+    # Table 3 in both kinds, named: incremental (what each phase adds) and cumulative (the state up to
+    # that phase). The emitted kernels are cumulative by nature; their increments are differences.
+    previous = {"P": None, "V": "P", "A": "V"}
+    emitted_inc = {ph: emitted[ph].asdict() if previous[ph] is None else
+                   _minus_dict(emitted[ph].asdict(), emitted[previous[ph]].asdict()) for ph in rp.PHASES}
     table3 = {phase: {"I": t3["I"][phase].asdict(), "II": t3["II"][phase].asdict(),
-                      "customized": custom[phase].asdict(), "emitted_cumulative": emitted[phase].asdict()}
+                      "customized": custom[phase].asdict(), "emitted": emitted_inc[phase]}
               for phase in rp.PHASES}
+    cumulative = {}
+    for i, phase in enumerate(rp.PHASES):
+        cumulative[phase] = {k: _sum_dicts([table3[ph][k] for ph in rp.PHASES[:i + 1]]) for k in ("I", "II", "customized")}
+        cumulative[phase]["emitted"] = emitted[phase].asdict()
+    totals = cumulative[rp.PHASES[-1]]
     return {"robot": robot.name, "dof": n, "joint_types": "".join(j.type for j in robot.joints),
-            "numeric": numeric, "table1": table1, "table2": table2, "table3": table3,
-            "stated": _stated(table2, t3)}
+            "numeric": numeric, "provenance": PROVENANCE, "table1": table1, "table2": table2,
+            "table3": table3, "table3_cumulative": cumulative, "table3_totals": totals,
+            "stated": _stated(table2, t3, robot)}
+
+
+def _minus_dict(a: dict, b: dict) -> dict:
+    out = {k: a[k] - b[k] for k in a if k != "flops"}
+    out["flops"] = out["mul"] + out["add"]
+    return out
+
+
+def _sum_dicts(items: list[dict]) -> dict:
+    out = {k: sum(d[k] for d in items) for k in items[0] if k != "flops"}
+    out["flops"] = out["mul"] + out["add"]
+    return out
 
 
 def _poly(ns: list[int], values: list[int]) -> str:
@@ -96,7 +125,7 @@ def _poly(ns: list[int], values: list[int]) -> str:
     return f"even N: {even}; odd N: {odd}" if even and odd else "not linear in N"
 
 
-def _stated(table2: dict, t3: dict) -> list[dict]:
+def _stated(table2: dict, t3: dict, robot: Robot) -> list[dict]:
     rows = []
     star_ii, star_i = rp.star_matrix_count("II"), rp.star_matrix_count("I")
     rows.append(_row("star_II", (star_ii.mul, star_ii.add),
@@ -115,9 +144,26 @@ def _stated(table2: dict, t3: dict) -> list[dict]:
                  "kinegen": f"Mu+Ad for T_6: 3A {last['3A']}, 3B {last['3B']}, 3C {last['3C']}",
                  "agrees": last["3A"] > last["3B"] > last["3C"] and last["3A"] - last["3C"] < 0.05 * last["3A"],
                  "why": "Counted for T_N alone; with every T_k the splits cost more than 3A (see Table 1)."})
+    # the paper's own Q* (12 Mu) for every revolute Q* Method II computes (a grounded joint's is constant)
+    stars = sum(1 for i, t in enumerate(robot.joints) if t.type == "R" and i > 0)
+    paper_star = STATED["star_II"][1][0]
+    with_paper_star = t3["II"]["V"].mul + stars * (paper_star - star_ii.mul)
     rows.append({"claim": STATED["velocity_ratio"][0], "paper": "about 1/9",
                  "kinegen": f"{t3['II']['V'].mul}/{t3['I']['V'].mul} = 1/{1 / ratio:.1f}",
-                 "agrees": abs(1 / ratio - 9) < 1.0, "why": "Counted on six revolute joints, one point per link."})
+                 "agrees": abs(1 / ratio - 9) < 1.0,
+                 "why": (f"Counted on this robot's joints, one point per link, with the {star_ii.mul}-Mu Q* "
+                         f"kinegen counts. With the paper's {paper_star}-Mu Q* for the {stars} non-grounded "
+                         f"revolutes the ratio is {with_paper_star}/{t3['I']['V'].mul} = "
+                         f"1/{t3['I']['V'].mul / with_paper_star:.1f}: the 1/9 holds only with the 6-Mu Q*.")})
+    mul = lambda m, phases: sum(t3[m][p].mul for p in phases)
+    overall = mul("I", rp.PHASES) / mul("II", rp.PHASES)
+    motion = mul("I", ("V", "A")) / mul("II", ("V", "A"))
+    rows.append({"claim": STATED["factor"][0], "paper": "5 to 6",
+                 "kinegen": f"Mu I/II: {overall:.1f} overall (P+V+A), {motion:.1f} for velocity plus acceleration",
+                 "agrees": 5 <= round(motion) <= 6,
+                 "why": (f"Multiplications of Table 3 (this robot, one point per link). The factor of five or six "
+                         f"holds for velocity plus acceleration ({motion:.1f}); with the position phase, where "
+                         f"Method II saves least, it is {overall:.1f}.")})
     for key, method in (("accel_I", "I"), ("accel_II", "II")):
         mul = table2[f"mul_A_{method}"]["coefficients"]["N"]
         add = table2[f"add_A_{method}"]["coefficients"]["N"]
@@ -136,7 +182,7 @@ def _row(key: str, counted: tuple[int, int], why: str) -> dict:
 def markdown(data: dict) -> str:
     n = data["dof"]
     out = [f"# Rosa & Paul operation counts, counted by kinegen, for {data['robot']} ({n} joints, "
-           f"{data['joint_types']})", "",
+           f"{data['joint_types']})", "", f"**{data['provenance']}**", "",
            "Methods I and II are counted on generic chains: matrix entries are independent symbols except "
            "the structural zeros and ones of each case, and nothing is shared that the method does not share "
            "(no common-subexpression elimination). Mu = multiplications, Ad = additions.", "",
@@ -162,19 +208,20 @@ def markdown(data: dict) -> str:
             "Total = P + δV·V + δA·A (δV, δA = 1 when velocities, accelerations are wanted).", ""]
     out += [f"## Table 3: {n} joints ({data['joint_types']}), one point of interest per link", "",
             "Customized: this robot's own kinematics (zeros and ones of its table, parallel-axis angle sums, "
-            "common subexpressions), each link's centre of mass as its point, phases fused and counted "
-            "incrementally. Emitted: the standalone kernels kinegen generates for the same points "
-            "(`points`, `point_velocities`, `point_accelerations`), each counted whole.", ""]
-    rows = []
-    t3 = data["table3"]
-    for p in rp.PHASES:
-        row = t3[p]
-        rows.append([p] + [f"{row[k]['mul']} / {row[k]['add']}" for k in ("I", "II", "customized", "emitted_cumulative")])
-    tot = {k: [sum(t3[p][k][op] for p in rp.PHASES) for op in ("mul", "add")] for k in ("I", "II", "customized")}
-    rows.append(["total"] + [f"{tot[k][0]} / {tot[k][1]}" for k in ("I", "II", "customized")]
-                + [f"{t3['A']['emitted_cumulative']['mul']} / {t3['A']['emitted_cumulative']['add']}"])
-    out += [markdown_table(("state", "Method I Mu/Ad", "Method II Mu/Ad", "customized Mu/Ad",
-                            "emitted (cumulative) Mu/Ad"), rows), ""]
+            "common subexpressions), each link's centre of mass as its point, phases fused. Emitted: the "
+            "standalone kernels kinegen generates for the same points (`points`, `point_velocities`, "
+            "`point_accelerations`), each counted whole (cumulative by nature; their increments are the "
+            "differences of those counts). Every column of a table is of one kind: first what each phase "
+            "adds (incremental), then the state up to that phase (cumulative); the last row is the total.", ""]
+    keys = ("I", "II", "customized", "emitted")
+    heads = ("Method I Mu/Ad", "Method II Mu/Ad", "customized Mu/Ad", "emitted Mu/Ad")
+    cell = lambda c: f"{c['mul']} / {c['add']}"
+    t3, cum = data["table3"], data["table3_cumulative"]
+    rows = [[p] + [cell(t3[p][k]) for k in keys] for p in rp.PHASES]
+    rows.append(["total"] + [cell(data["table3_totals"][k]) for k in keys])
+    out += ["### Incremental (what each phase adds)", "", markdown_table(("state",) + heads, rows), ""]
+    rows = [[p] + [cell(cum[p][k]) for k in keys] for p in rp.PHASES]
+    out += ["### Cumulative (position up to this state)", "", markdown_table(("state",) + heads, rows), ""]
     out += ["## Figures stated in the text", ""]
     rows = [[r["claim"], r["paper"], r["kinegen"], "yes" if r["agrees"] else "no", r["why"]] for r in data["stated"]]
     out += [markdown_table(("claim", "paper", "kinegen", "agrees", "why"), rows)]

@@ -18,7 +18,7 @@ import math
 
 import numpy as np
 
-from ..errors import SingularError
+from ..errors import ShapeError, SingularError
 from ..spatial import check_pose
 from ..kind import expect_kind, model_of
 from ..runtime import shared
@@ -26,7 +26,8 @@ from .assembly import assembly_modes
 from .derive import ELIMINATING, REMAINING
 from .kernels import PlatformKernels
 from .model import KIND, Platform
-from .newton import DirectResult, check_guess, check_legs, newton, newton_c, result, solve, why
+from .newton import (DirectResult, check_guess, check_legs, newton, newton_c, newton_c_many, result, solve,
+                     stack, why)
 from .poses import euler_from_pose, pose_from_euler, pose_from_rotvec, rotvec_from_pose
 
 METHODS = ("newton", "newton-constant", "euler-constant", "reduced", "all")
@@ -66,6 +67,10 @@ def forward(robot, rho, guess=None, method: str = "newton", *, tol: float = 0.01
             backend: str = "c"):
     """``kinegen.stewart.forward``: the pose (4, 4) of the plate for leg lengths ρ (6,).
 
+    Many leg sets at once: ρ (n, 6) and guesses (n, 4, 4) give a :class:`DirectResults` (arrays;
+    ``method="newton"`` runs the compiled batch solver in one call), or with ``method="all"`` a
+    list of n assembly-mode lists.
+
     ``guess`` is a pose (4, 4) near the solution (not needed for ``method="all"``, which returns
     an :class:`~kinegen.stewart.assembly.AssemblyModes` list). ``tol`` bounds max |G(X) − ρ|
     (0.01 length units as in the paper). Failures are results with a reason, not exceptions.
@@ -77,6 +82,8 @@ def forward(robot, rho, guess=None, method: str = "newton", *, tol: float = 0.01
     if isinstance(max_iter, bool) or not isinstance(max_iter, (int, np.integer)) or max_iter < 1:
         raise ValueError(f"max_iter must be a positive integer; got {max_iter!r}")
     k = kernels_of(robot, backend)
+    if np.ndim(rho) == 2:
+        return _forward_many(k, rho, guess, method, tol, max_iter)
     if method == "all":
         return assembly_modes(k, rho)
     if guess is None:
@@ -88,6 +95,26 @@ def forward(robot, rho, guess=None, method: str = "newton", *, tol: float = 0.01
     if why:
         return DirectResult(T0.copy(), 0, False, float("nan"), why, method)
     return _SCHEMES[method](k, r, T0, tol, max_iter)
+
+
+def _forward_many(k: PlatformKernels, rho, guess, method: str, tol: float, max_iter: int):
+    """``forward`` on n leg sets: the compiled batch for "newton", one solve per row otherwise."""
+    rho = np.ascontiguousarray(rho, dtype=float)
+    n = rho.shape[0]
+    if rho.shape != (n, 6):
+        raise ShapeError(f"rho has shape {rho.shape}; expected (6,) or (n, 6) leg lengths")
+    if method == "all":
+        return [assembly_modes(k, r) for r in rho]
+    if guess is None:
+        raise ValueError(f"method {method!r} needs guess poses (n, 4, 4); only method='all' needs none")
+    guess = np.ascontiguousarray(check_pose(guess, "guess"))
+    if guess.shape == (4, 4):
+        guess = np.ascontiguousarray(np.broadcast_to(guess, (n, 4, 4)))
+    if guess.shape != (n, 4, 4):
+        raise ShapeError(f"guess has shape {guess.shape}; expected (4, 4) or ({n}, 4, 4) with rho ({n}, 6)")
+    if method == "newton" and k.has_c_solver:
+        return newton_c_many(k, rho, guess, tol, max_iter)
+    return stack([forward(k, r, g, method, tol=tol, max_iter=max_iter) for r, g in zip(rho, guess)], method)
 
 
 def _inverse(A: np.ndarray, where: str) -> np.ndarray:

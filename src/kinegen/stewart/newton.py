@@ -41,6 +41,40 @@ class DirectResult:
                 f"{self.residual:.3g}, [x y z psi theta phi(deg)] = {x})")
 
 
+@dataclass(frozen=True)
+class DirectResults:
+    """n direct-kinematics solves of one method: poses (n, 4, 4), iterations (n,), converged (n,),
+    residuals (n,) and reasons (n,) ('' where converged); ``results[i]`` is the i-th
+    :class:`DirectResult`."""
+    pose: np.ndarray
+    iterations: np.ndarray
+    converged: np.ndarray
+    residual: np.ndarray
+    reason: np.ndarray
+    method: str
+
+    def __len__(self) -> int:
+        return len(self.iterations)
+
+    def __getitem__(self, i: int) -> DirectResult:
+        return DirectResult(self.pose[i], int(self.iterations[i]), bool(self.converged[i]), float(self.residual[i]),
+                            str(self.reason[i]), self.method)
+
+    @property
+    def euler(self) -> np.ndarray:
+        """[x, y, z, ψ, θ, φ] of every pose (n, 6), radians."""
+        return euler_from_pose(self.pose)
+
+
+def stack(results: list[DirectResult], method: str) -> DirectResults:
+    """One :class:`DirectResults` of single solves."""
+    return DirectResults(np.array([r.pose for r in results]).reshape(-1, 4, 4),
+                         np.array([r.iterations for r in results], dtype=int),
+                         np.array([r.converged for r in results], dtype=bool),
+                         np.array([r.residual for r in results], dtype=float),
+                         np.array([r.reason for r in results], dtype=object), method)
+
+
 def check_legs(p: Platform, rho) -> tuple[np.ndarray, str]:
     """ρ as a (6,) array and the reason it cannot be solved ('' when it can)."""
     r = legs_array(rho)
@@ -80,6 +114,28 @@ def newton_c(k: PlatformKernels, rho, guess, tol, max_iter) -> DirectResult:
     if status == 5:
         return DirectResult(g.copy(), 0, False, float("nan"), check_legs(k.platform, r)[1], "newton")
     return result("newton", T, int(info[0]), info[1], why(status, int(info[0])) if status else "")
+
+
+def newton_c_many(k: PlatformKernels, rho: np.ndarray, guess: np.ndarray, tol, max_iter) -> DirectResults:
+    """n compiled Newton solves in one call (``newton_c_batch``); reasons are formatted only for
+    the rows that failed, so a batch costs the solver plus a few array passes."""
+    opts = k._options.get((tol, max_iter))
+    if opts is None:
+        opts = k._options[tol, max_iter] = k.newton_options(tol, max_iter, PIVOT_TOL)
+    T, info = k.newton_c_batch(rho, guess, opts)
+    status = info[:, 2].astype(int)
+    reason = np.full(len(status), "", dtype=object)
+    for i in np.nonzero(status)[0]:
+        if status[i] == 4:
+            check_guess(guess[i])  # raises PoseError with the details
+            raise PoseError(f"guess {i}: not a rigid transform")
+        if status[i] == 5:
+            T[i] = guess[i]
+            info[i, :2] = 0, np.nan
+            reason[i] = check_legs(k.platform, rho[i])[1]
+        else:
+            reason[i] = why(int(status[i]), int(info[i, 0]))
+    return DirectResults(T, info[:, 0].astype(int), status == 0, info[:, 1], reason, "newton")
 
 
 def legs_array(rho) -> np.ndarray:

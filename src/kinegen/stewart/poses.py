@@ -7,13 +7,13 @@ from __future__ import annotations
 import warnings
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from ..spatial import check_pose
 
 
 def pose_from_euler(X, degrees: bool = False) -> np.ndarray:
     """T (4, 4) of X = [x, y, z, ψ, θ, φ] (or (n, 4, 4) of (n, 6))."""
+    from scipy.spatial.transform import Rotation  # SciPy loads on first use
     X = np.asarray(X, dtype=float)
     if X.shape[-1] != 6 or X.ndim not in (1, 2):
         raise ValueError(f"X has shape {X.shape}; expected (6,) or (n, 6): x, y, z, psi, theta, phi")
@@ -26,6 +26,7 @@ def pose_from_euler(X, degrees: bool = False) -> np.ndarray:
 
 def euler_from_pose(T, degrees: bool = False) -> np.ndarray:
     """X = [x, y, z, ψ, θ, φ] of a pose; at θ = 0 (gimbal lock) φ is 0 and ψ carries ψ + φ."""
+    from scipy.spatial.transform import Rotation  # SciPy loads on first use
     T = check_pose(T)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)  # SciPy's gimbal-lock notice: handled as documented
@@ -35,6 +36,7 @@ def euler_from_pose(T, degrees: bool = False) -> np.ndarray:
 
 def pose_from_rotvec(X) -> np.ndarray:
     """T of X = [x, y, z, θ v] (rotation vector, Reboulet's parametrisation, Merlet Eq. 12)."""
+    from scipy.spatial.transform import Rotation  # SciPy loads on first use
     T = np.eye(4)
     T[:3, :3] = Rotation.from_rotvec(np.asarray(X[3:], dtype=float)).as_matrix()
     T[:3, 3] = X[:3]
@@ -42,6 +44,7 @@ def pose_from_rotvec(X) -> np.ndarray:
 
 
 def rotvec_from_pose(T) -> np.ndarray:
+    from scipy.spatial.transform import Rotation  # SciPy loads on first use
     return np.concatenate([T[:3, 3], Rotation.from_matrix(T[:3, :3]).as_rotvec()])
 
 

@@ -59,10 +59,13 @@ class Profile:
         x = np.empty((m, n, 3))
         x[..., 0], x[..., 1], x[..., 2] = tt[:, None], self.T, (self.qf - self.q0)[None, :]
         y = load_kernels(self.backend)[self.name](x.reshape(-1, 3)).reshape(m, n, 4)
-        inside = ((np.atleast_1d(t) >= 0) & (np.atleast_1d(t) <= self.T))[:, None]
-        q = self.q0 + y[..., 0]
-        out = (q, y[..., 1] * inside, y[..., 2] * inside, y[..., 3] * inside)
-        return tuple(a[0] for a in out) if scalar else out
+        # one transposing copy: q, qd, qdd, jerk are contiguous (m, n) blocks of it
+        out = np.ascontiguousarray(y.transpose(2, 0, 1))
+        out[0] += self.q0
+        inside = (np.atleast_1d(t) >= 0) & (np.atleast_1d(t) <= self.T)
+        if not inside.all():
+            out[1:] *= inside[:, None]
+        return tuple(a[0] for a in out) if scalar else tuple(out)
 
     def times(self, n: int = 200) -> np.ndarray:
         return np.linspace(0.0, self.T, n)
