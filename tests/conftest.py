@@ -13,7 +13,10 @@ os.environ.setdefault("KINEGEN_CACHE", _CACHE)
 import kinegen  # noqa: E402
 from kinegen.kind import builtin_names  # noqa: E402
 
-BUILTINS = builtin_names("serial")
+# puma560_poe is puma560 in screw form: tests/screws checks the two agree to 1e-12 in fk, Jacobians and
+# dynamics, so the generic per-robot tests run on puma560 alone (tools/regenerate still covers both)
+SAME_AS = {"puma560_poe": "puma560"}
+BUILTINS = [name for name in builtin_names("serial") if name not in SAME_AS]
 
 
 @pytest.fixture(scope="session")

@@ -128,11 +128,13 @@ KINEMATICS = ("fk", "link_transforms", "jacobian", "link_jacobians")
 DYNAMICS = ("rnea", "mass_matrix", "forward_dynamics")
 DERIVATIVES = ("rnea_derivatives", "forward_dynamics_derivatives")  # optional kernels: built when asked for
 IDENTIFICATION = ("regressor", "regressor_base")  # optional too; checked as Y pi = the reference torques
+SCREWS = ("spatial_jacobian", "body_jacobian", "coriolis_matrix")  # optional (issue 19): expm / Christoffel oracle
 CPP_NAME = {"fk": "forwardKinematics", "link_transforms": "forwardKinematics", "jacobian": "computeJointJacobians",
             "link_jacobians": "computeJointJacobians", "rnea": "rnea", "mass_matrix": "crba",
             "forward_dynamics": "aba", "rnea_derivatives": "computeRNEADerivatives",
             "forward_dynamics_derivatives": "computeABADerivatives", "regressor": "computeJointTorqueRegressor",
-            "regressor_base": "computeJointTorqueRegressor"}
+            "regressor_base": "computeJointTorqueRegressor", "spatial_jacobian": "computeJointJacobians",
+            "body_jacobian": "computeJointJacobians", "coriolis_matrix": "computeCoriolisMatrix"}
 
 
 def central(f, x: np.ndarray, h: float = 1e-6) -> np.ndarray:
@@ -157,6 +159,11 @@ def reference_function(quantity: str, robot, chain):
         return lambda x: differential.jacobian(chain, x, robot.dof, tool)
     if quantity == "link_jacobians":
         return lambda x: np.array([differential.jacobian(chain, x, m, np.zeros(3)) for m in range(1, robot.dof + 1)])
+    if quantity in SCREWS:  # expm of the twists; Christoffel symbols by complex steps (kinegen.reference.screws)
+        from kinegen.reference import screws
+        if quantity == "coriolis_matrix":
+            return lambda x, v: screws.lagrangian(chain, x, v)[1]
+        return lambda x, f=getattr(screws, quantity): f(chain, x)
     m, i, g = chain.masses, chain.inertias, chain.gravity
     if quantity in DERIVATIVES:  # central differences of the textbook Newton-Euler / its solve
         base = reference_function(quantity.replace("_derivatives", ""), robot, chain)
@@ -180,6 +187,8 @@ def sample_inputs(robot, quantity: str, n: int, k) -> list[np.ndarray]:
     q = rng.uniform(-np.pi, np.pi, (n, robot.dof))
     if quantity in ("rnea", "rnea_derivatives", *IDENTIFICATION):
         return [q, rng.uniform(-1, 1, (n, robot.dof)), rng.uniform(-1, 1, (n, robot.dof))]
+    if quantity == "coriolis_matrix":
+        return [q, rng.uniform(-1, 1, (n, robot.dof))]
     if quantity in ("forward_dynamics", "forward_dynamics_derivatives"):
         qd = rng.uniform(-1, 1, (n, robot.dof))
         return [q, qd, k.rnea(q, qd, rng.uniform(-1, 1, (n, robot.dof)))]
@@ -210,6 +219,18 @@ def pinocchio_rows(robot, quantity, one, many, k) -> list:
             return [pin.getJointJacobian(model, data, j, frame) for j in range(1, n + 1)]
         bare = lambda x: pin.computeJointJacobians(model, data, x)
         reads = " + getFrameJacobian(tool)" if quantity == "jacobian" else " + getJointJacobian(1..N)"
+    elif quantity in ("spatial_jacobian", "body_jacobian"):  # WORLD: J^s, LOCAL: J^b of the tool frame
+        world = quantity == "spatial_jacobian"
+
+        def call(x):
+            pin.computeJointJacobians(model, data, x)
+            pin.updateFramePlacements(model, data)
+            return pin.getFrameJacobian(model, data, fid, pin.ReferenceFrame.WORLD if world else pin.ReferenceFrame.LOCAL)
+        bare = lambda x: pin.computeJointJacobians(model, data, x)
+        reads = f" + getFrameJacobian(tool, {'WORLD' if world else 'LOCAL'})"
+    elif quantity == "coriolis_matrix":
+        call = bare = lambda x, v: pin.computeCoriolisMatrix(model, data, x, v)
+        reads = ""
     elif quantity == "rnea":
         call = bare = lambda x, v, a: pin.rnea(model, data, x, v, a)
         reads = ""
@@ -260,7 +281,7 @@ def pinocchio_rows(robot, quantity, one, many, k) -> list:
 
 
 def bench(robot, n: int, quantity: str, cpp: dict | None) -> None:
-    kernels = [quantity, "rnea"] if quantity in DERIVATIVES + IDENTIFICATION else None
+    kernels = [quantity, "rnea"] if quantity in DERIVATIVES + IDENTIFICATION + SCREWS else None
     kc, kn = kinegen.load(robot, kernels=kernels), kinegen.load(robot, backend="numpy", kernels=kernels)
     chain = numeric_chain(robot)
     fc, fn = getattr(kc, quantity), getattr(kn, quantity)
@@ -275,7 +296,7 @@ def bench(robot, n: int, quantity: str, cpp: dict | None) -> None:
         assert np.allclose(flat(fc(*one)), np.ravel(ref(*one)), atol=1e-6 if quantity in DERIVATIVES else 1e-8)
     first = fc(*one)
     out = tuple(np.empty(r.shape) for r in first) if isinstance(first, tuple) else np.empty(first.shape)
-    m_ref = 2000 if quantity in ("fk", "link_transforms") else 3 if quantity in DERIVATIVES else 100
+    m_ref = 2000 if quantity in ("fk", "link_transforms") else 3 if quantity in DERIVATIVES + ("coriolis_matrix",) else 100
     rows = [
         (f"kinegen C ({quantity})", best(lambda: fc(*one), 20000), best(lambda: fc(*many), 3) / n),
         ("kinegen C, out= reused", best(lambda: fc(*one, out=out), 20000), None),
@@ -295,7 +316,7 @@ def bench(robot, n: int, quantity: str, cpp: dict | None) -> None:
         rows.append(("sympy.lambdify of the expanded closed form", best(lambda: naive(one[0], p), 200),
                      best(lambda: naive(cols, p), 1, 3) / n))
     rows += pinocchio_rows(robot, quantity, one, many, kc)
-    if cpp:
+    if cpp and CPP_NAME[quantity] in cpp:
         rows.append((f"Pinocchio compiled C++ {CPP_NAME[quantity]}" + (" (all joints)" if quantity in KINEMATICS else ""),
                      None, cpp[CPP_NAME[quantity]]))
     try:
@@ -328,8 +349,8 @@ def bench_ik(robot, n: int) -> None:
         ("kinegen C analytic_ik kernel (8 branches)", best(lambda: kc.analytic_ik(one, out=out), 20000),
          best(lambda: kc.analytic_ik(T), 3) / n),
         ("kinegen NumPy analytic_ik kernel", best(lambda: kn.analytic_ik(one), 2000), best(lambda: kn.analytic_ik(T), 1, 3) / n),
-        ("kinegen.ik.analytic (flags, locks, labels)", best(lambda: kinegen.ik.analytic(kc, one), 500),
-         best(lambda: kinegen.ik.analytic(kc, T[:m]), 1, 3) / m),
+        ("kinegen.ik.analytic (flags, locks, reasons, limits, arm names)", best(lambda: kinegen.ik.analytic(kc, one), 500),
+         best(lambda: kinegen.ik.analytic(kc, T), 1, 3) / n),
     ]
     starts = q[:50] + rng.uniform(-0.2, 0.2, (50, robot.dof))
     for jac in ("analytic", "finite-difference"):
@@ -363,6 +384,49 @@ def bench_ik(robot, n: int) -> None:
             ("kinegen C jacobian + numpy.linalg.solve", best(lambda: solve(q[0], V[0]), 5000), best(lambda: solve(q, V), 3) / n)]
     print(f"## inverse_velocity  ({kinegen.count(robot, 'inverse_velocity')})\n")
     print(table(rows, n))
+    print()
+    bench_wrappers(robot, kc, q, qd, V, n)
+
+
+def wrapper_table(rows, n: int) -> str:
+    """Rows (wrapper, seconds per sample of the kernels it calls, of the wrapper) as a Markdown table."""
+    lines = [f"| Python wrapper, n = {n} | its kernels (per sample) | wrapper (per sample) | ratio |", "|---|---|---|---|"]
+    us = lambda t: f"{t * 1e9:.1f} ns" if t < 1e-6 else f"{t * 1e6:.2f} µs"
+    lines += [f"| {name} | {us(tk)} | {us(tw)} | {tw / tk:.1f}× |" for name, tk, tw in rows]
+    return "\n".join(lines)
+
+
+def bench_wrappers(robot, kc, q, qd, V, n: int) -> None:
+    """The batch wrappers of issue #20 beside the raw kernels they call (ratio: wrapper / kernels)."""
+    from kinegen import trajectory
+    from kinegen.trajectory.kernels import load as profile_kernels
+    T = kc.fk(q)
+    ok = np.linalg.cond(kc.jacobian(q)) <= 1e8  # the wrappers refuse near-singular batches
+    q, qd, V = q[ok], qd[ok], V[ok]
+    m = len(q)
+    rows = [("kinegen.ik.analytic (analytic_ik kernel)", best(lambda: kc.analytic_ik(T), 1, 3) / n,
+             best(lambda: kinegen.ik.analytic(kc, T), 1, 3) / n),
+            ("kinegen.ik.inverse_velocity (jacobian, jacobian_det, inverse_velocity)",
+             best(lambda: (kc.jacobian(q), kc.jacobian_det(q), kc.inverse_velocity(q, V)), 1, 3) / m,
+             best(lambda: kinegen.ik.inverse_velocity(kc, q, V), 1, 3) / m),
+            ("kinegen.ik.inverse_acceleration (jacobian, jacobian_det, inverse_acceleration)",
+             best(lambda: (kc.jacobian(q), kc.jacobian_det(q), kc.inverse_acceleration(q, qd, V)), 1, 3) / m,
+             best(lambda: kinegen.ik.inverse_acceleration(kc, q, qd, V), 1, 3) / m)]
+    t = np.linspace(0.0, 2.0, n)
+    for name in trajectory.PROFILES:
+        motion = trajectory.profile(name, np.zeros(robot.dof), np.linspace(-1, 1, robot.dof), 2.0)
+        x = np.empty((n, robot.dof, 3))
+        x[..., 0], x[..., 1], x[..., 2] = t[:, None], 2.0, motion.qf - motion.q0
+        kernel = profile_kernels("c")[name]
+        rows.append((f"trajectory.profile({name!r})(t), per time ({robot.dof} joints)",
+                     best(lambda: kernel(x.reshape(-1, 3)), 1, 3) / n, best(lambda: motion(t), 1, 3) / n))
+    motion = trajectory.profile("peisekah", np.zeros(robot.dof), np.linspace(-1, 1, robot.dof), 2.0)
+    qs, qds, qdds, _ = motion(t)
+    rows.append(("trajectory.loads (rnea, kinetic_energy, equivalent_inertia)",
+                 best(lambda: (kc.rnea(qs, qds, qdds), kc.kinetic_energy(qs, qds), kc.equivalent_inertia(qs)), 1, 3) / n,
+                 best(lambda: trajectory.loads(kc, motion, n), 1, 3) / n))
+    print("## Python wrappers on batches (issue #20: each within 3x of its kernels)\n")
+    print(wrapper_table(rows, n))
 
 
 def bench_stewart(platform, n: int) -> None:
@@ -416,6 +480,10 @@ def bench_stewart(platform, n: int) -> None:
                  best(lambda: [stewart.forward(kc, rho[i], method="all") for i in range(20)], 1, 3) / 20, None))
     print("## direct kinematics per solve, guesses within 0.3 cm and 1 deg (Merlet 1993: 9 ms on a Sun 3/60)\n")
     print(table(rows, m))
+    print()
+    many = [("stewart.forward(rho (n, 6), guesses (n, 4, 4)) 'newton' (newton_c_batch)", t_batch,
+             best(lambda: stewart.forward(kc, rho, guesses), 20) / m)]
+    print(wrapper_table(many, m))
 
 
 def bench_planar(robot, n: int) -> None:
@@ -446,7 +514,14 @@ def bench_planar(robot, n: int) -> None:
     print(table(rows, len(many)))
 
 
-OTHER_KINDS = {"gough-stewart": bench_stewart, "planar-parallel": bench_planar}
+def bench_trees(robot, n: int) -> None:
+    """Trees (solo12, talos_legs): rnea / crba / aba and the kinematics beside Pinocchio (tools/bench_tree.py)."""
+    sys.path.insert(0, str(ROOT / "tools"))
+    from bench_tree import bench_tree
+    bench_tree(robot, min(n, 200))  # 200 samples' outputs stay in cache (M: 2.6 kB a sample), as Pinocchio's data does
+
+
+OTHER_KINDS = {"gough-stewart": bench_stewart, "planar-parallel": bench_planar, "tree": bench_trees}
 
 
 def main() -> int:

@@ -37,7 +37,7 @@ def chain_toml(n: int, seed: int = 18) -> str:
         alpha = rng.choice(["0", "pi/2", "-pi/2"])
         a, d = (round(float(x), 3) for x in rng.uniform(0.05, 0.4, 2))
         com = [round(float(x), 3) for x in rng.uniform(-0.1, 0.1, 3)]
-        inertia = [round(float(x), 4) for x in rng.uniform(0.01, 0.1, 3)] + [0, 0, 0]
+        inertia = [round(float(x), 4) for x in rng.uniform(0.04, 0.07, 3)] + [0, 0, 0]  # a rigid body's moments
         rows += ["", "[[joints]]", 'type = "R"', f'alpha = "{alpha}"', f"a = {a}", f"d = {d}",
                  f"mass = {round(float(rng.uniform(0.5, 3)), 2)}", f"com = {com}", f"inertia = {inertia}"]
     return "\n".join(rows) + "\n"
@@ -49,21 +49,25 @@ def profile(robot: str, kernels: list[str] | None, backend: str, numeric: bool) 
     import kinegen
     from kinegen.timing import Recorder
     t_import = time.perf_counter() - t0
+    t1 = time.perf_counter()
+    import kinegen.kind  # noqa: F401  (SymPy, the kinds and their modules: loaded on first use)
+    t_modules = time.perf_counter() - t1
     with Recorder() as rec:
         start = time.perf_counter()
         model = kinegen.robot(robot)
         kinegen.load(model, backend=backend, numeric=numeric, kernels=kernels)
         wall = time.perf_counter() - start
     rows = {row: dict(rec.seconds[row]) for row in rec.rows}
-    return {"robot": model.name, "dof": model.dof, "import": t_import, "wall": wall, "rows": rows,
+    return {"robot": model.name, "dof": model.dof, "import": t_import, "modules": t_modules, "wall": wall, "rows": rows,
             "peak_mb": {row: rec.peak_kb[row] / 1024 for row in rec.rows}}
 
 
 def table(result: dict) -> str:
     width = max([len(r) for r in result["rows"]] + [8])
     head = f"{'kernel':<{width}} " + " ".join(f"{p:>10}" for p in PHASES) + f" {'total':>8} {'peak MB':>8}"
-    lines = [f"{result['robot']} ({result['dof']} joints): import kinegen {result['import']:.2f} s, "
-             f"robot file to loaded kernels {result['wall']:.2f} s wall (cold cache)", head, "-" * len(head)]
+    lines = [f"{result['robot']} ({result['dof']} joints): import kinegen {result['import']:.2f} s, its modules "
+             f"(SymPy, the kinds) {result['modules']:.2f} s, then robot file to loaded kernels {result['wall']:.2f} s "
+             "wall (cold cache)", head, "-" * len(head)]
     sums = dict.fromkeys(PHASES, 0.0)
     for row, phases in result["rows"].items():
         for p in PHASES:

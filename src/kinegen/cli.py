@@ -11,11 +11,10 @@ import numpy as np
 from . import __version__, progress
 from .cache import atomic_write, cache_root, write_bundle
 from .emit.safe_text import printable
-from .errors import KinegenError, SingularError
+from .errors import KinegenError
 from .kind import builtin_names, kind_of, robot as load_robot, supporting
 from .report import markdown_table, ops_json, ops_markdown
 from .report.tables import describe_form
-from .opcount import count_kernel
 from .runtime import load
 
 
@@ -27,9 +26,10 @@ def _parser() -> argparse.ArgumentParser:
     s = sub.add_parser("show", help="the parsed model: DH table, parameters, inertial data")
     s.add_argument("robot", help="built-in name or path to a robot file")
     _urdf_options(s)
-    s = sub.add_parser("export", help="the robot in another format (URDF) for viewers and other tools")
+    s = sub.add_parser("export", help="the robot in another format (URDF, or a screw-form robot file) for other tools")
     s.add_argument("robot", help="built-in name or path to a robot file")
-    s.add_argument("--format", choices=("urdf",), default="urdf")
+    s.add_argument("--format", choices=("urdf", "poe"), default="urdf",
+                   help="urdf, or poe: a convention = 'poe' robot file (joint twists, home poses)")
     s.add_argument("--out", type=Path, default=None, help="output file (default: standard output)")
     _urdf_options(s)
     for name, help_ in (("generate", "write C and NumPy sources"), ("build", "compile the C kernels (cached)"),
@@ -75,8 +75,65 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--plot", type=Path, help="PNG of q, qd, qdd, jerk, the TCP path and torques")
     s.add_argument("--compare", type=Path, help="PNG comparing the three profiles (report Fig. 3.3)")
     s.add_argument("--csv", type=Path, help="CSV of t, q, qd, qdd, jerk, TCP position and torques")
+    _angle_units(s, "the plots' joint angles, rates and accelerations")
     _identification_commands(sub)
+    _drawing_commands(sub)
     return p
+
+
+def _angle_units(s: argparse.ArgumentParser, what: str) -> None:
+    g = s.add_mutually_exclusive_group()
+    g.add_argument("--degrees", dest="degrees", action="store_true", default=True, help=f"{what} in degrees (default)")
+    g.add_argument("--radians", dest="degrees", action="store_false", help=f"{what} in radians")
+
+
+def _drawing_commands(sub) -> None:
+    s = sub.add_parser("draw", help="a picture of the robot at one configuration (PNG, matplotlib)")
+    s.add_argument("robot", help="built-in name or path to a robot file")
+    s.add_argument("--q", type=float, nargs="+", default=None, metavar="X",
+                   help="configuration: joint values (serial), x y z psi theta phi (Gough-Stewart), "
+                        "theta1..3 (planar); default: the kind's default configuration")
+    _angle_units(s, "--q angles")
+    s.add_argument("--out", type=Path, required=True, help="PNG file")
+    s = sub.add_parser("animate", help="an animation of a planned motion (GIF, or MP4 with ffmpeg)")
+    s.add_argument("robot", help="built-in name or path to a robot file")
+    s.add_argument("motion", type=Path, help="CSV with a header naming the coordinates (as `kinegen plan --csv` writes)")
+    s.add_argument("--out", type=Path, required=True, help=".gif or .mp4 file")
+    s.add_argument("--fps", type=float, default=20.0, help="frames per second (default 20)")
+    s.add_argument("--every", type=int, default=1, help="one frame per this many CSV rows (default 1)")
+    s = sub.add_parser("view", help="an interactive window with one slider per joint (needs a display)")
+    s.add_argument("robot", help="built-in name or path to a robot file")
+
+
+def _draw(args) -> int:
+    from . import draw
+    robot = load_robot(args.robot)
+    model, coords, _ = draw.figures.drawing_of(robot)
+    x = draw.figures.parse_values(coords, args.q, args.degrees)
+    draw.draw(model, x, args.out)
+    print(f"wrote {args.out}")
+    return 0
+
+
+def _animate(args) -> int:
+    from . import draw
+    robot = load_robot(args.robot)
+    model, coords, _ = draw.figures.drawing_of(robot)
+    t, X = draw.read_motion(coords, args.motion)
+    frames = draw.animate(model, X, args.out, t=t, fps=args.fps, every=args.every)
+    print(f"wrote {args.out} ({frames} frames)")
+    return 0
+
+
+def _view(args) -> int:
+    import os
+    from . import draw
+    robot = load_robot(args.robot)
+    if sys.platform.startswith("linux") and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        raise ValueError("`kinegen view` opens a window and needs a display (DISPLAY is not set); "
+                         "use `kinegen draw ROBOT --q ... --out arm.png` for a picture")
+    draw.view(robot)
+    return 0
 
 
 def _identification_commands(sub) -> None:
@@ -203,9 +260,10 @@ def _show(args) -> int:
 
 def _export(args) -> int:
     from .model.export import to_urdf
+    from .model.poe import poe_toml
     robot = _robot(args)
     supporting(robot, "export")
-    text = to_urdf(robot)
+    text = poe_toml(robot) if args.format == "poe" else to_urdf(robot)
     if args.out is None:
         print(text, end="")
     else:
@@ -242,17 +300,11 @@ def _ops(args) -> int:
     kind = kind_of(robot)
     numeric = args.numeric or kind.numeric_only
     names = kind.quantities(robot) if getattr(args, "all", False) else kind.selection(robot, getattr(args, "kernels", None))
-    counts, skipped, forms, chosen = {}, {}, {}, {}
-    for q in names:
-        try:
-            kernel = kind.derive(robot, q, numeric)
-        except SingularError as exc:  # forward dynamics of massless links: not generated either
-            skipped[q] = str(exc)
-            continue
-        counts[q] = count_kernel(kernel)
-        chosen[q] = describe_form(kernel.meta)
-        if "why" in kernel.meta:  # a derivation budget chose this kernel's form (kinegen.derive.budget)
-            forms[q] = (kernel.meta["form"], kernel.meta["why"])
+    pieces, skipped = kind.pieces(robot, names, numeric)  # the per-kernel cache: a built robot is not derived again
+    counts = {q: p.ops for q, p in pieces.items()}
+    chosen = {q: describe_form(p.meta) for q, p in pieces.items()}
+    # where a derivation budget chose the kernel's form (kinegen.derive.budget)
+    forms = {q: (p.meta["form"], p.meta["why"]) for q, p in pieces.items() if "why" in p.meta}
     optional = [q for q in kind.quantities(robot) if q in kind.optional and q not in counts and q not in skipped]
     print(ops_json(robot, counts, numeric, optional, skipped, forms, chosen) if args.format == "json"
           else ops_markdown(robot, counts, numeric, optional, skipped, forms, chosen))
@@ -277,14 +329,15 @@ def _demo(args) -> int:
 
 def _plot(args) -> int:
     from .planar import inverse_dynamics
-    from .planar.plots import plot_fig4
+    from .planar.plots import fig4_caption, plot_fig4
     robot = load_robot(args.robot)
     supporting(robot, "plot")
     if args.samples < 2:
         raise ValueError(f"--samples must be at least 2; got {args.samples}")
     t = np.linspace(0.0, robot.period, args.samples)
     res = inverse_dynamics(robot, t, amplitude=args.amplitude)
-    plot_fig4(res, args.out, f"{robot.name}: actuator angles and DeNOC driving torques")
+    plot_fig4(res, args.out, f"{robot.name}: actuator angles and DeNOC driving torques",
+              caption=fig4_caption(robot, args.amplitude))
     print(f"wrote {args.out}")
     np.set_printoptions(precision=4, suppress=True)
     print(f"tau at t = 0: {res.tau[0]} N m; peak |tau|: {np.abs(res.tau).max(axis=0)} N m")
@@ -338,12 +391,12 @@ def _plan(args) -> int:
         atomic_write(args.csv, text)
     if args.plot:
         progress(f"plotting {args.plot}")
-        trajectory.plots.plot_motion(k, m, args.plot, args.samples)
+        trajectory.plots.plot_motion(k, m, args.plot, args.samples, degrees=args.degrees)
     if args.compare:
         progress(f"planning all three profiles and plotting {args.compare}")
         motions = [trajectory.point_to_point(k, q_in, target, name, vmax, amax).profile for name in trajectory.PROFILES]
-        trajectory.plots.plot_comparison(k, motions, args.compare, args.samples)
+        trajectory.plots.plot_comparison(k, motions, args.compare, args.samples, degrees=args.degrees)
     return 0
 
 
-_COMMANDS = {"identify": _identify, "excite": _excite, "plan": _plan, "plot": _plot, "export": _export, "list": _list, "show": _show, "generate": _generate, "build": _build, "ops": _ops, "demo": _demo}
+_COMMANDS = {"draw": _draw, "animate": _animate, "view": _view, "identify": _identify, "excite": _excite, "plan": _plan, "plot": _plot, "export": _export, "list": _list, "show": _show, "generate": _generate, "build": _build, "ops": _ops, "demo": _demo}

@@ -12,6 +12,7 @@ Kinds are registered by :mod:`kinegen.kinds` (one line per kind); a model names 
 """
 from __future__ import annotations
 
+import importlib
 import importlib.resources
 import os
 import tomllib
@@ -19,6 +20,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from .derive import memo
 from .derive.memo import memoized
 from .cache import load_piece, piece_path, save_piece
 from .emit.bundle import Bundle, Piece, render_bundle, render_piece
@@ -57,8 +59,8 @@ class Kind:
     optional: frozenset[str] = frozenset()  # quantities built only when asked for (``kernels=[...]``)
     # drawing (`kinegen draw / animate / view`): ``coordinates(model)`` -> list of
     # kinegen.draw.Coordinate (one per configuration value: the sliders, the CSV columns read), and
-    # ``skeleton(kernels, X)`` -> one kinegen.draw.Skeleton per row of X (n, m) in those coordinates
-    # (consecutive rows are one motion). None: the kind cannot be drawn. kinegen.draw draws any skeleton.
+    # ``skeleton(model or its loaded kernels, X)`` -> one kinegen.draw.Skeleton per row of X (n, m)
+    # in those coordinates (consecutive rows are one motion). None: the kind cannot be drawn.
     coordinates: Callable[[object], list] | None = None
     skeleton: Callable[[object, object], list] | None = None
     # what one quantity's arithmetic depends on (its per-kernel cache key); default: the whole model
@@ -115,16 +117,18 @@ class Kind:
                 except SingularError as exc:  # forward dynamics of massless links: named, not generated
                     return str(exc)
 
-        def job(q: str) -> tuple[Piece | str | None, list]:
+        def job(q: str) -> tuple[Piece | str | None, list, dict]:
+            before = memo.known()
             with timing.in_worker() as timed:
                 try:
                     result = build(q)
                 except Exception:  # built again below, in this process, where the error is raised whole
                     result = None
-            return result, timed
+            return result, timed, memo.derived_since(before)  # the kernels, for this process's memo
 
-        for q, (result, timed) in zip(missing[::-1], parallel_map(job, missing[::-1])):  # the heavy ones last
+        for q, (result, timed, kernels) in zip(missing[::-1], parallel_map(job, missing[::-1])):  # heavy ones last
             steps.step("derived", q)
+            memo.adopt(kernels)
             if timing.active() is not None:
                 timing.active().merge(timed)
             results[q] = result if result is not None else build(q)
@@ -145,16 +149,60 @@ class Kind:
                                  self.c_extra)
 
 
-KINDS: dict[str, Kind] = {}
+class _Registry(dict):
+    """``KINDS``: name -> Kind. The kinds kinegen ships (``kinegen.kinds``, one line per kind) register
+    themselves the first time the registry is looked at: a plug-in load by module name, so that
+    ``import kinegen`` stays light and no module imported on the way has to be complete first."""
+    _loaded = False
+
+    def _load(self) -> None:
+        if not _Registry._loaded:
+            _Registry._loaded = True
+            importlib.import_module(f"{__package__}.kinds")
+
+    def __getitem__(self, name):
+        self._load()
+        return super().__getitem__(name)
+
+    def __contains__(self, name) -> bool:
+        self._load()
+        return super().__contains__(name)
+
+    def __iter__(self):
+        self._load()
+        return super().__iter__()
+
+    def __len__(self) -> int:
+        self._load()
+        return super().__len__()
+
+    def get(self, name, default=None):
+        self._load()
+        return super().get(name, default)
+
+    def keys(self):
+        self._load()
+        return super().keys()
+
+    def values(self):
+        self._load()
+        return super().values()
+
+    def items(self):
+        self._load()
+        return super().items()
+
+
+KINDS: dict[str, Kind] = _Registry()
 
 
 def register(kind: Kind) -> Kind:
     """Add a kind (a model whose ``kind`` attribute is ``kind.name`` is then handled by it)."""
-    for other in KINDS.values():
+    for other in dict.values(KINDS):  # what is registered so far (registering loads nothing)
         clash = ({other.name, *other.file_kinds} & {kind.name, *kind.file_kinds}) if other.name != kind.name else set()
         if clash:
             raise KinegenError(f"robot kind {kind.name!r}: file kind(s) {sorted(clash)} already belong to {other.name!r}")
-    KINDS[kind.name] = kind
+    dict.__setitem__(KINDS, kind.name, kind)
     return kind
 
 
@@ -266,3 +314,4 @@ def supporting(model, command: str) -> Kind:
                          source=getattr(model, "source", None), field="kind", value=kind.name,
                          expected=" or ".join(offering) + " robots" if offering else "no kind offers it")
     return kind
+

@@ -9,16 +9,17 @@ from __future__ import annotations
 import numpy as np
 
 from . import __version__
-from .derive.registry import DERIVATIONS, OPTIONAL, quantities
+from .derive.registry import DERIVATIONS, KINEMATIC, OPTIONAL, quantities
+from .draw.skeleton import Coordinate, Skeleton, configurations
 from .emit.bundle import Piece
 from .ik import analytic
 from .kind import Kind
 from .model import Robot
 from .model.expr import show_value
+from .model.numeric import base_matrix, joint_limits
 from .model.loader import parse_serial, parse_urdf_wrapper
-from .model.urdf import load_urdf
 from .report.tables import serial_summary
-from .runtime.kernels import KernelSet
+from .runtime.kernels import KernelSet, shared
 
 
 def header(robot: Robot, numeric: bool, kernels: list[Piece]) -> list[str]:
@@ -60,6 +61,40 @@ class Kernels(KernelSet):
         return names.index(name)
 
 
+def coordinates(robot: Robot) -> list[Coordinate]:
+    """q1..qN, within the joint limits (±π for revolute, ±0.5 length units for prismatic joints
+    without limits)."""
+    lo, hi = joint_limits(robot, unlimited=(np.pi, 0.5))
+    return [Coordinate(f"q{i + 1}", float(lo[i]), float(hi[i]), float(np.clip(0.0, lo[i], hi[i])), j.type == "R")
+            for i, j in enumerate(robot.joints)]
+
+
+def skeleton(robot, X) -> list[Skeleton]:
+    """The arm at each configuration (``robot``: a model, or loaded kernels to use): frames from ``link_transforms`` (base first), links drawn
+    from each origin along the previous joint axis to the common normal and on to the next origin,
+    the joint axes (z of frame i − 1 for standard DH, of frame i otherwise), the tool frame (``fk``)
+    and the points of interest."""
+    k = robot if isinstance(robot, KernelSet) else shared(
+        robot, kernels=["fk", "link_transforms"] + (["points"] if robot.points else []))
+    robot = k.robot
+    X = configurations(coordinates(robot), X)
+    base = base_matrix(robot, k.params)
+    frames = np.concatenate([np.broadcast_to(base, (len(X), 1, 4, 4)), k.link_transforms(X)], axis=1)
+    tools, pts = k.fk(X), (k.points(X) if robot.points else None)
+    shift = 1 if robot.convention == "standard" else 0
+    out = []
+    for n, F in enumerate(frames):
+        o, z = F[:, :3, 3], F[:, :3, 2]
+        chain = [o[0]]
+        for i in range(1, len(F)):  # the elbow of link i: the point of the previous axis closest to origin i
+            chain += [o[i - 1] + np.dot(o[i] - o[i - 1], z[i - 1]) * z[i - 1], o[i]]
+        axes = tuple((o[i + 1 - shift], z[i + 1 - shift]) for i in range(robot.dof))
+        names = tuple((p.name, pts[n, i]) for i, p in enumerate(robot.points)) if pts is not None else ()
+        out.append(Skeleton((("links", np.array(chain)), ("tool", np.array([o[-1], tools[n, :3, 3]]))),
+                            robot.length_unit, axes, F, tools[n], names))
+    return out
+
+
 def demo(k: Kernels) -> list[str]:
     """The pose at a sample configuration (C kernel) and, where derived, its eight IK branches."""
     q = np.linspace(0.1, 0.6, k.robot.dof)
@@ -75,5 +110,7 @@ def demo(k: Kernels) -> list[str]:
 KIND = Kind(
     name="serial", parse=parse_serial, derivations=DERIVATIONS, available=quantities, header=header,
     runtime=Kernels, summary=serial_summary, demo=demo, describe=lambda robot: robot.convention,
-    file_kinds={"urdf": parse_urdf_wrapper}, importers={".urdf": load_urdf},
-    commands=frozenset({"export", "plan", "paper", "identify"}), optional=OPTIONAL)
+    file_kinds={"urdf": parse_urdf_wrapper},  # .urdf files: the tree kind's importer (a chain stays serial)
+    commands=frozenset({"export", "plan", "paper", "identify"}), optional=OPTIONAL,
+    kernel_key=lambda robot, q: robot.kinematic_fingerprint if q in KINEMATIC else robot.model_fingerprint,
+    coordinates=coordinates, skeleton=skeleton)

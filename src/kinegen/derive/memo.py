@@ -18,3 +18,19 @@ def memoized(robot, quantity: str, derivation: Callable[..., Kernel], numeric: b
         with kernel_row(quantity), phase("derive"):
             _KERNELS[key] = derivation(robot, numeric)
     return _KERNELS[key]
+
+
+def derived_since(keys: set) -> dict[tuple, Kernel]:
+    """The kernels memoized since ``set(keys)`` was taken (a worker hands them to its parent)."""
+    return {key: k for key, k in _KERNELS.items() if key not in keys}
+
+
+def known() -> set:
+    """The keys memoized so far."""
+    return set(_KERNELS)
+
+
+def adopt(kernels: dict[tuple, Kernel]) -> None:
+    """Memoize kernels derived elsewhere (in a worker process) under their keys."""
+    for key, k in kernels.items():
+        _KERNELS.setdefault(key, k)

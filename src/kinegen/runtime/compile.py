@@ -23,6 +23,7 @@ import sys
 import sysconfig
 import tempfile
 from concurrent.futures import ThreadPoolExecutor
+from functools import lru_cache
 from pathlib import Path
 
 from ..errors import BuildError
@@ -34,6 +35,7 @@ from ..workers import usable_cores
 BUILD_TEMPORARIES = (".*-*.*", ".trash-*")  # mkdtemp folders of builds and of replaced entries
 
 
+@lru_cache(maxsize=1)
 def _cpu_tag() -> str:
     try:
         with open("/proc/cpuinfo", encoding="ascii", errors="replace") as f:
@@ -43,6 +45,7 @@ def _cpu_tag() -> str:
     return hashlib.sha256((platform.machine() + flags).encode()).hexdigest()[:8]
 
 
+@lru_cache(maxsize=1)
 def use_libmvec() -> bool:
     """glibc's vector math library is there (x86_64 Linux): let GCC vectorize sin/cos in batch loops."""
     return sys.platform.startswith("linux") and platform.machine() in ("x86_64", "AMD64") \
@@ -79,10 +82,10 @@ def compile_flags() -> tuple[list[str], list[str], list[tuple[str, str]]]:
 
 
 def build_key(robot: str, c_source: str, cdef: str) -> str:
-    import cffi
+    import _cffi_backend  # the version of cffi that built the module (the package itself is slower to import)
     args, libs, macros = compile_flags()
     h = hashlib.sha256()
-    for part in (c_source, cdef, repr((args, libs, macros)), sys.version, cffi.__version__, _cpu_tag()):
+    for part in (c_source, cdef, repr((args, libs, macros)), sys.version, _cffi_backend.__version__, _cpu_tag()):
         h.update(part.encode())
         h.update(b"\0")
     return f"{cache_name(robot)}-{h.hexdigest()[:20]}"
