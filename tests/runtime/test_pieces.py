@@ -136,13 +136,15 @@ def test_a_failing_worker_raises_the_error_here(cache, monkeypatch):
         generate(robot, kernels=["fk", "jacobian", "link_transforms"])
 
 
-def test_profile_tool_reports_every_phase(cache):
+def test_profile_tool_reports_every_phase(cache, tmp_path):
     sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "tools"))
     try:
         import profile_generation
     finally:
         sys.path.pop(0)
-    result = profile_generation.profile("planar2r", ["fk", "rnea"], "c", False)
+    path = tmp_path / "twolinkprofile.toml"  # a robot no other test loaded: derived and compiled here
+    path.write_text(TWO_LINK.format(tag="profile", a1=1.4, m1=2.5), encoding="utf-8")
+    result = profile_generation.profile(str(path), ["fk", "rnea"], "c", False)
     json.dumps(result)  # plain data, as --json prints it
     assert {"fk", "rnea", "(parse)"} <= set(result["rows"])
     assert {"derive", "cse", "count", "render"} <= set(result["rows"]["rnea"])
