@@ -72,8 +72,8 @@ def render_piece(kernel: Kernel, prefix: str) -> Piece:
 @dataclass(frozen=True)
 class Bundle:
     """The generated files of one robot, and for the build: ``c_units``, one C translation unit per
-    kernel (the prelude and that kernel's functions), and ``c_glue``, the unit that declares them all
-    and holds the kind's extra C (compiled by cffi with its wrappers, linked with the units)."""
+    kernel (the prelude and that kernel's functions) and one for the kind's extra C, and ``c_glue``,
+    the declarations of them all (compiled by cffi with its wrappers, linked with the units)."""
     robot: str
     numeric: bool
     files: dict[str, str]
@@ -121,6 +121,7 @@ def render_bundle(name: str, head: list[str], kernels: list[Kernel | Piece], num
                                        dof=dof),
         }
         cdef = render("c/kernels.h.j2", header=head, pieces=safe("cdef"), cdef=True, guard=guard, extra=extra["cdef"])
-        glue = prelude + "".join(p.h for p in pieces) + extra["c"]
-        return Bundle(name, numeric, files, [p.info for p in pieces], cdef, list(param_names or []),
-                      [prelude + p.c for p in pieces], glue)
+        prototypes = prelude + "".join(p.h for p in pieces)
+        units = [prelude + p.c for p in pieces] + ([prototypes + extra["c"]] if c_extra else [])
+        return Bundle(name, numeric, files, [p.info for p in pieces], cdef, list(param_names or []), units,
+                      prototypes + extra["h"])

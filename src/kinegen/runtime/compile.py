@@ -72,7 +72,7 @@ def compile_flags() -> tuple[list[str], list[str], list[tuple[str, str]]]:
     if env is not None:
         args = env.split()
     else:
-        args = [f"-O{opt_level()}", "-march=native", "-fno-math-errno", "-std=c99"]
+        args = [f"-O{opt_level()}", "-march=native", "-fno-math-errno", "-std=c99", "-Werror=implicit-function-declaration"]
     libs, macros = ["m"], []
     if use_libmvec() and env is None:
         args += ["-fno-builtin-sin", "-fno-builtin-cos"]
@@ -163,9 +163,14 @@ def compile_unit(unit: str, root: Path) -> Path:
     return path
 
 
+GLUE_OPT = "-O1"  # the cffi wrappers only convert arguments: -O1 compiles them in half the time of -O2
+
+
 def _compile(tmp: Path, module_name: str, c_source: str, cdef: str, objects: list[Path] = ()) -> Path:
     import cffi
     args, libs, macros = compile_flags()
+    if objects:  # c_source is the glue: declarations and cffi's wrappers, the arithmetic is in the objects
+        args = [GLUE_OPT if a.startswith("-O") else a for a in args]
     ffi = cffi.FFI()
     ffi.cdef(cdef)
     ffi.set_source(module_name, c_source, extra_compile_args=args, libraries=libs, define_macros=macros,
