@@ -126,7 +126,8 @@ class Kind:
                     result = None
             return result, timed, memo.derived_since(before)  # the kernels, for this process's memo
 
-        for q, (result, timed, kernels) in zip(missing[::-1], parallel_map(job, missing[::-1])):  # heavy ones last
+        # reversed: a kind lists its heavy quantities (dynamics) last, so they start first
+        for q, (result, timed, kernels) in zip(missing[::-1], parallel_map(job, missing[::-1])):
             steps.step("derived", q)
             memo.adopt(kernels)
             if timing.active() is not None:
