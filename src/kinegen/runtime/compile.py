@@ -149,18 +149,22 @@ def compile_unit(unit: str, root: Path) -> Path:
         raise _unwritable(folder, exc) from None
     target = source[:-2] + ".o"
     try:
-        try:
-            done = subprocess.run([*command, *args, "-fPIC", *(f"-D{k}={v}" for k, v in macros), "-c", source,
-                                   "-o", target], capture_output=True, text=True)
-        except OSError as exc:
-            raise _compile_failed(exc) from None
-        if done.returncode != 0:
-            raise _compile_failed(done.stderr.strip()[-2000:] or f"exit status {done.returncode}")
+        _run([*command, *args, "-fPIC", *(f"-D{k}={v}" for k, v in macros), "-c", source, "-o", target])
         os.replace(target, path)
     finally:
         for leftover in (source, target):
             Path(leftover).unlink(missing_ok=True)
     return path
+
+
+def _run(command: list[str]) -> None:
+    """Run the compiler or linker; a BuildError with its message when it fails."""
+    try:
+        done = subprocess.run(command, capture_output=True, text=True)
+    except OSError as exc:
+        raise _compile_failed(exc) from None
+    if done.returncode != 0:
+        raise _compile_failed(done.stderr.strip()[-2000:] or f"exit status {done.returncode}")
 
 
 GLUE_OPT = "-O1"  # the cffi wrappers only convert arguments: -O1 compiles them in half the time of -O2
@@ -182,6 +186,34 @@ def _compile(tmp: Path, module_name: str, c_source: str, cdef: str, objects: lis
     final = tmp / built.name
     if built != final:
         shutil.move(str(built), final)
+    return _finish(tmp, final, module_name)
+
+
+def _direct_build(tmp: Path, module_name: str, c_source: str, cdef: str, units: list[str], root: Path) -> Path:
+    """Linux: cffi writes the glue's C (declarations and its wrappers), gcc compiles it at -O1 while the
+    units compile (:func:`compile_unit`), and links the module; setuptools is not involved."""
+    import cffi
+    args, libs, macros = compile_flags()
+    ffi = cffi.FFI()
+    ffi.cdef(cdef)
+    ffi.set_source(module_name, c_source, compiler_verbose=False)  # (True prints the file name)
+    glue = tmp / f"{module_name}.c"
+    ffi.emit_c_code(str(glue))
+    command = shlex.split(compiler()[0]) or ["cc"]
+    glue_args = [GLUE_OPT if a.startswith("-O") else a for a in args]
+    glue_object = tmp / f"{module_name}.o"
+    with ThreadPoolExecutor(max_workers=usable_cores()) as pool:
+        done = pool.submit(_run, [*command, *glue_args, "-fPIC", "-DNDEBUG", f"-I{sysconfig.get_paths()['include']}",
+                                  *(f"-D{k}={v}" for k, v in macros), "-c", str(glue), "-o", str(glue_object)])
+        objects = list(pool.map(lambda unit: compile_unit(unit, root), units))
+        done.result()
+    final = tmp / (module_name + (sysconfig.get_config_var("EXT_SUFFIX") or ".so"))
+    _run([*command, "-shared", "-o", str(final), str(glue_object), *map(str, objects), *(f"-l{lib}" for lib in libs)])
+    return _finish(tmp, final, module_name)
+
+
+def _finish(tmp: Path, final: Path, module_name: str) -> Path:
+    """Write the manifest of the built module and keep only the two files."""
     manifest = {"file": final.name, "sha256": hashlib.sha256(final.read_bytes()).hexdigest(),
                 "module": module_name}
     (tmp / "manifest.json").write_text(json.dumps(manifest), encoding="utf-8")
@@ -210,9 +242,12 @@ def build(robot: str, c_source: str, cdef: str, root: Path, units: list[str] = (
         try:
             say(f"{robot}: compiling the C kernels with {compiler()[0]} (cffi)")  # stderr, kinegen.progress
             with phase("compile"):
-                with ThreadPoolExecutor(max_workers=usable_cores()) as pool:
-                    objects = list(pool.map(lambda unit: compile_unit(unit, root), units))
-                _compile(tmp, module_name, c_source, cdef, objects)
+                if units and sys.platform.startswith("linux"):
+                    _direct_build(tmp, module_name, c_source, cdef, units, root)
+                else:
+                    with ThreadPoolExecutor(max_workers=usable_cores()) as pool:
+                        objects = list(pool.map(lambda unit: compile_unit(unit, root), units))
+                    _compile(tmp, module_name, c_source, cdef, objects)
             if entry.exists() and _valid(entry) is None:  # corrupt: move it aside, then replace
                 trash = Path(tempfile.mkdtemp(prefix=f".trash-{key}.", dir=entry.parent))
                 try:
