@@ -75,3 +75,30 @@ def test_equal_to_pinocchio(name, request):
         q1 = pin.randomConfiguration(model, -np.ones(model.nq), np.ones(model.nq))
         assert np.abs(kinegen.integrate(robot, q, v, 0.1) - pin.integrate(model, q, 0.1 * v)).max() < 1e-12
         assert np.abs(kinegen.difference(robot, q, q1) - pin.difference(model, q, q1)).max() < 1e-10
+
+
+def test_fixed_base_equal_to_pinocchio():
+    """Solo-12 read without a free flyer (a fixed-base tree) against Pinocchio's fixed-base model of the
+    same URDF: inverse dynamics, the mass matrix, forward dynamics and the tip Jacobians."""
+    pin = pytest.importorskip("pinocchio")
+    robot = kinegen.robot(str(ROBOTS / "solo12.urdf"))
+    assert not robot.floating and robot.nq == robot.nv == 12
+    model = pin.buildModelFromUrdf(str(ROBOTS / "solo12.urdf"))
+    data = model.createData()
+    assert [model.names[i] for i in range(1, model.njoints)] == robot.joint_names
+    k = kinegen.load(robot, backend="numpy", kernels=["rnea", "mass_matrix", "forward_dynamics", "jacobian"])
+    rng = np.random.default_rng(11)
+    for _ in range(3):
+        q, v, a = rng.uniform(-1, 1, (3, 12))
+        assert np.abs(k.rnea(q, v, a) - pin.rnea(model, data, q, v, a)).max() < 1e-10
+        M = pin.crba(model, data, q)
+        M = np.triu(M) + np.triu(M, 1).T
+        assert np.abs(k.mass_matrix(q) - M).max() < 1e-10
+        tau = rng.uniform(-1, 1, 12)
+        assert np.abs(k.forward_dynamics(q, v, tau) - pin.aba(model, data, q, v, tau)).max() < 1e-9
+        pin.computeJointJacobians(model, data, q)
+        pin.framesForwardKinematics(model, data, q)
+        J = k.jacobian(q)
+        for i, tip in enumerate(robot.tip_names):
+            expected = pin.getFrameJacobian(model, data, model.getFrameId(tip), pin.LOCAL_WORLD_ALIGNED)
+            assert np.abs(J[i] - expected).max() < 1e-12
