@@ -21,7 +21,6 @@ class Recorder:
 
     def __init__(self) -> None:
         self.seconds: dict[str, dict[str, float]] = defaultdict(lambda: defaultdict(float))
-        self.rows: list[str] = []
         self.peak_kb: dict[str, int] = {}
         self._rows: list[str] = ["(other)"]
         self._stack: list[list[float]] = []  # [start, time spent in nested phases]
@@ -40,25 +39,23 @@ class Recorder:
         start, nested = self._stack.pop()
         spent = time.perf_counter() - start
         row = self._rows[-1]
-        if row not in self.seconds:
-            self.rows.append(row)
         self.seconds[row][name] += spent - nested
         if self._stack:
             self._stack[-1][1] += spent
         self.peak_kb[row] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 
-    def total(self, row: str) -> float:
-        return sum(self.seconds[row].values())
+    @property
+    def rows(self) -> list[str]:
+        """The rows in the order they first recorded time."""
+        return list(self.seconds)
 
-    def export(self) -> tuple:
+    def export(self) -> list:
         """Plain data of what was recorded (to send from a worker process to the parent)."""
         return [(row, dict(self.seconds[row]), self.peak_kb.get(row, 0)) for row in self.rows]
 
-    def merge(self, data: tuple) -> None:
+    def merge(self, data: list) -> None:
         """Add what a worker recorded (``export()``) to this recorder's rows."""
         for row, phases, peak in data:
-            if row not in self.seconds:
-                self.rows.append(row)
             for name, seconds in phases.items():
                 self.seconds[row][name] += seconds
             self.peak_kb[row] = max(self.peak_kb.get(row, 0), peak)

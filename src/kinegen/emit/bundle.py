@@ -9,7 +9,7 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass, field
 
 from ..ir import Kernel
-from ..opcount import OpCount, count_kernel
+from ..opcount import OpCount
 from ..timing import phase
 from .render import render, view
 from .safe_text import Safe, identifier
@@ -63,7 +63,7 @@ def render_piece(kernel: Kernel, prefix: str) -> Piece:
     with phase("render"):
         cv, pv = view(kernel, prefix, "c"), view(kernel, prefix, "numpy")
         info = KernelInfo(kernel.name, f"{prefix}_{kernel.name}", [(t.name, list(t.shape)) for t in kernel.inputs],
-                          [(t.name, list(t.shape)) for t in kernel.outputs], count_kernel(kernel).asdict())
+                          [(t.name, list(t.shape)) for t in kernel.outputs], cv.ops.asdict())  # counted by view()
         meta = {key: value for key, value in kernel.meta.items() if isinstance(value, (str, bool))}
         return Piece(info, render("c/kernel.c.j2", k=cv), render("c/kernel.h.j2", k=cv, cdef=False),
                      render("c/kernel.h.j2", k=cv, cdef=True), render("numpy/kernel.py.j2", k=pv), meta)

@@ -500,12 +500,7 @@ def load_urdf(path_or_text: str | os.PathLike, base: str | None = None, tip: str
     options = _check_options(label, base=base, tip=tip, name=name, snap_tol=snap_tol,
                              missing_inertial=missing_inertial, gravity=gravity, source=source, lock=lock,
                              inertia_check=inertia_check)
-    text, read_from = _read(path_or_text)
-    source = source or read_from
-    snaps = Snaps(options["snap_tol"])
-    rd = _Reader(source, snaps, physical=inertia_check == "physical")
-    robot_el = _parse_xml(text, source)
-    tree = _Tree.read(rd, robot_el)
+    source, text, snaps, rd, robot_el, tree = _open_tree(path_or_text, source, options["snap_tol"], inertia_check)
     base = tree.root if base is None else _known(tree.links, base, "base", source)
     if tip is None:
         leaves = tree.leaves(base)
@@ -533,6 +528,17 @@ def load_urdf(path_or_text: str | os.PathLike, base: str | None = None, tip: str
                  convention="paul-schaffa", gravity=options["gravity"], parameters=(), joints=joints_ps, base=None,
                  tool=None if tool.is_identity else tool, points=(), length_unit="m", source=source, text=text,
                  notes=tuple(notes), axis_frames=frames)
+
+
+def _open_tree(path_or_text, source: str | None, snap_tol: float, inertia_check: str):
+    """Read and parse a URDF (a chain is cut from it, or a tree kept whole): (source's name, text,
+    angle snaps, element reader, <robot> element, link/joint tree)."""
+    text, read_from = _read(path_or_text)
+    source = source or read_from
+    snaps = Snaps(snap_tol)
+    rd = _Reader(source, snaps, physical=inertia_check == "physical")
+    robot_el = _parse_xml(text, source)
+    return source, text, snaps, rd, robot_el, _Tree.read(rd, robot_el)
 
 
 def _label(path_or_text: object, source: object) -> str:

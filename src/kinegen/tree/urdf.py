@@ -17,9 +17,9 @@ import os
 import sympy as sp
 
 from ..errors import ModelError
-from ..model.general import HALF_PI_TOL, Snaps
-from ..model.urdf import (MAX_JOINTS, _IDENTITY, _Affine, _Chain, _check_options, _clip, _label, _Lump, _parse_xml,
-                          _read, _Reader, _Tree, _identifier, load_urdf)
+from ..model.general import HALF_PI_TOL
+from ..model.urdf import (MAX_JOINTS, _IDENTITY, _Affine, _Chain, _check_options, _clip, _identifier, _label, _Lump,
+                          _open_tree, load_urdf)
 from .assemble import LinkJoint, assemble
 from .model import TreeRobot
 
@@ -55,12 +55,7 @@ def load_tree(path_or_text: str | os.PathLike, *, floating_base: bool = False, f
     opts = _check_options(label, base=None, tip=None, name=name, snap_tol=snap_tol, missing_inertial=missing_inertial,
                           gravity=gravity, source=source, lock=None, inertia_check=inertia_check)
     wanted = _frames_option(label, frames)
-    text, read_from = _read(path_or_text)
-    source = source or read_from
-    snaps = Snaps(opts["snap_tol"])
-    rd = _Reader(source, snaps, physical=inertia_check == "physical")
-    robot_el = _parse_xml(text, source)
-    tree = _Tree.read(rd, robot_el)
+    source, text, snaps, rd, robot_el, tree = _open_tree(path_or_text, source, opts["snap_tol"], inertia_check)
     for f in wanted:
         if f not in tree.links:
             raise ModelError(f"no link named '{_clip(f, 60)}'", source=source, field="frames", value=_clip(f),
