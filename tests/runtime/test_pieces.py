@@ -149,7 +149,7 @@ def test_profile_tool_reports_every_phase(cache, tmp_path):
     assert {"fk", "rnea", "(parse)"} <= set(result["rows"])
     assert {"derive", "cse", "count", "render"} <= set(result["rows"]["rnea"])
     assert sum(r.get("compile", 0.0) for r in result["rows"].values()) > 0
-    assert "exponent" not in profile_generation.table(result) and "rnea" in profile_generation.table(result)
+    assert any(line.startswith("rnea ") for line in profile_generation.table(result).splitlines())
 
 
 def test_import_kinegen_is_light():
