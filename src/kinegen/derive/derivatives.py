@@ -55,15 +55,16 @@ from .transforms import fk, inputs, param_subs
 
 
 def differentiate(primals: Iterable[Kernel], wrt: Sequence[str], name: str, doc: str, keep_primal: bool = False,
-                  limit: int = INLINE_LIMIT, arrange: Callable[[Kernel], tuple[Tensor, ...]] | None = None) -> Kernel:
+                  limit: int = INLINE_LIMIT, arrange: Callable[[Kernel], tuple[Tensor, ...]] | None = None,
+                  modes: Sequence[str] = ("tangent", "adjoint")) -> Kernel:
     """The cheapest, over the ``primals`` (candidate forms of one quantity), of the tangent-mode
-    kernel, the reverse-mode (adjoint) kernel and, where the inlined outputs have at most ``limit``
-    nodes, the inlined Jacobian.
+    kernel, the reverse-mode (adjoint) kernel (``modes``: which of the two) and, where the inlined
+    outputs have at most ``limit`` nodes, the inlined Jacobian.
     ``arrange(kernel) -> outputs`` reorders or reshapes the outputs before the final passes."""
     candidates = []
+    passes = {"tangent": tangent, "adjoint": adjoint}
     for p in primals:
-        ways = [tangent(p, wrt, name, keep_primal, doc, run_optimize=arrange is None),
-                adjoint(p, wrt, name, keep_primal, doc, run_optimize=arrange is None)]
+        ways = [passes[m](p, wrt, name, keep_primal, doc, run_optimize=arrange is None) for m in modes]
         if inlined_size(p, limit) <= limit:
             ways.append(jacobian_by_inlining(p, wrt, name, keep_primal, doc))
         for k in ways:
@@ -81,14 +82,25 @@ def _rnea_primal(robot: Robot, numeric: bool, form: str) -> Kernel:
                            tuple(b.assignments), meta={"form": form}))
 
 
+# Above this many joints a candidate that loses by its structure is not derived (each costs as much
+# generation time as the kernel kept). Tangent mode over Newton–Euler sweeps the link forces 2N^2 times
+# against the adjoint's N(N+1)/2; differentiating the L D L^T factorization of forward dynamics is
+# O(N^4) against the solves' O(N^3). Measured (Mu + Ad, symbolic geometry): the adjoint is 17-31 %
+# cheaper than the tangent for planar2r, the PUMA 560, the UR5 and the Panda, the solves 20 % (2 joints)
+# to 39-48 % (6 and 7 joints) cheaper than the differentiated factorization.
+STRUCTURAL_LOSERS_UP_TO = 3
+
+
 def rnea_derivatives(robot: Robot, numeric: bool = False) -> Kernel:
     """d tau / d q and d tau / d qd of inverse dynamics (Carpentier & Mansard 2018), (N, N) each:
-    ``dtau_dq[i, j] = d tau_i / d q_j``; the tangent and adjoint passes over every Newton–Euler
-    form, the cheapest kept (``meta["form"]``, ``meta["method"]``)."""
+    ``dtau_dq[i, j] = d tau_i / d q_j``; the adjoint pass (and, up to ``STRUCTURAL_LOSERS_UP_TO``
+    joints, the tangent pass) over every Newton–Euler form, the cheapest kept (``meta["form"]``,
+    ``meta["method"]``)."""
+    modes = ("tangent", "adjoint") if robot.dof <= STRUCTURAL_LOSERS_UP_TO else ("adjoint",)
     return differentiate((_rnea_primal(robot, numeric, f) for f in dynamics.FORMS), ["q", "qd"],
                          "rnea_derivatives",
                          "Partial derivatives of inverse dynamics: dtau_dq, dtau_dqd "
-                         "(tangent or reverse mode over Newton-Euler).")
+                         "(tangent or reverse mode over Newton-Euler).", modes=modes)
 
 
 def ldlt(b: Builder, M: sp.Matrix, robot: Robot):
@@ -161,8 +173,12 @@ def _fd_by_solves(robot: Robot, numeric: bool) -> Kernel:
 
 def forward_dynamics_derivatives(robot: Robot, numeric: bool = False) -> Kernel:
     """d qdd / d (q, qd, tau) and qdd (Carpentier & Mansard 2018, Eq. 11): the cheaper of the
-    solves with one L D L^T and the tangent of the forward-dynamics kernel (its factorization
-    differentiated); outputs ``dqdd_dq``, ``dqdd_dqd``, ``dqdd_dtau`` (N, N) and ``qdd`` (N,)."""
+    solves with one L D L^T and (up to ``STRUCTURAL_LOSERS_UP_TO`` joints) the tangent of the
+    forward-dynamics kernel (its factorization differentiated); outputs ``dqdd_dq``, ``dqdd_dqd``,
+    ``dqdd_dtau`` (N, N) and ``qdd`` (N,)."""
+    solves = _fd_by_solves(robot, numeric)
+    if robot.dof > STRUCTURAL_LOSERS_UP_TO:
+        return solves
     fd = memoized(robot, "forward_dynamics", dynamics.forward_dynamics, numeric)
 
     def arrange(k: Kernel) -> tuple[Tensor, ...]:  # the tangent's order (qdd, dqdd_dq, ...) as the solves'
@@ -173,7 +189,7 @@ def forward_dynamics_derivatives(robot: Robot, numeric: bool = False) -> Kernel:
                             arrange=arrange)
     through = Kernel(through.name, through.inputs, through.outputs, through.assignments, FD_DOC,
                      {**through.meta, "scheme": "factorization differentiated"})
-    return cheapest([_fd_by_solves(robot, numeric), through])
+    return cheapest([solves, through])
 
 
 def _jacobian_primal(robot: Robot, numeric: bool, scheme: str) -> Kernel:
