@@ -40,6 +40,20 @@ def test_cache_entry_is_reused_and_keyed_by_source(tmp_path):
     assert sorted(p.name for p in entry.iterdir())[-1] == "manifest.json" and len(list(entry.iterdir())) == 2
 
 
+def test_another_compiler_setting_in_the_same_process_is_another_build(tmp_path, monkeypatch):
+    r = kinegen.robot(robot_file(tmp_path, "opt"))
+    monkeypatch.setenv("KINEGEN_OPT", "1")
+    low = kinegen.load(r, kernels=["fk"])
+    monkeypatch.setenv("KINEGEN_OPT", "2")
+    other = kinegen.load(r, kernels=["fk"])
+    assert other.cache_entry != low.cache_entry  # not the module this process loaded at -O1
+    monkeypatch.setenv("KINEGEN_OPT", "1")
+    assert kinegen.load(r, kernels=["fk"]).cache_entry == low.cache_entry
+    assert runtime_kernels.shared(r, kernels=["fk"]).cache_entry == low.cache_entry
+    monkeypatch.setenv("KINEGEN_OPT", "2")
+    assert runtime_kernels.shared(r, kernels=["fk"]).cache_entry == other.cache_entry
+
+
 def test_corrupt_cache_entry_is_rebuilt_not_trusted(tmp_path):
     r = kinegen.robot(robot_file(tmp_path, "b"))
     _, entry = fresh_build(tmp_path, r)

@@ -101,7 +101,8 @@ def build_key(robot: str, c_source: str, cdef: str) -> str:
     import _cffi_backend  # the version of cffi that built the module (the package itself is slower to import)
     args, libs, macros = compile_flags()
     h = hashlib.sha256()
-    for part in (c_source, cdef, repr((args, libs, macros)), sys.version, _cffi_backend.__version__, _cpu_tag()):
+    for part in (c_source, cdef, repr((args, libs, macros, compiler()[0])), sys.version, _cffi_backend.__version__,
+                 _cpu_tag()):
         h.update(part.encode())
         h.update(b"\0")
     return f"{cache_name(robot)}-{h.hexdigest()[:20]}"

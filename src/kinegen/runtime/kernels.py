@@ -12,6 +12,7 @@ is made without the symbolic front end, its model read only when something asks 
 from __future__ import annotations
 
 import hashlib
+import os
 import types
 from collections import OrderedDict
 from collections.abc import Callable
@@ -54,6 +55,7 @@ class DeferredBundle:
 class Backend(Protocol):
     def load(self, bundle: Bundle) -> tuple[object, object]: ...
     def function(self, owner, info, module) -> KernelFunction: ...
+    def settings(self) -> tuple: ...
 
 
 class CBackend:
@@ -65,6 +67,11 @@ class CBackend:
             return build(bundle.robot, bundle.c_glue, bundle.cdef, cache_root(), bundle.c_units,
                          [k.name for k in bundle.kernels])
         return build(bundle.robot, bundle.c_source, bundle.cdef, cache_root())
+
+    def settings(self) -> tuple:
+        """The compiler settings from the environment that a built module depends on besides its sources
+        (``compile.compile_flags`` and ``compiler`` read them)."""
+        return tuple(os.environ.get(v) for v in ("KINEGEN_OPT", "KINEGEN_CFLAGS", "CC"))
 
     def function(self, owner, info, module) -> KernelFunction:
         return KernelFunction(owner, info, getattr(module.lib, info.cname), getattr(module.lib, info.cname + "_batch"),
@@ -81,6 +88,9 @@ class NumpyBackend:
 
     def function(self, owner, info, module) -> KernelFunction:
         return KernelFunction(owner, info, py=getattr(module, info.name))
+
+    def settings(self) -> tuple:
+        return ()
 
 
 BACKENDS: dict[str, Backend] = {"c": CBackend(), "numpy": NumpyBackend()}
@@ -191,6 +201,7 @@ _LOADED: dict[tuple, tuple[Bundle, object, object]] = {}  # the one cache of loa
 
 
 def _loaded(key: tuple, backend: str, make_bundle) -> tuple[Bundle, object, object]:
+    key = (*key, backend_named(backend).settings())  # another KINEGEN_OPT in this process: another build
     if key not in _LOADED:
         bundle = make_bundle()
         module, entry = backend_named(backend).load(bundle)
@@ -221,7 +232,7 @@ def shared(model, backend: str = "c", params=None, numeric: bool = False, kernel
     analysis), one per (model fingerprint, backend, numeric, params): loaded kernel sets are cached
     by what determines their results, and nobody changes a cached one."""
     key = (model.fingerprint, backend, bool(numeric), param_vector(model, params).tobytes(),
-           None if kernels is None else tuple(kernels))
+           None if kernels is None else tuple(kernels), backend_named(backend).settings())
     handle = _SHARED.pop(key, None)
     if handle is None:
         handle = load(model, backend, params, numeric, kernels)

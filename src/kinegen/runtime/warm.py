@@ -26,7 +26,7 @@ from pathlib import Path
 from ..cache import _code, atomic_write, cache_name, cache_root
 from ..emit.bundle import Bundle, _info
 from .entries import import_module, valid_module
-from .kernels import DeferredBundle, DeferredModel, KernelSet, param_vector
+from .kernels import DeferredBundle, DeferredModel, KernelSet, backend_named, param_vector
 
 FORMAT = 1  # of the entries; a change makes older ones unreadable, never misread
 
@@ -39,8 +39,7 @@ def _settings(backend: str) -> str:
     if backend != "c":
         return sys.version
     import _cffi_backend
-    env = [os.environ.get(v) for v in ("KINEGEN_OPT", "KINEGEN_CFLAGS", "CC")]
-    return repr((sys.version, _cffi_backend.__version__, env))
+    return repr((sys.version, _cffi_backend.__version__, list(backend_named("c").settings())))
 
 
 def key(source, backend: str, numeric: bool, kernels) -> str:
