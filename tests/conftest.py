@@ -16,6 +16,12 @@ if _RUN:
 else:
     _CACHE = tempfile.mkdtemp(prefix="kinegen-test-cache-")
 os.environ.setdefault("KINEGEN_CACHE", _CACHE)
+# under pytest-xdist the workers already use every core: a build forking its own derivation workers
+# on top only adds fork and SymPy cache warm-up work (about 10 % of the suite's CPU, measured) and
+# re-derives, in each fork, the kernels another kernel is built on. Tests of the forked path set the
+# core count themselves (tests/runtime/test_pieces.py).
+if os.environ.get("PYTEST_XDIST_WORKER"):
+    os.environ.setdefault("KINEGEN_JOBS", "1")
 
 import kinegen  # noqa: E402
 from kinegen.kind import builtin_names  # noqa: E402

@@ -41,8 +41,11 @@ def test_noise_free_data_recover_the_base_parameters(puma, rng):
     assert res.relative_residual < 1e-12 and res.condition < 1e8
 
 
-def test_noisy_estimate_sigma_and_validation_behave_as_theory_says(puma, rng):
+def test_noisy_estimate_sigma_and_validation_behave_as_theory_says(puma):
     robot, k, bp = puma
+    # draws of its own: how many parameters this weak excitation identifies to better than 100 % depends
+    # on the trajectory (4 to 8 of the 36 over seeds 0-39), so not on the draws other tests took first
+    rng = np.random.default_rng(20261215)
     noise = 0.05
     q, qd, qdd = _fourier(robot, rng).evaluate(np.linspace(0, 8, 2000))
     tau = k.rnea(q, qd, qdd) + rng.normal(0, noise, (2000, robot.dof))
@@ -52,7 +55,7 @@ def test_noisy_estimate_sigma_and_validation_behave_as_theory_says(puma, rng):
     sigma = np.sqrt(np.diag(res.covariance))
     assert np.mean(err <= 3 * sigma) > 0.9  # estimates inside their 3-sigma band
     well = res.sigma_rel < 1.0
-    assert well.sum() > 5 and np.all(err[well] / np.abs(bp.values()[well]) < 0.05)
+    assert well.sum() >= 3 and np.all(err[well] / np.abs(bp.values()[well]) < 0.05)
     # validation on a second trajectory: the prediction error is the noise level, not more
     q2, qd2, qdd2 = _fourier(robot, np.random.default_rng(99)).evaluate(np.linspace(0, 8, 500))
     tau2 = k.rnea(q2, qd2, qdd2) + rng.normal(0, noise, (500, robot.dof))

@@ -16,6 +16,9 @@ from kinegen.reference import kinematics as rk
 DATA = Path(__file__).resolve().parents[1] / "data"
 ARMS = ["puma560", "puma560_report", "handbook6r", str(DATA / "puma_variant.toml"),
         str(DATA / "puma560_paul_schaffa.toml")]
+# what the closed form uses (ik.analytic builds arm_geometry itself): the test arms' other kernels, their
+# Jacobian determinant above all (20 s for puma_variant), are checked elsewhere or not needed here
+IK = ["fk", "analytic_ik"]
 
 
 def _reference_fk(robot, q):
@@ -26,7 +29,7 @@ def _reference_fk(robot, q):
 @pytest.mark.parametrize("name", ARMS, ids=lambda p: Path(p).stem)
 def test_every_branch_reaches_the_pose_and_the_generator_is_among_them(name, rng):
     robot = kinegen.robot(name)
-    k = kinegen.load(robot)
+    k = kinegen.load(robot, kernels=IK)
     Q = rng.uniform(-np.pi, np.pi, (60, 6))
     T = _reference_fk(robot, Q)
     sol = kinegen.ik.analytic(k, T)
@@ -134,8 +137,8 @@ def test_without_a_spherical_wrist_inverse_velocity_solves_the_jacobian(rng):
     text = (DATA / "puma_variant.toml").read_text()
     _, joint4 = text.split('d = "d4"\n')[0].rsplit("a = 0\n", 1)
     robot = parse_robot(text.replace(f'a = 0\n{joint4}d = "d4"', f'a = 0.05\n{joint4}d = "d4"'))
-    k = kinegen.load(robot)
-    assert "inverse_velocity" not in k.quantities
+    assert "inverse_velocity" not in kinegen.pipeline.quantities(robot)
+    k = kinegen.load(robot, kernels=["jacobian", "jacobian_bias"])
     q, qd, qdd = rng.uniform(-1, 1, (3, 6))
     J = k.jacobian(q)
     assert np.abs(kinegen.ik.inverse_velocity(k, q, J @ qd) - qd).max() < 1e-9

@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 import kinegen
+import kinegen.pipeline
 from kinegen.errors import ModelError, SingularError
 from kinegen.model import numeric_chain
 from kinegen.reference import differential as rd
@@ -13,13 +14,20 @@ from helpers import relative_error
 
 DATA = Path(__file__).resolve().parents[1] / "data"
 ARMS = ["puma560", "puma560_report", "handbook6r", str(DATA / "puma_variant.toml")]
+# the kernels these tests use; without jacobian_det the singularity check takes det J numerically
+# (the kernel's own path is test_singular_configuration_raises_with_the_condition_number, by name)
+DIFFERENTIAL = ["jacobian", "jacobian_bias", "inverse_velocity", "inverse_acceleration"]
+
+
+def load(robot, backend):
+    return kinegen.load(robot, backend=backend, kernels=[q for q in DIFFERENTIAL if q in kinegen.pipeline.quantities(robot)])
 
 
 @pytest.mark.parametrize("backend", ["c", "numpy"])
 @pytest.mark.parametrize("name", ARMS + ["planar2r", str(DATA / "mixed_modified.toml")], ids=lambda p: Path(p).stem)
 def test_bias_is_the_tool_acceleration_at_zero_qdd(name, backend, rng):
     robot = kinegen.robot(name)
-    k = kinegen.load(robot, backend=backend)
+    k = load(robot, backend)
     chain = numeric_chain(robot)
     tool = np.zeros(3) if chain.tool is None else chain.tool[0]
     for _ in range(3):
@@ -32,7 +40,7 @@ def test_bias_is_the_tool_acceleration_at_zero_qdd(name, backend, rng):
 @pytest.mark.parametrize("name", ARMS, ids=lambda p: Path(p).stem)
 def test_round_trip_along_random_trajectories(name, backend, rng):
     robot = kinegen.robot(name)
-    k = kinegen.load(robot, backend=backend)
+    k = load(robot, backend)
     c0, c1, c2, c3 = rng.uniform(-1, 1, (4, 6))
     t = np.linspace(0, 1, 25)[:, None]
     q, qd, qdd = c0 + c1 * t + c2 * t ** 2 + c3 * t ** 3, c1 + 2 * c2 * t + 3 * c3 * t ** 2, 2 * c2 + 6 * c3 * t
