@@ -8,6 +8,8 @@ from __future__ import annotations
 import sympy as sp
 from sympy.simplify.fu import TR10i
 
+from .expand import expand
+
 
 def pythagoras(e: sp.Expr) -> sp.Expr:
     """Replace sin(x)**n (n >= 2) by sin(x)**(n % 2) (1 - cos(x)**2)**(n // 2) and expand."""
@@ -18,10 +20,10 @@ def pythagoras(e: sp.Expr) -> sp.Expr:
         n = int(x.exp)
         return x.base ** (n % 2) * (1 - sp.cos(x.base.args[0]) ** 2) ** (n // 2)
 
-    return sp.expand(e.replace(is_sin_power, rewrite))
+    return expand(e.replace(is_sin_power, rewrite))
 
 
 def compact(e: sp.Expr) -> sp.Expr:
     """Expanded, Pythagoras-reduced, angle sums folded, common factors pulled out."""
-    e = pythagoras(sp.expand(e))
+    e = pythagoras(expand(e))
     return sp.factor_terms(TR10i(e))

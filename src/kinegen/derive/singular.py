@@ -27,6 +27,7 @@ from ..ir import Builder, Kernel, Tensor, optimize
 from ..model import Robot
 from . import budget
 from .determinant import straight_line
+from .expand import expand
 from .memo import memoized
 from .simplify import compact
 from .star import link_jacobians
@@ -68,7 +69,7 @@ class Factorization:
 
 
 def _factor_trig(e: sp.Expr, q) -> tuple[sp.Expr, list[tuple[sp.Expr, int]]]:
-    e = sp.expand(sp.expand_trig(e))
+    e = expand(sp.expand_trig(e))
     s = {x: sp.Symbol(f"_s_{x}") for x in q}
     c = {x: sp.Symbol(f"_c_{x}") for x in q}
     poly = e.xreplace({sp.sin(x): s[x] for x in q}).xreplace({sp.cos(x): c[x] for x in q})
@@ -90,7 +91,7 @@ def determinant_terms(block: sp.Matrix, q, limit: int) -> int:
     minor has more than ``limit`` terms and returns that count (so it is cheap when over budget)."""
     s = {x: sp.Symbol(f"_s_{x}") for x in q}
     c = {x: sp.Symbol(f"_c_{x}") for x in q}
-    entries = [sp.expand(sp.expand_trig(e)).xreplace({sp.sin(x): s[x] for x in q}).xreplace(
+    entries = [expand(sp.expand_trig(e)).xreplace({sp.sin(x): s[x] for x in q}).xreplace(
         {sp.cos(x): c[x] for x in q}) for e in block]
     if not any(e.free_symbols for e in entries):  # a constant block: nothing to expand
         return 1
