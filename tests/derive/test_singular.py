@@ -56,7 +56,7 @@ def test_straight_line_form_is_the_determinant_in_every_convention(name, rng):
     kernel = straight_line(r)
     q = rng.uniform(-3, 3, (16, 6))
     got = evaluator(kernel, r.param_values)(q=q)[0][:, 0]
-    want = np.linalg.det(kinegen.load(r, backend="numpy").jacobian(q))
+    want = np.linalg.det(kinegen.load(r, backend="numpy", kernels=["jacobian"]).jacobian(q))
     assert np.max(np.abs(got - want)) < 1e-12 * max(1.0, np.max(np.abs(want)))
 
 
