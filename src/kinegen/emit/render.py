@@ -136,7 +136,13 @@ def view(kernel: Kernel, prefix: str, language: str) -> KernelView:
             else:
                 index = ", ".join(map(str, _unravel(i, t.shape)))
                 mapping[s] = sp.Symbol(f"{t.name}[..., {index}]")
-    show = lambda e: code(printer.doprint(e.xreplace(mapping)))
+    printed: dict[sp.Expr, str] = {}  # body and pre/trig/post print the same right-hand sides: once each
+
+    def show(e: sp.Expr) -> str:
+        text = printed.get(e)
+        if text is None:
+            text = printed[e] = code(printer.doprint(e.xreplace(mapping)))
+        return text
     body = tuple((identifier(lhs.name), show(rhs)) for lhs, rhs in kernel.assignments)
     stores = tuple((identifier(t.name), i, code(", ".join(map(str, _unravel(i, t.shape)))), show(e))
                    for t in kernel.outputs for i, e in enumerate(t.entries))
