@@ -16,6 +16,7 @@ def test_derivative_kernels_get_contraction_and_the_others_nothing(monkeypatch):
     for name in ("rnea_derivatives", "forward_dynamics_derivatives"):
         assert "-ffp-contract=fast" in compile_mod.unit_flags(name)
     assert compile_mod.unit_flags("fk") == () and compile_mod.unit_flags("forward_dynamics") == ()
+    assert compile_mod.unit_flags("fk_derivatives") == ("-O2",)  # after -O3: GCC takes the last -O
     monkeypatch.setenv("KINEGEN_CFLAGS", "-O2")  # replaces every compile arg, the per-kernel ones too
     assert compile_mod.unit_flags("forward_dynamics_derivatives") == ()
 

@@ -85,9 +85,14 @@ def compile_flags() -> tuple[list[str], list[str], list[tuple[str, str]]]:
 # chains of sums of products (adjoint sweeps, L D L^T solves); -std=c99 turns GCC's contraction off, and
 # -ffp-contract=fast fuses each a*b + c into one FMA (one rounding instead of two; nothing is
 # reassociated, NaN in still gives NaN out). README, "Derivatives for optimal control", Speed.
+# fk_derivatives (the tool pose's Hessian: hundreds of stores through one output pointer) gains
+# nothing from -O3 (batch, ns per sample, -O3 against -O2, two runs each: PUMA 1046/1095 against
+# 1023/1134, Panda 1519/1517 against 1550/1581) and GCC's alias analysis can take 15x longer there
+# (the PUMA's unit: 6.0 s against 0.40 s); the last -O on the command line wins.
 UNIT_FLAGS: dict[str, tuple[str, ...]] = {
     "rnea_derivatives": ("-ffp-contract=fast",),
     "forward_dynamics_derivatives": ("-ffp-contract=fast",),
+    "fk_derivatives": ("-O2",),
 }
 
 
