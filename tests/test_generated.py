@@ -55,7 +55,7 @@ def test_headers_name_robot_options_version_and_counts():
         robot = kinegen.robot("puma560")
         for quantity in kind_of(robot).selection(robot):  # the default set: optional kernels are built on request
             assert f"puma560_{quantity} " in head
-    numeric = generate(kinegen.robot("puma560"), numeric=True)
+    numeric = generate(kinegen.robot("puma560"), numeric=True, kernels=["fk"])
     assert "Options: numeric" in numeric.c_source
 
 

@@ -32,7 +32,7 @@ def test_c_and_numpy_agree_with_numeric_mode_and_overridden_params(rng):
     kc, kn = kinegen.load(r, params=params), kinegen.load(r, backend="numpy", params=params)
     assert relative_error(kc.fk(q), want) < 1e-12 and relative_error(kn.fk(q), want) < 1e-12
     kc.params = None  # back to the defaults
-    baked = kinegen.load(r, numeric=True)
+    baked = kinegen.load(r, numeric=True, kernels=["fk"])
     assert relative_error(baked.fk(q), kc.fk(q)) < 1e-12
     assert "params" not in baked.bundle.cdef
     with pytest.raises(ValueError, match="numeric"):
