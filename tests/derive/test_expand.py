@@ -31,10 +31,11 @@ def test_the_same_expression_as_sympy(rng):
 def test_floats_and_other_functions_go_to_sympy(monkeypatch):
     calls = []
     monkeypatch.setattr(expand_mod.sp, "expand", lambda e: calls.append(e) or e.expand())
-    for e in ((sp.Float(0.1) * a + q[0]) * (a + d), (sp.sqrt(a) + d) ** 2, (sp.atan2(a, d) + q[0]) * a, sp.exp(q[0]) * (a + 1)):
+    for e in ((sp.Float(0.1) * a + q[0]) * (a + d), (sp.sqrt(a) + d) ** 2, (sp.atan2(a, d) + q[0]) * a,
+              sp.exp(q[0]) * (a + 1), (a + d) ** -2 * (a + 1)):  # a float, roots, other calls, a denominator
         assert not expand_mod.exact_polynomial(e)
         assert expand_mod.expand(e) == e.expand()
-    assert len(calls) == 4
+    assert len(calls) == 5
 
 
 def test_the_factored_determinant_is_the_same_without_symengine(monkeypatch):

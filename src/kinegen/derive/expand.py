@@ -22,11 +22,12 @@ _CALLS = (sp.sin, sp.cos)
 
 
 def exact_polynomial(e: sp.Expr) -> bool:
-    """Rational numbers, symbols, sin and cos of such, sums, products and integer powers only."""
+    """Rational numbers, symbols, sin and cos of such, sums, products and non-negative integer powers
+    only (a polynomial, so its expanded form is unique)."""
     for x in sp.preorder_traversal(e):
         if x.is_Symbol or x.is_Rational or x.is_Add or x.is_Mul:
             continue
-        if x.is_Pow and x.exp.is_Integer:
+        if x.is_Pow and x.exp.is_Integer and x.exp >= 0:
             continue
         if isinstance(x, _CALLS):
             continue
