@@ -17,7 +17,7 @@ PATH = Path(__file__).resolve().parents[1] / "data" / "mixed_modified.toml"
 @pytest.mark.parametrize("numeric", [False, True])
 def test_mixed_chain_matches_reference(backend, numeric, rng):
     r = kinegen.robot(PATH)
-    k = kinegen.load(r, backend=backend, numeric=numeric)
+    k = kinegen.load(r, backend=backend, numeric=numeric, kernels=["fk", "link_transforms", "points"])
     chain = numeric_chain(r)
     q = rng.uniform(-1.5, 1.5, (64, r.dof))
     for name, ref in (("fk", reference.fk), ("link_transforms", reference.link_transforms),

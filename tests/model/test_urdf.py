@@ -184,9 +184,10 @@ def test_export_round_trip_through_the_urdf_reference(name, rng):
 
 
 def test_exported_puma_imports_to_the_same_kernels(rng):
-    k0 = kinegen.load("puma560", backend="numpy")
+    used = ["fk", "jacobian", "mass_matrix", "rnea"]
+    k0 = kinegen.load("puma560", backend="numpy", kernels=used)
     k1 = kinegen.load(kinegen.robot(to_urdf(kinegen.robot("puma560")), tip="tool", name="puma560_urdf",
-                                    inertia_check="psd"), backend="numpy")
+                                    inertia_check="psd"), backend="numpy", kernels=used)
     q, qd, qdd = rng.uniform(-2, 2, (3, 6))
     for f in ("fk", "jacobian", "mass_matrix"):
         assert relative_error(getattr(k1, f)(q), getattr(k0, f)(q)) < 1e-12
