@@ -59,14 +59,20 @@ def remove_stale(folder: Path, patterns: tuple[str, ...], age: float = STALE_AFT
 
 
 def code_hash() -> str:
-    """Hash of kinegen's own sources and templates: a cached bundle is only valid for the same code."""
+    """Hash of kinegen's own sources and templates: a cached bundle is only valid for the same code.
+
+    The same for a checkout (``src/kinegen`` and ``templates/``) and an installed package (the
+    templates inside it), so ``tools/`` run on a checkout and the installed package share the cache."""
     from .emit.templates import template_dir
     h = hashlib.sha256(__version__.encode())
-    roots = [Path(__file__).resolve().parent, template_dir()]
-    for root in roots:
-        for path in sorted(p for p in root.rglob("*") if p.suffix in (".py", ".j2", ".toml")):
-            h.update(path.relative_to(root).as_posix().encode())
-            h.update(path.read_bytes())
+    package, templates = Path(__file__).resolve().parent, template_dir().resolve()
+    files = [(p.relative_to(package).as_posix(), p) for p in package.rglob("*")
+             if p.suffix in (".py", ".j2", ".toml") and templates not in p.parents]
+    files += [("templates/" + p.relative_to(templates).as_posix(), p) for p in templates.rglob("*")
+              if p.suffix in (".py", ".j2", ".toml")]
+    for name, path in sorted(files):
+        h.update(name.encode())
+        h.update(path.read_bytes())
     return h.hexdigest()[:16]
 
 

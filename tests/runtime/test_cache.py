@@ -54,6 +54,23 @@ def test_another_compiler_setting_in_the_same_process_is_another_build(tmp_path,
     assert runtime_kernels.shared(r, kernels=["fk"]).cache_entry == other.cache_entry
 
 
+def test_code_hash_is_the_same_for_a_checkout_and_an_installed_package(tmp_path):
+    """tools/ run on a checkout (src/kinegen + templates/) and the installed package (templates inside
+    it) read the same cache entries: the code hash does not depend on the layout."""
+    import shutil
+    from kinegen.cache import code_hash
+    from kinegen.emit.templates import template_dir
+    package = Path(kinegen.__file__).resolve().parent
+    site = tmp_path / "site"
+    shutil.copytree(package, site / "kinegen", ignore=shutil.ignore_patterns("__pycache__", "templates"))
+    shutil.copytree(template_dir(), site / "kinegen" / "templates")
+    out = subprocess.run([sys.executable, "-c", "import kinegen, kinegen.cache as c; print(kinegen.__file__, c.code_hash())"],
+                         capture_output=True, text=True, env={**os.environ, "PYTHONPATH": str(site)}, cwd=tmp_path)
+    where, digest = out.stdout.split()
+    assert Path(where).resolve().is_relative_to(site.resolve()), out.stderr
+    assert digest == code_hash()
+
+
 def test_corrupt_cache_entry_is_rebuilt_not_trusted(tmp_path):
     r = kinegen.robot(robot_file(tmp_path, "b"))
     _, entry = fresh_build(tmp_path, r)
