@@ -8,14 +8,14 @@
  *   handbook6r_link_transforms       54 Mu + 25 Ad, 0 Div, 0 sqrt, 12 calls
  *   handbook6r_star_matrices         54 Mu + 26 Ad, 0 Div, 0 sqrt, 10 calls
  *   handbook6r_star_rates            137 Mu + 80 Ad, 0 Div, 0 sqrt, 10 calls
- *   handbook6r_jacobian              46 Mu + 20 Ad, 0 Div, 0 sqrt, 12 calls
- *   handbook6r_link_jacobians        50 Mu + 36 Ad, 0 Div, 0 sqrt, 10 calls
+ *   handbook6r_jacobian              44 Mu + 19 Ad, 0 Div, 0 sqrt, 12 calls
+ *   handbook6r_link_jacobians        53 Mu + 25 Ad, 0 Div, 0 sqrt, 12 calls
  *   handbook6r_link_velocities       103 Mu + 70 Ad, 0 Div, 0 sqrt, 10 calls
  *   handbook6r_link_accelerations    266 Mu + 204 Ad, 0 Div, 0 sqrt, 10 calls
  *   handbook6r_statics               103 Mu + 92 Ad, 0 Div, 0 sqrt, 10 calls
- *   handbook6r_statics_virtual_work  116 Mu + 103 Ad, 0 Div, 0 sqrt, 10 calls
+ *   handbook6r_statics_virtual_work  110 Mu + 83 Ad, 0 Div, 0 sqrt, 12 calls
  *   handbook6r_jacobian_det          8 Mu + 4 Ad, 0 Div, 0 sqrt, 6 calls
- *   handbook6r_analytic_ik           261 Mu + 152 Ad, 10 Div, 10 sqrt, 44 calls
+ *   handbook6r_analytic_ik           257 Mu + 149 Ad, 6 Div, 7 sqrt, 41 calls
  *   handbook6r_jacobian_bias         187 Mu + 124 Ad, 0 Div, 0 sqrt, 10 calls
  *   handbook6r_inverse_velocity      66 Mu + 33 Ad, 2 Div, 0 sqrt, 10 calls
  *   handbook6r_inverse_acceleration  249 Mu + 162 Ad, 2 Div, 0 sqrt, 12 calls
@@ -25,7 +25,7 @@
  *   handbook6r_coriolis              0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   handbook6r_mass_matrix           0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   handbook6r_kinetic_energy        0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
- *   handbook6r_rnea_tool             65 Mu + 35 Ad, 0 Div, 0 sqrt, 12 calls
+ *   handbook6r_rnea_tool             63 Mu + 34 Ad, 0 Div, 0 sqrt, 12 calls
  *   handbook6r_rnea_action           0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   handbook6r_equivalent_inertia    0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   handbook6r_link_kinetic_energy   0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
@@ -770,7 +770,7 @@ void handbook6r_star_rates_batch(size_t n, const double *restrict q_all, const d
 }
 
 /* Manipulator Jacobian at the tool point, rows [v; omega], base frame (eq. 53).
- * 46 Mu + 20 Ad, 0 Div, 0 sqrt, 12 calls
+ * 44 Mu + 19 Ad, 0 Div, 0 sqrt, 12 calls
  * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
  * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
@@ -816,25 +816,24 @@ static inline void handbook6r_jacobian_core(const double *restrict q, const doub
     const double t22 = c1*t20 - params[1]*s1;
     const double t23 = -t1*t19 + t18*t2;
     const double t24 = t18*t4 - t19*t3;
-    const double t25 = -c2*t18 + s2*t19;
-    const double t26 = params[2]*t6 - params[3]*t5;
-    const double t27 = params[2]*t8 - params[3]*t7;
-    const double t28 = -c23*params[2] + params[3]*s23;
+    const double t25 = params[2]*t6 - params[3]*t5;
+    const double t26 = params[2]*t8 - params[3]*t7;
+    const double t27 = -c23*params[2] + params[3]*s23;
     J[0] = t21;
     J[1] = t23;
-    J[2] = t26;
+    J[2] = t25;
     J[3] = 0.0;
     J[4] = 0.0;
     J[5] = 0.0;
     J[6] = t22;
     J[7] = t24;
-    J[8] = t27;
+    J[8] = t26;
     J[9] = 0.0;
     J[10] = 0.0;
     J[11] = 0.0;
     J[12] = 0.0;
-    J[13] = t25;
-    J[14] = t28;
+    J[13] = -t20;
+    J[14] = t27;
     J[15] = 0.0;
     J[16] = 0.0;
     J[17] = 0.0;
@@ -899,7 +898,7 @@ void handbook6r_jacobian_batch(size_t n, const double *restrict q_all, const dou
 }
 
 /* Member Jacobians [U_m; W_m] of each link frame origin (eqs. 40, 51, 53).
- * 50 Mu + 36 Ad, 0 Div, 0 sqrt, 10 calls
+ * 53 Mu + 25 Ad, 0 Div, 0 sqrt, 12 calls
  * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
  * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
@@ -911,63 +910,54 @@ static inline void handbook6r_link_jacobians_core(const double *restrict q, cons
     (void)kg_cos;
     const double s1 = kg_sin[0 * ks];
     const double c1 = kg_cos[0 * ks];
-    const double s23 = kg_sin[1 * ks];
-    const double c23 = kg_cos[1 * ks];
-    const double s2 = kg_sin[2 * ks];
-    const double c2 = kg_cos[2 * ks];
+    const double s2 = kg_sin[1 * ks];
+    const double c2 = kg_cos[1 * ks];
+    const double s23 = kg_sin[2 * ks];
+    const double c23 = kg_cos[2 * ks];
     const double s4 = kg_sin[3 * ks];
     const double c4 = kg_cos[3 * ks];
     const double s5 = kg_sin[4 * ks];
     const double c5 = kg_cos[4 * ks];
-    const double t1 = c2*params[0];
-    const double t2 = -params[0]*s2;
-    const double t3 = c1*c23;
-    const double t4 = -c1*s23;
-    const double t5 = c1*t1 - params[1]*s1;
-    const double t6 = c23*s1;
-    const double t7 = -s1*s23;
-    const double t8 = c1*params[1] + s1*t1;
-    const double t9 = c4*t3 + s1*s4;
-    const double t10 = c4*s1 - s4*t3;
-    const double t11 = params[2]*t3 + params[3]*t4 + t5;
-    const double t12 = -c1*s4 + c4*t6;
-    const double t13 = -c1*c4 - s4*t6;
-    const double t14 = params[2]*t6 + params[3]*t7 + t8;
-    const double t15 = -c4*s23;
-    const double t16 = s23*s4;
-    const double t17 = -c23*params[3] - params[2]*s23 + t2;
-    const double t18 = c5*t4 - s5*t9;
-    const double t19 = c5*t7 - s5*t12;
-    const double t20 = -c23*c5 - s5*t15;
-    const double t21 = c1*t2;
-    const double t22 = -s1*t2;
-    const double t23 = -c1*t5 - s1*t8;
-    const double t24 = c1*t17;
-    const double t25 = -s1*t17;
-    const double t26 = -c1*t11 - s1*t14;
-    const double t27 = -t21 + t24;
-    const double t28 = t22 - t25;
-    const double t29 = -t23 + t26;
-    const double t30 = -c23*t14;
-    const double t31 = t17*t7;
-    const double t32 = t30 - t31;
-    const double t33 = -t30 + t31 + t32;
-    const double t34 = t13*t17;
-    const double t35 = t14*t16;
-    const double t36 = t34 - t35;
-    const double t37 = t10*t14;
-    const double t38 = t11*t13;
-    const double t39 = t37 - t38;
-    const double t40 = -t34 + t35 + t36;
-    const double t41 = -t37 + t38 + t39;
-    const double t42 = t14*t20;
-    const double t43 = t17*t19;
-    const double t44 = t42 - t43;
-    const double t45 = t11*t19;
-    const double t46 = t14*t18;
-    const double t47 = t45 - t46;
-    const double t48 = -t42 + t43 + t44;
-    const double t49 = -t45 + t46 + t47;
+    const double s3 = kg_sin[5 * ks];
+    const double c3 = kg_cos[5 * ks];
+    const double t1 = c1*c2;
+    const double t2 = -c1*s2;
+    const double t3 = c2*s1;
+    const double t4 = -s1*s2;
+    const double t5 = c1*c23;
+    const double t6 = -c1*s23;
+    const double t7 = c23*s1;
+    const double t8 = -s1*s23;
+    const double t9 = c4*t5 + s1*s4;
+    const double t10 = c4*s1 - s4*t5;
+    const double t11 = -c1*s4 + c4*t7;
+    const double t12 = -c1*c4 - s4*t7;
+    const double t13 = -c4*s23;
+    const double t14 = s23*s4;
+    const double t15 = c5*t6 - s5*t9;
+    const double t16 = c5*t8 - s5*t11;
+    const double t17 = -c23*c5 - s5*t13;
+    const double t18 = c2*params[0];
+    const double t19 = -c1*params[1];
+    const double t20 = -s1*t18 + t19;
+    const double t21 = params[1]*s1;
+    const double t22 = c1*t18 - t21;
+    const double t23 = params[0]*t2;
+    const double t24 = params[0]*t4;
+    const double t25 = c3*params[2] + params[0] - params[3]*s3;
+    const double t26 = c3*params[3] + params[2]*s3;
+    const double t27 = c2*t25 - s2*t26;
+    const double t28 = -s1*t27 + t19;
+    const double t29 = c1*t27 - t21;
+    const double t30 = -t1*t26 + t2*t25;
+    const double t31 = t25*t4 - t26*t3;
+    const double t32 = params[2]*t6 - params[3]*t5;
+    const double t33 = params[2]*t8 - params[3]*t7;
+    const double t34 = -c23*params[2] + params[3]*s23;
+    const double t35 = -s1*t27 + t19;
+    const double t36 = c1*t27 - t21;
+    const double t37 = -s1*t27 + t19;
+    const double t38 = c1*t27 - t21;
     J[0] = 0.0;
     J[1] = 0.0;
     J[2] = 0.0;
@@ -1040,20 +1030,20 @@ static inline void handbook6r_link_jacobians_core(const double *restrict q, cons
     J[69] = 0.0;
     J[70] = 0.0;
     J[71] = 0.0;
-    J[72] = -t8;
-    J[73] = t21;
+    J[72] = t20;
+    J[73] = t23;
     J[74] = 0.0;
     J[75] = 0.0;
     J[76] = 0.0;
     J[77] = 0.0;
-    J[78] = t5;
-    J[79] = -t22;
+    J[78] = t22;
+    J[79] = t24;
     J[80] = 0.0;
     J[81] = 0.0;
     J[82] = 0.0;
     J[83] = 0.0;
     J[84] = 0.0;
-    J[85] = t23;
+    J[85] = -t18;
     J[86] = 0.0;
     J[87] = 0.0;
     J[88] = 0.0;
@@ -1076,34 +1066,34 @@ static inline void handbook6r_link_jacobians_core(const double *restrict q, cons
     J[105] = 0.0;
     J[106] = 0.0;
     J[107] = 0.0;
-    J[108] = -t14;
-    J[109] = t24;
-    J[110] = t27;
-    J[111] = t33;
+    J[108] = t28;
+    J[109] = t30;
+    J[110] = t32;
+    J[111] = 0.0;
     J[112] = 0.0;
     J[113] = 0.0;
-    J[114] = t11;
-    J[115] = -t25;
-    J[116] = t28;
+    J[114] = t29;
+    J[115] = t31;
+    J[116] = t33;
     J[117] = 0.0;
     J[118] = 0.0;
     J[119] = 0.0;
     J[120] = 0.0;
-    J[121] = t26;
-    J[122] = t29;
+    J[121] = -t27;
+    J[122] = t34;
     J[123] = 0.0;
     J[124] = 0.0;
     J[125] = 0.0;
     J[126] = 0.0;
     J[127] = -s1;
     J[128] = -s1;
-    J[129] = t4;
+    J[129] = t6;
     J[130] = 0.0;
     J[131] = 0.0;
     J[132] = 0.0;
     J[133] = c1;
     J[134] = c1;
-    J[135] = t7;
+    J[135] = t8;
     J[136] = 0.0;
     J[137] = 0.0;
     J[138] = 1.0;
@@ -1112,87 +1102,87 @@ static inline void handbook6r_link_jacobians_core(const double *restrict q, cons
     J[141] = -c23;
     J[142] = 0.0;
     J[143] = 0.0;
-    J[144] = -t14;
-    J[145] = t24;
-    J[146] = t27;
-    J[147] = t33;
-    J[148] = t40;
+    J[144] = t35;
+    J[145] = t30;
+    J[146] = t32;
+    J[147] = 0.0;
+    J[148] = 0.0;
     J[149] = 0.0;
-    J[150] = t11;
-    J[151] = -t25;
-    J[152] = t28;
+    J[150] = t36;
+    J[151] = t31;
+    J[152] = t33;
     J[153] = 0.0;
     J[154] = 0.0;
     J[155] = 0.0;
     J[156] = 0.0;
-    J[157] = t26;
-    J[158] = t29;
+    J[157] = -t27;
+    J[158] = t34;
     J[159] = 0.0;
-    J[160] = t41;
+    J[160] = 0.0;
     J[161] = 0.0;
     J[162] = 0.0;
     J[163] = -s1;
     J[164] = -s1;
-    J[165] = t4;
+    J[165] = t6;
     J[166] = -t10;
     J[167] = 0.0;
     J[168] = 0.0;
     J[169] = c1;
     J[170] = c1;
-    J[171] = t7;
-    J[172] = -t13;
+    J[171] = t8;
+    J[172] = -t12;
     J[173] = 0.0;
     J[174] = 1.0;
     J[175] = 0.0;
     J[176] = 0.0;
     J[177] = -c23;
-    J[178] = -t16;
+    J[178] = -t14;
     J[179] = 0.0;
-    J[180] = -t14;
-    J[181] = t24;
-    J[182] = t27;
-    J[183] = t33;
-    J[184] = t40;
-    J[185] = t48;
-    J[186] = t11;
-    J[187] = -t25;
-    J[188] = t28;
+    J[180] = t37;
+    J[181] = t30;
+    J[182] = t32;
+    J[183] = 0.0;
+    J[184] = 0.0;
+    J[185] = 0.0;
+    J[186] = t38;
+    J[187] = t31;
+    J[188] = t33;
     J[189] = 0.0;
     J[190] = 0.0;
     J[191] = 0.0;
     J[192] = 0.0;
-    J[193] = t26;
-    J[194] = t29;
+    J[193] = -t27;
+    J[194] = t34;
     J[195] = 0.0;
-    J[196] = t41;
-    J[197] = t49;
+    J[196] = 0.0;
+    J[197] = 0.0;
     J[198] = 0.0;
     J[199] = -s1;
     J[200] = -s1;
-    J[201] = t4;
+    J[201] = t6;
     J[202] = -t10;
-    J[203] = t18;
+    J[203] = t15;
     J[204] = 0.0;
     J[205] = c1;
     J[206] = c1;
-    J[207] = t7;
-    J[208] = -t13;
-    J[209] = t19;
+    J[207] = t8;
+    J[208] = -t12;
+    J[209] = t16;
     J[210] = 1.0;
     J[211] = 0.0;
     J[212] = 0.0;
     J[213] = -c23;
-    J[214] = -t16;
-    J[215] = t20;
+    J[214] = -t14;
+    J[215] = t17;
 }
 
 void handbook6r_link_jacobians(const double *restrict q, const double *restrict params, double *restrict J)
 {
     const double t0 = q[1] + q[2];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], t0, q[1], q[3], q[4]};
+    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4], q[2]};
     double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
+    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
@@ -1203,20 +1193,21 @@ void handbook6r_link_jacobians(const double *restrict q, const double *restrict 
  * each sample's arithmetic straight into its place in the output. */
 void handbook6r_link_jacobians_batch(size_t n, const double *restrict q_all, const double *restrict params, double *restrict J_all)
 {
-    double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
-    double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
+    double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
+    double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
         for (size_t i = 0; i < m; ++i) {
             const double *restrict q = q_all + 6 * (i0 + i);
             const double t0 = q[1] + q[2];
             kg_arg[0 * KINEGEN_BLOCK + i] = q[0];
-            kg_arg[1 * KINEGEN_BLOCK + i] = t0;
-            kg_arg[2 * KINEGEN_BLOCK + i] = q[1];
+            kg_arg[1 * KINEGEN_BLOCK + i] = q[1];
+            kg_arg[2 * KINEGEN_BLOCK + i] = t0;
             kg_arg[3 * KINEGEN_BLOCK + i] = q[3];
             kg_arg[4 * KINEGEN_BLOCK + i] = q[4];
+            kg_arg[5 * KINEGEN_BLOCK + i] = q[2];
         }
-        for (size_t j = 0; j < 5 * KINEGEN_BLOCK; ++j) {
+        for (size_t j = 0; j < 6 * KINEGEN_BLOCK; ++j) {
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
@@ -1756,7 +1747,7 @@ void handbook6r_statics_batch(size_t n, const double *restrict q_all, const doub
 }
 
 /* Static actuator torques by virtual work, -sum J_n^T [F_n; M_n] (eq. 89).
- * 116 Mu + 103 Ad, 0 Div, 0 sqrt, 10 calls
+ * 110 Mu + 83 Ad, 0 Div, 0 sqrt, 12 calls
  * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
  * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
@@ -1769,85 +1760,76 @@ static inline void handbook6r_statics_virtual_work_core(const double *restrict q
     (void)kg_cos;
     const double s1 = kg_sin[0 * ks];
     const double c1 = kg_cos[0 * ks];
-    const double s23 = kg_sin[1 * ks];
-    const double c23 = kg_cos[1 * ks];
-    const double s2 = kg_sin[2 * ks];
-    const double c2 = kg_cos[2 * ks];
+    const double s2 = kg_sin[1 * ks];
+    const double c2 = kg_cos[1 * ks];
+    const double s23 = kg_sin[2 * ks];
+    const double c23 = kg_cos[2 * ks];
     const double s4 = kg_sin[3 * ks];
     const double c4 = kg_cos[3 * ks];
     const double s5 = kg_sin[4 * ks];
     const double c5 = kg_cos[4 * ks];
-    const double t1 = c2*params[0];
-    const double t2 = -params[0]*s2;
-    const double t3 = c1*c23;
-    const double t4 = -c1*s23;
-    const double t5 = c1*t1 - params[1]*s1;
-    const double t6 = c23*s1;
-    const double t7 = -s1*s23;
-    const double t8 = c1*params[1] + s1*t1;
-    const double t9 = c4*t3 + s1*s4;
-    const double t10 = c4*s1 - s4*t3;
-    const double t11 = params[2]*t3 + params[3]*t4 + t5;
-    const double t12 = -c1*s4 + c4*t6;
-    const double t13 = -c1*c4 - s4*t6;
-    const double t14 = params[2]*t6 + params[3]*t7 + t8;
-    const double t15 = -c4*s23;
-    const double t16 = s23*s4;
-    const double t17 = -c23*params[3] - params[2]*s23 + t2;
-    const double t18 = c5*t4 - s5*t9;
-    const double t19 = c5*t7 - s5*t12;
-    const double t20 = -c23*c5 - s5*t15;
-    const double t21 = c1*t2;
-    const double t22 = -s1*t2;
-    const double t23 = -c1*t5 - s1*t8;
-    const double t24 = c1*t17;
-    const double t25 = -s1*t17;
-    const double t26 = -c1*t11 - s1*t14;
-    const double t27 = -t21 + t24;
-    const double t28 = t22 - t25;
-    const double t29 = -t23 + t26;
-    const double t30 = -c23*t14;
-    const double t31 = t17*t7;
-    const double t32 = t30 - t31;
-    const double t33 = -t30 + t31 + t32;
-    const double t34 = t13*t17;
-    const double t35 = t14*t16;
-    const double t36 = t34 - t35;
-    const double t37 = t10*t14;
-    const double t38 = t11*t13;
-    const double t39 = t37 - t38;
-    const double t40 = -t34 + t35 + t36;
-    const double t41 = -t37 + t38 + t39;
-    const double t42 = t14*t20;
-    const double t43 = t17*t19;
-    const double t44 = t42 - t43;
-    const double t45 = t11*t19;
-    const double t46 = t14*t18;
-    const double t47 = t45 - t46;
-    const double t48 = -t42 + t43 + t44;
-    const double t49 = -t45 + t46 + t47;
-    const double t50 = -t11*w[19] - t11*w[25] - t11*w[31] + t14*w[18] + t14*w[24] + t14*w[30] - t5*w[13] + t8*w[12] - w[11] - w[17] - w[23] - w[29] - w[35] - w[5];
-    const double t51 = c1*w[16] + c1*w[22] + c1*w[28] + c1*w[34] - s1*w[15] - s1*w[21] - s1*w[27] - s1*w[33];
-    const double t52 = -c1*w[10] + s1*w[9] - t21*w[12] + t22*w[13] - t23*w[14] - t24*w[18] - t24*w[24] - t24*w[30] + t25*w[19] + t25*w[25] + t25*w[31] - t26*w[20] - t26*w[26] - t26*w[32] - t51;
-    const double t53 = -t27*w[18] - t27*w[24] - t27*w[30] - t28*w[19] - t28*w[25] - t28*w[31] - t29*w[20] - t29*w[26] - t29*w[32] - t51;
-    const double t54 = c23*w[23] + c23*w[29] + c23*w[35] - t33*w[18] - t33*w[24] - t33*w[30] - t4*w[21] - t4*w[27] - t4*w[33] - t7*w[22] - t7*w[28] - t7*w[34];
-    const double t55 = t10*w[27] + t10*w[33] + t13*w[28] + t13*w[34] + t16*w[29] + t16*w[35] - t40*w[24] - t40*w[30] - t41*w[26] - t41*w[32];
-    const double t56 = -t18*w[33] - t19*w[34] - t20*w[35] - t48*w[30] - t49*w[32];
-    tau[0] = t50;
-    tau[1] = t52;
-    tau[2] = t53;
-    tau[3] = t54;
-    tau[4] = t55;
-    tau[5] = t56;
+    const double s3 = kg_sin[5 * ks];
+    const double c3 = kg_cos[5 * ks];
+    const double t1 = c1*c2;
+    const double t2 = -c1*s2;
+    const double t3 = c2*s1;
+    const double t4 = -s1*s2;
+    const double t5 = c1*c23;
+    const double t6 = -c1*s23;
+    const double t7 = c23*s1;
+    const double t8 = -s1*s23;
+    const double t9 = c4*t5 + s1*s4;
+    const double t10 = c4*s1 - s4*t5;
+    const double t11 = -c1*s4 + c4*t7;
+    const double t12 = -c1*c4 - s4*t7;
+    const double t13 = -c4*s23;
+    const double t14 = s23*s4;
+    const double t15 = c5*t6 - s5*t9;
+    const double t16 = c5*t8 - s5*t11;
+    const double t17 = -c23*c5 - s5*t13;
+    const double t18 = c2*params[0];
+    const double t19 = -c1*params[1];
+    const double t20 = -s1*t18 + t19;
+    const double t21 = params[1]*s1;
+    const double t22 = c1*t18 - t21;
+    const double t23 = params[0]*t2;
+    const double t24 = params[0]*t4;
+    const double t25 = c3*params[2] + params[0] - params[3]*s3;
+    const double t26 = c3*params[3] + params[2]*s3;
+    const double t27 = c2*t25 - s2*t26;
+    const double t28 = -s1*t27 + t19;
+    const double t29 = c1*t27 - t21;
+    const double t30 = -t1*t26 + t2*t25;
+    const double t31 = t25*t4 - t26*t3;
+    const double t32 = params[2]*t6 - params[3]*t5;
+    const double t33 = params[2]*t8 - params[3]*t7;
+    const double t34 = -c23*params[2] + params[3]*s23;
+    const double t35 = -s1*t27 + t19;
+    const double t36 = c1*t27 - t21;
+    const double t37 = -s1*t27 + t19;
+    const double t38 = c1*t27 - t21;
+    const double t39 = -t20*w[12] - t22*w[13] - t28*w[18] - t29*w[19] - t35*w[24] - t36*w[25] - t37*w[30] - t38*w[31] - w[11] - w[17] - w[23] - w[29] - w[35] - w[5];
+    const double t40 = c1*w[16] + c1*w[22] + c1*w[28] + c1*w[34] - s1*w[15] - s1*w[21] - s1*w[27] - s1*w[33];
+    const double t41 = -c1*w[10] + s1*w[9] + t18*w[14] - t23*w[12] - t24*w[13] + t27*w[20] + t27*w[26] + t27*w[32] - t30*w[18] - t30*w[24] - t30*w[30] - t31*w[19] - t31*w[25] - t31*w[31] - t40;
+    const double t42 = -t32*w[18] - t32*w[24] - t32*w[30] - t33*w[19] - t33*w[25] - t33*w[31] - t34*w[20] - t34*w[26] - t34*w[32] - t40;
+    const double t43 = c23*w[23] + c23*w[29] + c23*w[35] - t6*w[21] - t6*w[27] - t6*w[33] - t8*w[22] - t8*w[28] - t8*w[34];
+    const double t44 = t10*w[27] + t10*w[33] + t12*w[28] + t12*w[34] + t14*w[29] + t14*w[35];
+    const double t45 = -t15*w[33] - t16*w[34] - t17*w[35];
+    tau[0] = t39;
+    tau[1] = t41;
+    tau[2] = t42;
+    tau[3] = t43;
+    tau[4] = t44;
+    tau[5] = t45;
 }
 
 void handbook6r_statics_virtual_work(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau)
 {
     const double t0 = q[1] + q[2];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[0], t0, q[1], q[3], q[4]};
+    const double kg_arg[8] = {q[0], q[1], t0, q[3], q[4], q[2]};
     double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(5, 8); ++j) {
+    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
         kg_sin[j] = sin(kg_arg[j]);
         kg_cos[j] = cos(kg_arg[j]);
     }
@@ -1858,20 +1840,21 @@ void handbook6r_statics_virtual_work(const double *restrict q, const double *res
  * each sample's arithmetic straight into its place in the output. */
 void handbook6r_statics_virtual_work_batch(size_t n, const double *restrict q_all, const double *restrict w_all, const double *restrict params, double *restrict tau_all)
 {
-    double kg_arg[5 * KINEGEN_BLOCK] = {0.0};
-    double kg_sin[5 * KINEGEN_BLOCK], kg_cos[5 * KINEGEN_BLOCK];
+    double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
+    double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
     for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
         const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
         for (size_t i = 0; i < m; ++i) {
             const double *restrict q = q_all + 6 * (i0 + i);
             const double t0 = q[1] + q[2];
             kg_arg[0 * KINEGEN_BLOCK + i] = q[0];
-            kg_arg[1 * KINEGEN_BLOCK + i] = t0;
-            kg_arg[2 * KINEGEN_BLOCK + i] = q[1];
+            kg_arg[1 * KINEGEN_BLOCK + i] = q[1];
+            kg_arg[2 * KINEGEN_BLOCK + i] = t0;
             kg_arg[3 * KINEGEN_BLOCK + i] = q[3];
             kg_arg[4 * KINEGEN_BLOCK + i] = q[4];
+            kg_arg[5 * KINEGEN_BLOCK + i] = q[2];
         }
-        for (size_t j = 0; j < 5 * KINEGEN_BLOCK; ++j) {
+        for (size_t j = 0; j < 6 * KINEGEN_BLOCK; ++j) {
             kg_sin[j] = sin(kg_arg[j]);
             kg_cos[j] = cos(kg_arg[j]);
         }
@@ -1891,15 +1874,15 @@ static inline void handbook6r_jacobian_det_core(const double *restrict q, const 
     (void)params;
     (void)kg_sin;
     (void)kg_cos;
-    const double s3 = kg_sin[0 * ks];
-    const double c3 = kg_cos[0 * ks];
-    const double s23 = kg_sin[1 * ks];
-    const double c23 = kg_cos[1 * ks];
-    const double c2 = kg_cos[2 * ks];
+    const double s23 = kg_sin[0 * ks];
+    const double c23 = kg_cos[0 * ks];
+    const double c2 = kg_cos[1 * ks];
+    const double s3 = kg_sin[2 * ks];
+    const double c3 = kg_cos[2 * ks];
     const double s5 = kg_sin[3 * ks];
-    const double t1 = c3*params[3] + params[2]*s3;
-    const double t2 = c2*params[0] + c23*params[2] - params[3]*s23;
-    const double t3 = -params[0]*s5*t1*t2;
+    const double t1 = c2*params[0] + c23*params[2] - params[3]*s23;
+    const double t2 = params[0]*(c3*params[3] + params[2]*s3);
+    const double t3 = -s5*t1*t2;
     det[0] = t3;
 }
 
@@ -1907,7 +1890,7 @@ void handbook6r_jacobian_det(const double *restrict q, const double *restrict pa
 {
     const double t0 = q[1] + q[2];
     /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[2], t0, q[1], q[4]};
+    const double kg_arg[8] = {t0, q[1], q[2], q[4]};
     double kg_sin[8], kg_cos[8];
     for (int j = 0; j < KINEGEN_TRIG(4, 8); ++j) {
         kg_sin[j] = sin(kg_arg[j]);
@@ -1927,9 +1910,9 @@ void handbook6r_jacobian_det_batch(size_t n, const double *restrict q_all, const
         for (size_t i = 0; i < m; ++i) {
             const double *restrict q = q_all + 6 * (i0 + i);
             const double t0 = q[1] + q[2];
-            kg_arg[0 * KINEGEN_BLOCK + i] = q[2];
-            kg_arg[1 * KINEGEN_BLOCK + i] = t0;
-            kg_arg[2 * KINEGEN_BLOCK + i] = q[1];
+            kg_arg[0 * KINEGEN_BLOCK + i] = t0;
+            kg_arg[1 * KINEGEN_BLOCK + i] = q[1];
+            kg_arg[2 * KINEGEN_BLOCK + i] = q[2];
             kg_arg[3 * KINEGEN_BLOCK + i] = q[4];
         }
         for (size_t j = 0; j < 4 * KINEGEN_BLOCK; ++j) {
@@ -1942,7 +1925,7 @@ void handbook6r_jacobian_det_batch(size_t n, const double *restrict q_all, const
 }
 
 /* Inverse kinematics, all 8 branches: rows [q1..q6, shoulder margin, elbow margin, s5, phi] (PUMA report Section 1.5).
- * 261 Mu + 152 Ad, 10 Div, 10 sqrt, 44 calls
+ * 257 Mu + 149 Ad, 6 Div, 7 sqrt, 41 calls
  * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
  * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
@@ -1981,16 +1964,16 @@ static inline void handbook6r_analytic_ik_core(const double *restrict T, const d
     const double t28 = 1.0/(((t24*t24) + (t25*t25)));
     const double t29 = t26*t28;
     const double t30 = t27*t28;
-    const double t31 = t23*t30;
-    const double t32 = t22*t29;
-    const double t33 = -t31*t9 + t32*t9;
-    const double t34 = t22*t30;
-    const double t35 = t23*t29;
+    const double t31 = t22*t29;
+    const double t32 = t23*t30;
+    const double t33 = t31*t9 - t32*t9;
+    const double t34 = t23*t29;
+    const double t35 = t22*t30;
     const double t36 = -t34*t9 - t35*t9;
-    const double t37 = -t11*t31 + t11*t32;
+    const double t37 = t11*t31 - t11*t32;
     const double t38 = -t11*t34 - t11*t35;
     const double t39 = -t34 - t35;
-    const double t40 = t23*t30 - t32;
+    const double t40 = -t31 + t32;
     const double t41 = T[0]*t33 + T[4]*t37 + T[8]*t39;
     const double t42 = T[1]*t33 + T[5]*t37 + T[9]*t39;
     const double t43 = T[10]*t39 + T[2]*t33 + T[6]*t37;
@@ -2014,143 +1997,136 @@ static inline void handbook6r_analytic_ik_core(const double *restrict T, const d
     const double t61 = atan2(t57, t55);
     const double t62 = t59 - copysign(3.141592653589793, t59);
     const double t63 = t61 - copysign(3.141592653589793, t61);
-    const double t64 = 1.0/(t16);
-    const double t65 = -t18*t64 + 1.0;
-    const double t66 = sqrt(fmax(0.0, t16 - t18));
-    const double t67 = t64*(t2*t66 + t21);
-    const double t68 = t64*(-t1*t66 + t15*t2);
-    const double t69 = params[0] + params[2]*t67 - params[3]*t68;
-    const double t70 = params[2]*t68 + params[3]*t67;
-    const double t71 = -T[11]*t70 + t12*t69;
-    const double t72 = -T[11]*t69 - t12*t70;
-    const double t73 = 1.0/(((t69*t69) + (t70*t70)));
-    const double t74 = t71*t73;
-    const double t75 = t72*t73;
-    const double t76 = t67*t74;
-    const double t77 = t68*t75;
-    const double t78 = t76*t9 - t77*t9;
-    const double t79 = t67*t75;
-    const double t80 = t68*t74;
-    const double t81 = -t79*t9 - t80*t9;
-    const double t82 = t11*t76 - t11*t77;
-    const double t83 = -t11*t79 - t11*t80;
-    const double t84 = -t79 - t80;
-    const double t85 = t68*t75 - t76;
-    const double t86 = T[0]*t78 + T[4]*t82 + T[8]*t84;
-    const double t87 = T[1]*t78 + T[5]*t82 + T[9]*t84;
-    const double t88 = T[10]*t84 + T[2]*t78 + T[6]*t82;
-    const double t89 = T[10]*t85 + T[2]*t81 + T[6]*t83;
-    const double t90 = atan2(t75, t74);
-    const double t91 = atan2(t68, t67);
-    const double t92 = copysign(1.0, t89);
-    const double t93 = -t46 + t86*t92;
-    const double t94 = -t45*t92 - t87;
-    const double t95 = atan2(t94, t93);
-    const double t96 = t47*t94 - t88*t93;
-    const double t97 = -t47*t93 - t88*t94;
-    const double t98 = t92*t97;
-    const double t99 = sqrt((t47*t47) + (t88*t88));
-    const double t100 = atan2(t47, -t88);
-    const double t101 = atan2(t99, t89);
-    const double t102 = atan2(t98, t96);
-    const double t103 = t100 - copysign(3.141592653589793, t100);
-    const double t104 = t102 - copysign(3.141592653589793, t102);
-    const double t105 = 1.0/(t5);
-    const double t106 = -t105*t3 + 1.0;
-    const double t107 = sqrt(fmax(0.0, -t3 + t5));
-    const double t108 = t105*(-T[3]*t107 + T[7]*params[1]);
-    const double t109 = t105*(-T[7]*t107 - t10);
-    const double t110 = T[3]*t108 + T[7]*t109;
-    const double t111 = -T[3]*t109 + T[7]*t108;
-    const double t112 = (t110*t110) + (t111*t111) + t14;
-    const double t113 = 1.0/(t16);
-    const double t114 = (t112*t112);
-    const double t115 = -t113*t114 + 1.0;
-    const double t116 = sqrt(fmax(0.0, -t114 + t16));
-    const double t117 = t1*t112;
-    const double t118 = t113*(-t116*t2 + t117);
-    const double t119 = t113*(t1*t116 + t112*t2);
-    const double t120 = params[0] + params[2]*t118 - params[3]*t119;
-    const double t121 = params[2]*t119 + params[3]*t118;
-    const double t122 = -T[11]*t121 + t110*t120;
-    const double t123 = -T[11]*t120 - t110*t121;
-    const double t124 = 1.0/(((t120*t120) + (t121*t121)));
-    const double t125 = t122*t124;
-    const double t126 = t123*t124;
-    const double t127 = t118*t125;
-    const double t128 = t119*t126;
-    const double t129 = t108*t127 - t108*t128;
-    const double t130 = t118*t126;
-    const double t131 = t119*t125;
-    const double t132 = -t108*t130 - t108*t131;
-    const double t133 = t109*t127 - t109*t128;
-    const double t134 = -t109*t130 - t109*t131;
-    const double t135 = -t130 - t131;
-    const double t136 = t119*t126 - t127;
-    const double t137 = T[0]*t129 + T[4]*t133 + T[8]*t135;
-    const double t138 = T[1]*t129 + T[5]*t133 + T[9]*t135;
-    const double t139 = T[10]*t135 + T[2]*t129 + T[6]*t133;
-    const double t140 = T[10]*t136 + T[2]*t132 + T[6]*t134;
-    const double t141 = -T[0]*t109 + T[4]*t108;
-    const double t142 = -T[1]*t109 + T[5]*t108;
-    const double t143 = -T[2]*t109 + T[6]*t108;
-    const double t144 = atan2(t109, t108);
-    const double t145 = atan2(t126, t125);
-    const double t146 = atan2(t119, t118);
-    const double t147 = copysign(1.0, t140);
-    const double t148 = t137*t147 - t142;
-    const double t149 = -t138 - t141*t147;
-    const double t150 = atan2(t149, t148);
-    const double t151 = -t139*t148 + t143*t149;
-    const double t152 = -t139*t149 - t143*t148;
-    const double t153 = t147*t152;
-    const double t154 = sqrt((t139*t139) + (t143*t143));
-    const double t155 = atan2(t143, -t139);
-    const double t156 = atan2(t154, t140);
-    const double t157 = atan2(t153, t151);
-    const double t158 = t155 - copysign(3.141592653589793, t155);
-    const double t159 = t157 - copysign(3.141592653589793, t157);
-    const double t160 = 1.0/(t16);
-    const double t161 = -t114*t160 + 1.0;
-    const double t162 = sqrt(fmax(0.0, -t114 + t16));
-    const double t163 = t160*(t117 + t162*t2);
-    const double t164 = t160*(-t1*t162 + t112*t2);
-    const double t165 = params[0] + params[2]*t163 - params[3]*t164;
-    const double t166 = params[2]*t164 + params[3]*t163;
-    const double t167 = -T[11]*t166 + t110*t165;
-    const double t168 = -T[11]*t165 - t110*t166;
-    const double t169 = 1.0/(((t165*t165) + (t166*t166)));
-    const double t170 = t167*t169;
-    const double t171 = t168*t169;
-    const double t172 = t163*t170;
-    const double t173 = t164*t171;
-    const double t174 = t108*t172 - t108*t173;
-    const double t175 = t163*t171;
-    const double t176 = t164*t170;
-    const double t177 = -t108*t175 - t108*t176;
-    const double t178 = t109*t172 - t109*t173;
-    const double t179 = -t109*t175 - t109*t176;
-    const double t180 = -t175 - t176;
-    const double t181 = t164*t171 - t172;
-    const double t182 = T[0]*t174 + T[4]*t178 + T[8]*t180;
-    const double t183 = T[1]*t174 + T[5]*t178 + T[9]*t180;
-    const double t184 = T[10]*t180 + T[2]*t174 + T[6]*t178;
-    const double t185 = T[10]*t181 + T[2]*t177 + T[6]*t179;
-    const double t186 = atan2(t171, t170);
-    const double t187 = atan2(t164, t163);
-    const double t188 = copysign(1.0, t185);
-    const double t189 = -t142 + t182*t188;
-    const double t190 = -t141*t188 - t183;
-    const double t191 = atan2(t190, t189);
-    const double t192 = t143*t190 - t184*t189;
-    const double t193 = -t143*t189 - t184*t190;
-    const double t194 = t188*t193;
-    const double t195 = sqrt((t143*t143) + (t184*t184));
-    const double t196 = atan2(t143, -t184);
-    const double t197 = atan2(t195, t185);
-    const double t198 = atan2(t194, t192);
-    const double t199 = t196 - copysign(3.141592653589793, t196);
-    const double t200 = t198 - copysign(3.141592653589793, t198);
+    const double t64 = -t17*t18 + 1.0;
+    const double t65 = t17*(t2*t20 + t21);
+    const double t66 = t17*(-t1*t20 + t15*t2);
+    const double t67 = params[0] + params[2]*t65 - params[3]*t66;
+    const double t68 = params[2]*t66 + params[3]*t65;
+    const double t69 = -T[11]*t68 + t12*t67;
+    const double t70 = -T[11]*t67 - t12*t68;
+    const double t71 = 1.0/(((t67*t67) + (t68*t68)));
+    const double t72 = t69*t71;
+    const double t73 = t70*t71;
+    const double t74 = t65*t72;
+    const double t75 = t66*t73;
+    const double t76 = t74*t9 - t75*t9;
+    const double t77 = t65*t73;
+    const double t78 = t66*t72;
+    const double t79 = -t77*t9 - t78*t9;
+    const double t80 = t11*t74 - t11*t75;
+    const double t81 = -t11*t77 - t11*t78;
+    const double t82 = -t77 - t78;
+    const double t83 = -t74 + t75;
+    const double t84 = T[0]*t76 + T[4]*t80 + T[8]*t82;
+    const double t85 = T[1]*t76 + T[5]*t80 + T[9]*t82;
+    const double t86 = T[10]*t82 + T[2]*t76 + T[6]*t80;
+    const double t87 = T[10]*t83 + T[2]*t79 + T[6]*t81;
+    const double t88 = atan2(t73, t72);
+    const double t89 = atan2(t66, t65);
+    const double t90 = copysign(1.0, t87);
+    const double t91 = -t46 + t84*t90;
+    const double t92 = -t45*t90 - t85;
+    const double t93 = atan2(t92, t91);
+    const double t94 = t47*t92 - t86*t91;
+    const double t95 = -t47*t91 - t86*t92;
+    const double t96 = t90*t95;
+    const double t97 = sqrt((t47*t47) + (t86*t86));
+    const double t98 = atan2(t47, -t86);
+    const double t99 = atan2(t97, t87);
+    const double t100 = atan2(t96, t94);
+    const double t101 = t98 - copysign(3.141592653589793, t98);
+    const double t102 = t100 - copysign(3.141592653589793, t100);
+    const double t103 = -t3*t6 + 1.0;
+    const double t104 = t6*(-T[3]*t8 + T[7]*params[1]);
+    const double t105 = t6*(-T[7]*t8 - t10);
+    const double t106 = T[3]*t104 + T[7]*t105;
+    const double t107 = -T[3]*t105 + T[7]*t104;
+    const double t108 = (t106*t106) + (t107*t107) + t14;
+    const double t109 = (t108*t108);
+    const double t110 = -t109*t17 + 1.0;
+    const double t111 = sqrt(fmax(0.0, -t109 + t16));
+    const double t112 = t1*t108;
+    const double t113 = t17*(-t111*t2 + t112);
+    const double t114 = t17*(t1*t111 + t108*t2);
+    const double t115 = params[0] + params[2]*t113 - params[3]*t114;
+    const double t116 = params[2]*t114 + params[3]*t113;
+    const double t117 = -T[11]*t116 + t106*t115;
+    const double t118 = -T[11]*t115 - t106*t116;
+    const double t119 = 1.0/(((t115*t115) + (t116*t116)));
+    const double t120 = t117*t119;
+    const double t121 = t118*t119;
+    const double t122 = t113*t120;
+    const double t123 = t114*t121;
+    const double t124 = t104*t122 - t104*t123;
+    const double t125 = t113*t121;
+    const double t126 = t114*t120;
+    const double t127 = -t104*t125 - t104*t126;
+    const double t128 = t105*t122 - t105*t123;
+    const double t129 = -t105*t125 - t105*t126;
+    const double t130 = -t125 - t126;
+    const double t131 = -t122 + t123;
+    const double t132 = T[0]*t124 + T[4]*t128 + T[8]*t130;
+    const double t133 = T[1]*t124 + T[5]*t128 + T[9]*t130;
+    const double t134 = T[10]*t130 + T[2]*t124 + T[6]*t128;
+    const double t135 = T[10]*t131 + T[2]*t127 + T[6]*t129;
+    const double t136 = -T[0]*t105 + T[4]*t104;
+    const double t137 = -T[1]*t105 + T[5]*t104;
+    const double t138 = -T[2]*t105 + T[6]*t104;
+    const double t139 = atan2(t105, t104);
+    const double t140 = atan2(t121, t120);
+    const double t141 = atan2(t114, t113);
+    const double t142 = copysign(1.0, t135);
+    const double t143 = t132*t142 - t137;
+    const double t144 = -t133 - t136*t142;
+    const double t145 = atan2(t144, t143);
+    const double t146 = -t134*t143 + t138*t144;
+    const double t147 = -t134*t144 - t138*t143;
+    const double t148 = t142*t147;
+    const double t149 = sqrt((t134*t134) + (t138*t138));
+    const double t150 = atan2(t138, -t134);
+    const double t151 = atan2(t149, t135);
+    const double t152 = atan2(t148, t146);
+    const double t153 = t150 - copysign(3.141592653589793, t150);
+    const double t154 = t152 - copysign(3.141592653589793, t152);
+    const double t155 = -t109*t17 + 1.0;
+    const double t156 = t17*(t111*t2 + t112);
+    const double t157 = t17*(-t1*t111 + t108*t2);
+    const double t158 = params[0] + params[2]*t156 - params[3]*t157;
+    const double t159 = params[2]*t157 + params[3]*t156;
+    const double t160 = -T[11]*t159 + t106*t158;
+    const double t161 = -T[11]*t158 - t106*t159;
+    const double t162 = 1.0/(((t158*t158) + (t159*t159)));
+    const double t163 = t160*t162;
+    const double t164 = t161*t162;
+    const double t165 = t156*t163;
+    const double t166 = t157*t164;
+    const double t167 = t104*t165 - t104*t166;
+    const double t168 = t156*t164;
+    const double t169 = t157*t163;
+    const double t170 = -t104*t168 - t104*t169;
+    const double t171 = t105*t165 - t105*t166;
+    const double t172 = -t105*t168 - t105*t169;
+    const double t173 = -t168 - t169;
+    const double t174 = -t165 + t166;
+    const double t175 = T[0]*t167 + T[4]*t171 + T[8]*t173;
+    const double t176 = T[1]*t167 + T[5]*t171 + T[9]*t173;
+    const double t177 = T[10]*t173 + T[2]*t167 + T[6]*t171;
+    const double t178 = T[10]*t174 + T[2]*t170 + T[6]*t172;
+    const double t179 = atan2(t164, t163);
+    const double t180 = atan2(t157, t156);
+    const double t181 = copysign(1.0, t178);
+    const double t182 = -t137 + t175*t181;
+    const double t183 = -t136*t181 - t176;
+    const double t184 = atan2(t183, t182);
+    const double t185 = t138*t183 - t177*t182;
+    const double t186 = -t138*t182 - t177*t183;
+    const double t187 = t181*t186;
+    const double t188 = sqrt((t138*t138) + (t177*t177));
+    const double t189 = atan2(t138, -t177);
+    const double t190 = atan2(t188, t178);
+    const double t191 = atan2(t187, t185);
+    const double t192 = t189 - copysign(3.141592653589793, t189);
+    const double t193 = t191 - copysign(3.141592653589793, t191);
     ik[0] = t48;
     ik[1] = t49;
     ik[2] = t50;
@@ -2172,65 +2148,65 @@ static inline void handbook6r_analytic_ik_core(const double *restrict T, const d
     ik[18] = -t58;
     ik[19] = t54;
     ik[20] = t48;
-    ik[21] = t90;
-    ik[22] = t91;
-    ik[23] = t100;
-    ik[24] = t101;
-    ik[25] = t102;
+    ik[21] = t88;
+    ik[22] = t89;
+    ik[23] = t98;
+    ik[24] = t99;
+    ik[25] = t100;
     ik[26] = t7;
-    ik[27] = t65;
-    ik[28] = t99;
-    ik[29] = t95;
+    ik[27] = t64;
+    ik[28] = t97;
+    ik[29] = t93;
     ik[30] = t48;
-    ik[31] = t90;
-    ik[32] = t91;
-    ik[33] = t103;
-    ik[34] = -t101;
-    ik[35] = t104;
+    ik[31] = t88;
+    ik[32] = t89;
+    ik[33] = t101;
+    ik[34] = -t99;
+    ik[35] = t102;
     ik[36] = t7;
-    ik[37] = t65;
-    ik[38] = -t99;
-    ik[39] = t95;
-    ik[40] = t144;
-    ik[41] = t145;
-    ik[42] = t146;
-    ik[43] = t155;
-    ik[44] = t156;
-    ik[45] = t157;
-    ik[46] = t106;
-    ik[47] = t115;
-    ik[48] = t154;
-    ik[49] = t150;
-    ik[50] = t144;
-    ik[51] = t145;
-    ik[52] = t146;
-    ik[53] = t158;
-    ik[54] = -t156;
-    ik[55] = t159;
-    ik[56] = t106;
-    ik[57] = t115;
-    ik[58] = -t154;
-    ik[59] = t150;
-    ik[60] = t144;
-    ik[61] = t186;
-    ik[62] = t187;
-    ik[63] = t196;
-    ik[64] = t197;
-    ik[65] = t198;
-    ik[66] = t106;
-    ik[67] = t161;
-    ik[68] = t195;
-    ik[69] = t191;
-    ik[70] = t144;
-    ik[71] = t186;
-    ik[72] = t187;
-    ik[73] = t199;
-    ik[74] = -t197;
-    ik[75] = t200;
-    ik[76] = t106;
-    ik[77] = t161;
-    ik[78] = -t195;
-    ik[79] = t191;
+    ik[37] = t64;
+    ik[38] = -t97;
+    ik[39] = t93;
+    ik[40] = t139;
+    ik[41] = t140;
+    ik[42] = t141;
+    ik[43] = t150;
+    ik[44] = t151;
+    ik[45] = t152;
+    ik[46] = t103;
+    ik[47] = t110;
+    ik[48] = t149;
+    ik[49] = t145;
+    ik[50] = t139;
+    ik[51] = t140;
+    ik[52] = t141;
+    ik[53] = t153;
+    ik[54] = -t151;
+    ik[55] = t154;
+    ik[56] = t103;
+    ik[57] = t110;
+    ik[58] = -t149;
+    ik[59] = t145;
+    ik[60] = t139;
+    ik[61] = t179;
+    ik[62] = t180;
+    ik[63] = t189;
+    ik[64] = t190;
+    ik[65] = t191;
+    ik[66] = t103;
+    ik[67] = t155;
+    ik[68] = t188;
+    ik[69] = t184;
+    ik[70] = t139;
+    ik[71] = t179;
+    ik[72] = t180;
+    ik[73] = t192;
+    ik[74] = -t190;
+    ik[75] = t193;
+    ik[76] = t103;
+    ik[77] = t155;
+    ik[78] = -t188;
+    ik[79] = t184;
 }
 
 void handbook6r_analytic_ik(const double *restrict T, const double *restrict params, double *restrict ik)
@@ -3000,7 +2976,7 @@ void handbook6r_kinetic_energy_batch(size_t n, const double *restrict q_all, con
 }
 
 /* Inverse dynamics plus the tool wrench: rnea + J^T [F; M] (base frame).
- * 65 Mu + 35 Ad, 0 Div, 0 sqrt, 12 calls
+ * 63 Mu + 34 Ad, 0 Div, 0 sqrt, 12 calls
  * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
  * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
@@ -3049,23 +3025,22 @@ static inline void handbook6r_rnea_tool_core(const double *restrict q, const dou
     const double t22 = c1*t20 - params[1]*s1;
     const double t23 = -t1*t19 + t18*t2;
     const double t24 = t18*t4 - t19*t3;
-    const double t25 = -c2*t18 + s2*t19;
-    const double t26 = params[2]*t6 - params[3]*t5;
-    const double t27 = params[2]*t8 - params[3]*t7;
-    const double t28 = -c23*params[2] + params[3]*s23;
-    const double t29 = f[0]*t21 + f[1]*t22 + f[5];
-    const double t30 = c1*f[4] - f[3]*s1;
-    const double t31 = f[0]*t23 + f[1]*t24 + f[2]*t25 + t30;
-    const double t32 = f[0]*t26 + f[1]*t27 + f[2]*t28 + t30;
-    const double t33 = -c23*f[5] + f[3]*t6 + f[4]*t8;
-    const double t34 = -f[3]*t10 - f[4]*t12 - f[5]*t14;
-    const double t35 = f[3]*t15 + f[4]*t16 + f[5]*t17;
-    tau[0] = t29;
-    tau[1] = t31;
-    tau[2] = t32;
-    tau[3] = t33;
-    tau[4] = t34;
-    tau[5] = t35;
+    const double t25 = params[2]*t6 - params[3]*t5;
+    const double t26 = params[2]*t8 - params[3]*t7;
+    const double t27 = -c23*params[2] + params[3]*s23;
+    const double t28 = f[0]*t21 + f[1]*t22 + f[5];
+    const double t29 = c1*f[4] - f[3]*s1;
+    const double t30 = f[0]*t23 + f[1]*t24 - f[2]*t20 + t29;
+    const double t31 = f[0]*t25 + f[1]*t26 + f[2]*t27 + t29;
+    const double t32 = -c23*f[5] + f[3]*t6 + f[4]*t8;
+    const double t33 = -f[3]*t10 - f[4]*t12 - f[5]*t14;
+    const double t34 = f[3]*t15 + f[4]*t16 + f[5]*t17;
+    tau[0] = t28;
+    tau[1] = t30;
+    tau[2] = t31;
+    tau[3] = t32;
+    tau[4] = t33;
+    tau[5] = t34;
 }
 
 void handbook6r_rnea_tool(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict f, const double *restrict params, double *restrict tau)

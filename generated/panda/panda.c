@@ -7,21 +7,21 @@
  *   panda_link_transforms       77 Mu + 41 Ad, 0 Div, 0 sqrt, 14 calls
  *   panda_star_matrices         97 Mu + 50 Ad, 0 Div, 0 sqrt, 12 calls
  *   panda_star_rates            217 Mu + 131 Ad, 0 Div, 0 sqrt, 12 calls
- *   panda_jacobian              97 Mu + 47 Ad, 0 Div, 0 sqrt, 12 calls
- *   panda_link_jacobians        149 Mu + 65 Ad, 0 Div, 0 sqrt, 12 calls
+ *   panda_jacobian              95 Mu + 46 Ad, 0 Div, 0 sqrt, 12 calls
+ *   panda_link_jacobians        137 Mu + 61 Ad, 0 Div, 0 sqrt, 12 calls
  *   panda_link_velocities       163 Mu + 111 Ad, 0 Div, 0 sqrt, 12 calls
  *   panda_link_accelerations    389 Mu + 297 Ad, 0 Div, 0 sqrt, 12 calls
  *   panda_statics               238 Mu + 205 Ad, 0 Div, 0 sqrt, 14 calls
- *   panda_statics_virtual_work  422 Mu + 289 Ad, 0 Div, 0 sqrt, 14 calls
+ *   panda_statics_virtual_work  410 Mu + 283 Ad, 0 Div, 0 sqrt, 14 calls
  *   panda_jacobian_bias         278 Mu + 186 Ad, 0 Div, 0 sqrt, 12 calls
  *   panda_rnea                  360 Mu + 288 Ad, 0 Div, 0 sqrt, 12 calls
  *   panda_denoc                 1063 Mu + 860 Ad, 0 Div, 0 sqrt, 14 calls
  *   panda_gravity               57 Mu + 34 Ad, 0 Div, 0 sqrt, 12 calls
  *   panda_coriolis              350 Mu + 269 Ad, 0 Div, 0 sqrt, 12 calls
- *   panda_mass_matrix           265 Mu + 183 Ad, 0 Div, 0 sqrt, 12 calls
+ *   panda_mass_matrix           252 Mu + 173 Ad, 0 Div, 0 sqrt, 12 calls
  *   panda_kinetic_energy        192 Mu + 116 Ad, 0 Div, 0 sqrt, 12 calls
- *   panda_forward_dynamics      781 Mu + 561 Ad, 7 Div, 0 sqrt, 12 calls
- *   panda_rnea_tool             491 Mu + 370 Ad, 0 Div, 0 sqrt, 14 calls
+ *   panda_forward_dynamics      769 Mu + 551 Ad, 7 Div, 0 sqrt, 12 calls
+ *   panda_rnea_tool             489 Mu + 369 Ad, 0 Div, 0 sqrt, 14 calls
  *   panda_rnea_action           1130 Mu + 913 Ad, 0 Div, 0 sqrt, 14 calls
  *   panda_equivalent_inertia    133 Mu + 98 Ad, 0 Div, 0 sqrt, 12 calls
  *   panda_link_kinetic_energy   241 Mu + 150 Ad, 0 Div, 0 sqrt, 12 calls
@@ -914,7 +914,7 @@ void panda_star_rates_batch(size_t n, const double *restrict q_all, const double
 }
 
 /* Manipulator Jacobian at the tool point, rows [v; omega], base frame (eq. 53).
- * 97 Mu + 47 Ad, 0 Div, 0 sqrt, 12 calls
+ * 95 Mu + 46 Ad, 0 Div, 0 sqrt, 12 calls
  * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
  * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
@@ -978,39 +978,38 @@ static inline void panda_jacobian_core(const double *restrict q, double *restric
     const double t40 = c1*t38 - s1*t37;
     const double t41 = -t0*t35 + t1*t36;
     const double t42 = -t2*t35 + t3*t36;
-    const double t43 = -c2*t36 + s2*t35;
-    const double t44 = t32*t4 + t33*t5;
-    const double t45 = t32*t6 + t33*t7;
-    const double t46 = t32*t8 + t33*t9;
-    const double t47 = -t10*t31 + t11*t30;
-    const double t48 = -t12*t31 + t13*t30;
-    const double t49 = -t14*t31 + t15*t30;
-    const double t50 = t17*t28;
-    const double t51 = t19*t28;
-    const double t52 = t21*t28;
-    const double t53 = 0.2104*t22 + 0.088*t23;
-    const double t54 = 0.2104*t24 + 0.088*t25;
-    const double t55 = 0.2104*t26 + 0.088*t27;
+    const double t43 = t32*t4 + t33*t5;
+    const double t44 = t32*t6 + t33*t7;
+    const double t45 = t32*t8 + t33*t9;
+    const double t46 = -t10*t31 + t11*t30;
+    const double t47 = -t12*t31 + t13*t30;
+    const double t48 = -t14*t31 + t15*t30;
+    const double t49 = t17*t28;
+    const double t50 = t19*t28;
+    const double t51 = t21*t28;
+    const double t52 = 0.2104*t22 + 0.088*t23;
+    const double t53 = 0.2104*t24 + 0.088*t25;
+    const double t54 = 0.2104*t26 + 0.088*t27;
     J[0] = t39;
     J[1] = t41;
-    J[2] = t44;
-    J[3] = t47;
-    J[4] = t50;
-    J[5] = t53;
+    J[2] = t43;
+    J[3] = t46;
+    J[4] = t49;
+    J[5] = t52;
     J[6] = 0.0;
     J[7] = t40;
     J[8] = t42;
-    J[9] = t45;
-    J[10] = t48;
-    J[11] = t51;
-    J[12] = t54;
+    J[9] = t44;
+    J[10] = t47;
+    J[11] = t50;
+    J[12] = t53;
     J[13] = 0.0;
     J[14] = 0.0;
-    J[15] = t43;
-    J[16] = t46;
-    J[17] = t49;
-    J[18] = t52;
-    J[19] = t55;
+    J[15] = -t38;
+    J[16] = t45;
+    J[17] = t48;
+    J[18] = t51;
+    J[19] = t54;
     J[20] = 0.0;
     J[21] = 0.0;
     J[22] = -s1;
@@ -1074,7 +1073,7 @@ void panda_jacobian_batch(size_t n, const double *restrict q_all, double *restri
 }
 
 /* Member Jacobians [U_m; W_m] of each link frame origin (eqs. 40, 51, 53).
- * 149 Mu + 65 Ad, 0 Div, 0 sqrt, 12 calls
+ * 137 Mu + 61 Ad, 0 Div, 0 sqrt, 12 calls
  * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
  * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
@@ -1125,75 +1124,65 @@ static inline void panda_link_jacobians_core(const double *restrict q, double *r
     const double t27 = c1*t25;
     const double t28 = 0.316*t0;
     const double t29 = 0.316*t2;
-    const double t30 = -0.316*s2;
-    const double t31 = 0.0825*c3;
-    const double t32 = 0.0825*s3;
-    const double t33 = c2*t31 + t25;
-    const double t34 = -c1*t32 - s1*t33;
-    const double t35 = c1*t33 - s1*t32;
-    const double t36 = t1*t31 + t28;
-    const double t37 = t29 + t3*t31;
-    const double t38 = -c2*t31 + t30;
-    const double t39 = 0.0825*t5;
-    const double t40 = 0.0825*t7;
-    const double t41 = 0.0825*t9;
-    const double t42 = -0.0825*c4 - 0.384*s4 + 0.0825;
-    const double t43 = 0.384*c4 - 0.0825*s4;
-    const double t44 = -t43 - 0.316;
-    const double t45 = c3*t42;
-    const double t46 = s3*t42;
-    const double t47 = c2*t45 - s2*t44;
-    const double t48 = -c1*t46 - s1*t47;
-    const double t49 = c1*t47 - s1*t46;
-    const double t50 = -t0*t44 + t1*t45;
-    const double t51 = -t2*t44 + t3*t45;
-    const double t52 = -c2*t45 + s2*t44;
-    const double t53 = t42*t5;
-    const double t54 = t42*t7;
-    const double t55 = t42*t9;
-    const double t56 = -0.384*t10 - 0.0825*t11;
-    const double t57 = -0.384*t12 - 0.0825*t13;
-    const double t58 = -0.384*t14 - 0.0825*t15;
-    const double t59 = -t43 - 0.316;
-    const double t60 = c3*t42;
-    const double t61 = s3*t42;
-    const double t62 = c2*t60 - s2*t59;
-    const double t63 = -c1*t61 - s1*t62;
-    const double t64 = c1*t62 - s1*t61;
-    const double t65 = -t0*t59 + t1*t60;
-    const double t66 = -t2*t59 + t3*t60;
-    const double t67 = -c2*t60 + s2*t59;
-    const double t68 = t42*t5;
-    const double t69 = t42*t7;
-    const double t70 = t42*t9;
-    const double t71 = 0.088*c6;
-    const double t72 = 0.088*s6;
-    const double t73 = c5*t71 - 0.0825;
-    const double t74 = t72 + 0.384;
-    const double t75 = -s5*t71;
-    const double t76 = c4*t73 - s4*t74 + 0.0825;
-    const double t77 = c4*t74 + s4*t73;
-    const double t78 = -t77 - 0.316;
-    const double t79 = c3*t76 + s3*t75;
-    const double t80 = -c3*t75 + s3*t76;
-    const double t81 = c2*t79 - s2*t78;
-    const double t82 = -c1*t80 - s1*t81;
-    const double t83 = c1*t81 - s1*t80;
-    const double t84 = -t0*t78 + t1*t79;
-    const double t85 = -t2*t78 + t3*t79;
-    const double t86 = -c2*t79 + s2*t78;
-    const double t87 = t4*t75 + t5*t76;
-    const double t88 = t6*t75 + t7*t76;
-    const double t89 = t75*t8 + t76*t9;
-    const double t90 = -t10*t74 + t11*t73;
-    const double t91 = -t12*t74 + t13*t73;
-    const double t92 = -t14*t74 + t15*t73;
-    const double t93 = t17*t71;
-    const double t94 = t19*t71;
-    const double t95 = t21*t71;
-    const double t96 = 0.088*t22;
-    const double t97 = 0.088*t23;
-    const double t98 = 0.088*t24;
+    const double t30 = 0.0825*c3;
+    const double t31 = 0.0825*s3;
+    const double t32 = c2*t30 + t25;
+    const double t33 = -c1*t31 - s1*t32;
+    const double t34 = c1*t32 - s1*t31;
+    const double t35 = t1*t30 + t28;
+    const double t36 = t29 + t3*t30;
+    const double t37 = -c2*t30 - t25;
+    const double t38 = 0.0825*t5;
+    const double t39 = 0.0825*t7;
+    const double t40 = 0.0825*t9;
+    const double t41 = -0.0825*c4 - 0.384*s4 + 0.0825;
+    const double t42 = 0.384*c4 - 0.0825*s4;
+    const double t43 = -t42 - 0.316;
+    const double t44 = c3*t41;
+    const double t45 = s3*t41;
+    const double t46 = c2*t44 - s2*t43;
+    const double t47 = -c1*t45 - s1*t46;
+    const double t48 = c1*t46 - s1*t45;
+    const double t49 = -t0*t43 + t1*t44;
+    const double t50 = -t2*t43 + t3*t44;
+    const double t51 = t41*t5;
+    const double t52 = t41*t7;
+    const double t53 = t41*t9;
+    const double t54 = -0.384*t10 - 0.0825*t11;
+    const double t55 = -0.384*t12 - 0.0825*t13;
+    const double t56 = -0.384*t14 - 0.0825*t15;
+    const double t57 = c2*t44 - s2*t43;
+    const double t58 = -c1*t45 - s1*t57;
+    const double t59 = c1*t57 - s1*t45;
+    const double t60 = -t0*t43 + t1*t44;
+    const double t61 = -t2*t43 + t3*t44;
+    const double t62 = 0.088*c6;
+    const double t63 = 0.088*s6;
+    const double t64 = c5*t62 - 0.0825;
+    const double t65 = t63 + 0.384;
+    const double t66 = -s5*t62;
+    const double t67 = c4*t64 - s4*t65 + 0.0825;
+    const double t68 = c4*t65 + s4*t64;
+    const double t69 = -t68 - 0.316;
+    const double t70 = c3*t67 + s3*t66;
+    const double t71 = -c3*t66 + s3*t67;
+    const double t72 = c2*t70 - s2*t69;
+    const double t73 = -c1*t71 - s1*t72;
+    const double t74 = c1*t72 - s1*t71;
+    const double t75 = -t0*t69 + t1*t70;
+    const double t76 = -t2*t69 + t3*t70;
+    const double t77 = t4*t66 + t5*t67;
+    const double t78 = t6*t66 + t67*t7;
+    const double t79 = t66*t8 + t67*t9;
+    const double t80 = -t10*t65 + t11*t64;
+    const double t81 = -t12*t65 + t13*t64;
+    const double t82 = -t14*t65 + t15*t64;
+    const double t83 = t17*t62;
+    const double t84 = t19*t62;
+    const double t85 = t21*t62;
+    const double t86 = 0.088*t22;
+    const double t87 = 0.088*t23;
+    const double t88 = 0.088*t24;
     J[0] = 0.0;
     J[1] = 0.0;
     J[2] = 0.0;
@@ -1293,7 +1282,7 @@ static inline void panda_link_jacobians_core(const double *restrict q, double *r
     J[96] = 0.0;
     J[97] = 0.0;
     J[98] = 0.0;
-    J[99] = t30;
+    J[99] = -t25;
     J[100] = 0.0;
     J[101] = 0.0;
     J[102] = 0.0;
@@ -1320,23 +1309,23 @@ static inline void panda_link_jacobians_core(const double *restrict q, double *r
     J[123] = 0.0;
     J[124] = 0.0;
     J[125] = 0.0;
-    J[126] = t34;
-    J[127] = t36;
-    J[128] = t39;
+    J[126] = t33;
+    J[127] = t35;
+    J[128] = t38;
     J[129] = 0.0;
     J[130] = 0.0;
     J[131] = 0.0;
     J[132] = 0.0;
-    J[133] = t35;
-    J[134] = t37;
-    J[135] = t40;
+    J[133] = t34;
+    J[134] = t36;
+    J[135] = t39;
     J[136] = 0.0;
     J[137] = 0.0;
     J[138] = 0.0;
     J[139] = 0.0;
     J[140] = 0.0;
-    J[141] = t38;
-    J[142] = t41;
+    J[141] = t37;
+    J[142] = t40;
     J[143] = 0.0;
     J[144] = 0.0;
     J[145] = 0.0;
@@ -1362,24 +1351,24 @@ static inline void panda_link_jacobians_core(const double *restrict q, double *r
     J[165] = 0.0;
     J[166] = 0.0;
     J[167] = 0.0;
-    J[168] = t48;
-    J[169] = t50;
-    J[170] = t53;
-    J[171] = t56;
+    J[168] = t47;
+    J[169] = t49;
+    J[170] = t51;
+    J[171] = t54;
     J[172] = 0.0;
     J[173] = 0.0;
     J[174] = 0.0;
-    J[175] = t49;
-    J[176] = t51;
-    J[177] = t54;
-    J[178] = t57;
+    J[175] = t48;
+    J[176] = t50;
+    J[177] = t52;
+    J[178] = t55;
     J[179] = 0.0;
     J[180] = 0.0;
     J[181] = 0.0;
     J[182] = 0.0;
-    J[183] = t52;
-    J[184] = t55;
-    J[185] = t58;
+    J[183] = -t46;
+    J[184] = t53;
+    J[185] = t56;
     J[186] = 0.0;
     J[187] = 0.0;
     J[188] = 0.0;
@@ -1404,24 +1393,24 @@ static inline void panda_link_jacobians_core(const double *restrict q, double *r
     J[207] = t15;
     J[208] = 0.0;
     J[209] = 0.0;
-    J[210] = t63;
-    J[211] = t65;
-    J[212] = t68;
-    J[213] = t56;
+    J[210] = t58;
+    J[211] = t60;
+    J[212] = t51;
+    J[213] = t54;
     J[214] = 0.0;
     J[215] = 0.0;
     J[216] = 0.0;
-    J[217] = t64;
-    J[218] = t66;
-    J[219] = t69;
-    J[220] = t57;
+    J[217] = t59;
+    J[218] = t61;
+    J[219] = t52;
+    J[220] = t55;
     J[221] = 0.0;
     J[222] = 0.0;
     J[223] = 0.0;
     J[224] = 0.0;
-    J[225] = t67;
-    J[226] = t70;
-    J[227] = t58;
+    J[225] = -t57;
+    J[226] = t53;
+    J[227] = t56;
     J[228] = 0.0;
     J[229] = 0.0;
     J[230] = 0.0;
@@ -1446,26 +1435,26 @@ static inline void panda_link_jacobians_core(const double *restrict q, double *r
     J[249] = t15;
     J[250] = -t21;
     J[251] = 0.0;
-    J[252] = t82;
-    J[253] = t84;
-    J[254] = t87;
-    J[255] = t90;
-    J[256] = t93;
-    J[257] = t96;
+    J[252] = t73;
+    J[253] = t75;
+    J[254] = t77;
+    J[255] = t80;
+    J[256] = t83;
+    J[257] = t86;
     J[258] = 0.0;
-    J[259] = t83;
-    J[260] = t85;
-    J[261] = t88;
-    J[262] = t91;
-    J[263] = t94;
-    J[264] = t97;
+    J[259] = t74;
+    J[260] = t76;
+    J[261] = t78;
+    J[262] = t81;
+    J[263] = t84;
+    J[264] = t87;
     J[265] = 0.0;
     J[266] = 0.0;
-    J[267] = t86;
-    J[268] = t89;
-    J[269] = t92;
-    J[270] = t95;
-    J[271] = t98;
+    J[267] = -t72;
+    J[268] = t79;
+    J[269] = t82;
+    J[270] = t85;
+    J[271] = t88;
     J[272] = 0.0;
     J[273] = 0.0;
     J[274] = -s1;
@@ -2237,7 +2226,7 @@ void panda_statics_batch(size_t n, const double *restrict q_all, const double *r
 }
 
 /* Static actuator torques by virtual work, -sum J_n^T [F_n; M_n] (eq. 89).
- * 422 Mu + 289 Ad, 0 Div, 0 sqrt, 14 calls
+ * 410 Mu + 283 Ad, 0 Div, 0 sqrt, 14 calls
  * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
  * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
@@ -2302,132 +2291,126 @@ static inline void panda_statics_virtual_work_core(const double *restrict q, con
     const double t38 = c1*t36 - 0.003495*s1;
     const double t39 = 0.02872*t0 - 0.003141*t1;
     const double t40 = 0.02872*t2 - 0.003141*t3;
-    const double t41 = 0.003141*c2 - 0.02872*s2;
-    const double t42 = 0.027518*c3 - 0.039252*s3;
-    const double t43 = 0.039252*c3 + 0.027518*s3;
-    const double t44 = c2*t42 + 0.249498*s2;
-    const double t45 = -c1*t43 - s1*t44;
-    const double t46 = c1*t44 - s1*t43;
-    const double t47 = 0.249498*t0 + t1*t42;
-    const double t48 = 0.249498*t2 + t3*t42;
-    const double t49 = -c2*t42 - 0.249498*s2;
-    const double t50 = -0.039252*t4 + 0.027518*t5;
-    const double t51 = -0.039252*t6 + 0.027518*t7;
-    const double t52 = -0.039252*t8 + 0.027518*t9;
-    const double t53 = -0.05317*c4 - 0.104419*s4 + 0.0825;
-    const double t54 = 0.104419*c4 - 0.05317*s4;
-    const double t55 = -t54 - 0.316;
-    const double t56 = c3*t53 + 0.027454*s3;
-    const double t57 = -0.027454*c3 + s3*t53;
-    const double t58 = c2*t56 - s2*t55;
-    const double t59 = -c1*t57 - s1*t58;
-    const double t60 = c1*t58 - s1*t57;
-    const double t61 = -t0*t55 + t1*t56;
-    const double t62 = -t2*t55 + t3*t56;
-    const double t63 = -c2*t56 + s2*t55;
-    const double t64 = 0.027454*t4 + t5*t53;
-    const double t65 = t53*t7 + 0.027454*t6;
-    const double t66 = t53*t9 + 0.027454*t8;
-    const double t67 = -0.104419*t10 - 0.05317*t11;
-    const double t68 = -0.104419*t12 - 0.05317*t13;
-    const double t69 = -0.104419*t14 - 0.05317*t15;
-    const double t70 = -0.011953*c5 - 0.041065*s5 - 0.0825;
-    const double t71 = -0.041065*c5 + 0.011953*s5;
-    const double t72 = c4*t70 - 0.345563*s4 + 0.0825;
-    const double t73 = 0.345563*c4 + s4*t70;
-    const double t74 = -t73 - 0.316;
-    const double t75 = c3*t72 + s3*t71;
-    const double t76 = -c3*t71 + s3*t72;
-    const double t77 = c2*t75 - s2*t74;
-    const double t78 = -c1*t76 - s1*t77;
-    const double t79 = c1*t77 - s1*t76;
-    const double t80 = -t0*t74 + t1*t75;
-    const double t81 = -t2*t74 + t3*t75;
-    const double t82 = -c2*t75 + s2*t74;
-    const double t83 = t4*t71 + t5*t72;
-    const double t84 = t6*t71 + t7*t72;
-    const double t85 = t71*t8 + t72*t9;
-    const double t86 = -0.345563*t10 + t11*t70;
-    const double t87 = -0.345563*t12 + t13*t70;
-    const double t88 = -0.345563*t14 + t15*t70;
-    const double t89 = -0.041065*t16 - 0.011953*t17;
-    const double t90 = -0.041065*t18 - 0.011953*t19;
-    const double t91 = -0.041065*t20 - 0.011953*t21;
-    const double t92 = 0.060149*c6 + 0.014117*s6;
-    const double t93 = -0.014117*c6 + 0.060149*s6;
-    const double t94 = c5*t92 - 0.010517*s5 - 0.0825;
-    const double t95 = t93 + 0.384;
-    const double t96 = -0.010517*c5 - s5*t92;
-    const double t97 = c4*t94 - s4*t95 + 0.0825;
-    const double t98 = c4*t95 + s4*t94;
-    const double t99 = -t98 - 0.316;
-    const double t100 = c3*t97 + s3*t96;
-    const double t101 = -c3*t96 + s3*t97;
-    const double t102 = c2*t100 - s2*t99;
-    const double t103 = -c1*t101 - s1*t102;
-    const double t104 = c1*t102 - s1*t101;
-    const double t105 = -t0*t99 + t1*t100;
-    const double t106 = t100*t3 - t2*t99;
-    const double t107 = -c2*t100 + s2*t99;
-    const double t108 = t4*t96 + t5*t97;
-    const double t109 = t6*t96 + t7*t97;
-    const double t110 = t8*t96 + t9*t97;
-    const double t111 = -t10*t95 + t11*t94;
-    const double t112 = -t12*t95 + t13*t94;
-    const double t113 = -t14*t95 + t15*t94;
-    const double t114 = -0.010517*t16 + t17*t92;
-    const double t115 = -0.010517*t18 + t19*t92;
-    const double t116 = -0.010517*t20 + t21*t92;
-    const double t117 = 0.014117*t22 + 0.060149*t23;
-    const double t118 = 0.014117*t24 + 0.060149*t25;
-    const double t119 = 0.014117*t26 + 0.060149*t27;
-    const double t120 = 0.0017561014923953397*c7 - 0.0013882015818676191*s7 + 0.088;
-    const double t121 = 0.0013882015818676191*c7 + 0.0017561014923953397*s7;
-    const double t122 = c6*t120 + 0.09915644298345573*s6;
-    const double t123 = -0.09915644298345573*c6 + s6*t120;
-    const double t124 = c5*t122 + s5*t121 - 0.0825;
-    const double t125 = t123 + 0.384;
-    const double t126 = c5*t121 - s5*t122;
-    const double t127 = c4*t124 - s4*t125 + 0.0825;
-    const double t128 = c4*t125 + s4*t124;
-    const double t129 = -t128 - 0.316;
-    const double t130 = c3*t127 + s3*t126;
-    const double t131 = -c3*t126 + s3*t127;
-    const double t132 = c2*t130 - s2*t129;
-    const double t133 = -c1*t131 - s1*t132;
-    const double t134 = c1*t132 - s1*t131;
-    const double t135 = -t0*t129 + t1*t130;
-    const double t136 = -t129*t2 + t130*t3;
-    const double t137 = -c2*t130 + s2*t129;
-    const double t138 = t126*t4 + t127*t5;
-    const double t139 = t126*t6 + t127*t7;
-    const double t140 = t126*t8 + t127*t9;
-    const double t141 = -t10*t125 + t11*t124;
-    const double t142 = -t12*t125 + t124*t13;
-    const double t143 = t124*t15 - t125*t14;
-    const double t144 = t121*t16 + t122*t17;
-    const double t145 = t121*t18 + t122*t19;
-    const double t146 = t121*t20 + t122*t21;
-    const double t147 = t120*t23 + 0.09915644298345573*t22;
-    const double t148 = t120*t25 + 0.09915644298345573*t24;
-    const double t149 = t120*t27 + 0.09915644298345573*t26;
-    const double t150 = -0.0013882015818676191*t28 + 0.0017561014923953397*t29;
-    const double t151 = -0.0013882015818676191*t30 + 0.0017561014923953397*t31;
-    const double t152 = -0.0013882015818676191*t32 + 0.0017561014923953397*t33;
-    const double t153 = -t103*w[30] - t104*w[31] - t133*w[36] - t134*w[37] - t34*w[0] - t35*w[1] - t37*w[6] - t38*w[7] - t45*w[12] - t46*w[13] - t59*w[18] - t60*w[19] - t78*w[24] - t79*w[25] - w[11] - w[17] - w[23] - w[29] - w[35] - w[41] - w[5];
-    const double t154 = -c1*w[10] - c1*w[16] - c1*w[22] - c1*w[28] - c1*w[34] - c1*w[40] + s1*w[15] + s1*w[21] + s1*w[27] + s1*w[33] + s1*w[39] + s1*w[9] - t105*w[30] - t106*w[31] - t107*w[32] - t135*w[36] - t136*w[37] - t137*w[38] - t39*w[6] - t40*w[7] - t41*w[8] - t47*w[12] - t48*w[13] - t49*w[14] - t61*w[18] - t62*w[19] - t63*w[20] - t80*w[24] - t81*w[25] - t82*w[26];
-    const double t155 = -c2*w[17] - c2*w[23] - c2*w[29] - c2*w[35] - c2*w[41] + t1*w[15] + t1*w[21] + t1*w[27] + t1*w[33] + t1*w[39] - t108*w[30] - t109*w[31] - t110*w[32] - t138*w[36] - t139*w[37] - t140*w[38] + t3*w[16] + t3*w[22] + t3*w[28] + t3*w[34] + t3*w[40] - t50*w[12] - t51*w[13] - t52*w[14] - t64*w[18] - t65*w[19] - t66*w[20] - t83*w[24] - t84*w[25] - t85*w[26];
-    const double t156 = -t111*w[30] - t112*w[31] - t113*w[32] - t141*w[36] - t142*w[37] - t143*w[38] + t5*w[21] + t5*w[27] + t5*w[33] + t5*w[39] - t67*w[18] - t68*w[19] - t69*w[20] + t7*w[22] + t7*w[28] + t7*w[34] + t7*w[40] - t86*w[24] - t87*w[25] - t88*w[26] + t9*w[23] + t9*w[29] + t9*w[35] + t9*w[41];
-    const double t157 = -t11*w[27] - t11*w[33] - t11*w[39] - t114*w[30] - t115*w[31] - t116*w[32] - t13*w[28] - t13*w[34] - t13*w[40] - t144*w[36] - t145*w[37] - t146*w[38] - t15*w[29] - t15*w[35] - t15*w[41] - t89*w[24] - t90*w[25] - t91*w[26];
-    const double t158 = -t117*w[30] - t118*w[31] - t119*w[32] - t147*w[36] - t148*w[37] - t149*w[38] + t17*w[33] + t17*w[39] + t19*w[34] + t19*w[40] + t21*w[35] + t21*w[41];
-    const double t159 = -t150*w[36] - t151*w[37] - t152*w[38] + t23*w[39] + t25*w[40] + t27*w[41];
-    tau[0] = t153;
-    tau[1] = t154;
-    tau[2] = t155;
-    tau[3] = t156;
-    tau[4] = t157;
-    tau[5] = t158;
-    tau[6] = t159;
+    const double t41 = 0.027518*c3 - 0.039252*s3;
+    const double t42 = 0.039252*c3 + 0.027518*s3;
+    const double t43 = c2*t41 + 0.249498*s2;
+    const double t44 = -c1*t42 - s1*t43;
+    const double t45 = c1*t43 - s1*t42;
+    const double t46 = 0.249498*t0 + t1*t41;
+    const double t47 = 0.249498*t2 + t3*t41;
+    const double t48 = -0.039252*t4 + 0.027518*t5;
+    const double t49 = -0.039252*t6 + 0.027518*t7;
+    const double t50 = -0.039252*t8 + 0.027518*t9;
+    const double t51 = -0.05317*c4 - 0.104419*s4 + 0.0825;
+    const double t52 = 0.104419*c4 - 0.05317*s4;
+    const double t53 = -t52 - 0.316;
+    const double t54 = c3*t51 + 0.027454*s3;
+    const double t55 = -0.027454*c3 + s3*t51;
+    const double t56 = c2*t54 - s2*t53;
+    const double t57 = -c1*t55 - s1*t56;
+    const double t58 = c1*t56 - s1*t55;
+    const double t59 = -t0*t53 + t1*t54;
+    const double t60 = -t2*t53 + t3*t54;
+    const double t61 = 0.027454*t4 + t5*t51;
+    const double t62 = t51*t7 + 0.027454*t6;
+    const double t63 = t51*t9 + 0.027454*t8;
+    const double t64 = -0.104419*t10 - 0.05317*t11;
+    const double t65 = -0.104419*t12 - 0.05317*t13;
+    const double t66 = -0.104419*t14 - 0.05317*t15;
+    const double t67 = -0.011953*c5 - 0.041065*s5 - 0.0825;
+    const double t68 = -0.041065*c5 + 0.011953*s5;
+    const double t69 = c4*t67 - 0.345563*s4 + 0.0825;
+    const double t70 = 0.345563*c4 + s4*t67;
+    const double t71 = -t70 - 0.316;
+    const double t72 = c3*t69 + s3*t68;
+    const double t73 = -c3*t68 + s3*t69;
+    const double t74 = c2*t72 - s2*t71;
+    const double t75 = -c1*t73 - s1*t74;
+    const double t76 = c1*t74 - s1*t73;
+    const double t77 = -t0*t71 + t1*t72;
+    const double t78 = -t2*t71 + t3*t72;
+    const double t79 = t4*t68 + t5*t69;
+    const double t80 = t6*t68 + t69*t7;
+    const double t81 = t68*t8 + t69*t9;
+    const double t82 = -0.345563*t10 + t11*t67;
+    const double t83 = -0.345563*t12 + t13*t67;
+    const double t84 = -0.345563*t14 + t15*t67;
+    const double t85 = -0.041065*t16 - 0.011953*t17;
+    const double t86 = -0.041065*t18 - 0.011953*t19;
+    const double t87 = -0.041065*t20 - 0.011953*t21;
+    const double t88 = 0.060149*c6 + 0.014117*s6;
+    const double t89 = -0.014117*c6 + 0.060149*s6;
+    const double t90 = c5*t88 - 0.010517*s5 - 0.0825;
+    const double t91 = t89 + 0.384;
+    const double t92 = -0.010517*c5 - s5*t88;
+    const double t93 = c4*t90 - s4*t91 + 0.0825;
+    const double t94 = c4*t91 + s4*t90;
+    const double t95 = -t94 - 0.316;
+    const double t96 = c3*t93 + s3*t92;
+    const double t97 = -c3*t92 + s3*t93;
+    const double t98 = c2*t96 - s2*t95;
+    const double t99 = -c1*t97 - s1*t98;
+    const double t100 = c1*t98 - s1*t97;
+    const double t101 = -t0*t95 + t1*t96;
+    const double t102 = -t2*t95 + t3*t96;
+    const double t103 = t4*t92 + t5*t93;
+    const double t104 = t6*t92 + t7*t93;
+    const double t105 = t8*t92 + t9*t93;
+    const double t106 = -t10*t91 + t11*t90;
+    const double t107 = -t12*t91 + t13*t90;
+    const double t108 = -t14*t91 + t15*t90;
+    const double t109 = -0.010517*t16 + t17*t88;
+    const double t110 = -0.010517*t18 + t19*t88;
+    const double t111 = -0.010517*t20 + t21*t88;
+    const double t112 = 0.014117*t22 + 0.060149*t23;
+    const double t113 = 0.014117*t24 + 0.060149*t25;
+    const double t114 = 0.014117*t26 + 0.060149*t27;
+    const double t115 = 0.0017561014923953397*c7 - 0.0013882015818676191*s7 + 0.088;
+    const double t116 = 0.0013882015818676191*c7 + 0.0017561014923953397*s7;
+    const double t117 = c6*t115 + 0.09915644298345573*s6;
+    const double t118 = -0.09915644298345573*c6 + s6*t115;
+    const double t119 = c5*t117 + s5*t116 - 0.0825;
+    const double t120 = t118 + 0.384;
+    const double t121 = c5*t116 - s5*t117;
+    const double t122 = c4*t119 - s4*t120 + 0.0825;
+    const double t123 = c4*t120 + s4*t119;
+    const double t124 = -t123 - 0.316;
+    const double t125 = c3*t122 + s3*t121;
+    const double t126 = -c3*t121 + s3*t122;
+    const double t127 = c2*t125 - s2*t124;
+    const double t128 = -c1*t126 - s1*t127;
+    const double t129 = c1*t127 - s1*t126;
+    const double t130 = -t0*t124 + t1*t125;
+    const double t131 = -t124*t2 + t125*t3;
+    const double t132 = t121*t4 + t122*t5;
+    const double t133 = t121*t6 + t122*t7;
+    const double t134 = t121*t8 + t122*t9;
+    const double t135 = -t10*t120 + t11*t119;
+    const double t136 = t119*t13 - t12*t120;
+    const double t137 = t119*t15 - t120*t14;
+    const double t138 = t116*t16 + t117*t17;
+    const double t139 = t116*t18 + t117*t19;
+    const double t140 = t116*t20 + t117*t21;
+    const double t141 = t115*t23 + 0.09915644298345573*t22;
+    const double t142 = t115*t25 + 0.09915644298345573*t24;
+    const double t143 = t115*t27 + 0.09915644298345573*t26;
+    const double t144 = -0.0013882015818676191*t28 + 0.0017561014923953397*t29;
+    const double t145 = -0.0013882015818676191*t30 + 0.0017561014923953397*t31;
+    const double t146 = -0.0013882015818676191*t32 + 0.0017561014923953397*t33;
+    const double t147 = -t100*w[31] - t128*w[36] - t129*w[37] - t34*w[0] - t35*w[1] - t37*w[6] - t38*w[7] - t44*w[12] - t45*w[13] - t57*w[18] - t58*w[19] - t75*w[24] - t76*w[25] - t99*w[30] - w[11] - w[17] - w[23] - w[29] - w[35] - w[41] - w[5];
+    const double t148 = -c1*w[10] - c1*w[16] - c1*w[22] - c1*w[28] - c1*w[34] - c1*w[40] + s1*w[15] + s1*w[21] + s1*w[27] + s1*w[33] + s1*w[39] + s1*w[9] - t101*w[30] - t102*w[31] + t127*w[38] - t130*w[36] - t131*w[37] + t36*w[8] - t39*w[6] - t40*w[7] + t43*w[14] - t46*w[12] - t47*w[13] + t56*w[20] - t59*w[18] - t60*w[19] + t74*w[26] - t77*w[24] - t78*w[25] + t98*w[32];
+    const double t149 = -c2*w[17] - c2*w[23] - c2*w[29] - c2*w[35] - c2*w[41] + t1*w[15] + t1*w[21] + t1*w[27] + t1*w[33] + t1*w[39] - t103*w[30] - t104*w[31] - t105*w[32] - t132*w[36] - t133*w[37] - t134*w[38] + t3*w[16] + t3*w[22] + t3*w[28] + t3*w[34] + t3*w[40] - t48*w[12] - t49*w[13] - t50*w[14] - t61*w[18] - t62*w[19] - t63*w[20] - t79*w[24] - t80*w[25] - t81*w[26];
+    const double t150 = -t106*w[30] - t107*w[31] - t108*w[32] - t135*w[36] - t136*w[37] - t137*w[38] + t5*w[21] + t5*w[27] + t5*w[33] + t5*w[39] - t64*w[18] - t65*w[19] - t66*w[20] + t7*w[22] + t7*w[28] + t7*w[34] + t7*w[40] - t82*w[24] - t83*w[25] - t84*w[26] + t9*w[23] + t9*w[29] + t9*w[35] + t9*w[41];
+    const double t151 = -t109*w[30] - t11*w[27] - t11*w[33] - t11*w[39] - t110*w[31] - t111*w[32] - t13*w[28] - t13*w[34] - t13*w[40] - t138*w[36] - t139*w[37] - t140*w[38] - t15*w[29] - t15*w[35] - t15*w[41] - t85*w[24] - t86*w[25] - t87*w[26];
+    const double t152 = -t112*w[30] - t113*w[31] - t114*w[32] - t141*w[36] - t142*w[37] - t143*w[38] + t17*w[33] + t17*w[39] + t19*w[34] + t19*w[40] + t21*w[35] + t21*w[41];
+    const double t153 = -t144*w[36] - t145*w[37] - t146*w[38] + t23*w[39] + t25*w[40] + t27*w[41];
+    tau[0] = t147;
+    tau[1] = t148;
+    tau[2] = t149;
+    tau[3] = t150;
+    tau[4] = t151;
+    tau[5] = t152;
+    tau[6] = t153;
 }
 
 void panda_statics_virtual_work(const double *restrict q, const double *restrict w, double *restrict tau)
@@ -3324,10 +3307,10 @@ static inline void panda_denoc_core(const double *restrict q, const double *rest
     const double t281 = -t258*t268 + t259*t267;
     const double t282 = t258*t269 - t260*t267;
     const double t283 = qd[5]*(-t175*t281 + t178*t282 - t259*t277 + t260*t275) + qdd[5]*t264 + t211*t279 - t212*t280 + t219*t263 - t221*t262 + t226;
-    const double t284 = -t213 + t270;
-    const double t285 = -t259*t269 + t260*t268;
-    const double t286 = qd[5]*(t172*t281 - t178*t285 + t258*t277 - t260*t273) + qdd[5]*t265 - t210*t279 + t212*t284 - t217*t263 + t221*t261 + t229;
-    const double t287 = qd[5]*(-t172*t282 + t175*t285 - t258*t275 + t259*t273) + qdd[5]*t266 + t210*t280 - t211*t284 + t217*t262 - t219*t261 + t230;
+    const double t284 = -t259*t269 + t260*t268;
+    const double t285 = -t213 + t270;
+    const double t286 = qd[5]*(t172*t281 - t178*t284 + t258*t277 - t260*t273) + qdd[5]*t265 - t210*t279 + t212*t285 - t217*t263 + t221*t261 + t229;
+    const double t287 = qd[5]*(-t172*t282 + t175*t284 - t258*t275 + t259*t273) + qdd[5]*t266 + t210*t280 - t211*t285 + t217*t262 - t219*t261 + t230;
     const double t288 = c7*t231 - s7*t172;
     const double t289 = -c7*t172 - s7*t231;
     const double t290 = t173 + 0.088*t231;
@@ -3618,27 +3601,687 @@ static inline void panda_coriolis_core(const double *restrict q, const double *r
     const double c7 = kg_cos[5 * ks];
     const double t0 = -qd[0]*s2;
     const double t1 = -c2*qd[0];
-    const double t2 = qd[1]*t1;
+    const double wd2_x = qd[1]*t1;
     const double wd2_y = -qd[1]*t0;
-    const double t3 = (t0*t0);
-    const double t4 = (qd[1]*qd[1]);
-    const double t5 = t0*t1;
-    const double t6 = -t3 - t4;
-    const double t7 = 2.0*t2;
-    const double t8 = 0.01026110182100817*qd[1] + 1.0674867322634767*t0 - 0.00398335888393552*t1;
-    const double t9 = 0.0007689361029464*qd[1] - 0.00398335888393552*t0;
-    const double t10 = 1.1136424972533403*qd[1] + 0.01026110182100817*t0 + 0.0007689361029464*t1;
-    const double N2_x = -qd[1]*t9 + t1*t10 + 1.0674867322634767*t2 - 0.00398335888393552*wd2_y;
-    const double N2_y = qd[1]*t8 - t0*t10 - 0.00398335888393552*t2;
-    const double N2_z = t0*t9 - t1*t8 + 0.01026110182100817*t2 + 0.0007689361029464*wd2_y;
-    const double t11 = 0.316*c3;
-    const double a3_x = -0.316*s3*t7 - t11*t5;
-    const double a3_y = 0.316*s3*t5 - t11*t7;
-    const double a3_z = 0.316*t6;
+    const double t2 = (t0*t0);
+    const double t3 = (qd[1]*qd[1]);
+    const double t4 = t0*t1;
+    const double t5 = -t2 - t3;
+    const double t6 = 2.0*wd2_x;
+    const double t7 = 0.01026110182100817*qd[1] + 1.0674867322634767*t0 - 0.00398335888393552*t1;
+    const double t8 = 0.0007689361029464*qd[1] - 0.00398335888393552*t0;
+    const double t9 = 1.1136424972533403*qd[1] + 0.01026110182100817*t0 + 0.0007689361029464*t1;
+    const double N2_x = -qd[1]*t8 + t1*t9 + 1.0674867322634767*wd2_x - 0.00398335888393552*wd2_y;
+    const double N2_y = qd[1]*t7 - t0*t9 - 0.00398335888393552*wd2_x;
+    const double N2_z = t0*t8 - t1*t7 + 0.01026110182100817*wd2_x + 0.0007689361029464*wd2_y;
+    const double t10 = 0.316*c3;
+    const double a3_x = -0.316*s3*t6 - t10*t4;
+    const double a3_y = 0.316*s3*t4 - t10*t6;
+    const double a3_z = 0.316*t5;
+    const double t11 = c3*t0 + qd[1]*s3;
+    const double t12 = c3*qd[1] - s3*t0;
+    const double t13 = c3*wd2_x;
+    const double t14 = -s3*wd2_x;
+    const double w3_z = qd[2] - t1;
+    const double wd3_x = qd[2]*t12 + t13;
+    const double wd3_y = -qd[2]*t11 + t14;
+    const double t15 = (t11*t11);
+    const double t16 = (t12*t12);
+    const double t17 = (w3_z*w3_z);
+    const double t18 = t11*t12;
+    const double t19 = t11*w3_z;
+    const double t20 = -t16 - t17;
+    const double t21 = t18 + wd2_y;
+    const double t22 = t18 - wd2_y;
+    const double t23 = -t15 - t17;
+    const double t24 = t19 - wd3_y;
+    const double F3_x = 0.744382959872*t20 + 0.028227094878*t21;
+    const double F3_y = 0.744382959872*t22 + 0.028227094878*t23;
+    const double t25 = 0.01159586409516604*t11 - 0.000121912420950744*t12 - 0.005487648106562256*w3_z;
+    const double t26 = -0.000121912420950744*t11 - 0.004377257121839584*w3_z;
+    const double t27 = -0.005487648106562256*t11 - 0.004377257121839584*t12 + 0.13439233114822144*w3_z;
+    const double N3_x = 0.028227094878*a3_z + t12*t27 - t26*w3_z + 0.005487648106562256*wd2_y + 0.01159586409516604*wd3_x - 0.000121912420950744*wd3_y;
+    const double N3_y = -0.744382959872*a3_z - t11*t27 + t25*w3_z + 0.004377257121839584*wd2_y - 0.000121912420950744*wd3_x;
+    const double N3_z = -0.028227094878*a3_x + 0.744382959872*a3_y + t11*t26 - t12*t25 - 0.13439233114822144*wd2_y - 0.005487648106562256*wd3_x - 0.004377257121839584*wd3_y;
+    const double t28 = a3_x + 0.0825*t20;
+    const double t29 = a3_z + 0.0825*t24;
+    const double a4_x = c4*t28 + s4*t29;
+    const double a4_y = c4*t29 - s4*t28;
+    const double a4_z = -a3_y - 0.0825*t22;
+    const double t30 = c4*t11 + s4*w3_z;
+    const double t31 = c4*w3_z - s4*t11;
+    const double t32 = c4*wd3_x - s4*wd2_y;
+    const double t33 = -c4*wd2_y - s4*wd3_x;
+    const double w4_z = qd[3] - t12;
+    const double wd4_x = qd[3]*t31 + t32;
+    const double wd4_y = -qd[3]*t30 + t33;
+    const double t34 = (t30*t30);
+    const double t35 = (t31*t31);
+    const double t36 = (w4_z*w4_z);
+    const double t37 = t30*t31;
+    const double t38 = t30*w4_z;
+    const double t39 = t31*w4_z;
+    const double t40 = -t35 - t36;
+    const double t41 = t37 + wd3_y;
+    const double t42 = t37 - wd3_y;
+    const double t43 = -t34 - t36;
+    const double t44 = t38 - wd4_y;
+    const double t45 = t39 + wd4_x;
+    const double F4_x = -0.55030527465*t40 + 2.001003553603*t41;
+    const double F4_y = -0.55030527465*t42 + 2.001003553603*t43;
+    const double F4_z = -0.55030527465*t44 + 2.001003553603*t45;
+    const double t46 = 0.643503602439183*t30 + 0.16189047268546086*t31 + 0.0039053550262761*w4_z;
+    const double t47 = 0.16189047268546086*t30 - 0.00164448757736927*w4_z;
+    const double t48 = 0.0039053550262761*t30 - 0.00164448757736927*t31 + 0.745135499752814*w4_z;
+    const double N4_x = 2.001003553603*a4_z + t31*t48 - t47*w4_z - 0.0039053550262761*wd3_y + 0.643503602439183*wd4_x + 0.16189047268546086*wd4_y;
+    const double N4_y = 0.55030527465*a4_z - t30*t48 + t46*w4_z + 0.00164448757736927*wd3_y + 0.16189047268546086*wd4_x;
+    const double N4_z = -2.001003553603*a4_x - 0.55030527465*a4_y + t30*t47 - t31*t46 - 0.745135499752814*wd3_y + 0.0039053550262761*wd4_x - 0.00164448757736927*wd4_y;
+    const double t49 = a4_x - 0.0825*t40 + 0.384*t41;
+    const double t50 = a4_z - 0.0825*t44 + 0.384*t45;
+    const double a5_x = c5*t49 - s5*t50;
+    const double a5_y = -c5*t50 - s5*t49;
+    const double a5_z = a4_y - 0.0825*t42 + 0.384*t43;
+    const double t51 = c5*t30 - s5*w4_z;
+    const double t52 = -c5*w4_z - s5*t30;
+    const double t53 = c5*wd4_x + s5*wd3_y;
+    const double t54 = c5*wd3_y - s5*wd4_x;
+    const double w5_z = qd[4] + t31;
+    const double wd5_x = qd[4]*t52 + t53;
+    const double wd5_y = -qd[4]*t51 + t54;
+    const double t55 = (t51*t51);
+    const double t56 = (t52*t52);
+    const double t57 = (w5_z*w5_z);
+    const double t58 = t51*t52;
+    const double t59 = t51*w5_z;
+    const double t60 = t52*w5_z;
+    const double t61 = -t56 - t57;
+    const double t62 = t58 - wd4_y;
+    const double t63 = t58 + wd4_y;
+    const double t64 = -t55 - t57;
+    const double t65 = t59 - wd5_y;
+    const double t66 = t60 + wd5_x;
+    const double F5_x = -0.014653732538*t61 + 0.067870631425*t62;
+    const double F5_y = -0.014653732538*t63 + 0.067870631425*t64;
+    const double F5_z = -0.014653732538*t65 + 0.067870631425*t66;
+    const double t67 = 0.029883967133882087*t51 - 0.00151524447332703*t52 - 0.004600245517563106*w5_z;
+    const double t68 = -0.00151524447332703*t51 + 0.00216405205209813*w5_z;
+    const double t69 = -0.004600245517563106*t51 + 0.00216405205209813*t52 + 0.032786279263935514*w5_z;
+    const double N5_x = 0.067870631425*a5_z + t52*t69 - t68*w5_z - 0.004600245517563106*wd4_y + 0.029883967133882087*wd5_x - 0.00151524447332703*wd5_y;
+    const double N5_y = 0.014653732538*a5_z - t51*t69 + t67*w5_z + 0.00216405205209813*wd4_y - 0.00151524447332703*wd5_x;
+    const double N5_z = -0.067870631425*a5_x - 0.014653732538*a5_y + t51*t68 - t52*t67 + 0.032786279263935514*wd4_y - 0.004600245517563106*wd5_x + 0.00216405205209813*wd5_y;
+    const double a6_x = a5_x*c6 + a5_z*s6;
+    const double a6_y = -a5_x*s6 + a5_z*c6;
+    const double t70 = c6*t51 + s6*w5_z;
+    const double t71 = c6*w5_z - s6*t51;
+    const double t72 = c6*wd5_x + s6*wd4_y;
+    const double t73 = c6*wd4_y - s6*wd5_x;
+    const double w6_z = qd[5] - t52;
+    const double wd6_x = qd[5]*t71 + t72;
+    const double wd6_y = -qd[5]*t70 + t73;
+    const double t74 = (t70*t70);
+    const double t75 = (t71*t71);
+    const double t76 = (w6_z*w6_z);
+    const double t77 = t70*t71;
+    const double t78 = t70*w6_z;
+    const double t79 = t71*w6_z;
+    const double t80 = -t75 - t76;
+    const double t81 = t77 + wd5_y;
+    const double t82 = t77 - wd5_y;
+    const double t83 = -t74 - t76;
+    const double t84 = t78 - wd6_y;
+    const double t85 = t79 + wd6_x;
+    const double F6_x = 0.229207552695*t80 - 0.168842705569*t81;
+    const double F6_y = 0.229207552695*t82 - 0.168842705569*t83;
+    const double F6_z = 0.229207552695*t84 - 0.168842705569*t85;
+    const double t86 = 0.008950626469492197*t70 + 0.014311914382675315*t71 - 0.000103758917218685*w6_z;
+    const double t87 = 0.014311914382675315*t70 + 9.3569097314605e-05*w6_z;
+    const double t88 = -0.000103758917218685*t70 + 9.3569097314605e-05*t71 + 0.051530497210667305*w6_z;
+    const double N6_x = 0.168842705569*a5_y + t71*t88 - t87*w6_z + 0.000103758917218685*wd5_y + 0.008950626469492197*wd6_x + 0.014311914382675315*wd6_y;
+    const double N6_y = 0.229207552695*a5_y - t70*t88 + t86*w6_z - 9.3569097314605e-05*wd5_y + 0.014311914382675315*wd6_x;
+    const double N6_z = 0.168842705569*a6_x + 0.229207552695*a6_y + t70*t87 - t71*t86 - 0.051530497210667305*wd5_y - 0.000103758917218685*wd6_x + 9.3569097314605e-05*wd6_y;
+    const double t89 = a6_x + 0.088*t80;
+    const double t90 = -a5_y + 0.088*t84;
+    const double a7_x = c7*t89 + s7*t90;
+    const double a7_y = c7*t90 - s7*t89;
+    const double a7_z = -a6_y - 0.088*t82;
+    const double t91 = c7*t70 + s7*w6_z;
+    const double t92 = c7*w6_z - s7*t70;
+    const double t93 = c7*wd6_x - s7*wd5_y;
+    const double t94 = -c7*wd5_y - s7*wd6_x;
+    const double w7_z = qd[6] - t71;
+    const double wd7_x = qd[6]*t92 + t93;
+    const double wd7_y = -qd[6]*t91 + t94;
+    const double t95 = (t91*t91);
+    const double t96 = (t92*t92);
+    const double t97 = (w7_z*w7_z);
+    const double t98 = t91*t92;
+    const double t99 = t91*w7_z;
+    const double t100 = t92*w7_z;
+    const double t101 = -t96 - t97;
+    const double t102 = t98 + wd6_y;
+    const double t103 = t98 - wd6_y;
+    const double t104 = -t95 - t97;
+    const double t105 = t99 - wd7_y;
+    const double t106 = t100 + wd7_x;
+    const double F7_x = 0.002573605371338203*t101 + 0.002034439958661797*t102;
+    const double F7_y = 0.002573605371338203*t103 + 0.002034439958661797*t104;
+    const double F7_z = 0.002573605371338203*t105 + 0.002034439958661797*t106;
+    const double t107 = 0.00242094377852123*t91 + 0.000391391281684248*t92 - 0.0009653051699191118*w7_z;
+    const double t108 = 0.000391391281684248*t91 - 0.0012555365982728983*w7_z;
+    const double t109 = -0.0009653051699191118*t91 - 0.0012555365982728983*t92 + 0.006682651967360946*w7_z;
+    const double N7_x = 0.002034439958661797*a7_z - t108*w7_z + t109*t92 + 0.0009653051699191118*wd6_y + 0.00242094377852123*wd7_x + 0.000391391281684248*wd7_y;
+    const double N7_y = -0.002573605371338203*a7_z + t107*w7_z - t109*t91 + 0.0012555365982728983*wd6_y + 0.000391391281684248*wd7_x;
+    const double N7_z = -0.002034439958661797*a7_x + 0.002573605371338203*a7_y - t107*t92 + t108*t91 - 0.006682651967360946*wd6_y - 0.0009653051699191118*wd7_x - 0.0012555365982728983*wd7_y;
+    const double t110 = F7_x*c7 - F7_y*s7;
+    const double t111 = F7_x*s7 + F7_y*c7;
+    const double t112 = -N7_z - 0.088*t111;
+    const double t113 = -0.088*F7_z + N7_x*s7 + N7_y*c7;
+    const double t114 = N7_x*c7 - N7_y*s7;
+    const double n6_x = N6_x + t114;
+    const double n6_y = N6_y + t112;
+    const double n6_z = N6_z + t113;
+    const double f6_x = F6_x + t110;
+    const double f6_y = F6_y - F7_z;
+    const double f6_z = F6_z + t111;
+    const double t115 = c6*f6_x - f6_y*s6;
+    const double t116 = c6*f6_y + f6_x*s6;
+    const double t117 = c6*n6_x - n6_y*s6;
+    const double t118 = c6*n6_y + n6_x*s6;
+    const double n5_x = N5_x + t117;
+    const double n5_y = N5_y - n6_z;
+    const double n5_z = N5_z + t118;
+    const double f5_x = F5_x + t115;
+    const double f5_y = F5_y - f6_z;
+    const double f5_z = F5_z + t116;
+    const double t119 = c5*f5_x - f5_y*s5;
+    const double t120 = -c5*f5_y - f5_x*s5;
+    const double t121 = c5*n5_x - n5_y*s5 + 0.384*t120;
+    const double t122 = n5_z + 0.0825*t120;
+    const double t123 = -c5*n5_y - 0.0825*f5_z - n5_x*s5 - 0.384*t119;
+    const double n4_x = N4_x + t121;
+    const double n4_y = N4_y + t122;
+    const double n4_z = N4_z + t123;
+    const double f4_x = F4_x + t119;
+    const double f4_y = F4_y + f5_z;
+    const double f4_z = F4_z + t120;
+    const double t124 = c4*f4_x - f4_y*s4;
+    const double t125 = c4*f4_y + f4_x*s4;
+    const double t126 = -n4_z - 0.0825*t125;
+    const double t127 = c4*n4_y - 0.0825*f4_z + n4_x*s4;
+    const double t128 = c4*n4_x - n4_y*s4;
+    const double n3_x = N3_x + t128;
+    const double n3_y = N3_y + t126;
+    const double n3_z = N3_z + t127;
+    const double f3_x = F3_x + t124;
+    const double f3_y = F3_y - f4_z;
+    const double t129 = c3*f3_x - f3_y*s3;
+    const double t130 = c3*f3_y + f3_x*s3;
+    const double t131 = c3*n3_x - n3_y*s3 - 0.316*t130;
+    const double t132 = c3*n3_y + n3_x*s3 + 0.316*t129;
+    const double n2_x = N2_x + t131;
+    const double n2_y = N2_y - n3_z;
+    const double n2_z = N2_z + t132;
+    const double t133 = -c2*n2_y - n2_x*s2;
+    c[0] = t133;
+    c[1] = n2_z;
+    c[2] = n3_z;
+    c[3] = n4_z;
+    c[4] = n5_z;
+    c[5] = n6_z;
+    c[6] = N7_z;
+}
+
+void panda_coriolis(const double *restrict q, const double *restrict qd, double *restrict c)
+{
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[1], q[2], q[3], q[4], q[5], q[6]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    panda_coriolis_core(q, qd, c, kg_sin, kg_cos, 1);
+}
+
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void panda_coriolis_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, double *restrict c_all)
+{
+    double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
+    double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict q = q_all + 7 * (i0 + i);
+            kg_arg[0 * KINEGEN_BLOCK + i] = q[1];
+            kg_arg[1 * KINEGEN_BLOCK + i] = q[2];
+            kg_arg[2 * KINEGEN_BLOCK + i] = q[3];
+            kg_arg[3 * KINEGEN_BLOCK + i] = q[4];
+            kg_arg[4 * KINEGEN_BLOCK + i] = q[5];
+            kg_arg[5 * KINEGEN_BLOCK + i] = q[6];
+        }
+        for (size_t j = 0; j < 6 * KINEGEN_BLOCK; ++j) {
+            kg_sin[j] = sin(kg_arg[j]);
+            kg_cos[j] = cos(kg_arg[j]);
+        }
+        for (size_t i = 0; i < m; ++i)
+            panda_coriolis_core(q_all + 7 * (i0 + i), qd_all + 7 * (i0 + i), c_all + 7 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
+    }
+}
+
+/* Joint-space inertia matrix M(q) (composite rigid body).
+ * 252 Mu + 173 Ad, 0 Div, 0 sqrt, 12 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
+ */
+static inline void panda_mass_matrix_core(const double *restrict q, double *restrict M, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
+{
+    (void)q;
+    (void)kg_sin;
+    (void)kg_cos;
+    const double s2 = kg_sin[0 * ks];
+    const double c2 = kg_cos[0 * ks];
+    const double s3 = kg_sin[1 * ks];
+    const double c3 = kg_cos[1 * ks];
+    const double s4 = kg_sin[2 * ks];
+    const double c4 = kg_cos[2 * ks];
+    const double s5 = kg_sin[3 * ks];
+    const double c5 = kg_cos[3 * ks];
+    const double s6 = kg_sin[4 * ks];
+    const double c6 = kg_cos[4 * ks];
+    const double s7 = kg_sin[5 * ks];
+    const double c7 = kg_cos[5 * ks];
+    const double t0 = 0.002573605371338203*c7;
+    const double t1 = -0.002034439958661797*s7 + t0;
+    const double t2 = 0.002034439958661797*c7;
+    const double t3 = 0.002573605371338203*s7 + t2;
+    const double t4 = t1 + 0.229207552695;
+    const double t5 = 0.000782782563368496*c7;
+    const double t6 = (c7*c7);
+    const double t7 = -s7*t5 + 0.00242094377852123*t6 + 0.008950626469492197;
+    const double t8 = 0.0009653051699191118*c7 - 0.0012555365982728983*s7;
+    const double t9 = t8 + 0.014311914382675315;
+    const double t10 = 0.176*t1;
+    const double t11 = t10 + 0.006682651967360946;
+    const double t12 = 0.00242094377852123*c7*s7 - 0.000391391281684248*(s7*s7) - 0.088*t3 + 0.000391391281684248*t6 - 0.000103758917218685;
+    const double t13 = 0.0012555365982728983*c7 + 0.0009653051699191118*s7;
+    const double t14 = t13 + 9.3569097314605e-05;
+    const double t15 = 0.00242094377852123*(s7*s7) + s7*t5 + t10 + 0.051530497210667305;
+    const double t16 = c6*t4 + 0.168842705569*s6;
+    const double t17 = 0.168842705569*c6;
+    const double t18 = s6*t4 - t17;
+    const double t19 = t16 - 0.014653732538;
+    const double t20 = 0.067870631425 - t3;
+    const double t21 = (c6*c6);
+    const double t22 = -c6*s6;
+    const double t23 = (s6*s6)*t11 + t21*t7 + 2.0*t22*t9 + 0.029883967133882087;
+    const double t24 = c6*t12 - s6*t14;
+    const double t25 = -t24 - 0.00151524447332703;
+    const double t26 = s6*t9;
+    const double t27 = c6*s6*t7 - s6*t26 + t11*t22 + t21*t9 - 0.004600245517563106;
+    const double t28 = c6*t14 + s6*t12;
+    const double t29 = 0.00216405205209813 - t28;
+    const double t30 = 2.0*c6*t26 + (s6*s6)*t7 + t11*t21 + 0.032786279263935514;
+    const double t31 = -s5*t20;
+    const double t32 = c5*t19 + t31;
+    const double t33 = -c5*t20 - s5*t19;
+    const double t34 = t32 - 0.55030527465;
+    const double t35 = t18 + 2.001003553603;
+    const double t36 = 0.768*t18;
+    const double t37 = (s5*s5);
+    const double t38 = c5*t25;
+    const double t39 = -2.0*s5;
+    const double t40 = (c5*c5)*t23 + t15*t37 + t36 + t38*t39 + 0.643503602439183;
+    const double t41 = c5*t27 - s5*t29;
+    const double t42 = 0.0825*t18 - 0.384*t32 + t41 + 0.16189047268546086;
+    const double t43 = -0.165*t32;
+    const double t44 = t30 + t43;
+    const double t45 = -s5*t15;
+    const double t46 = -c5*s5*t23 - c5*t38 - c5*t45 + t25*t37 + 0.0825*t33 + 0.0039053550262761;
+    const double t47 = -c5*t29 - s5*t27;
+    const double t48 = -0.384*t33 + t47 - 0.00164448757736927;
+    const double t49 = (c5*c5)*t15 - c5*t25*t39 + t23*t37 + t36 + t43 + 0.745135499752814;
+    const double t50 = c4*t34;
+    const double t51 = -s4*t35 + t50;
+    const double t52 = c4*t35;
+    const double t53 = s4*t34 + t52;
+    const double t54 = t51 + 0.744382959872;
+    const double t55 = 0.028227094878 - t33;
+    const double t56 = (c4*c4);
+    const double t57 = -c4*s4;
+    const double t58 = (s4*s4)*t44 + t40*t56 + 2.0*t42*t57 + 0.01159586409516604;
+    const double t59 = c4*t46 - s4*t48;
+    const double t60 = 0.0825*t33 - t59 - 0.000121912420950744;
+    const double t61 = 0.165*t51;
+    const double t62 = t49 + t61;
+    const double t63 = s4*t42;
+    const double t64 = c4*s4*t40 - s4*t63 + t42*t56 + t44*t57 - 0.0825*t53 - 0.005487648106562256;
+    const double t65 = c4*t48 + s4*t46;
+    const double t66 = -t65 - 0.004377257121839584;
+    const double t67 = 2.0*c4*t63 + (s4*s4)*t40 + t44*t56 + t61 + 0.13439233114822144;
+    const double t68 = c3*t54;
+    const double t69 = -s3*t55 + t68;
+    const double t70 = c3*t55;
+    const double t71 = s3*t54 + t70;
+    const double t72 = 0.632*t53;
+    const double t73 = (c3*c3);
+    const double t74 = -c3*s3;
+    const double t75 = 2.0*t60;
+    const double t76 = (s3*s3)*t62 + t58*t73 + t72 + t74*t75 + 1.0674867322634767;
+    const double t77 = c3*t64 - s3*t66;
+    const double t78 = 0.316*t69 - t77 - 0.00398335888393552;
+    const double t79 = -(s3*s3)*t60 - t58*t74 + t60*t73 + t62*t74 + 0.01026110182100817;
+    const double t80 = c3*t66 + s3*t64;
+    const double t81 = 0.316*t71 - t80 + 0.0007689361029464;
+    const double t82 = (s3*s3)*t58 + t62*t73 + t72 - t74*t75 + 1.1136424972533403;
+    const double t83 = (c2*c2)*t67 + 2.0*c2*s2*t78 + (s2*s2)*t76 + 0.03733744848940618;
+    const double t84 = -0.088*t1 - 0.006682651967360946;
+    const double t85 = -c6*t3;
+    const double t86 = -s6*t3;
+    const double t87 = -c6*t8 - s6*t84;
+    const double t88 = c6*t84 - s6*t8;
+    const double t89 = c5*t85 + s5*t1;
+    const double t90 = c5*t1 - s5*t85;
+    const double t91 = c5*t87 - s5*t13 + 0.384*t90;
+    const double t92 = 0.0825*t90;
+    const double t93 = t88 + t92;
+    const double t94 = -c5*t13 - s5*t87 - 0.0825*t86 - 0.384*t89;
+    const double t95 = c4*t89 - s4*t86;
+    const double t96 = c4*t86 + s4*t89;
+    const double t97 = -t94 - 0.0825*t96;
+    const double t98 = c4*t93 + s4*t91 - t92;
+    const double t99 = c4*t91 - s4*t93;
+    const double t100 = c3*t95 + s3*t90;
+    const double t101 = -c3*t90 + s3*t95;
+    const double t102 = c3*t99 - s3*t97 - 0.316*t101;
+    const double t103 = c3*t97 + s3*t99 + 0.316*t100;
+    const double t104 = c2*t98 - s2*t102;
+    const double t105 = -c5*t18;
+    const double t106 = s5*t18;
+    const double t107 = c5*t24 + 0.384*t106 - t45;
+    const double t108 = 0.0825*t106;
+    const double t109 = t108 + t28;
+    const double t110 = c5*t15 - s5*t24 - 0.384*t105 - 0.0825*t16;
+    const double t111 = c4*t105 - s4*t16;
+    const double t112 = c4*t16 + s4*t105;
+    const double t113 = -t110 - 0.0825*t112;
+    const double t114 = c4*t109 + s4*t107 - t108;
+    const double t115 = c4*t107 - s4*t109;
+    const double t116 = c3*t111 + s3*t106;
+    const double t117 = -c3*t106 + s3*t111;
+    const double t118 = c3*t115 - s3*t113 - 0.316*t117;
+    const double t119 = c3*t113 + s3*t115 + 0.316*t116;
+    const double t120 = c2*t114 - s2*t118;
+    const double t121 = -0.384*t32 + t41;
+    const double t122 = -0.0825*t32;
+    const double t123 = t122 + t30;
+    const double t124 = -0.384*t33 + t47;
+    const double t125 = c4*t33;
+    const double t126 = s4*t33;
+    const double t127 = -t124 - 0.0825*t126;
+    const double t128 = c4*t123 + s4*t121 - t122;
+    const double t129 = c4*t121 - s4*t123;
+    const double t130 = c3*t125 - s3*t32;
+    const double t131 = c3*t32 + s3*t125;
+    const double t132 = c3*t129 - s3*t127 - 0.316*t131;
+    const double t133 = c3*t127 + s3*t129 + 0.316*t130;
+    const double t134 = c2*t128 - s2*t132;
+    const double t135 = -t49 - 0.0825*t51;
+    const double t136 = -c3*t53;
+    const double t137 = -s3*t53;
+    const double t138 = c3*t59 - s3*t135 - 0.316*t137;
+    const double t139 = c3*t135 + s3*t59 + 0.316*t136;
+    const double t140 = c2*t65 - s2*t138;
+    const double t141 = -0.316*t69 + t77;
+    const double t142 = -0.316*t71 + t80;
+    const double t143 = c2*t67 - s2*t141;
+    const double t144 = -c2*t81 - s2*t79;
+    M[0] = t83;
+    M[1] = t144;
+    M[2] = t143;
+    M[3] = t140;
+    M[4] = t134;
+    M[5] = t120;
+    M[6] = t104;
+    M[7] = t144;
+    M[8] = t82;
+    M[9] = t142;
+    M[10] = t139;
+    M[11] = t133;
+    M[12] = t119;
+    M[13] = t103;
+    M[14] = t143;
+    M[15] = t142;
+    M[16] = t67;
+    M[17] = t65;
+    M[18] = t128;
+    M[19] = t114;
+    M[20] = t98;
+    M[21] = t140;
+    M[22] = t139;
+    M[23] = t65;
+    M[24] = t49;
+    M[25] = t124;
+    M[26] = t110;
+    M[27] = t94;
+    M[28] = t134;
+    M[29] = t133;
+    M[30] = t128;
+    M[31] = t124;
+    M[32] = t30;
+    M[33] = t28;
+    M[34] = t88;
+    M[35] = t120;
+    M[36] = t119;
+    M[37] = t114;
+    M[38] = t110;
+    M[39] = t28;
+    M[40] = t15;
+    M[41] = -t13;
+    M[42] = t104;
+    M[43] = t103;
+    M[44] = t98;
+    M[45] = t94;
+    M[46] = t88;
+    M[47] = -t13;
+    M[48] = 0.006682651967360946;
+}
+
+void panda_mass_matrix(const double *restrict q, double *restrict M)
+{
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[1], q[2], q[3], q[4], q[5], q[6]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    panda_mass_matrix_core(q, M, kg_sin, kg_cos, 1);
+}
+
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void panda_mass_matrix_batch(size_t n, const double *restrict q_all, double *restrict M_all)
+{
+    double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
+    double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict q = q_all + 7 * (i0 + i);
+            kg_arg[0 * KINEGEN_BLOCK + i] = q[1];
+            kg_arg[1 * KINEGEN_BLOCK + i] = q[2];
+            kg_arg[2 * KINEGEN_BLOCK + i] = q[3];
+            kg_arg[3 * KINEGEN_BLOCK + i] = q[4];
+            kg_arg[4 * KINEGEN_BLOCK + i] = q[5];
+            kg_arg[5 * KINEGEN_BLOCK + i] = q[6];
+        }
+        for (size_t j = 0; j < 6 * KINEGEN_BLOCK; ++j) {
+            kg_sin[j] = sin(kg_arg[j]);
+            kg_cos[j] = cos(kg_arg[j]);
+        }
+        for (size_t i = 0; i < m; ++i)
+            panda_mass_matrix_core(q_all + 7 * (i0 + i), M_all + 49 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
+    }
+}
+
+/* Kinetic energy 1/2 sum v_k^T I_k v_k.
+ * 192 Mu + 116 Ad, 0 Div, 0 sqrt, 12 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
+ */
+static inline void panda_kinetic_energy_core(const double *restrict q, const double *restrict qd, double *restrict T, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
+{
+    (void)q;
+    (void)qd;
+    (void)kg_sin;
+    (void)kg_cos;
+    const double s2 = kg_sin[0 * ks];
+    const double c2 = kg_cos[0 * ks];
+    const double s3 = kg_sin[1 * ks];
+    const double c3 = kg_cos[1 * ks];
+    const double s4 = kg_sin[2 * ks];
+    const double c4 = kg_cos[2 * ks];
+    const double s5 = kg_sin[3 * ks];
+    const double c5 = kg_cos[3 * ks];
+    const double s6 = kg_sin[4 * ks];
+    const double c6 = kg_cos[4 * ks];
+    const double s7 = kg_sin[5 * ks];
+    const double c7 = kg_cos[5 * ks];
+    const double t0 = 0.01866872424470309*(qd[0]*qd[0]);
+    const double t1 = -qd[0]*s2;
+    const double t2 = -c2*qd[0];
+    const double t3 = 0.5*qd[1]*(1.1136424972533403*qd[1] + 0.01026110182100817*t1 + 0.0007689361029464*t2) + t0 + 0.5*t1*(0.01026110182100817*qd[1] + 1.0674867322634767*t1 - 0.00398335888393552*t2) + 0.5*t2*(0.0007689361029464*qd[1] - 0.00398335888393552*t1);
+    const double t4 = c3*t1;
+    const double t5 = qd[1]*s3 + t4;
+    const double t6 = c3*qd[1];
+    const double t7 = -s3*t1 + t6;
+    const double t8 = -0.316*s3*t1 + 0.316*t6;
+    const double t9 = -0.316*qd[1]*s3 - 0.316*t4;
+    const double t10 = qd[2] - t2;
+    const double t11 = -0.014113547439*t10*t8 + 0.372191479936*t10*t9 + 0.5*t10*(0.13439233114822144*t10 - 0.005487648106562256*t5 - 0.004377257121839584*t7 - 0.028227094878*t8 + 0.744382959872*t9) + t3 + 0.5*t5*(-0.005487648106562256*t10 + 0.01159586409516604*t5 - 0.000121912420950744*t7) + 0.5*t7*(-0.004377257121839584*t10 - 0.000121912420950744*t5);
+    const double t12 = c4*t5 + s4*t10;
+    const double t13 = c4*t10 - s4*t5;
+    const double t14 = 0.0825*t7;
+    const double t15 = c4*t8 - s4*t14;
+    const double t16 = -c4*t14 - s4*t8;
+    const double t17 = -0.0825*t10 - t9;
+    const double t18 = qd[3] - t7;
+    const double t19 = t11 + 0.5*t12*(0.643503602439183*t12 + 0.16189047268546086*t13 + 2.001003553603*t17 + 0.0039053550262761*t18) + 0.5*t13*(0.16189047268546086*t12 + 0.55030527465*t17 - 0.00164448757736927*t18) - 1.0005017768015*t15*t18 - 0.275152637325*t16*t18 + 0.5*t17*(2.001003553603*t12 + 0.55030527465*t13) + 0.5*t18*(0.0039053550262761*t12 - 0.00164448757736927*t13 - 2.001003553603*t15 - 0.55030527465*t16 + 0.745135499752814*t18);
+    const double t20 = c5*t12 - s5*t18;
+    const double t21 = -c5*t18 - s5*t12;
+    const double t22 = t15 - 0.384*t18;
+    const double t23 = 0.384*t12 + 0.0825*t13 + t17;
+    const double t24 = c5*t22 - s5*t23;
+    const double t25 = -c5*t23 - s5*t22;
+    const double t26 = t16 - 0.0825*t18;
+    const double t27 = qd[4] + t13;
+    const double t28 = t19 + 0.5*t20*(0.029883967133882087*t20 - 0.00151524447332703*t21 + 0.067870631425*t26 - 0.004600245517563106*t27) + 0.5*t21*(-0.00151524447332703*t20 + 0.014653732538*t26 + 0.00216405205209813*t27) - 0.0339353157125*t24*t27 - 0.007326866269*t25*t27 + 0.5*t26*(0.067870631425*t20 + 0.014653732538*t21) + 0.5*t27*(-0.004600245517563106*t20 + 0.00216405205209813*t21 - 0.067870631425*t24 - 0.014653732538*t25 + 0.032786279263935514*t27);
+    const double t29 = c6*t20 + s6*t27;
+    const double t30 = c6*t27 - s6*t20;
+    const double t31 = c6*t24 + s6*t26;
+    const double t32 = c6*t26 - s6*t24;
+    const double t33 = qd[5] - t21;
+    const double t34 = -0.5*t25*(-0.168842705569*t29 - 0.229207552695*t30) + t28 + 0.5*t29*(0.168842705569*t25 + 0.008950626469492197*t29 + 0.014311914382675315*t30 - 0.000103758917218685*t33) + 0.5*t30*(0.229207552695*t25 + 0.014311914382675315*t29 + 9.3569097314605e-05*t33) + 0.0844213527845*t31*t33 + 0.1146037763475*t32*t33 + 0.5*t33*(-0.000103758917218685*t29 + 9.3569097314605e-05*t30 + 0.168842705569*t31 + 0.229207552695*t32 + 0.051530497210667305*t33);
+    const double t35 = c7*t29 + s7*t33;
+    const double t36 = c7*t33 - s7*t29;
+    const double t37 = -t25 - 0.088*t30;
+    const double t38 = c7*t31 + s7*t37;
+    const double t39 = c7*t37 - s7*t31;
+    const double t40 = -t32 - 0.088*t33;
+    const double t41 = qd[6] - t30;
+    const double t42 = t34 + 0.5*t35*(0.00242094377852123*t35 + 0.000391391281684248*t36 + 0.002034439958661797*t40 - 0.0009653051699191118*t41) + 0.5*t36*(0.000391391281684248*t35 - 0.002573605371338203*t40 - 0.0012555365982728983*t41) - 0.0010172199793308985*t38*t41 + 0.0012868026856691014*t39*t41 + 0.5*t40*(0.002034439958661797*t35 - 0.002573605371338203*t36) + 0.5*t41*(-0.0009653051699191118*t35 - 0.0012555365982728983*t36 - 0.002034439958661797*t38 + 0.002573605371338203*t39 + 0.006682651967360946*t41);
+    T[0] = t42;
+}
+
+void panda_kinetic_energy(const double *restrict q, const double *restrict qd, double *restrict T)
+{
+    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
+    const double kg_arg[8] = {q[1], q[2], q[3], q[4], q[5], q[6]};
+    double kg_sin[8], kg_cos[8];
+    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
+        kg_sin[j] = sin(kg_arg[j]);
+        kg_cos[j] = cos(kg_arg[j]);
+    }
+    panda_kinetic_energy_core(q, qd, T, kg_sin, kg_cos, 1);
+}
+
+/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
+ * each sample's arithmetic straight into its place in the output. */
+void panda_kinetic_energy_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, double *restrict T_all)
+{
+    double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
+    double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
+    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
+        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
+        for (size_t i = 0; i < m; ++i) {
+            const double *restrict q = q_all + 7 * (i0 + i);
+            kg_arg[0 * KINEGEN_BLOCK + i] = q[1];
+            kg_arg[1 * KINEGEN_BLOCK + i] = q[2];
+            kg_arg[2 * KINEGEN_BLOCK + i] = q[3];
+            kg_arg[3 * KINEGEN_BLOCK + i] = q[4];
+            kg_arg[4 * KINEGEN_BLOCK + i] = q[5];
+            kg_arg[5 * KINEGEN_BLOCK + i] = q[6];
+        }
+        for (size_t j = 0; j < 6 * KINEGEN_BLOCK; ++j) {
+            kg_sin[j] = sin(kg_arg[j]);
+            kg_cos[j] = cos(kg_arg[j]);
+        }
+        for (size_t i = 0; i < m; ++i)
+            panda_kinetic_energy_core(q_all + 7 * (i0 + i), qd_all + 7 * (i0 + i), T_all + 1 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
+    }
+}
+
+/* Forward dynamics qdd = M^-1 (tau - C qd - g) by L D L^T (no inverse).
+ * 769 Mu + 551 Ad, 7 Div, 0 sqrt, 12 calls
+ * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
+ * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
+ */
+static inline void panda_forward_dynamics_core(const double *restrict q, const double *restrict qd, const double *restrict tau, double *restrict qdd, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
+{
+    (void)q;
+    (void)qd;
+    (void)tau;
+    (void)kg_sin;
+    (void)kg_cos;
+    const double s2 = kg_sin[0 * ks];
+    const double c2 = kg_cos[0 * ks];
+    const double s3 = kg_sin[1 * ks];
+    const double c3 = kg_cos[1 * ks];
+    const double s4 = kg_sin[2 * ks];
+    const double c4 = kg_cos[2 * ks];
+    const double s5 = kg_sin[3 * ks];
+    const double c5 = kg_cos[3 * ks];
+    const double s6 = kg_sin[4 * ks];
+    const double c6 = kg_cos[4 * ks];
+    const double s7 = kg_sin[5 * ks];
+    const double c7 = kg_cos[5 * ks];
+    const double a2_x = -9.81*s2;
+    const double a2_y = -9.81*c2;
+    const double t0 = -qd[0]*s2;
+    const double t1 = -c2*qd[0];
+    const double wd2_x = qd[1]*t1;
+    const double wd2_y = -qd[1]*t0;
+    const double t2 = (t0*t0);
+    const double t3 = (qd[1]*qd[1]);
+    const double t4 = t0*t1;
+    const double t5 = -t2 - t3;
+    const double t6 = 2.0*wd2_x;
+    const double t7 = 0.01026110182100817*qd[1] + 1.0674867322634767*t0 - 0.00398335888393552*t1;
+    const double t8 = 0.0007689361029464*qd[1] - 0.00398335888393552*t0;
+    const double t9 = 1.1136424972533403*qd[1] + 0.01026110182100817*t0 + 0.0007689361029464*t1;
+    const double N2_x = -qd[1]*t8 + t1*t9 + 1.0674867322634767*wd2_x - 0.00398335888393552*wd2_y;
+    const double N2_y = qd[1]*t7 - t0*t9 - 0.00398335888393552*wd2_x;
+    const double N2_z = 3.335020043512*a2_x - 0.002031994566*a2_y + t0*t8 - t1*t7 + 0.01026110182100817*wd2_x + 0.0007689361029464*wd2_y;
+    const double t10 = 0.316*t6;
+    const double t11 = a2_x - 0.316*t4;
+    const double a3_x = c3*t11 - s3*t10;
+    const double a3_y = -c3*t10 - s3*t11;
+    const double a3_z = -a2_y + 0.316*t5;
     const double t12 = c3*t0 + qd[1]*s3;
     const double t13 = c3*qd[1] - s3*t0;
-    const double t14 = c3*t2;
-    const double t15 = -s3*t2;
+    const double t14 = c3*wd2_x;
+    const double t15 = -s3*wd2_x;
     const double w3_z = qd[2] - t1;
     const double wd3_x = qd[2]*t13 + t14;
     const double wd3_y = -qd[2]*t12 + t15;
@@ -3839,897 +4482,216 @@ static inline void panda_coriolis_core(const double *restrict q, const double *r
     const double n2_y = N2_y - n3_z;
     const double n2_z = N2_z + t133;
     const double t134 = -c2*n2_y - n2_x*s2;
-    c[0] = t134;
-    c[1] = n2_z;
-    c[2] = n3_z;
-    c[3] = n4_z;
-    c[4] = n5_z;
-    c[5] = n6_z;
-    c[6] = N7_z;
-}
-
-void panda_coriolis(const double *restrict q, const double *restrict qd, double *restrict c)
-{
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[1], q[2], q[3], q[4], q[5], q[6]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
-    panda_coriolis_core(q, qd, c, kg_sin, kg_cos, 1);
-}
-
-/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
- * each sample's arithmetic straight into its place in the output. */
-void panda_coriolis_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, double *restrict c_all)
-{
-    double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
-    double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
-    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
-        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict q = q_all + 7 * (i0 + i);
-            kg_arg[0 * KINEGEN_BLOCK + i] = q[1];
-            kg_arg[1 * KINEGEN_BLOCK + i] = q[2];
-            kg_arg[2 * KINEGEN_BLOCK + i] = q[3];
-            kg_arg[3 * KINEGEN_BLOCK + i] = q[4];
-            kg_arg[4 * KINEGEN_BLOCK + i] = q[5];
-            kg_arg[5 * KINEGEN_BLOCK + i] = q[6];
-        }
-        for (size_t j = 0; j < 6 * KINEGEN_BLOCK; ++j) {
-            kg_sin[j] = sin(kg_arg[j]);
-            kg_cos[j] = cos(kg_arg[j]);
-        }
-        for (size_t i = 0; i < m; ++i)
-            panda_coriolis_core(q_all + 7 * (i0 + i), qd_all + 7 * (i0 + i), c_all + 7 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
-    }
-}
-
-/* Joint-space inertia matrix M(q) (composite rigid body).
- * 265 Mu + 183 Ad, 0 Div, 0 sqrt, 12 calls
- * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
- * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
- */
-static inline void panda_mass_matrix_core(const double *restrict q, double *restrict M, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
-{
-    (void)q;
-    (void)kg_sin;
-    (void)kg_cos;
-    const double s2 = kg_sin[0 * ks];
-    const double c2 = kg_cos[0 * ks];
-    const double s3 = kg_sin[1 * ks];
-    const double c3 = kg_cos[1 * ks];
-    const double s4 = kg_sin[2 * ks];
-    const double c4 = kg_cos[2 * ks];
-    const double s5 = kg_sin[3 * ks];
-    const double c5 = kg_cos[3 * ks];
-    const double s6 = kg_sin[4 * ks];
-    const double c6 = kg_cos[4 * ks];
-    const double s7 = kg_sin[5 * ks];
-    const double c7 = kg_cos[5 * ks];
-    const double t0 = 0.002573605371338203*c7;
-    const double t1 = -0.002034439958661797*s7 + t0;
-    const double t2 = 0.002034439958661797*c7;
-    const double t3 = 0.002573605371338203*s7 + t2;
-    const double t4 = t1 + 0.229207552695;
-    const double t5 = 0.000782782563368496*c7;
-    const double t6 = (c7*c7);
-    const double t7 = -s7*t5 + 0.00242094377852123*t6 + 0.008950626469492197;
-    const double t8 = 0.0009653051699191118*c7 - 0.0012555365982728983*s7;
-    const double t9 = t8 + 0.014311914382675315;
-    const double t10 = 0.176*t1;
-    const double t11 = t10 + 0.006682651967360946;
-    const double t12 = 0.00242094377852123*c7*s7 - 0.000391391281684248*(s7*s7) - 0.088*t3 + 0.000391391281684248*t6 - 0.000103758917218685;
-    const double t13 = 0.0012555365982728983*c7 + 0.0009653051699191118*s7;
-    const double t14 = t13 + 9.3569097314605e-05;
-    const double t15 = 0.00242094377852123*(s7*s7) + s7*t5 + t10 + 0.051530497210667305;
-    const double t16 = c6*t4 + 0.168842705569*s6;
-    const double t17 = 0.168842705569*c6;
-    const double t18 = s6*t4 - t17;
-    const double t19 = t16 - 0.014653732538;
-    const double t20 = 0.067870631425 - t3;
-    const double t21 = (c6*c6);
-    const double t22 = -c6*s6;
-    const double t23 = (s6*s6)*t11 + t21*t7 + 2.0*t22*t9 + 0.029883967133882087;
-    const double t24 = c6*t12 - s6*t14;
-    const double t25 = -t24 - 0.00151524447332703;
-    const double t26 = s6*t9;
-    const double t27 = c6*s6*t7 - s6*t26 + t11*t22 + t21*t9 - 0.004600245517563106;
-    const double t28 = c6*t14 + s6*t12;
-    const double t29 = 0.00216405205209813 - t28;
-    const double t30 = 2.0*c6*t26 + (s6*s6)*t7 + t11*t21 + 0.032786279263935514;
-    const double t31 = -s5*t20;
-    const double t32 = c5*t19 + t31;
-    const double t33 = -c5*t20 - s5*t19;
-    const double t34 = t32 - 0.55030527465;
-    const double t35 = t18 + 2.001003553603;
-    const double t36 = 0.768*t18;
-    const double t37 = (s5*s5);
-    const double t38 = c5*t25;
-    const double t39 = -2.0*s5;
-    const double t40 = (c5*c5)*t23 + t15*t37 + t36 + t38*t39 + 0.643503602439183;
-    const double t41 = c5*t27 - s5*t29;
-    const double t42 = 0.0825*t18 - 0.384*t32 + t41 + 0.16189047268546086;
-    const double t43 = -0.165*t32;
-    const double t44 = t30 + t43;
-    const double t45 = -s5*t15;
-    const double t46 = -c5*s5*t23 - c5*t38 - c5*t45 + t25*t37 + 0.0825*t33 + 0.0039053550262761;
-    const double t47 = -c5*t29 - s5*t27;
-    const double t48 = -0.384*t33 + t47 - 0.00164448757736927;
-    const double t49 = (c5*c5)*t15 - c5*t25*t39 + t23*t37 + t36 + t43 + 0.745135499752814;
-    const double t50 = c4*t34;
-    const double t51 = -s4*t35 + t50;
-    const double t52 = c4*t35;
-    const double t53 = s4*t34 + t52;
-    const double t54 = t51 + 0.744382959872;
-    const double t55 = 0.028227094878 - t33;
-    const double t56 = (c4*c4);
-    const double t57 = -c4*s4;
-    const double t58 = (s4*s4)*t44 + t40*t56 + 2.0*t42*t57 + 0.01159586409516604;
-    const double t59 = c4*t46 - s4*t48;
-    const double t60 = 0.0825*t33 - t59 - 0.000121912420950744;
-    const double t61 = 0.165*t51;
-    const double t62 = t49 + t61;
-    const double t63 = s4*t42;
-    const double t64 = c4*s4*t40 - s4*t63 + t42*t56 + t44*t57 - 0.0825*t53 - 0.005487648106562256;
-    const double t65 = c4*t48 + s4*t46;
-    const double t66 = -t65 - 0.004377257121839584;
-    const double t67 = 2.0*c4*t63 + (s4*s4)*t40 + t44*t56 + t61 + 0.13439233114822144;
-    const double t68 = c3*t54;
-    const double t69 = -s3*t55 + t68;
-    const double t70 = c3*t55;
-    const double t71 = s3*t54 + t70;
-    const double t72 = 0.632*t53;
-    const double t73 = (c3*c3);
-    const double t74 = -c3*s3;
-    const double t75 = 2.0*t60;
-    const double t76 = (s3*s3)*t62 + t58*t73 + t72 + t74*t75 + 1.0674867322634767;
-    const double t77 = c3*t64 - s3*t66;
-    const double t78 = 0.316*t69 - t77 - 0.00398335888393552;
-    const double t79 = c3*s3;
-    const double t80 = -(s3*s3)*t60 + t58*t79 + t60*t73 + t62*t74 + 0.01026110182100817;
-    const double t81 = c3*t66 + s3*t64;
-    const double t82 = 0.316*t71 - t81 + 0.0007689361029464;
-    const double t83 = (s3*s3)*t58 + t62*t73 + t72 + t75*t79 + 1.1136424972533403;
-    const double t84 = (c2*c2)*t67 + 2.0*c2*s2*t78 + (s2*s2)*t76 + 0.03733744848940618;
-    const double t85 = -0.002573605371338203*s7 - t2;
-    const double t86 = -0.002034439958661797*s7 + t0;
-    const double t87 = -0.088*t86 - 0.006682651967360946;
-    const double t88 = c6*t85;
-    const double t89 = s6*t85;
-    const double t90 = -c6*t8 - s6*t87;
-    const double t91 = c6*t87 - s6*t8;
-    const double t92 = c5*t88 + s5*t86;
-    const double t93 = c5*t86 - s5*t88;
-    const double t94 = c5*t90 - s5*t13 + 0.384*t93;
-    const double t95 = 0.0825*t93;
-    const double t96 = t91 + t95;
-    const double t97 = -c5*t13 - s5*t90 - 0.0825*t89 - 0.384*t92;
-    const double t98 = c4*t92 - s4*t89;
-    const double t99 = c4*t89 + s4*t92;
-    const double t100 = -t97 - 0.0825*t99;
-    const double t101 = c4*t96 + s4*t94 - t95;
-    const double t102 = c4*t94 - s4*t96;
-    const double t103 = c3*t98 + s3*t93;
-    const double t104 = -c3*t93 + s3*t98;
-    const double t105 = c3*t102 - s3*t100 - 0.316*t104;
-    const double t106 = c3*t100 + s3*t102 + 0.316*t103;
-    const double t107 = c2*t101 - s2*t105;
-    const double t108 = -s6*t4 + t17;
-    const double t109 = c6*t4 + 0.168842705569*s6;
-    const double t110 = c5*t108;
-    const double t111 = -s5*t108;
-    const double t112 = c5*t24 + 0.384*t111 - t45;
-    const double t113 = 0.0825*t111;
-    const double t114 = t113 + t28;
-    const double t115 = c5*t15 - s5*t24 - 0.0825*t109 - 0.384*t110;
-    const double t116 = c4*t110 - s4*t109;
-    const double t117 = c4*t109 + s4*t110;
-    const double t118 = -t115 - 0.0825*t117;
-    const double t119 = c4*t114 + s4*t112 - t113;
-    const double t120 = c4*t112 - s4*t114;
-    const double t121 = c3*t116 + s3*t111;
-    const double t122 = -c3*t111 + s3*t116;
-    const double t123 = c3*t120 - s3*t118 - 0.316*t122;
-    const double t124 = c3*t118 + s3*t120 + 0.316*t121;
-    const double t125 = c2*t119 - s2*t123;
-    const double t126 = -c5*t20 - s5*t19;
-    const double t127 = -c5*t19 - t31;
-    const double t128 = 0.384*t127 + t41;
-    const double t129 = 0.0825*t127;
-    const double t130 = t129 + t30;
-    const double t131 = -0.384*t126 + t47;
-    const double t132 = c4*t126;
-    const double t133 = s4*t126;
-    const double t134 = -t131 - 0.0825*t133;
-    const double t135 = c4*t130 + s4*t128 - t129;
-    const double t136 = c4*t128 - s4*t130;
-    const double t137 = c3*t132 + s3*t127;
-    const double t138 = -c3*t127 + s3*t132;
-    const double t139 = c3*t136 - s3*t134 - 0.316*t138;
-    const double t140 = c3*t134 + s3*t136 + 0.316*t137;
-    const double t141 = c2*t135 - s2*t139;
-    const double t142 = -s4*t34 - t52;
-    const double t143 = -s4*t35 + t50;
-    const double t144 = -0.0825*t143 - t49;
-    const double t145 = c3*t142;
-    const double t146 = s3*t142;
-    const double t147 = c3*t59 - s3*t144 - 0.316*t146;
-    const double t148 = c3*t144 + s3*t59 + 0.316*t145;
-    const double t149 = c2*t65 - s2*t147;
-    const double t150 = -s3*t54 - t70;
-    const double t151 = -s3*t55 + t68;
-    const double t152 = -0.316*t151 + t77;
-    const double t153 = 0.316*t150 + t81;
-    const double t154 = c2*t67 - s2*t152;
-    const double t155 = -c2*t82 - s2*t80;
-    M[0] = t84;
-    M[1] = t155;
-    M[2] = t154;
-    M[3] = t149;
-    M[4] = t141;
-    M[5] = t125;
-    M[6] = t107;
-    M[7] = t155;
-    M[8] = t83;
-    M[9] = t153;
-    M[10] = t148;
-    M[11] = t140;
-    M[12] = t124;
-    M[13] = t106;
-    M[14] = t154;
-    M[15] = t153;
-    M[16] = t67;
-    M[17] = t65;
-    M[18] = t135;
-    M[19] = t119;
-    M[20] = t101;
-    M[21] = t149;
-    M[22] = t148;
-    M[23] = t65;
-    M[24] = t49;
-    M[25] = t131;
-    M[26] = t115;
-    M[27] = t97;
-    M[28] = t141;
-    M[29] = t140;
-    M[30] = t135;
-    M[31] = t131;
-    M[32] = t30;
-    M[33] = t28;
-    M[34] = t91;
-    M[35] = t125;
-    M[36] = t124;
-    M[37] = t119;
-    M[38] = t115;
-    M[39] = t28;
-    M[40] = t15;
-    M[41] = -t13;
-    M[42] = t107;
-    M[43] = t106;
-    M[44] = t101;
-    M[45] = t97;
-    M[46] = t91;
-    M[47] = -t13;
-    M[48] = 0.006682651967360946;
-}
-
-void panda_mass_matrix(const double *restrict q, double *restrict M)
-{
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[1], q[2], q[3], q[4], q[5], q[6]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
-    panda_mass_matrix_core(q, M, kg_sin, kg_cos, 1);
-}
-
-/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
- * each sample's arithmetic straight into its place in the output. */
-void panda_mass_matrix_batch(size_t n, const double *restrict q_all, double *restrict M_all)
-{
-    double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
-    double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
-    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
-        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict q = q_all + 7 * (i0 + i);
-            kg_arg[0 * KINEGEN_BLOCK + i] = q[1];
-            kg_arg[1 * KINEGEN_BLOCK + i] = q[2];
-            kg_arg[2 * KINEGEN_BLOCK + i] = q[3];
-            kg_arg[3 * KINEGEN_BLOCK + i] = q[4];
-            kg_arg[4 * KINEGEN_BLOCK + i] = q[5];
-            kg_arg[5 * KINEGEN_BLOCK + i] = q[6];
-        }
-        for (size_t j = 0; j < 6 * KINEGEN_BLOCK; ++j) {
-            kg_sin[j] = sin(kg_arg[j]);
-            kg_cos[j] = cos(kg_arg[j]);
-        }
-        for (size_t i = 0; i < m; ++i)
-            panda_mass_matrix_core(q_all + 7 * (i0 + i), M_all + 49 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
-    }
-}
-
-/* Kinetic energy 1/2 sum v_k^T I_k v_k.
- * 192 Mu + 116 Ad, 0 Div, 0 sqrt, 12 calls
- * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
- * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
- */
-static inline void panda_kinetic_energy_core(const double *restrict q, const double *restrict qd, double *restrict T, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
-{
-    (void)q;
-    (void)qd;
-    (void)kg_sin;
-    (void)kg_cos;
-    const double s2 = kg_sin[0 * ks];
-    const double c2 = kg_cos[0 * ks];
-    const double s3 = kg_sin[1 * ks];
-    const double c3 = kg_cos[1 * ks];
-    const double s4 = kg_sin[2 * ks];
-    const double c4 = kg_cos[2 * ks];
-    const double s5 = kg_sin[3 * ks];
-    const double c5 = kg_cos[3 * ks];
-    const double s6 = kg_sin[4 * ks];
-    const double c6 = kg_cos[4 * ks];
-    const double s7 = kg_sin[5 * ks];
-    const double c7 = kg_cos[5 * ks];
-    const double t0 = 0.01866872424470309*(qd[0]*qd[0]);
-    const double t1 = -qd[0]*s2;
-    const double t2 = -c2*qd[0];
-    const double t3 = 0.5*qd[1]*(1.1136424972533403*qd[1] + 0.01026110182100817*t1 + 0.0007689361029464*t2) + t0 + 0.5*t1*(0.01026110182100817*qd[1] + 1.0674867322634767*t1 - 0.00398335888393552*t2) + 0.5*t2*(0.0007689361029464*qd[1] - 0.00398335888393552*t1);
-    const double t4 = c3*t1;
-    const double t5 = qd[1]*s3 + t4;
-    const double t6 = c3*qd[1];
-    const double t7 = -s3*t1 + t6;
-    const double t8 = -0.316*s3*t1 + 0.316*t6;
-    const double t9 = -0.316*qd[1]*s3 - 0.316*t4;
-    const double t10 = qd[2] - t2;
-    const double t11 = -0.014113547439*t10*t8 + 0.372191479936*t10*t9 + 0.5*t10*(0.13439233114822144*t10 - 0.005487648106562256*t5 - 0.004377257121839584*t7 - 0.028227094878*t8 + 0.744382959872*t9) + t3 + 0.5*t5*(-0.005487648106562256*t10 + 0.01159586409516604*t5 - 0.000121912420950744*t7) + 0.5*t7*(-0.004377257121839584*t10 - 0.000121912420950744*t5);
-    const double t12 = c4*t5 + s4*t10;
-    const double t13 = c4*t10 - s4*t5;
-    const double t14 = 0.0825*t7;
-    const double t15 = c4*t8 - s4*t14;
-    const double t16 = -c4*t14 - s4*t8;
-    const double t17 = -0.0825*t10 - t9;
-    const double t18 = qd[3] - t7;
-    const double t19 = t11 + 0.5*t12*(0.643503602439183*t12 + 0.16189047268546086*t13 + 2.001003553603*t17 + 0.0039053550262761*t18) + 0.5*t13*(0.16189047268546086*t12 + 0.55030527465*t17 - 0.00164448757736927*t18) - 1.0005017768015*t15*t18 - 0.275152637325*t16*t18 + 0.5*t17*(2.001003553603*t12 + 0.55030527465*t13) + 0.5*t18*(0.0039053550262761*t12 - 0.00164448757736927*t13 - 2.001003553603*t15 - 0.55030527465*t16 + 0.745135499752814*t18);
-    const double t20 = c5*t12 - s5*t18;
-    const double t21 = -c5*t18 - s5*t12;
-    const double t22 = t15 - 0.384*t18;
-    const double t23 = 0.384*t12 + 0.0825*t13 + t17;
-    const double t24 = c5*t22 - s5*t23;
-    const double t25 = -c5*t23 - s5*t22;
-    const double t26 = t16 - 0.0825*t18;
-    const double t27 = qd[4] + t13;
-    const double t28 = t19 + 0.5*t20*(0.029883967133882087*t20 - 0.00151524447332703*t21 + 0.067870631425*t26 - 0.004600245517563106*t27) + 0.5*t21*(-0.00151524447332703*t20 + 0.014653732538*t26 + 0.00216405205209813*t27) - 0.0339353157125*t24*t27 - 0.007326866269*t25*t27 + 0.5*t26*(0.067870631425*t20 + 0.014653732538*t21) + 0.5*t27*(-0.004600245517563106*t20 + 0.00216405205209813*t21 - 0.067870631425*t24 - 0.014653732538*t25 + 0.032786279263935514*t27);
-    const double t29 = c6*t20 + s6*t27;
-    const double t30 = c6*t27 - s6*t20;
-    const double t31 = c6*t24 + s6*t26;
-    const double t32 = c6*t26 - s6*t24;
-    const double t33 = qd[5] - t21;
-    const double t34 = -0.5*t25*(-0.168842705569*t29 - 0.229207552695*t30) + t28 + 0.5*t29*(0.168842705569*t25 + 0.008950626469492197*t29 + 0.014311914382675315*t30 - 0.000103758917218685*t33) + 0.5*t30*(0.229207552695*t25 + 0.014311914382675315*t29 + 9.3569097314605e-05*t33) + 0.0844213527845*t31*t33 + 0.1146037763475*t32*t33 + 0.5*t33*(-0.000103758917218685*t29 + 9.3569097314605e-05*t30 + 0.168842705569*t31 + 0.229207552695*t32 + 0.051530497210667305*t33);
-    const double t35 = c7*t29 + s7*t33;
-    const double t36 = c7*t33 - s7*t29;
-    const double t37 = -t25 - 0.088*t30;
-    const double t38 = c7*t31 + s7*t37;
-    const double t39 = c7*t37 - s7*t31;
-    const double t40 = -t32 - 0.088*t33;
-    const double t41 = qd[6] - t30;
-    const double t42 = t34 + 0.5*t35*(0.00242094377852123*t35 + 0.000391391281684248*t36 + 0.002034439958661797*t40 - 0.0009653051699191118*t41) + 0.5*t36*(0.000391391281684248*t35 - 0.002573605371338203*t40 - 0.0012555365982728983*t41) - 0.0010172199793308985*t38*t41 + 0.0012868026856691014*t39*t41 + 0.5*t40*(0.002034439958661797*t35 - 0.002573605371338203*t36) + 0.5*t41*(-0.0009653051699191118*t35 - 0.0012555365982728983*t36 - 0.002034439958661797*t38 + 0.002573605371338203*t39 + 0.006682651967360946*t41);
-    T[0] = t42;
-}
-
-void panda_kinetic_energy(const double *restrict q, const double *restrict qd, double *restrict T)
-{
-    /* every sine and cosine of the sample in one short loop (vector calls with libmvec) */
-    const double kg_arg[8] = {q[1], q[2], q[3], q[4], q[5], q[6]};
-    double kg_sin[8], kg_cos[8];
-    for (int j = 0; j < KINEGEN_TRIG(6, 8); ++j) {
-        kg_sin[j] = sin(kg_arg[j]);
-        kg_cos[j] = cos(kg_arg[j]);
-    }
-    panda_kinetic_energy_core(q, qd, T, kg_sin, kg_cos, 1);
-}
-
-/* n samples, contiguous: the sines and cosines of a block of samples in one vector loop, then
- * each sample's arithmetic straight into its place in the output. */
-void panda_kinetic_energy_batch(size_t n, const double *restrict q_all, const double *restrict qd_all, double *restrict T_all)
-{
-    double kg_arg[6 * KINEGEN_BLOCK] = {0.0};
-    double kg_sin[6 * KINEGEN_BLOCK], kg_cos[6 * KINEGEN_BLOCK];
-    for (size_t i0 = 0; i0 < n; i0 += KINEGEN_BLOCK) {
-        const size_t m = n - i0 < KINEGEN_BLOCK ? n - i0 : KINEGEN_BLOCK;
-        for (size_t i = 0; i < m; ++i) {
-            const double *restrict q = q_all + 7 * (i0 + i);
-            kg_arg[0 * KINEGEN_BLOCK + i] = q[1];
-            kg_arg[1 * KINEGEN_BLOCK + i] = q[2];
-            kg_arg[2 * KINEGEN_BLOCK + i] = q[3];
-            kg_arg[3 * KINEGEN_BLOCK + i] = q[4];
-            kg_arg[4 * KINEGEN_BLOCK + i] = q[5];
-            kg_arg[5 * KINEGEN_BLOCK + i] = q[6];
-        }
-        for (size_t j = 0; j < 6 * KINEGEN_BLOCK; ++j) {
-            kg_sin[j] = sin(kg_arg[j]);
-            kg_cos[j] = cos(kg_arg[j]);
-        }
-        for (size_t i = 0; i < m; ++i)
-            panda_kinetic_energy_core(q_all + 7 * (i0 + i), qd_all + 7 * (i0 + i), T_all + 1 * (i0 + i), kg_sin + i, kg_cos + i, KINEGEN_BLOCK);
-    }
-}
-
-/* Forward dynamics qdd = M^-1 (tau - C qd - g) by L D L^T (no inverse).
- * 781 Mu + 561 Ad, 7 Div, 0 sqrt, 12 calls
- * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
- * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
- */
-static inline void panda_forward_dynamics_core(const double *restrict q, const double *restrict qd, const double *restrict tau, double *restrict qdd, const double *restrict kg_sin, const double *restrict kg_cos, size_t ks)
-{
-    (void)q;
-    (void)qd;
-    (void)tau;
-    (void)kg_sin;
-    (void)kg_cos;
-    const double s2 = kg_sin[0 * ks];
-    const double c2 = kg_cos[0 * ks];
-    const double s3 = kg_sin[1 * ks];
-    const double c3 = kg_cos[1 * ks];
-    const double s4 = kg_sin[2 * ks];
-    const double c4 = kg_cos[2 * ks];
-    const double s5 = kg_sin[3 * ks];
-    const double c5 = kg_cos[3 * ks];
-    const double s6 = kg_sin[4 * ks];
-    const double c6 = kg_cos[4 * ks];
-    const double s7 = kg_sin[5 * ks];
-    const double c7 = kg_cos[5 * ks];
-    const double a2_x = -9.81*s2;
-    const double a2_y = -9.81*c2;
-    const double t0 = -qd[0]*s2;
-    const double t1 = -c2*qd[0];
-    const double t2 = qd[1]*t1;
-    const double wd2_y = -qd[1]*t0;
-    const double t3 = (t0*t0);
-    const double t4 = (qd[1]*qd[1]);
-    const double t5 = t0*t1;
-    const double t6 = -t3 - t4;
-    const double t7 = 2.0*t2;
-    const double t8 = 0.01026110182100817*qd[1] + 1.0674867322634767*t0 - 0.00398335888393552*t1;
-    const double t9 = 0.0007689361029464*qd[1] - 0.00398335888393552*t0;
-    const double t10 = 1.1136424972533403*qd[1] + 0.01026110182100817*t0 + 0.0007689361029464*t1;
-    const double N2_x = -qd[1]*t9 + t1*t10 + 1.0674867322634767*t2 - 0.00398335888393552*wd2_y;
-    const double N2_y = qd[1]*t8 - t0*t10 - 0.00398335888393552*t2;
-    const double N2_z = 3.335020043512*a2_x - 0.002031994566*a2_y + t0*t9 - t1*t8 + 0.01026110182100817*t2 + 0.0007689361029464*wd2_y;
-    const double t11 = a2_x - 0.316*t5;
-    const double t12 = 0.316*t7;
-    const double a3_x = c3*t11 - s3*t12;
-    const double a3_y = -c3*t12 - s3*t11;
-    const double a3_z = -a2_y + 0.316*t6;
-    const double t13 = c3*t0 + qd[1]*s3;
-    const double t14 = c3*qd[1] - s3*t0;
-    const double t15 = c3*t2;
-    const double t16 = -s3*t2;
-    const double w3_z = qd[2] - t1;
-    const double wd3_x = qd[2]*t14 + t15;
-    const double wd3_y = -qd[2]*t13 + t16;
-    const double t17 = (t13*t13);
-    const double t18 = (t14*t14);
-    const double t19 = (w3_z*w3_z);
-    const double t20 = t13*t14;
-    const double t21 = t13*w3_z;
-    const double t22 = -t18 - t19;
-    const double t23 = t20 + wd2_y;
-    const double t24 = t20 - wd2_y;
-    const double t25 = -t17 - t19;
-    const double t26 = t21 - wd3_y;
-    const double F3_x = 0.744382959872*t22 + 0.028227094878*t23;
-    const double F3_y = 0.744382959872*t24 + 0.028227094878*t25;
-    const double t27 = 0.01159586409516604*t13 - 0.000121912420950744*t14 - 0.005487648106562256*w3_z;
-    const double t28 = -0.000121912420950744*t13 - 0.004377257121839584*w3_z;
-    const double t29 = -0.005487648106562256*t13 - 0.004377257121839584*t14 + 0.13439233114822144*w3_z;
-    const double N3_x = 0.028227094878*a3_z + t14*t29 - t28*w3_z + 0.005487648106562256*wd2_y + 0.01159586409516604*wd3_x - 0.000121912420950744*wd3_y;
-    const double N3_y = -0.744382959872*a3_z - t13*t29 + t27*w3_z + 0.004377257121839584*wd2_y - 0.000121912420950744*wd3_x;
-    const double N3_z = -0.028227094878*a3_x + 0.744382959872*a3_y + t13*t28 - t14*t27 - 0.13439233114822144*wd2_y - 0.005487648106562256*wd3_x - 0.004377257121839584*wd3_y;
-    const double t30 = a3_x + 0.0825*t22;
-    const double t31 = a3_z + 0.0825*t26;
-    const double a4_x = c4*t30 + s4*t31;
-    const double a4_y = c4*t31 - s4*t30;
-    const double a4_z = -a3_y - 0.0825*t24;
-    const double t32 = c4*t13 + s4*w3_z;
-    const double t33 = c4*w3_z - s4*t13;
-    const double t34 = c4*wd3_x - s4*wd2_y;
-    const double t35 = -c4*wd2_y - s4*wd3_x;
-    const double w4_z = qd[3] - t14;
-    const double wd4_x = qd[3]*t33 + t34;
-    const double wd4_y = -qd[3]*t32 + t35;
-    const double t36 = (t32*t32);
-    const double t37 = (t33*t33);
-    const double t38 = (w4_z*w4_z);
-    const double t39 = t32*t33;
-    const double t40 = t32*w4_z;
-    const double t41 = t33*w4_z;
-    const double t42 = -t37 - t38;
-    const double t43 = t39 + wd3_y;
-    const double t44 = t39 - wd3_y;
-    const double t45 = -t36 - t38;
-    const double t46 = t40 - wd4_y;
-    const double t47 = t41 + wd4_x;
-    const double F4_x = -0.55030527465*t42 + 2.001003553603*t43;
-    const double F4_y = -0.55030527465*t44 + 2.001003553603*t45;
-    const double F4_z = -0.55030527465*t46 + 2.001003553603*t47;
-    const double t48 = 0.643503602439183*t32 + 0.16189047268546086*t33 + 0.0039053550262761*w4_z;
-    const double t49 = 0.16189047268546086*t32 - 0.00164448757736927*w4_z;
-    const double t50 = 0.0039053550262761*t32 - 0.00164448757736927*t33 + 0.745135499752814*w4_z;
-    const double N4_x = 2.001003553603*a4_z + t33*t50 - t49*w4_z - 0.0039053550262761*wd3_y + 0.643503602439183*wd4_x + 0.16189047268546086*wd4_y;
-    const double N4_y = 0.55030527465*a4_z - t32*t50 + t48*w4_z + 0.00164448757736927*wd3_y + 0.16189047268546086*wd4_x;
-    const double N4_z = -2.001003553603*a4_x - 0.55030527465*a4_y + t32*t49 - t33*t48 - 0.745135499752814*wd3_y + 0.0039053550262761*wd4_x - 0.00164448757736927*wd4_y;
-    const double t51 = a4_x - 0.0825*t42 + 0.384*t43;
-    const double t52 = a4_z - 0.0825*t46 + 0.384*t47;
-    const double a5_x = c5*t51 - s5*t52;
-    const double a5_y = -c5*t52 - s5*t51;
-    const double a5_z = a4_y - 0.0825*t44 + 0.384*t45;
-    const double t53 = c5*t32 - s5*w4_z;
-    const double t54 = -c5*w4_z - s5*t32;
-    const double t55 = c5*wd4_x + s5*wd3_y;
-    const double t56 = c5*wd3_y - s5*wd4_x;
-    const double w5_z = qd[4] + t33;
-    const double wd5_x = qd[4]*t54 + t55;
-    const double wd5_y = -qd[4]*t53 + t56;
-    const double t57 = (t53*t53);
-    const double t58 = (t54*t54);
-    const double t59 = (w5_z*w5_z);
-    const double t60 = t53*t54;
-    const double t61 = t53*w5_z;
-    const double t62 = t54*w5_z;
-    const double t63 = -t58 - t59;
-    const double t64 = t60 - wd4_y;
-    const double t65 = t60 + wd4_y;
-    const double t66 = -t57 - t59;
-    const double t67 = t61 - wd5_y;
-    const double t68 = t62 + wd5_x;
-    const double F5_x = -0.014653732538*t63 + 0.067870631425*t64;
-    const double F5_y = -0.014653732538*t65 + 0.067870631425*t66;
-    const double F5_z = -0.014653732538*t67 + 0.067870631425*t68;
-    const double t69 = 0.029883967133882087*t53 - 0.00151524447332703*t54 - 0.004600245517563106*w5_z;
-    const double t70 = -0.00151524447332703*t53 + 0.00216405205209813*w5_z;
-    const double t71 = -0.004600245517563106*t53 + 0.00216405205209813*t54 + 0.032786279263935514*w5_z;
-    const double N5_x = 0.067870631425*a5_z + t54*t71 - t70*w5_z - 0.004600245517563106*wd4_y + 0.029883967133882087*wd5_x - 0.00151524447332703*wd5_y;
-    const double N5_y = 0.014653732538*a5_z - t53*t71 + t69*w5_z + 0.00216405205209813*wd4_y - 0.00151524447332703*wd5_x;
-    const double N5_z = -0.067870631425*a5_x - 0.014653732538*a5_y + t53*t70 - t54*t69 + 0.032786279263935514*wd4_y - 0.004600245517563106*wd5_x + 0.00216405205209813*wd5_y;
-    const double a6_x = a5_x*c6 + a5_z*s6;
-    const double a6_y = -a5_x*s6 + a5_z*c6;
-    const double t72 = c6*t53 + s6*w5_z;
-    const double t73 = c6*w5_z - s6*t53;
-    const double t74 = c6*wd5_x + s6*wd4_y;
-    const double t75 = c6*wd4_y - s6*wd5_x;
-    const double w6_z = qd[5] - t54;
-    const double wd6_x = qd[5]*t73 + t74;
-    const double wd6_y = -qd[5]*t72 + t75;
-    const double t76 = (t72*t72);
-    const double t77 = (t73*t73);
-    const double t78 = (w6_z*w6_z);
-    const double t79 = t72*t73;
-    const double t80 = t72*w6_z;
-    const double t81 = t73*w6_z;
-    const double t82 = -t77 - t78;
-    const double t83 = t79 + wd5_y;
-    const double t84 = t79 - wd5_y;
-    const double t85 = -t76 - t78;
-    const double t86 = t80 - wd6_y;
-    const double t87 = t81 + wd6_x;
-    const double F6_x = 0.229207552695*t82 - 0.168842705569*t83;
-    const double F6_y = 0.229207552695*t84 - 0.168842705569*t85;
-    const double F6_z = 0.229207552695*t86 - 0.168842705569*t87;
-    const double t88 = 0.008950626469492197*t72 + 0.014311914382675315*t73 - 0.000103758917218685*w6_z;
-    const double t89 = 0.014311914382675315*t72 + 9.3569097314605e-05*w6_z;
-    const double t90 = -0.000103758917218685*t72 + 9.3569097314605e-05*t73 + 0.051530497210667305*w6_z;
-    const double N6_x = 0.168842705569*a5_y + t73*t90 - t89*w6_z + 0.000103758917218685*wd5_y + 0.008950626469492197*wd6_x + 0.014311914382675315*wd6_y;
-    const double N6_y = 0.229207552695*a5_y - t72*t90 + t88*w6_z - 9.3569097314605e-05*wd5_y + 0.014311914382675315*wd6_x;
-    const double N6_z = 0.168842705569*a6_x + 0.229207552695*a6_y + t72*t89 - t73*t88 - 0.051530497210667305*wd5_y - 0.000103758917218685*wd6_x + 9.3569097314605e-05*wd6_y;
-    const double t91 = a6_x + 0.088*t82;
-    const double t92 = -a5_y + 0.088*t86;
-    const double a7_x = c7*t91 + s7*t92;
-    const double a7_y = c7*t92 - s7*t91;
-    const double a7_z = -a6_y - 0.088*t84;
-    const double t93 = c7*t72 + s7*w6_z;
-    const double t94 = c7*w6_z - s7*t72;
-    const double t95 = c7*wd6_x - s7*wd5_y;
-    const double t96 = -c7*wd5_y - s7*wd6_x;
-    const double w7_z = qd[6] - t73;
-    const double wd7_x = qd[6]*t94 + t95;
-    const double wd7_y = -qd[6]*t93 + t96;
-    const double t97 = (t93*t93);
-    const double t98 = (t94*t94);
-    const double t99 = (w7_z*w7_z);
-    const double t100 = t93*t94;
-    const double t101 = t93*w7_z;
-    const double t102 = t94*w7_z;
-    const double t103 = -t98 - t99;
-    const double t104 = t100 + wd6_y;
-    const double t105 = t100 - wd6_y;
-    const double t106 = -t97 - t99;
-    const double t107 = t101 - wd7_y;
-    const double t108 = t102 + wd7_x;
-    const double F7_x = 0.002573605371338203*t103 + 0.002034439958661797*t104;
-    const double F7_y = 0.002573605371338203*t105 + 0.002034439958661797*t106;
-    const double F7_z = 0.002573605371338203*t107 + 0.002034439958661797*t108;
-    const double t109 = 0.00242094377852123*t93 + 0.000391391281684248*t94 - 0.0009653051699191118*w7_z;
-    const double t110 = 0.000391391281684248*t93 - 0.0012555365982728983*w7_z;
-    const double t111 = -0.0009653051699191118*t93 - 0.0012555365982728983*t94 + 0.006682651967360946*w7_z;
-    const double N7_x = 0.002034439958661797*a7_z - t110*w7_z + t111*t94 + 0.0009653051699191118*wd6_y + 0.00242094377852123*wd7_x + 0.000391391281684248*wd7_y;
-    const double N7_y = -0.002573605371338203*a7_z + t109*w7_z - t111*t93 + 0.0012555365982728983*wd6_y + 0.000391391281684248*wd7_x;
-    const double N7_z = -0.002034439958661797*a7_x + 0.002573605371338203*a7_y - t109*t94 + t110*t93 - 0.006682651967360946*wd6_y - 0.0009653051699191118*wd7_x - 0.0012555365982728983*wd7_y;
-    const double t112 = F7_x*c7 - F7_y*s7;
-    const double t113 = F7_x*s7 + F7_y*c7;
-    const double t114 = -N7_z - 0.088*t113;
-    const double t115 = -0.088*F7_z + N7_x*s7 + N7_y*c7;
-    const double t116 = N7_x*c7 - N7_y*s7;
-    const double n6_x = N6_x + t116;
-    const double n6_y = N6_y + t114;
-    const double n6_z = N6_z + t115;
-    const double f6_x = F6_x + t112;
-    const double f6_y = F6_y - F7_z;
-    const double f6_z = F6_z + t113;
-    const double t117 = c6*f6_x - f6_y*s6;
-    const double t118 = c6*f6_y + f6_x*s6;
-    const double t119 = c6*n6_x - n6_y*s6;
-    const double t120 = c6*n6_y + n6_x*s6;
-    const double n5_x = N5_x + t119;
-    const double n5_y = N5_y - n6_z;
-    const double n5_z = N5_z + t120;
-    const double f5_x = F5_x + t117;
-    const double f5_y = F5_y - f6_z;
-    const double f5_z = F5_z + t118;
-    const double t121 = c5*f5_x - f5_y*s5;
-    const double t122 = -c5*f5_y - f5_x*s5;
-    const double t123 = c5*n5_x - n5_y*s5 + 0.384*t122;
-    const double t124 = n5_z + 0.0825*t122;
-    const double t125 = -c5*n5_y - 0.0825*f5_z - n5_x*s5 - 0.384*t121;
-    const double n4_x = N4_x + t123;
-    const double n4_y = N4_y + t124;
-    const double n4_z = N4_z + t125;
-    const double f4_x = F4_x + t121;
-    const double f4_y = F4_y + f5_z;
-    const double f4_z = F4_z + t122;
-    const double t126 = c4*f4_x - f4_y*s4;
-    const double t127 = c4*f4_y + f4_x*s4;
-    const double t128 = -n4_z - 0.0825*t127;
-    const double t129 = c4*n4_y - 0.0825*f4_z + n4_x*s4;
-    const double t130 = c4*n4_x - n4_y*s4;
-    const double n3_x = N3_x + t130;
-    const double n3_y = N3_y + t128;
-    const double n3_z = N3_z + t129;
-    const double f3_x = F3_x + t126;
-    const double f3_y = F3_y - f4_z;
-    const double t131 = c3*f3_x - f3_y*s3;
-    const double t132 = c3*f3_y + f3_x*s3;
-    const double t133 = c3*n3_x - n3_y*s3 - 0.316*t132;
-    const double t134 = c3*n3_y + n3_x*s3 + 0.316*t131;
-    const double n2_x = N2_x + t133;
-    const double n2_y = N2_y - n3_z;
-    const double n2_z = N2_z + t134;
-    const double t135 = -c2*n2_y - n2_x*s2;
-    const double t136 = 0.002573605371338203*c7;
-    const double t137 = -0.002034439958661797*s7 + t136;
-    const double t138 = 0.002034439958661797*c7;
-    const double t139 = 0.002573605371338203*s7 + t138;
-    const double t140 = t137 + 0.229207552695;
-    const double t141 = 0.000782782563368496*c7;
-    const double t142 = (c7*c7);
-    const double t143 = -s7*t141 + 0.00242094377852123*t142 + 0.008950626469492197;
-    const double t144 = 0.0009653051699191118*c7 - 0.0012555365982728983*s7;
-    const double t145 = t144 + 0.014311914382675315;
-    const double t146 = 0.176*t137;
-    const double t147 = t146 + 0.006682651967360946;
-    const double t148 = 0.00242094377852123*c7*s7 - 0.000391391281684248*(s7*s7) - 0.088*t139 + 0.000391391281684248*t142 - 0.000103758917218685;
-    const double t149 = 0.0012555365982728983*c7 + 0.0009653051699191118*s7;
-    const double t150 = t149 + 9.3569097314605e-05;
-    const double t151 = 0.00242094377852123*(s7*s7) + s7*t141 + t146 + 0.051530497210667305;
-    const double t152 = c6*t140 + 0.168842705569*s6;
-    const double t153 = 0.168842705569*c6;
-    const double t154 = s6*t140 - t153;
-    const double t155 = t152 - 0.014653732538;
-    const double t156 = 0.067870631425 - t139;
-    const double t157 = (c6*c6);
-    const double t158 = -c6*s6;
-    const double t159 = (s6*s6)*t147 + t143*t157 + 2.0*t145*t158 + 0.029883967133882087;
-    const double t160 = c6*t148 - s6*t150;
-    const double t161 = -t160 - 0.00151524447332703;
-    const double t162 = s6*t145;
-    const double t163 = c6*s6*t143 - s6*t162 + t145*t157 + t147*t158 - 0.004600245517563106;
-    const double t164 = c6*t150 + s6*t148;
-    const double t165 = 0.00216405205209813 - t164;
-    const double t166 = 2.0*c6*t162 + (s6*s6)*t143 + t147*t157 + 0.032786279263935514;
-    const double t167 = -s5*t156;
-    const double t168 = c5*t155 + t167;
-    const double t169 = -c5*t156 - s5*t155;
-    const double t170 = t168 - 0.55030527465;
-    const double t171 = t154 + 2.001003553603;
-    const double t172 = 0.768*t154;
-    const double t173 = (s5*s5);
-    const double t174 = c5*t161;
-    const double t175 = -2.0*s5;
-    const double t176 = (c5*c5)*t159 + t151*t173 + t172 + t174*t175 + 0.643503602439183;
-    const double t177 = c5*t163 - s5*t165;
-    const double t178 = 0.0825*t154 - 0.384*t168 + t177 + 0.16189047268546086;
-    const double t179 = -0.165*t168;
-    const double t180 = t166 + t179;
-    const double t181 = -s5*t151;
-    const double t182 = -c5*s5*t159 - c5*t174 - c5*t181 + t161*t173 + 0.0825*t169 + 0.0039053550262761;
-    const double t183 = -c5*t165 - s5*t163;
-    const double t184 = -0.384*t169 + t183 - 0.00164448757736927;
-    const double t185 = (c5*c5)*t151 - c5*t161*t175 + t159*t173 + t172 + t179 + 0.745135499752814;
-    const double t186 = c4*t170;
-    const double t187 = -s4*t171 + t186;
-    const double t188 = c4*t171;
-    const double t189 = s4*t170 + t188;
-    const double t190 = t187 + 0.744382959872;
-    const double t191 = 0.028227094878 - t169;
-    const double t192 = (c4*c4);
-    const double t193 = -c4*s4;
-    const double t194 = (s4*s4)*t180 + t176*t192 + 2.0*t178*t193 + 0.01159586409516604;
-    const double t195 = c4*t182 - s4*t184;
-    const double t196 = 0.0825*t169 - t195 - 0.000121912420950744;
-    const double t197 = 0.165*t187;
-    const double t198 = t185 + t197;
-    const double t199 = s4*t178;
-    const double t200 = c4*s4*t176 - s4*t199 + t178*t192 + t180*t193 - 0.0825*t189 - 0.005487648106562256;
-    const double t201 = c4*t184 + s4*t182;
-    const double t202 = -t201 - 0.004377257121839584;
-    const double t203 = 2.0*c4*t199 + (s4*s4)*t176 + t180*t192 + t197 + 0.13439233114822144;
-    const double t204 = c3*t190;
-    const double t205 = -s3*t191 + t204;
-    const double t206 = c3*t191;
-    const double t207 = s3*t190 + t206;
-    const double t208 = 0.632*t189;
-    const double t209 = (c3*c3);
-    const double t210 = -c3*s3;
-    const double t211 = (s3*s3)*t198 + t194*t209 + 2.0*t196*t210 + t208 + 1.0674867322634767;
-    const double t212 = c3*t200 - s3*t202;
-    const double t213 = 0.316*t205 - t212 - 0.00398335888393552;
-    const double t214 = s3*t196;
-    const double t215 = c3*s3*t194 - s3*t214 + t196*t209 + t198*t210 + 0.01026110182100817;
-    const double t216 = c3*t202 + s3*t200;
-    const double t217 = 0.316*t207 - t216 + 0.0007689361029464;
-    const double t218 = 2.0*c3*t214 + (s3*s3)*t194 + t198*t209 + t208 + 1.1136424972533403;
-    const double t219 = (c2*c2)*t203 + 2.0*c2*s2*t213 + (s2*s2)*t211 + 0.03733744848940618;
-    const double t220 = -0.002573605371338203*s7 - t138;
-    const double t221 = -0.002034439958661797*s7 + t136;
-    const double t222 = -0.088*t221 - 0.006682651967360946;
-    const double t223 = c6*t220;
-    const double t224 = s6*t220;
-    const double t225 = -c6*t144 - s6*t222;
-    const double t226 = c6*t222 - s6*t144;
-    const double t227 = c5*t223 + s5*t221;
-    const double t228 = c5*t221 - s5*t223;
-    const double t229 = c5*t225 - s5*t149 + 0.384*t228;
-    const double t230 = 0.0825*t228;
-    const double t231 = t226 + t230;
-    const double t232 = -c5*t149 - s5*t225 - 0.0825*t224 - 0.384*t227;
-    const double t233 = c4*t227 - s4*t224;
-    const double t234 = c4*t224 + s4*t227;
-    const double t235 = -t232 - 0.0825*t234;
-    const double t236 = c4*t231 + s4*t229 - t230;
-    const double t237 = c4*t229 - s4*t231;
-    const double t238 = c3*t233 + s3*t228;
-    const double t239 = -c3*t228 + s3*t233;
-    const double t240 = c3*t237 - s3*t235 - 0.316*t239;
-    const double t241 = c3*t235 + s3*t237 + 0.316*t238;
-    const double t242 = c2*t236 - s2*t240;
-    const double t243 = -s6*t140 + t153;
-    const double t244 = c6*t140 + 0.168842705569*s6;
-    const double t245 = c5*t243;
-    const double t246 = -s5*t243;
-    const double t247 = c5*t160 - t181 + 0.384*t246;
-    const double t248 = 0.0825*t246;
-    const double t249 = t164 + t248;
-    const double t250 = c5*t151 - s5*t160 - 0.0825*t244 - 0.384*t245;
-    const double t251 = c4*t245 - s4*t244;
-    const double t252 = c4*t244 + s4*t245;
-    const double t253 = -t250 - 0.0825*t252;
-    const double t254 = c4*t249 + s4*t247 - t248;
-    const double t255 = c4*t247 - s4*t249;
-    const double t256 = c3*t251 + s3*t246;
-    const double t257 = -c3*t246 + s3*t251;
-    const double t258 = c3*t255 - s3*t253 - 0.316*t257;
-    const double t259 = c3*t253 + s3*t255 + 0.316*t256;
-    const double t260 = c2*t254 - s2*t258;
-    const double t261 = -c5*t156 - s5*t155;
-    const double t262 = -c5*t155 - t167;
-    const double t263 = t177 + 0.384*t262;
-    const double t264 = 0.0825*t262;
-    const double t265 = t166 + t264;
-    const double t266 = t183 - 0.384*t261;
-    const double t267 = c4*t261;
-    const double t268 = s4*t261;
-    const double t269 = -t266 - 0.0825*t268;
-    const double t270 = c4*t265 + s4*t263 - t264;
-    const double t271 = c4*t263 - s4*t265;
-    const double t272 = c3*t267 + s3*t262;
-    const double t273 = -c3*t262 + s3*t267;
-    const double t274 = c3*t271 - s3*t269 - 0.316*t273;
-    const double t275 = c3*t269 + s3*t271 + 0.316*t272;
-    const double t276 = c2*t270 - s2*t274;
-    const double t277 = -s4*t170 - t188;
-    const double t278 = -s4*t171 + t186;
-    const double t279 = -t185 - 0.0825*t278;
-    const double t280 = c3*t277;
-    const double t281 = s3*t277;
-    const double t282 = c3*t195 - s3*t279 - 0.316*t281;
-    const double t283 = c3*t279 + s3*t195 + 0.316*t280;
-    const double t284 = c2*t201 - s2*t282;
-    const double t285 = -s3*t190 - t206;
-    const double t286 = -s3*t191 + t204;
-    const double t287 = t212 - 0.316*t286;
-    const double t288 = t216 + 0.316*t285;
-    const double t289 = c2*t203 - s2*t287;
-    const double t290 = -c2*t217 - s2*t215;
-    const double t291 = 1.0/(t219);
-    const double t292 = t290*t291;
-    const double t293 = t289*t291;
-    const double t294 = t284*t291;
-    const double t295 = t276*t291;
-    const double t296 = t260*t291;
-    const double t297 = t242*t291;
-    const double t298 = t218 - t219*(t292*t292);
-    const double t299 = 1.0/(t298);
-    const double t300 = t219*t292;
-    const double t301 = t299*(t288 - t293*t300);
-    const double t302 = t299*(t283 - t294*t300);
-    const double t303 = t299*(t275 - t295*t300);
-    const double t304 = t299*(t259 - t296*t300);
-    const double t305 = t299*(t241 - t297*t300);
-    const double t306 = t203 - t219*(t293*t293) - t298*(t301*t301);
-    const double t307 = 1.0/(t306);
-    const double t308 = t219*t293;
-    const double t309 = t298*t301;
-    const double t310 = t307*(t201 - t294*t308 - t302*t309);
-    const double t311 = t307*(t270 - t295*t308 - t303*t309);
-    const double t312 = t307*(t254 - t296*t308 - t304*t309);
-    const double t313 = t307*(t236 - t297*t308 - t305*t309);
-    const double t314 = t185 - t219*(t294*t294) - t298*(t302*t302) - t306*(t310*t310);
-    const double t315 = 1.0/(t314);
-    const double t316 = t219*t294;
-    const double t317 = t298*t302;
-    const double t318 = t306*t310;
-    const double t319 = t315*(t266 - t295*t316 - t303*t317 - t311*t318);
-    const double t320 = t315*(t250 - t296*t316 - t304*t317 - t312*t318);
-    const double t321 = t315*(t232 - t297*t316 - t305*t317 - t313*t318);
-    const double t322 = t166 - t219*(t295*t295) - t298*(t303*t303) - t306*(t311*t311) - t314*(t319*t319);
+    const double t135 = 0.002573605371338203*c7;
+    const double t136 = -0.002034439958661797*s7 + t135;
+    const double t137 = 0.002034439958661797*c7;
+    const double t138 = 0.002573605371338203*s7 + t137;
+    const double t139 = t136 + 0.229207552695;
+    const double t140 = 0.000782782563368496*c7;
+    const double t141 = (c7*c7);
+    const double t142 = -s7*t140 + 0.00242094377852123*t141 + 0.008950626469492197;
+    const double t143 = 0.0009653051699191118*c7 - 0.0012555365982728983*s7;
+    const double t144 = t143 + 0.014311914382675315;
+    const double t145 = 0.176*t136;
+    const double t146 = t145 + 0.006682651967360946;
+    const double t147 = 0.00242094377852123*c7*s7 - 0.000391391281684248*(s7*s7) - 0.088*t138 + 0.000391391281684248*t141 - 0.000103758917218685;
+    const double t148 = 0.0012555365982728983*c7 + 0.0009653051699191118*s7;
+    const double t149 = t148 + 9.3569097314605e-05;
+    const double t150 = 0.00242094377852123*(s7*s7) + s7*t140 + t145 + 0.051530497210667305;
+    const double t151 = c6*t139 + 0.168842705569*s6;
+    const double t152 = 0.168842705569*c6;
+    const double t153 = s6*t139 - t152;
+    const double t154 = t151 - 0.014653732538;
+    const double t155 = 0.067870631425 - t138;
+    const double t156 = (c6*c6);
+    const double t157 = -c6*s6;
+    const double t158 = (s6*s6)*t146 + t142*t156 + 2.0*t144*t157 + 0.029883967133882087;
+    const double t159 = c6*t147 - s6*t149;
+    const double t160 = -t159 - 0.00151524447332703;
+    const double t161 = s6*t144;
+    const double t162 = c6*s6*t142 - s6*t161 + t144*t156 + t146*t157 - 0.004600245517563106;
+    const double t163 = c6*t149 + s6*t147;
+    const double t164 = 0.00216405205209813 - t163;
+    const double t165 = 2.0*c6*t161 + (s6*s6)*t142 + t146*t156 + 0.032786279263935514;
+    const double t166 = -s5*t155;
+    const double t167 = c5*t154 + t166;
+    const double t168 = -c5*t155 - s5*t154;
+    const double t169 = t167 - 0.55030527465;
+    const double t170 = t153 + 2.001003553603;
+    const double t171 = 0.768*t153;
+    const double t172 = (s5*s5);
+    const double t173 = c5*t160;
+    const double t174 = -2.0*s5;
+    const double t175 = (c5*c5)*t158 + t150*t172 + t171 + t173*t174 + 0.643503602439183;
+    const double t176 = c5*t162 - s5*t164;
+    const double t177 = 0.0825*t153 - 0.384*t167 + t176 + 0.16189047268546086;
+    const double t178 = -0.165*t167;
+    const double t179 = t165 + t178;
+    const double t180 = -s5*t150;
+    const double t181 = -c5*s5*t158 - c5*t173 - c5*t180 + t160*t172 + 0.0825*t168 + 0.0039053550262761;
+    const double t182 = -c5*t164 - s5*t162;
+    const double t183 = -0.384*t168 + t182 - 0.00164448757736927;
+    const double t184 = (c5*c5)*t150 - c5*t160*t174 + t158*t172 + t171 + t178 + 0.745135499752814;
+    const double t185 = c4*t169;
+    const double t186 = -s4*t170 + t185;
+    const double t187 = c4*t170;
+    const double t188 = s4*t169 + t187;
+    const double t189 = t186 + 0.744382959872;
+    const double t190 = 0.028227094878 - t168;
+    const double t191 = (c4*c4);
+    const double t192 = -c4*s4;
+    const double t193 = (s4*s4)*t179 + t175*t191 + 2.0*t177*t192 + 0.01159586409516604;
+    const double t194 = c4*t181 - s4*t183;
+    const double t195 = 0.0825*t168 - t194 - 0.000121912420950744;
+    const double t196 = 0.165*t186;
+    const double t197 = t184 + t196;
+    const double t198 = s4*t177;
+    const double t199 = c4*s4*t175 - s4*t198 + t177*t191 + t179*t192 - 0.0825*t188 - 0.005487648106562256;
+    const double t200 = c4*t183 + s4*t181;
+    const double t201 = -t200 - 0.004377257121839584;
+    const double t202 = 2.0*c4*t198 + (s4*s4)*t175 + t179*t191 + t196 + 0.13439233114822144;
+    const double t203 = c3*t189;
+    const double t204 = -s3*t190 + t203;
+    const double t205 = c3*t190;
+    const double t206 = s3*t189 + t205;
+    const double t207 = 0.632*t188;
+    const double t208 = (c3*c3);
+    const double t209 = -c3*s3;
+    const double t210 = (s3*s3)*t197 + t193*t208 + 2.0*t195*t209 + t207 + 1.0674867322634767;
+    const double t211 = c3*t199 - s3*t201;
+    const double t212 = 0.316*t204 - t211 - 0.00398335888393552;
+    const double t213 = s3*t195;
+    const double t214 = c3*s3*t193 - s3*t213 + t195*t208 + t197*t209 + 0.01026110182100817;
+    const double t215 = c3*t201 + s3*t199;
+    const double t216 = 0.316*t206 - t215 + 0.0007689361029464;
+    const double t217 = 2.0*c3*t213 + (s3*s3)*t193 + t197*t208 + t207 + 1.1136424972533403;
+    const double t218 = (c2*c2)*t202 + 2.0*c2*s2*t212 + (s2*s2)*t210 + 0.03733744848940618;
+    const double t219 = -0.088*t136 - 0.006682651967360946;
+    const double t220 = -c6*t138;
+    const double t221 = -s6*t138;
+    const double t222 = -c6*t143 - s6*t219;
+    const double t223 = c6*t219 - s6*t143;
+    const double t224 = c5*t220 + s5*t136;
+    const double t225 = c5*t136 - s5*t220;
+    const double t226 = c5*t222 - s5*t148 + 0.384*t225;
+    const double t227 = 0.0825*t225;
+    const double t228 = t223 + t227;
+    const double t229 = -c5*t148 - s5*t222 - 0.0825*t221 - 0.384*t224;
+    const double t230 = c4*t224 - s4*t221;
+    const double t231 = c4*t221 + s4*t224;
+    const double t232 = -t229 - 0.0825*t231;
+    const double t233 = c4*t228 + s4*t226 - t227;
+    const double t234 = c4*t226 - s4*t228;
+    const double t235 = c3*t230 + s3*t225;
+    const double t236 = -c3*t225 + s3*t230;
+    const double t237 = c3*t234 - s3*t232 - 0.316*t236;
+    const double t238 = c3*t232 + s3*t234 + 0.316*t235;
+    const double t239 = c2*t233 - s2*t237;
+    const double t240 = -c5*t153;
+    const double t241 = s5*t153;
+    const double t242 = c5*t159 - t180 + 0.384*t241;
+    const double t243 = 0.0825*t241;
+    const double t244 = t163 + t243;
+    const double t245 = c5*t150 - s5*t159 - 0.0825*t151 - 0.384*t240;
+    const double t246 = c4*t240 - s4*t151;
+    const double t247 = c4*t151 + s4*t240;
+    const double t248 = -t245 - 0.0825*t247;
+    const double t249 = c4*t244 + s4*t242 - t243;
+    const double t250 = c4*t242 - s4*t244;
+    const double t251 = c3*t246 + s3*t241;
+    const double t252 = -c3*t241 + s3*t246;
+    const double t253 = c3*t250 - s3*t248 - 0.316*t252;
+    const double t254 = c3*t248 + s3*t250 + 0.316*t251;
+    const double t255 = c2*t249 - s2*t253;
+    const double t256 = -0.384*t167 + t176;
+    const double t257 = -0.0825*t167;
+    const double t258 = t165 + t257;
+    const double t259 = -0.384*t168 + t182;
+    const double t260 = c4*t168;
+    const double t261 = s4*t168;
+    const double t262 = -t259 - 0.0825*t261;
+    const double t263 = c4*t258 + s4*t256 - t257;
+    const double t264 = c4*t256 - s4*t258;
+    const double t265 = c3*t260 - s3*t167;
+    const double t266 = c3*t167 + s3*t260;
+    const double t267 = c3*t264 - s3*t262 - 0.316*t266;
+    const double t268 = c3*t262 + s3*t264 + 0.316*t265;
+    const double t269 = c2*t263 - s2*t267;
+    const double t270 = -t184 - 0.0825*t186;
+    const double t271 = -c3*t188;
+    const double t272 = -s3*t188;
+    const double t273 = c3*t194 - s3*t270 - 0.316*t272;
+    const double t274 = c3*t270 + s3*t194 + 0.316*t271;
+    const double t275 = c2*t200 - s2*t273;
+    const double t276 = -0.316*t204 + t211;
+    const double t277 = -0.316*t206 + t215;
+    const double t278 = c2*t202 - s2*t276;
+    const double t279 = -c2*t216 - s2*t214;
+    const double t280 = 1.0/(t218);
+    const double t281 = t279*t280;
+    const double t282 = t278*t280;
+    const double t283 = t275*t280;
+    const double t284 = t269*t280;
+    const double t285 = t255*t280;
+    const double t286 = t239*t280;
+    const double t287 = t217 - t218*(t281*t281);
+    const double t288 = 1.0/(t287);
+    const double t289 = t218*t281;
+    const double t290 = t288*(t277 - t282*t289);
+    const double t291 = t288*(t274 - t283*t289);
+    const double t292 = t288*(t268 - t284*t289);
+    const double t293 = t288*(t254 - t285*t289);
+    const double t294 = t288*(t238 - t286*t289);
+    const double t295 = t202 - t218*(t282*t282) - t287*(t290*t290);
+    const double t296 = 1.0/(t295);
+    const double t297 = t218*t282;
+    const double t298 = t287*t290;
+    const double t299 = t296*(t200 - t283*t297 - t291*t298);
+    const double t300 = t296*(t263 - t284*t297 - t292*t298);
+    const double t301 = t296*(t249 - t285*t297 - t293*t298);
+    const double t302 = t296*(t233 - t286*t297 - t294*t298);
+    const double t303 = t184 - t218*(t283*t283) - t287*(t291*t291) - t295*(t299*t299);
+    const double t304 = 1.0/(t303);
+    const double t305 = t218*t283;
+    const double t306 = t287*t291;
+    const double t307 = t295*t299;
+    const double t308 = t304*(t259 - t284*t305 - t292*t306 - t300*t307);
+    const double t309 = t304*(t245 - t285*t305 - t293*t306 - t301*t307);
+    const double t310 = t304*(t229 - t286*t305 - t294*t306 - t302*t307);
+    const double t311 = t165 - t218*(t284*t284) - t287*(t292*t292) - t295*(t300*t300) - t303*(t308*t308);
+    const double t312 = 1.0/(t311);
+    const double t313 = t218*t284;
+    const double t314 = t287*t292;
+    const double t315 = t295*t300;
+    const double t316 = t303*t308;
+    const double t317 = t312*(t163 - t285*t313 - t293*t314 - t301*t315 - t309*t316);
+    const double t318 = t312*(t223 - t286*t313 - t294*t314 - t302*t315 - t310*t316);
+    const double t319 = t150 - t218*(t285*t285) - t287*(t293*t293) - t295*(t301*t301) - t303*(t309*t309) - t311*(t317*t317);
+    const double t320 = 1.0/(t319);
+    const double t321 = t320*(-t148 - t218*t285*t286 - t287*t293*t294 - t295*t301*t302 - t303*t309*t310 - t311*t317*t318);
+    const double t322 = -t218*(t286*t286) - t287*(t294*t294) - t295*(t302*t302) - t303*(t310*t310) - t311*(t318*t318) - t319*(t321*t321) + 0.006682651967360946;
     const double t323 = 1.0/(t322);
-    const double t324 = t219*t295;
-    const double t325 = t298*t303;
-    const double t326 = t306*t311;
-    const double t327 = t314*t319;
-    const double t328 = t323*(t164 - t296*t324 - t304*t325 - t312*t326 - t320*t327);
-    const double t329 = t323*(t226 - t297*t324 - t305*t325 - t313*t326 - t321*t327);
-    const double t330 = t151 - t219*(t296*t296) - t298*(t304*t304) - t306*(t312*t312) - t314*(t320*t320) - t322*(t328*t328);
-    const double t331 = 1.0/(t330);
-    const double t332 = t331*(-t149 - t219*t296*t297 - t298*t304*t305 - t306*t312*t313 - t314*t320*t321 - t322*t328*t329);
-    const double t333 = -t219*(t297*t297) - t298*(t305*t305) - t306*(t313*t313) - t314*(t321*t321) - t322*(t329*t329) - t330*(t332*t332) + 0.006682651967360946;
-    const double t334 = 1.0/(t333);
-    const double t335 = -t135 + tau[0];
-    const double t336 = -n2_z - t292*t335 + tau[1];
-    const double t337 = -n3_z - t293*t335 - t301*t336 + tau[2];
-    const double t338 = -n4_z - t294*t335 - t302*t336 - t310*t337 + tau[3];
-    const double t339 = -n5_z - t295*t335 - t303*t336 - t311*t337 - t319*t338 + tau[4];
-    const double t340 = -n6_z - t296*t335 - t304*t336 - t312*t337 - t320*t338 - t328*t339 + tau[5];
-    const double t341 = -N7_z - t297*t335 - t305*t336 - t313*t337 - t321*t338 - t329*t339 - t332*t340 + tau[6];
-    const double t342 = t334*t341;
-    const double t343 = t331*t340 - t332*t342;
-    const double t344 = t323*t339 - t328*t343 - t329*t342;
-    const double t345 = t315*t338 - t319*t344 - t320*t343 - t321*t342;
-    const double t346 = t307*t337 - t310*t345 - t311*t344 - t312*t343 - t313*t342;
-    const double t347 = t299*t336 - t301*t346 - t302*t345 - t303*t344 - t304*t343 - t305*t342;
-    const double t348 = t291*t335 - t292*t347 - t293*t346 - t294*t345 - t295*t344 - t296*t343 - t297*t342;
-    qdd[0] = t348;
-    qdd[1] = t347;
-    qdd[2] = t346;
-    qdd[3] = t345;
-    qdd[4] = t344;
-    qdd[5] = t343;
-    qdd[6] = t342;
+    const double t324 = -t134 + tau[0];
+    const double t325 = -n2_z - t281*t324 + tau[1];
+    const double t326 = -n3_z - t282*t324 - t290*t325 + tau[2];
+    const double t327 = -n4_z - t283*t324 - t291*t325 - t299*t326 + tau[3];
+    const double t328 = -n5_z - t284*t324 - t292*t325 - t300*t326 - t308*t327 + tau[4];
+    const double t329 = -n6_z - t285*t324 - t293*t325 - t301*t326 - t309*t327 - t317*t328 + tau[5];
+    const double t330 = -N7_z - t286*t324 - t294*t325 - t302*t326 - t310*t327 - t318*t328 - t321*t329 + tau[6];
+    const double t331 = t323*t330;
+    const double t332 = t320*t329 - t321*t331;
+    const double t333 = t312*t328 - t317*t332 - t318*t331;
+    const double t334 = t304*t327 - t308*t333 - t309*t332 - t310*t331;
+    const double t335 = t296*t326 - t299*t334 - t300*t333 - t301*t332 - t302*t331;
+    const double t336 = t288*t325 - t290*t335 - t291*t334 - t292*t333 - t293*t332 - t294*t331;
+    const double t337 = t280*t324 - t281*t336 - t282*t335 - t283*t334 - t284*t333 - t285*t332 - t286*t331;
+    qdd[0] = t337;
+    qdd[1] = t336;
+    qdd[2] = t335;
+    qdd[3] = t334;
+    qdd[4] = t333;
+    qdd[5] = t332;
+    qdd[6] = t331;
 }
 
 void panda_forward_dynamics(const double *restrict q, const double *restrict qd, const double *restrict tau, double *restrict qdd)
@@ -4771,7 +4733,7 @@ void panda_forward_dynamics_batch(size_t n, const double *restrict q_all, const 
 }
 
 /* Inverse dynamics plus the tool wrench: rnea + J^T [F; M] (base frame).
- * 491 Mu + 370 Ad, 0 Div, 0 sqrt, 14 calls
+ * 489 Mu + 369 Ad, 0 Div, 0 sqrt, 14 calls
  * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
  * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
@@ -5077,33 +5039,32 @@ static inline void panda_rnea_tool_core(const double *restrict q, const double *
     const double t179 = c1*t177 - s1*t176;
     const double t180 = -t0*t174 + t1*t175;
     const double t181 = -t174*t2 + t175*t3;
-    const double t182 = -c2*t175 + s2*t174;
-    const double t183 = t171*t4 + t172*t5;
-    const double t184 = t171*t6 + t172*t7;
-    const double t185 = t171*t8 + t172*t9;
-    const double t186 = -t10*t170 + t11*t169;
-    const double t187 = -t12*t170 + t13*t169;
-    const double t188 = -t14*t170 + t15*t169;
-    const double t189 = t167*t17;
-    const double t190 = t167*t19;
-    const double t191 = t167*t21;
-    const double t192 = 0.2104*t22 + 0.088*t23;
-    const double t193 = 0.2104*t24 + 0.088*t25;
-    const double t194 = 0.2104*t26 + 0.088*t27;
-    const double t195 = f[0]*t178 + f[1]*t179 + f[5] + n1_z;
-    const double t196 = c1*f[4] + f[0]*t180 + f[1]*t181 + f[2]*t182 - f[3]*s1 + n2_z;
-    const double t197 = c2*f[5] + f[0]*t183 + f[1]*t184 + f[2]*t185 - f[3]*t1 - f[4]*t3 + n3_z;
-    const double t198 = f[0]*t186 + f[1]*t187 + f[2]*t188 - f[3]*t5 - f[4]*t7 - f[5]*t9 + n4_z;
-    const double t199 = f[0]*t189 + f[1]*t190 + f[2]*t191 + f[3]*t11 + f[4]*t13 + f[5]*t15 + n5_z;
-    const double t200 = f[0]*t192 + f[1]*t193 + f[2]*t194 - f[3]*t17 - f[4]*t19 - f[5]*t21 + n6_z;
-    const double t201 = N7_z - f[3]*t23 - f[4]*t25 - f[5]*t27;
-    tau[0] = t195;
-    tau[1] = t196;
-    tau[2] = t197;
-    tau[3] = t198;
-    tau[4] = t199;
-    tau[5] = t200;
-    tau[6] = t201;
+    const double t182 = t171*t4 + t172*t5;
+    const double t183 = t171*t6 + t172*t7;
+    const double t184 = t171*t8 + t172*t9;
+    const double t185 = -t10*t170 + t11*t169;
+    const double t186 = -t12*t170 + t13*t169;
+    const double t187 = -t14*t170 + t15*t169;
+    const double t188 = t167*t17;
+    const double t189 = t167*t19;
+    const double t190 = t167*t21;
+    const double t191 = 0.2104*t22 + 0.088*t23;
+    const double t192 = 0.2104*t24 + 0.088*t25;
+    const double t193 = 0.2104*t26 + 0.088*t27;
+    const double t194 = f[0]*t178 + f[1]*t179 + f[5] + n1_z;
+    const double t195 = c1*f[4] + f[0]*t180 + f[1]*t181 - f[2]*t177 - f[3]*s1 + n2_z;
+    const double t196 = c2*f[5] + f[0]*t182 + f[1]*t183 + f[2]*t184 - f[3]*t1 - f[4]*t3 + n3_z;
+    const double t197 = f[0]*t185 + f[1]*t186 + f[2]*t187 - f[3]*t5 - f[4]*t7 - f[5]*t9 + n4_z;
+    const double t198 = f[0]*t188 + f[1]*t189 + f[2]*t190 + f[3]*t11 + f[4]*t13 + f[5]*t15 + n5_z;
+    const double t199 = f[0]*t191 + f[1]*t192 + f[2]*t193 - f[3]*t17 - f[4]*t19 - f[5]*t21 + n6_z;
+    const double t200 = N7_z - f[3]*t23 - f[4]*t25 - f[5]*t27;
+    tau[0] = t194;
+    tau[1] = t195;
+    tau[2] = t196;
+    tau[3] = t197;
+    tau[4] = t198;
+    tau[5] = t199;
+    tau[6] = t200;
 }
 
 void panda_rnea_tool(const double *restrict q, const double *restrict qd, const double *restrict qdd, const double *restrict f, double *restrict tau)

@@ -6,20 +6,20 @@
  * Operation counts (Mu, Ad, Div, sqrt, calls), as emitted:
  *   puma560_poe_fk                    40 Mu + 23 Ad, 0 Div, 0 sqrt, 12 calls
  *   puma560_poe_link_transforms       57 Mu + 30 Ad, 0 Div, 0 sqrt, 12 calls
- *   puma560_poe_points                36 Mu + 25 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_poe_points                33 Mu + 22 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_poe_star_matrices         59 Mu + 31 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_poe_star_rates            148 Mu + 89 Ad, 0 Div, 0 sqrt, 10 calls
- *   puma560_poe_jacobian              46 Mu + 22 Ad, 0 Div, 0 sqrt, 12 calls
- *   puma560_poe_link_jacobians        70 Mu + 60 Ad, 0 Div, 0 sqrt, 10 calls
- *   puma560_poe_point_jacobians       84 Mu + 40 Ad, 0 Div, 0 sqrt, 12 calls
+ *   puma560_poe_jacobian              44 Mu + 21 Ad, 0 Div, 0 sqrt, 12 calls
+ *   puma560_poe_link_jacobians        74 Mu + 36 Ad, 0 Div, 0 sqrt, 12 calls
+ *   puma560_poe_point_jacobians       80 Mu + 38 Ad, 0 Div, 0 sqrt, 12 calls
  *   puma560_poe_link_velocities       112 Mu + 79 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_poe_link_accelerations    289 Mu + 224 Ad, 0 Div, 0 sqrt, 10 calls
- *   puma560_poe_point_velocities      104 Mu + 71 Ad, 0 Div, 0 sqrt, 10 calls
- *   puma560_poe_point_accelerations   251 Mu + 187 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_poe_point_velocities      101 Mu + 68 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_poe_point_accelerations   248 Mu + 184 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_poe_statics               142 Mu + 131 Ad, 0 Div, 0 sqrt, 10 calls
- *   puma560_poe_statics_virtual_work  204 Mu + 146 Ad, 0 Div, 0 sqrt, 12 calls
+ *   puma560_poe_statics_virtual_work  194 Mu + 141 Ad, 0 Div, 0 sqrt, 12 calls
  *   puma560_poe_jacobian_det          8 Mu + 4 Ad, 0 Div, 0 sqrt, 6 calls
- *   puma560_poe_analytic_ik           257 Mu + 154 Ad, 10 Div, 10 sqrt, 44 calls
+ *   puma560_poe_analytic_ik           257 Mu + 151 Ad, 6 Div, 7 sqrt, 41 calls
  *   puma560_poe_jacobian_bias         200 Mu + 135 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_poe_inverse_velocity      69 Mu + 35 Ad, 2 Div, 0 sqrt, 10 calls
  *   puma560_poe_inverse_acceleration  265 Mu + 175 Ad, 2 Div, 0 sqrt, 12 calls
@@ -27,11 +27,11 @@
  *   puma560_poe_denoc                 672 Mu + 514 Ad, 0 Div, 0 sqrt, 12 calls
  *   puma560_poe_gravity               26 Mu + 16 Ad, 0 Div, 0 sqrt, 8 calls
  *   puma560_poe_coriolis              212 Mu + 156 Ad, 0 Div, 0 sqrt, 10 calls
- *   puma560_poe_mass_matrix           156 Mu + 108 Ad, 0 Div, 0 sqrt, 8 calls
+ *   puma560_poe_mass_matrix           153 Mu + 107 Ad, 0 Div, 0 sqrt, 8 calls
  *   puma560_poe_kinetic_energy        116 Mu + 81 Ad, 0 Div, 0 sqrt, 8 calls
- *   puma560_poe_forward_dynamics      461 Mu + 315 Ad, 6 Div, 0 sqrt, 10 calls
- *   puma560_poe_rnea_tool             295 Mu + 226 Ad, 0 Div, 0 sqrt, 14 calls
- *   puma560_poe_rnea_action           827 Mu + 630 Ad, 0 Div, 0 sqrt, 12 calls
+ *   puma560_poe_forward_dynamics      458 Mu + 314 Ad, 6 Div, 0 sqrt, 10 calls
+ *   puma560_poe_rnea_tool             293 Mu + 225 Ad, 0 Div, 0 sqrt, 14 calls
+ *   puma560_poe_rnea_action           825 Mu + 629 Ad, 0 Div, 0 sqrt, 12 calls
  *   puma560_poe_equivalent_inertia    80 Mu + 60 Ad, 0 Div, 0 sqrt, 8 calls
  *   puma560_poe_link_kinetic_energy   174 Mu + 106 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_poe_drive_torques         30 Mu + 18 Ad, 0 Div, 0 sqrt, 6 calls

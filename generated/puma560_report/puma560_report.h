@@ -9,13 +9,13 @@
  *   puma560_report_star_matrices         57 Mu + 27 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_report_star_rates            146 Mu + 85 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_report_jacobian              63 Mu + 28 Ad, 0 Div, 0 sqrt, 12 calls
- *   puma560_report_link_jacobians        65 Mu + 50 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_report_link_jacobians        72 Mu + 32 Ad, 0 Div, 0 sqrt, 12 calls
  *   puma560_report_link_velocities       114 Mu + 78 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_report_link_accelerations    297 Mu + 229 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_report_statics               114 Mu + 103 Ad, 0 Div, 0 sqrt, 10 calls
- *   puma560_report_statics_virtual_work  157 Mu + 112 Ad, 0 Div, 0 sqrt, 12 calls
+ *   puma560_report_statics_virtual_work  137 Mu + 98 Ad, 0 Div, 0 sqrt, 12 calls
  *   puma560_report_jacobian_det          8 Mu + 4 Ad, 0 Div, 0 sqrt, 6 calls
- *   puma560_report_analytic_ik           262 Mu + 157 Ad, 10 Div, 10 sqrt, 48 calls
+ *   puma560_report_analytic_ik           258 Mu + 154 Ad, 6 Div, 7 sqrt, 45 calls
  *   puma560_report_jacobian_bias         201 Mu + 134 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_report_inverse_velocity      99 Mu + 59 Ad, 2 Div, 0 sqrt, 12 calls
  *   puma560_report_inverse_acceleration  271 Mu + 182 Ad, 2 Div, 0 sqrt, 12 calls

@@ -10,12 +10,12 @@
  *   solo12_rnea                        826 Mu + 706 Ad, 0 Div, 0 sqrt, 24 calls
  *   solo12_gravity                     279 Mu + 205 Ad, 0 Div, 0 sqrt, 24 calls
  *   solo12_coriolis                    772 Mu + 641 Ad, 0 Div, 0 sqrt, 24 calls
- *   solo12_mass_matrix                 487 Mu + 376 Ad, 0 Div, 0 sqrt, 24 calls
- *   solo12_forward_dynamics            1959 Mu + 1604 Ad, 14 Div, 0 sqrt, 24 calls
+ *   solo12_mass_matrix                 461 Mu + 360 Ad, 0 Div, 0 sqrt, 24 calls
+ *   solo12_forward_dynamics            1935 Mu + 1588 Ad, 14 Div, 0 sqrt, 24 calls
  *   solo12_center_of_mass              332 Mu + 248 Ad, 0 Div, 0 sqrt, 24 calls
  *   solo12_com_jacobian                490 Mu + 356 Ad, 0 Div, 0 sqrt, 24 calls
- *   solo12_centroidal_momentum_matrix  981 Mu + 773 Ad, 0 Div, 0 sqrt, 24 calls
- *   solo12_centroidal_momentum         1089 Mu + 875 Ad, 0 Div, 0 sqrt, 24 calls
+ *   solo12_centroidal_momentum_matrix  980 Mu + 773 Ad, 0 Div, 0 sqrt, 24 calls
+ *   solo12_centroidal_momentum         1088 Mu + 875 Ad, 0 Div, 0 sqrt, 24 calls
  * Shapes: q (19,), v a tau (18,); transforms (4, 4) row-major; Jacobians rows [v; w] in world axes at the tip (LOCAL_WORLD_ALIGNED); batch forms take n samples contiguous.
  */
 #ifndef KINEGEN_SOLO12_H

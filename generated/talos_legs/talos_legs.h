@@ -10,12 +10,12 @@
  *   talos_legs_rnea                        948 Mu + 849 Ad, 0 Div, 0 sqrt, 24 calls
  *   talos_legs_gravity                     291 Mu + 207 Ad, 0 Div, 0 sqrt, 24 calls
  *   talos_legs_coriolis                    908 Mu + 790 Ad, 0 Div, 0 sqrt, 24 calls
- *   talos_legs_mass_matrix                 668 Mu + 492 Ad, 0 Div, 0 sqrt, 24 calls
+ *   talos_legs_mass_matrix                 639 Mu + 467 Ad, 0 Div, 0 sqrt, 24 calls
  *   talos_legs_forward_dynamics            2309 Mu + 1882 Ad, 16 Div, 0 sqrt, 24 calls
  *   talos_legs_center_of_mass              374 Mu + 260 Ad, 0 Div, 0 sqrt, 24 calls
  *   talos_legs_com_jacobian                540 Mu + 374 Ad, 0 Div, 0 sqrt, 24 calls
- *   talos_legs_centroidal_momentum_matrix  1053 Mu + 808 Ad, 0 Div, 0 sqrt, 24 calls
- *   talos_legs_centroidal_momentum         1161 Mu + 910 Ad, 0 Div, 0 sqrt, 24 calls
+ *   talos_legs_centroidal_momentum_matrix  1050 Mu + 807 Ad, 0 Div, 0 sqrt, 24 calls
+ *   talos_legs_centroidal_momentum         1158 Mu + 909 Ad, 0 Div, 0 sqrt, 24 calls
  * Shapes: q (19,), v a tau (18,); transforms (4, 4) row-major; Jacobians rows [v; w] in world axes at the tip (LOCAL_WORLD_ALIGNED); batch forms take n samples contiguous.
  */
 #ifndef KINEGEN_TALOS_LEGS_H

@@ -3,10 +3,10 @@
  * Do not edit: regenerate with `kinegen generate tssm_merlet`.
  * Geometry baked in (base points A_i, platform points B_i of the robot file).
  * Operation counts (Mu, Ad, Div, sqrt, calls), as emitted:
- *   tssm_merlet_inverse_kinematics      27 Mu + 45 Ad, 0 Div, 6 sqrt, 0 calls
- *   tssm_merlet_inverse_jacobian        81 Mu + 63 Ad, 6 Div, 6 sqrt, 0 calls
- *   tssm_merlet_euler_leg_lengths       37 Mu + 49 Ad, 0 Div, 6 sqrt, 6 calls
- *   tssm_merlet_euler_inverse_jacobian  123 Mu + 85 Ad, 6 Div, 6 sqrt, 6 calls
+ *   tssm_merlet_inverse_kinematics      27 Mu + 41 Ad, 0 Div, 6 sqrt, 0 calls
+ *   tssm_merlet_inverse_jacobian        81 Mu + 59 Ad, 6 Div, 6 sqrt, 0 calls
+ *   tssm_merlet_euler_leg_lengths       37 Mu + 45 Ad, 0 Div, 6 sqrt, 6 calls
+ *   tssm_merlet_euler_inverse_jacobian  123 Mu + 81 Ad, 6 Div, 6 sqrt, 6 calls
  *   tssm_merlet_reduced_position        68 Mu + 54 Ad, 2 Div, 1 sqrt, 7 calls
  * Poses T (4, 4) row-major, platform frame in the base frame; batch forms take n samples contiguous.
  */
@@ -26,7 +26,7 @@ __attribute__((simd("notinbranch"), const, nothrow)) double cos(double);
 #endif
 
 /* Inverse kinematics: rows [leg vector A_iB_i, length rho_i] of the pose T (Merlet Eqs. 1-2).
- * 27 Mu + 45 Ad, 0 Div, 6 sqrt, 0 calls
+ * 27 Mu + 41 Ad, 0 Div, 6 sqrt, 0 calls
  * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
  * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
@@ -44,61 +44,57 @@ static inline void tssm_merlet_inverse_kinematics_core(const double *restrict T,
     const double t8 = T[3] + t0 - 12.76;
     const double t9 = T[7] - 3.9;
     const double t10 = t1 + t9;
-    const double t11 = T[11] + t2;
-    const double t12 = sqrt((t10*t10) + (t11*t11) + (t8*t8));
-    const double t13 = 4.822*T[0];
-    const double t14 = 5.480722*T[1];
-    const double t15 = t13 - t14;
-    const double t16 = 4.822*T[4];
-    const double t17 = 5.480722*T[5];
-    const double t18 = t16 - t17;
-    const double t19 = 4.822*T[8];
-    const double t20 = 5.480722*T[9];
-    const double t21 = t19 - t20;
-    const double t22 = T[3] + t15 - 3.0;
-    const double t23 = T[7] + 13.0;
-    const double t24 = t18 + t23;
-    const double t25 = T[11] + t21;
-    const double t26 = sqrt((t22*t22) + (t24*t24) + (t25*t25));
-    const double t27 = T[3] + t15 + 3.0;
-    const double t28 = t18 + t23;
-    const double t29 = T[11] + t21;
-    const double t30 = sqrt((t27*t27) + (t28*t28) + (t29*t29));
-    const double t31 = -t13 - t14;
-    const double t32 = -t16 - t17;
-    const double t33 = -t19 - t20;
-    const double t34 = T[3] + t31 + 12.76;
-    const double t35 = t32 + t9;
-    const double t36 = T[11] + t33;
-    const double t37 = sqrt((t34*t34) + (t35*t35) + (t36*t36));
-    const double t38 = T[3] + t31 + 9.7;
-    const double t39 = t32 + t4;
-    const double t40 = T[11] + t33;
-    const double t41 = sqrt((t38*t38) + (t39*t39) + (t40*t40));
+    const double t11 = sqrt((t10*t10) + (t6*t6) + (t8*t8));
+    const double t12 = 4.822*T[0];
+    const double t13 = 5.480722*T[1];
+    const double t14 = t12 - t13;
+    const double t15 = 4.822*T[4];
+    const double t16 = 5.480722*T[5];
+    const double t17 = t15 - t16;
+    const double t18 = 4.822*T[8];
+    const double t19 = 5.480722*T[9];
+    const double t20 = t18 - t19;
+    const double t21 = T[3] + t14 - 3.0;
+    const double t22 = T[7] + 13.0;
+    const double t23 = t17 + t22;
+    const double t24 = T[11] + t20;
+    const double t25 = sqrt((t21*t21) + (t23*t23) + (t24*t24));
+    const double t26 = T[3] + t14 + 3.0;
+    const double t27 = sqrt((t23*t23) + (t24*t24) + (t26*t26));
+    const double t28 = -t12 - t13;
+    const double t29 = -t15 - t16;
+    const double t30 = -t18 - t19;
+    const double t31 = T[3] + t28 + 12.76;
+    const double t32 = t29 + t9;
+    const double t33 = T[11] + t30;
+    const double t34 = sqrt((t31*t31) + (t32*t32) + (t33*t33));
+    const double t35 = T[3] + t28 + 9.7;
+    const double t36 = t29 + t4;
+    const double t37 = sqrt((t33*t33) + (t35*t35) + (t36*t36));
     legs[0] = t3;
     legs[1] = t5;
     legs[2] = t6;
     legs[3] = t7;
     legs[4] = t8;
     legs[5] = t10;
-    legs[6] = t11;
-    legs[7] = t12;
-    legs[8] = t22;
-    legs[9] = t24;
-    legs[10] = t25;
-    legs[11] = t26;
-    legs[12] = t27;
-    legs[13] = t28;
-    legs[14] = t29;
-    legs[15] = t30;
-    legs[16] = t34;
-    legs[17] = t35;
-    legs[18] = t36;
-    legs[19] = t37;
-    legs[20] = t38;
-    legs[21] = t39;
-    legs[22] = t40;
-    legs[23] = t41;
+    legs[6] = t6;
+    legs[7] = t11;
+    legs[8] = t21;
+    legs[9] = t23;
+    legs[10] = t24;
+    legs[11] = t25;
+    legs[12] = t26;
+    legs[13] = t23;
+    legs[14] = t24;
+    legs[15] = t27;
+    legs[16] = t31;
+    legs[17] = t32;
+    legs[18] = t33;
+    legs[19] = t34;
+    legs[20] = t35;
+    legs[21] = t36;
+    legs[22] = t33;
+    legs[23] = t37;
 }
 
 void tssm_merlet_inverse_kinematics(const double *restrict T, double *restrict legs)
@@ -118,7 +114,7 @@ void tssm_merlet_inverse_kinematics_batch(size_t n, const double *restrict T_all
 }
 
 /* Kinematic inverse Jacobian: rhodot = Jinv [v_C; omega], rows [n_i, (R CB_i) x n_i] (Merlet Eq. 5).
- * 81 Mu + 63 Ad, 6 Div, 6 sqrt, 0 calls
+ * 81 Mu + 59 Ad, 6 Div, 6 sqrt, 0 calls
  * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
  * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
@@ -136,97 +132,93 @@ static inline void tssm_merlet_inverse_jacobian_core(const double *restrict T, d
     const double t8 = T[3] + t0 - 12.76;
     const double t9 = T[7] - 3.9;
     const double t10 = t1 + t9;
-    const double t11 = T[11] + t2;
-    const double t12 = sqrt((t10*t10) + (t11*t11) + (t8*t8));
-    const double t13 = 4.822*T[0];
-    const double t14 = 5.480722*T[1];
-    const double t15 = t13 - t14;
-    const double t16 = 4.822*T[4];
-    const double t17 = 5.480722*T[5];
-    const double t18 = t16 - t17;
-    const double t19 = 4.822*T[8];
-    const double t20 = 5.480722*T[9];
-    const double t21 = t19 - t20;
-    const double t22 = T[3] + t15 - 3.0;
-    const double t23 = T[7] + 13.0;
-    const double t24 = t18 + t23;
-    const double t25 = T[11] + t21;
-    const double t26 = sqrt((t22*t22) + (t24*t24) + (t25*t25));
-    const double t27 = T[3] + t15 + 3.0;
-    const double t28 = t18 + t23;
-    const double t29 = T[11] + t21;
-    const double t30 = sqrt((t27*t27) + (t28*t28) + (t29*t29));
-    const double t31 = -t13 - t14;
-    const double t32 = -t16 - t17;
-    const double t33 = -t19 - t20;
-    const double t34 = T[3] + t31 + 12.76;
-    const double t35 = t32 + t9;
-    const double t36 = T[11] + t33;
-    const double t37 = sqrt((t34*t34) + (t35*t35) + (t36*t36));
-    const double t38 = T[3] + t31 + 9.7;
-    const double t39 = t32 + t4;
-    const double t40 = T[11] + t33;
-    const double t41 = sqrt((t38*t38) + (t39*t39) + (t40*t40));
-    const double t42 = 1.0/(t7);
-    const double t43 = t3*t42;
-    const double t44 = t42*t5;
+    const double t11 = sqrt((t10*t10) + (t6*t6) + (t8*t8));
+    const double t12 = 4.822*T[0];
+    const double t13 = 5.480722*T[1];
+    const double t14 = t12 - t13;
+    const double t15 = 4.822*T[4];
+    const double t16 = 5.480722*T[5];
+    const double t17 = t15 - t16;
+    const double t18 = 4.822*T[8];
+    const double t19 = 5.480722*T[9];
+    const double t20 = t18 - t19;
+    const double t21 = T[3] + t14 - 3.0;
+    const double t22 = T[7] + 13.0;
+    const double t23 = t17 + t22;
+    const double t24 = T[11] + t20;
+    const double t25 = sqrt((t21*t21) + (t23*t23) + (t24*t24));
+    const double t26 = T[3] + t14 + 3.0;
+    const double t27 = sqrt((t23*t23) + (t24*t24) + (t26*t26));
+    const double t28 = -t12 - t13;
+    const double t29 = -t15 - t16;
+    const double t30 = -t18 - t19;
+    const double t31 = T[3] + t28 + 12.76;
+    const double t32 = t29 + t9;
+    const double t33 = T[11] + t30;
+    const double t34 = sqrt((t31*t31) + (t32*t32) + (t33*t33));
+    const double t35 = T[3] + t28 + 9.7;
+    const double t36 = t29 + t4;
+    const double t37 = sqrt((t33*t33) + (t35*t35) + (t36*t36));
+    const double t38 = 1.0/(t7);
+    const double t39 = t3*t38;
+    const double t40 = t38*t5;
+    const double t41 = t38*t6;
+    const double t42 = 1.0/(t11);
+    const double t43 = t42*t8;
+    const double t44 = t10*t42;
     const double t45 = t42*t6;
-    const double t46 = 1.0/(t12);
-    const double t47 = t46*t8;
-    const double t48 = t10*t46;
-    const double t49 = t11*t46;
-    const double t50 = 1.0/(t26);
-    const double t51 = t22*t50;
-    const double t52 = t24*t50;
-    const double t53 = t25*t50;
-    const double t54 = 1.0/(t30);
-    const double t55 = t27*t54;
-    const double t56 = t28*t54;
-    const double t57 = t29*t54;
+    const double t46 = 1.0/(t25);
+    const double t47 = t21*t46;
+    const double t48 = t23*t46;
+    const double t49 = t24*t46;
+    const double t50 = 1.0/(t27);
+    const double t51 = t26*t50;
+    const double t52 = t23*t50;
+    const double t53 = t24*t50;
+    const double t54 = 1.0/(t34);
+    const double t55 = t31*t54;
+    const double t56 = t32*t54;
+    const double t57 = t33*t54;
     const double t58 = 1.0/(t37);
-    const double t59 = t34*t58;
-    const double t60 = t35*t58;
-    const double t61 = t36*t58;
-    const double t62 = 1.0/(t41);
-    const double t63 = t38*t62;
-    const double t64 = t39*t62;
-    const double t65 = t40*t62;
-    Jinv[0] = t43;
-    Jinv[1] = t44;
-    Jinv[2] = t45;
-    Jinv[3] = t1*t45 - t2*t44;
-    Jinv[4] = -t0*t45 + t2*t43;
-    Jinv[5] = t0*t44 - t1*t43;
-    Jinv[6] = t47;
-    Jinv[7] = t48;
-    Jinv[8] = t49;
-    Jinv[9] = t1*t49 - t2*t48;
-    Jinv[10] = -t0*t49 + t2*t47;
-    Jinv[11] = t0*t48 - t1*t47;
-    Jinv[12] = t51;
-    Jinv[13] = t52;
-    Jinv[14] = t53;
-    Jinv[15] = t18*t53 - t21*t52;
-    Jinv[16] = -t15*t53 + t21*t51;
-    Jinv[17] = t15*t52 - t18*t51;
-    Jinv[18] = t55;
-    Jinv[19] = t56;
-    Jinv[20] = t57;
-    Jinv[21] = t18*t57 - t21*t56;
-    Jinv[22] = -t15*t57 + t21*t55;
-    Jinv[23] = t15*t56 - t18*t55;
-    Jinv[24] = t59;
-    Jinv[25] = t60;
-    Jinv[26] = t61;
-    Jinv[27] = t32*t61 - t33*t60;
-    Jinv[28] = -t31*t61 + t33*t59;
-    Jinv[29] = t31*t60 - t32*t59;
-    Jinv[30] = t63;
-    Jinv[31] = t64;
-    Jinv[32] = t65;
-    Jinv[33] = t32*t65 - t33*t64;
-    Jinv[34] = -t31*t65 + t33*t63;
-    Jinv[35] = t31*t64 - t32*t63;
+    const double t59 = t35*t58;
+    const double t60 = t36*t58;
+    const double t61 = t33*t58;
+    Jinv[0] = t39;
+    Jinv[1] = t40;
+    Jinv[2] = t41;
+    Jinv[3] = t1*t41 - t2*t40;
+    Jinv[4] = -t0*t41 + t2*t39;
+    Jinv[5] = t0*t40 - t1*t39;
+    Jinv[6] = t43;
+    Jinv[7] = t44;
+    Jinv[8] = t45;
+    Jinv[9] = t1*t45 - t2*t44;
+    Jinv[10] = -t0*t45 + t2*t43;
+    Jinv[11] = t0*t44 - t1*t43;
+    Jinv[12] = t47;
+    Jinv[13] = t48;
+    Jinv[14] = t49;
+    Jinv[15] = t17*t49 - t20*t48;
+    Jinv[16] = -t14*t49 + t20*t47;
+    Jinv[17] = t14*t48 - t17*t47;
+    Jinv[18] = t51;
+    Jinv[19] = t52;
+    Jinv[20] = t53;
+    Jinv[21] = t17*t53 - t20*t52;
+    Jinv[22] = -t14*t53 + t20*t51;
+    Jinv[23] = t14*t52 - t17*t51;
+    Jinv[24] = t55;
+    Jinv[25] = t56;
+    Jinv[26] = t57;
+    Jinv[27] = t29*t57 - t30*t56;
+    Jinv[28] = -t28*t57 + t30*t55;
+    Jinv[29] = t28*t56 - t29*t55;
+    Jinv[30] = t59;
+    Jinv[31] = t60;
+    Jinv[32] = t61;
+    Jinv[33] = t29*t61 - t30*t60;
+    Jinv[34] = -t28*t61 + t30*t59;
+    Jinv[35] = t28*t60 - t29*t59;
 }
 
 void tssm_merlet_inverse_jacobian(const double *restrict T, double *restrict Jinv)
@@ -246,7 +238,7 @@ void tssm_merlet_inverse_jacobian_batch(size_t n, const double *restrict T_all, 
 }
 
 /* Leg lengths rho = G(X) at X = [x, y, z, psi, theta, phi], R = Rz(psi) Rx(theta) Rz(phi) (Merlet Eq. 6).
- * 37 Mu + 49 Ad, 0 Div, 6 sqrt, 6 calls
+ * 37 Mu + 45 Ad, 0 Div, 6 sqrt, 6 calls
  * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
  * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
@@ -282,43 +274,39 @@ static inline void tssm_merlet_euler_leg_lengths_core(const double *restrict X, 
     const double t18 = X[0] + t10 - 12.76;
     const double t19 = X[1] - 3.9;
     const double t20 = t11 + t19;
-    const double t21 = X[2] + t12;
-    const double t22 = sqrt((t18*t18) + (t20*t20) + (t21*t21));
+    const double t21 = sqrt((t16*t16) + (t18*t18) + (t20*t20));
+    const double t22 = 4.822*t2;
     const double t23 = 5.480722*t5;
-    const double t24 = 4.822*t2;
-    const double t25 = -t23 + t24;
-    const double t26 = 4.822*t6;
-    const double t27 = 5.480722*t7;
-    const double t28 = t26 - t27;
-    const double t29 = 4.822*t8;
-    const double t30 = 5.480722*t9;
-    const double t31 = t29 - t30;
-    const double t32 = X[0] + t25 - 3.0;
-    const double t33 = X[1] + 13.0;
-    const double t34 = t28 + t33;
-    const double t35 = X[2] + t31;
-    const double t36 = sqrt((t32*t32) + (t34*t34) + (t35*t35));
-    const double t37 = X[0] + t25 + 3.0;
-    const double t38 = t28 + t33;
-    const double t39 = X[2] + t31;
-    const double t40 = sqrt((t37*t37) + (t38*t38) + (t39*t39));
-    const double t41 = -t23 - t24;
-    const double t42 = -t26 - t27;
-    const double t43 = -t29 - t30;
-    const double t44 = X[0] + t41 + 12.76;
-    const double t45 = t19 + t42;
-    const double t46 = X[2] + t43;
-    const double t47 = sqrt((t44*t44) + (t45*t45) + (t46*t46));
-    const double t48 = X[0] + t41 + 9.7;
-    const double t49 = t14 + t42;
-    const double t50 = X[2] + t43;
-    const double t51 = sqrt((t48*t48) + (t49*t49) + (t50*t50));
+    const double t24 = t22 - t23;
+    const double t25 = 4.822*t6;
+    const double t26 = 5.480722*t7;
+    const double t27 = t25 - t26;
+    const double t28 = 4.822*t8;
+    const double t29 = 5.480722*t9;
+    const double t30 = t28 - t29;
+    const double t31 = X[0] + t24 - 3.0;
+    const double t32 = X[1] + 13.0;
+    const double t33 = t27 + t32;
+    const double t34 = X[2] + t30;
+    const double t35 = sqrt((t31*t31) + (t33*t33) + (t34*t34));
+    const double t36 = X[0] + t24 + 3.0;
+    const double t37 = sqrt((t33*t33) + (t34*t34) + (t36*t36));
+    const double t38 = -t22 - t23;
+    const double t39 = -t25 - t26;
+    const double t40 = -t28 - t29;
+    const double t41 = X[0] + t38 + 12.76;
+    const double t42 = t19 + t39;
+    const double t43 = X[2] + t40;
+    const double t44 = sqrt((t41*t41) + (t42*t42) + (t43*t43));
+    const double t45 = X[0] + t38 + 9.7;
+    const double t46 = t14 + t39;
+    const double t47 = sqrt((t43*t43) + (t45*t45) + (t46*t46));
     rho[0] = t17;
-    rho[1] = t22;
-    rho[2] = t36;
-    rho[3] = t40;
-    rho[4] = t47;
-    rho[5] = t51;
+    rho[1] = t21;
+    rho[2] = t35;
+    rho[3] = t37;
+    rho[4] = t44;
+    rho[5] = t47;
 }
 
 void tssm_merlet_euler_leg_lengths(const double *restrict X, double *restrict rho)
@@ -357,7 +345,7 @@ void tssm_merlet_euler_leg_lengths_batch(size_t n, const double *restrict X_all,
 }
 
 /* Euler-angle inverse Jacobian: rhodot = Jeinv [xd, yd, zd, psid, thetad, phid] (Merlet Eq. 3).
- * 123 Mu + 85 Ad, 6 Div, 6 sqrt, 6 calls
+ * 123 Mu + 81 Ad, 6 Div, 6 sqrt, 6 calls
  * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
  * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
@@ -393,117 +381,113 @@ static inline void tssm_merlet_euler_inverse_jacobian_core(const double *restric
     const double t18 = X[0] + t10 - 12.76;
     const double t19 = X[1] - 3.9;
     const double t20 = t11 + t19;
-    const double t21 = X[2] + t12;
-    const double t22 = sqrt((t18*t18) + (t20*t20) + (t21*t21));
+    const double t21 = sqrt((t16*t16) + (t18*t18) + (t20*t20));
+    const double t22 = 4.822*t2;
     const double t23 = 5.480722*t5;
-    const double t24 = 4.822*t2;
-    const double t25 = -t23 + t24;
-    const double t26 = 4.822*t6;
-    const double t27 = 5.480722*t7;
-    const double t28 = t26 - t27;
-    const double t29 = 4.822*t8;
-    const double t30 = 5.480722*t9;
-    const double t31 = t29 - t30;
-    const double t32 = X[0] + t25 - 3.0;
-    const double t33 = X[1] + 13.0;
-    const double t34 = t28 + t33;
-    const double t35 = X[2] + t31;
-    const double t36 = sqrt((t32*t32) + (t34*t34) + (t35*t35));
-    const double t37 = X[0] + t25 + 3.0;
-    const double t38 = t28 + t33;
-    const double t39 = X[2] + t31;
-    const double t40 = sqrt((t37*t37) + (t38*t38) + (t39*t39));
-    const double t41 = -t23 - t24;
-    const double t42 = -t26 - t27;
-    const double t43 = -t29 - t30;
-    const double t44 = X[0] + t41 + 12.76;
-    const double t45 = t19 + t42;
-    const double t46 = X[2] + t43;
-    const double t47 = sqrt((t44*t44) + (t45*t45) + (t46*t46));
-    const double t48 = X[0] + t41 + 9.7;
-    const double t49 = t14 + t42;
-    const double t50 = X[2] + t43;
-    const double t51 = sqrt((t48*t48) + (t49*t49) + (t50*t50));
-    const double t52 = 1.0/(t17);
-    const double t53 = t13*t52;
-    const double t54 = t15*t52;
+    const double t24 = t22 - t23;
+    const double t25 = 4.822*t6;
+    const double t26 = 5.480722*t7;
+    const double t27 = t25 - t26;
+    const double t28 = 4.822*t8;
+    const double t29 = 5.480722*t9;
+    const double t30 = t28 - t29;
+    const double t31 = X[0] + t24 - 3.0;
+    const double t32 = X[1] + 13.0;
+    const double t33 = t27 + t32;
+    const double t34 = X[2] + t30;
+    const double t35 = sqrt((t31*t31) + (t33*t33) + (t34*t34));
+    const double t36 = X[0] + t24 + 3.0;
+    const double t37 = sqrt((t33*t33) + (t34*t34) + (t36*t36));
+    const double t38 = -t22 - t23;
+    const double t39 = -t25 - t26;
+    const double t40 = -t28 - t29;
+    const double t41 = X[0] + t38 + 12.76;
+    const double t42 = t19 + t39;
+    const double t43 = X[2] + t40;
+    const double t44 = sqrt((t41*t41) + (t42*t42) + (t43*t43));
+    const double t45 = X[0] + t38 + 9.7;
+    const double t46 = t14 + t39;
+    const double t47 = sqrt((t43*t43) + (t45*t45) + (t46*t46));
+    const double t48 = 1.0/(t17);
+    const double t49 = t13*t48;
+    const double t50 = t15*t48;
+    const double t51 = t16*t48;
+    const double t52 = 1.0/(t21);
+    const double t53 = t18*t52;
+    const double t54 = t20*t52;
     const double t55 = t16*t52;
-    const double t56 = 1.0/(t22);
-    const double t57 = t18*t56;
-    const double t58 = t20*t56;
-    const double t59 = t21*t56;
-    const double t60 = 1.0/(t36);
-    const double t61 = t32*t60;
-    const double t62 = t34*t60;
-    const double t63 = t35*t60;
-    const double t64 = 1.0/(t40);
-    const double t65 = t37*t64;
-    const double t66 = t38*t64;
-    const double t67 = t39*t64;
+    const double t56 = 1.0/(t35);
+    const double t57 = t31*t56;
+    const double t58 = t33*t56;
+    const double t59 = t34*t56;
+    const double t60 = 1.0/(t37);
+    const double t61 = t36*t60;
+    const double t62 = t33*t60;
+    const double t63 = t34*t60;
+    const double t64 = 1.0/(t44);
+    const double t65 = t41*t64;
+    const double t66 = t42*t64;
+    const double t67 = t43*t64;
     const double t68 = 1.0/(t47);
-    const double t69 = t44*t68;
-    const double t70 = t45*t68;
-    const double t71 = t46*t68;
-    const double t72 = 1.0/(t51);
-    const double t73 = t48*t72;
-    const double t74 = t49*t72;
-    const double t75 = t50*t72;
-    const double t76 = t10*t54 - t11*t53;
-    const double t77 = t11*t55 - t12*t54;
-    const double t78 = -t10*t55 + t12*t53;
-    const double t79 = s_psi*s_theta;
-    const double t80 = c_psi*s_theta;
-    const double t81 = t10*t58 - t11*t57;
-    const double t82 = t11*t59 - t12*t58;
-    const double t83 = -t10*t59 + t12*t57;
-    const double t84 = t25*t62 - t28*t61;
-    const double t85 = t28*t63 - t31*t62;
-    const double t86 = -t25*t63 + t31*t61;
-    const double t87 = t25*t66 - t28*t65;
-    const double t88 = t28*t67 - t31*t66;
-    const double t89 = -t25*t67 + t31*t65;
-    const double t90 = t41*t70 - t42*t69;
-    const double t91 = t42*t71 - t43*t70;
-    const double t92 = -t41*t71 + t43*t69;
-    const double t93 = t41*t74 - t42*t73;
-    const double t94 = t42*t75 - t43*t74;
-    const double t95 = -t41*t75 + t43*t73;
-    Jeinv[0] = t53;
-    Jeinv[1] = t54;
-    Jeinv[2] = t55;
-    Jeinv[3] = t76;
-    Jeinv[4] = c_psi*t77 + s_psi*t78;
-    Jeinv[5] = c_theta*t76 + t77*t79 - t78*t80;
-    Jeinv[6] = t57;
-    Jeinv[7] = t58;
-    Jeinv[8] = t59;
-    Jeinv[9] = t81;
-    Jeinv[10] = c_psi*t82 + s_psi*t83;
-    Jeinv[11] = c_theta*t81 + t79*t82 - t80*t83;
-    Jeinv[12] = t61;
-    Jeinv[13] = t62;
-    Jeinv[14] = t63;
-    Jeinv[15] = t84;
-    Jeinv[16] = c_psi*t85 + s_psi*t86;
-    Jeinv[17] = c_theta*t84 + t79*t85 - t80*t86;
-    Jeinv[18] = t65;
-    Jeinv[19] = t66;
-    Jeinv[20] = t67;
-    Jeinv[21] = t87;
-    Jeinv[22] = c_psi*t88 + s_psi*t89;
-    Jeinv[23] = c_theta*t87 + t79*t88 - t80*t89;
-    Jeinv[24] = t69;
-    Jeinv[25] = t70;
-    Jeinv[26] = t71;
-    Jeinv[27] = t90;
-    Jeinv[28] = c_psi*t91 + s_psi*t92;
-    Jeinv[29] = c_theta*t90 + t79*t91 - t80*t92;
-    Jeinv[30] = t73;
-    Jeinv[31] = t74;
-    Jeinv[32] = t75;
-    Jeinv[33] = t93;
-    Jeinv[34] = c_psi*t94 + s_psi*t95;
-    Jeinv[35] = c_theta*t93 + t79*t94 - t80*t95;
+    const double t69 = t45*t68;
+    const double t70 = t46*t68;
+    const double t71 = t43*t68;
+    const double t72 = t10*t50 - t11*t49;
+    const double t73 = t11*t51 - t12*t50;
+    const double t74 = -t10*t51 + t12*t49;
+    const double t75 = s_psi*s_theta;
+    const double t76 = c_psi*s_theta;
+    const double t77 = t10*t54 - t11*t53;
+    const double t78 = t11*t55 - t12*t54;
+    const double t79 = -t10*t55 + t12*t53;
+    const double t80 = t24*t58 - t27*t57;
+    const double t81 = t27*t59 - t30*t58;
+    const double t82 = -t24*t59 + t30*t57;
+    const double t83 = t24*t62 - t27*t61;
+    const double t84 = t27*t63 - t30*t62;
+    const double t85 = -t24*t63 + t30*t61;
+    const double t86 = t38*t66 - t39*t65;
+    const double t87 = t39*t67 - t40*t66;
+    const double t88 = -t38*t67 + t40*t65;
+    const double t89 = t38*t70 - t39*t69;
+    const double t90 = t39*t71 - t40*t70;
+    const double t91 = -t38*t71 + t40*t69;
+    Jeinv[0] = t49;
+    Jeinv[1] = t50;
+    Jeinv[2] = t51;
+    Jeinv[3] = t72;
+    Jeinv[4] = c_psi*t73 + s_psi*t74;
+    Jeinv[5] = c_theta*t72 + t73*t75 - t74*t76;
+    Jeinv[6] = t53;
+    Jeinv[7] = t54;
+    Jeinv[8] = t55;
+    Jeinv[9] = t77;
+    Jeinv[10] = c_psi*t78 + s_psi*t79;
+    Jeinv[11] = c_theta*t77 + t75*t78 - t76*t79;
+    Jeinv[12] = t57;
+    Jeinv[13] = t58;
+    Jeinv[14] = t59;
+    Jeinv[15] = t80;
+    Jeinv[16] = c_psi*t81 + s_psi*t82;
+    Jeinv[17] = c_theta*t80 + t75*t81 - t76*t82;
+    Jeinv[18] = t61;
+    Jeinv[19] = t62;
+    Jeinv[20] = t63;
+    Jeinv[21] = t83;
+    Jeinv[22] = c_psi*t84 + s_psi*t85;
+    Jeinv[23] = c_theta*t83 + t75*t84 - t76*t85;
+    Jeinv[24] = t65;
+    Jeinv[25] = t66;
+    Jeinv[26] = t67;
+    Jeinv[27] = t86;
+    Jeinv[28] = c_psi*t87 + s_psi*t88;
+    Jeinv[29] = c_theta*t86 + t75*t87 - t76*t88;
+    Jeinv[30] = t69;
+    Jeinv[31] = t70;
+    Jeinv[32] = t71;
+    Jeinv[33] = t89;
+    Jeinv[34] = c_psi*t90 + s_psi*t91;
+    Jeinv[35] = c_theta*t89 + t75*t90 - t76*t91;
 }
 
 void tssm_merlet_euler_inverse_jacobian(const double *restrict X, double *restrict Jeinv)

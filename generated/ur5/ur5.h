@@ -7,24 +7,24 @@
  *   ur5_link_transforms       51 Mu + 25 Ad, 0 Div, 0 sqrt, 12 calls
  *   ur5_star_matrices         50 Mu + 26 Ad, 0 Div, 0 sqrt, 10 calls
  *   ur5_star_rates            135 Mu + 82 Ad, 0 Div, 0 sqrt, 10 calls
- *   ur5_jacobian              59 Mu + 27 Ad, 0 Div, 0 sqrt, 14 calls
- *   ur5_link_jacobians        79 Mu + 32 Ad, 0 Div, 0 sqrt, 14 calls
+ *   ur5_jacobian              57 Mu + 26 Ad, 0 Div, 0 sqrt, 14 calls
+ *   ur5_link_jacobians        66 Mu + 26 Ad, 0 Div, 0 sqrt, 14 calls
  *   ur5_link_velocities       107 Mu + 78 Ad, 0 Div, 0 sqrt, 10 calls
  *   ur5_link_accelerations    286 Mu + 228 Ad, 0 Div, 0 sqrt, 10 calls
  *   ur5_statics               117 Mu + 109 Ad, 0 Div, 0 sqrt, 10 calls
- *   ur5_statics_virtual_work  153 Mu + 100 Ad, 0 Div, 0 sqrt, 14 calls
+ *   ur5_statics_virtual_work  138 Mu + 93 Ad, 0 Div, 0 sqrt, 14 calls
  *   ur5_jacobian_det          6 Mu + 4 Ad, 0 Div, 0 sqrt, 5 calls
  *   ur5_jacobian_bias         190 Mu + 131 Ad, 0 Div, 0 sqrt, 10 calls
  *   ur5_rnea                  185 Mu + 133 Ad, 0 Div, 0 sqrt, 10 calls
  *   ur5_denoc                 563 Mu + 426 Ad, 0 Div, 0 sqrt, 12 calls
  *   ur5_gravity               10 Mu + 6 Ad, 0 Div, 0 sqrt, 3 calls
  *   ur5_coriolis              167 Mu + 105 Ad, 0 Div, 0 sqrt, 10 calls
- *   ur5_mass_matrix           132 Mu + 77 Ad, 0 Div, 0 sqrt, 10 calls
+ *   ur5_mass_matrix           127 Mu + 75 Ad, 0 Div, 0 sqrt, 10 calls
  *   ur5_kinetic_energy        82 Mu + 45 Ad, 0 Div, 0 sqrt, 10 calls
- *   ur5_forward_dynamics      414 Mu + 255 Ad, 6 Div, 0 sqrt, 10 calls
- *   ur5_rnea_tool             266 Mu + 185 Ad, 0 Div, 0 sqrt, 16 calls
- *   ur5_rnea_action           707 Mu + 541 Ad, 0 Div, 0 sqrt, 12 calls
- *   ur5_equivalent_inertia    66 Mu + 36 Ad, 0 Div, 0 sqrt, 10 calls
+ *   ur5_forward_dynamics      410 Mu + 253 Ad, 6 Div, 0 sqrt, 10 calls
+ *   ur5_rnea_tool             264 Mu + 184 Ad, 0 Div, 0 sqrt, 16 calls
+ *   ur5_rnea_action           706 Mu + 541 Ad, 0 Div, 0 sqrt, 12 calls
+ *   ur5_equivalent_inertia    65 Mu + 36 Ad, 0 Div, 0 sqrt, 10 calls
  *   ur5_link_kinetic_energy   119 Mu + 59 Ad, 0 Div, 0 sqrt, 10 calls
  * Shapes: q (dof,); transforms (4, 4) row-major; batch forms take n samples contiguous.
  */

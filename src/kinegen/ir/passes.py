@@ -1,5 +1,5 @@
 """Passes over a Kernel: exact zero/one folding with copy propagation, dead-assignment removal,
-sin/cos sharing, common-subexpression elimination and deterministic renaming.
+sin/cos sharing, reuse of assigned values, common-subexpression elimination and deterministic renaming.
 
 SymPy folds ``0*x``, ``1*x`` and ``x + 0`` exactly whenever an expression is rebuilt, so folding is
 done by propagating constants and copies forward and rebuilding each right-hand side.
@@ -68,6 +68,23 @@ def share_trig(k: Kernel) -> Kernel:
     outputs = _map_outputs(k.outputs, replace)
     head = [(sym, call) for call, sym in calls.items()]
     return k.with_body(schedule(head + body, k.outputs), outputs)
+
+
+def reuse_values(k: Kernel) -> Kernel:
+    """Value numbering over the assignments in order: a subexpression equal to an earlier right-hand
+    side, or to its negation, becomes that assignment's symbol (``w1*w2 + wd3`` where ``t = w1*w2`` and
+    ``u = t + wd3`` are assigned; ``-t + wd3`` where ``t - wd3`` is). Derivations that write the same
+    product in two places (Euler's equation beside U) then share it, which sympy.cse alone misses when
+    one copy already sits behind an assigned name."""
+    known: dict[sp.Expr, sp.Expr] = {}
+    body = []
+    for lhs, rhs in k.assignments:
+        rhs = rhs.xreplace(known) if known else rhs
+        body.append((lhs, rhs))
+        if not is_trivial(rhs) and rhs not in known:
+            known[rhs] = lhs
+            known.setdefault(-rhs, -lhs)
+    return k.with_body(body, _map_outputs(k.outputs, lambda e: e.xreplace(known) if known else e))
 
 
 def _angle_tag(arg: sp.Expr) -> str:
@@ -165,15 +182,17 @@ def rename(k: Kernel) -> Kernel:
 
 
 def optimize(k: Kernel) -> Kernel:
-    """The standard pipeline: fold, share trig, CSE, fold again, drop dead code, rename."""
+    """The standard pipeline: fold, share trig, reuse assigned values, CSE, fold and reuse again (CSE's
+    new names expose more repeats, negated ones among them), drop dead code, rename."""
     with phase("fold"):
         k = remove_dead(propagate_copies(k))
     with phase("share_trig"):
         k = share_trig(k)
     with phase("cse"):
-        k = cse(k)
+        k = cse(reuse_values(k))
     with phase("fold"):
         k = remove_dead(propagate_copies(k))
+        k = remove_dead(propagate_copies(reuse_values(k)))
     with phase("rename"):
         return rename(k)
 
