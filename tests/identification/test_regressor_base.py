@@ -43,6 +43,7 @@ def test_regressor_times_standard_parameters_is_the_inverse_dynamics(arm, backen
     assert relative_error(k.regressor_base(q, qd, qdd) @ bp.values(), ref) < 1e-10
     beta = np.tile(bp.values(), (q.shape[0], 1))
     assert relative_error(k.rnea_base(q, qd, qdd, beta), ref) < 1e-10
+    assert np.array_equal(k.rnea_base(q, qd, qdd, bp.values()), k.rnea_base(q, qd, qdd, beta))  # one beta, broadcast
     one = k.regressor(q[0], qd[0], qdd[0])
     assert one.shape == (robot.dof, len(bp.standard)) and np.allclose(one, k.regressor(q, qd, qdd)[0], rtol=0, atol=1e-12)
 

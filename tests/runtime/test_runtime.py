@@ -65,6 +65,17 @@ def test_out_argument_reuses_buffers(rng):
         k.fk(q, out=np.empty((4, 3)))
 
 
+@pytest.mark.parametrize("backend", ["c", "numpy"])
+def test_one_sample_of_an_input_broadcasts_against_batches_of_the_others(backend, rng):
+    k = kinegen.load("planar2r", backend=backend, kernels=["rnea"])
+    q, qd, qdd = rng.uniform(-2, 2, (3, 5, 2))
+    want = k.rnea(q, np.tile(qd[0], (5, 1)), qdd)
+    assert np.array_equal(k.rnea(q, qd[0], qdd), want)
+    assert np.array_equal(k.rnea(q[0], qd[0], qdd[0]), want[0])  # all single: one sample
+    with pytest.raises(ShapeError, match="qdd has 4 samples but q has 5"):
+        k.rnea(q, qd[0], qdd[:4])
+
+
 @pytest.mark.parametrize("bad, words", [
     (np.zeros(5), r"shape \(5,\); expected \(6,\) or \(n, 6\)"),
     (np.zeros((2, 3, 6)), r"expected \(6,\)"),

@@ -1,5 +1,6 @@
 """One generated quantity as a Python callable over its compiled (cffi) or NumPy kernel: one
-sample ``(dof,)`` or a batch ``(n, dof)``, with ``out=`` to write into given arrays. A kernel with
+sample ``(dof,)`` or a batch ``(n, dof)`` (a single sample of one input beside batches of the others
+is broadcast to every sample), with ``out=`` to write into given arrays. A kernel with
 several outputs returns a named tuple of arrays (``result.tau``, ``result.detK``)."""
 from __future__ import annotations
 
@@ -38,10 +39,13 @@ class KernelFunction:
         return f"<kinegen kernel {self.info.cname} ({self._owner.backend})>"
 
     def _arrays(self, args) -> tuple[list[np.ndarray], int | None]:
+        """The inputs as float64 arrays and the batch size (None: one sample). Inputs broadcast like
+        NumPy's: one sample of an input beside batches of the others is used for every sample
+        (``rnea_base(q, qd, qdd, beta)`` with one identified ``beta`` for a whole trajectory)."""
         if len(args) != len(self.data_inputs):
             names = ", ".join(n for n, _ in self.data_inputs)
             raise TypeError(f"{self.name}() takes {len(self.data_inputs)} array(s) ({names}), got {len(args)}")
-        arrays, batch = [], None
+        arrays, batch, first = [], None, None
         for (name, shape), arg in zip(self.data_inputs, args):
             a = self._real(name, shape, arg)
             if a.shape == shape:
@@ -51,11 +55,14 @@ class KernelFunction:
             else:
                 raise ShapeError(f"{self.name}: {name} has shape {a.shape}; expected {shape} "
                                  f"or (n, {', '.join(map(str, shape))})")
-            if arrays and n != batch:
-                raise ShapeError(f"{self.name}: {name} has shape {a.shape} but the first input has "
-                                 f"{'no batch axis' if batch is None else f'{batch} samples'}")
-            batch = n
+            if n is not None and batch is not None and n != batch:
+                raise ShapeError(f"{self.name}: {name} has {n} samples but {first} has {batch}")
+            if n is not None and batch is None:
+                batch, first = n, name
             arrays.append(a)
+        if batch is not None:
+            arrays = [a if a.ndim == len(shape) + 1 else np.ascontiguousarray(np.broadcast_to(a, (batch,) + shape))
+                      for a, (_, shape) in zip(arrays, self.data_inputs)]
         return arrays, batch
 
     def _real(self, name: str, shape: tuple, arg) -> np.ndarray:
