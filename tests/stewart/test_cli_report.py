@@ -53,13 +53,14 @@ def test_table_three_pattern():
     text = merlet.markdown(data)
     assert "| euler-constant" in text and "227 ms" in text and "4 real assembly modes" in text
     # the reduced scheme as printed: Eq. 11 singular at every estimate that is not tilted (tests 1, 3-5),
-    # and the tilted estimates of tests 0 and 2 wander until Eq. 11 turns ill-conditioned
+    # and the tilted estimates of tests 0 and 2 wander off, never converging
     printed = [t["methods"]["reduced-as-printed"] for t in data["tests"]]
     assert not any(e["converged"] for e in printed)
     for n in (1, 3, 4, 5):
         assert printed[n]["iterations"] == 0 and "Eq. 11 is singular at iteration 0" in printed[n]["reason"]
-    for n in (0, 2):
-        assert printed[n]["iterations"] > 1 and "Eq. 11 is ill-conditioned" in printed[n]["reason"]
+    for n in (0, 2):  # where it wanders to depends on the last bits (33 or 61 steps, or the limit)
+        assert printed[n]["iterations"] > 1
+        assert "Eq. 11 is ill-conditioned" in printed[n]["reason"] or "iteration limit" in printed[n]["reason"]
     assert "| as printed: it" in text and "Eq. 11 is singular at iteration 0 (plates parallel)" in text
     for t in data["tests"]:
         for m in ("newton", "newton-constant"):

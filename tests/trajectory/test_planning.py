@@ -72,7 +72,9 @@ def test_dynamics_along_profiles_and_replay():
         assert np.allclose(loads.equivalent_inertia, k.equivalent_inertia(q))
         assert loads.kinetic_energy[0] == 0 and np.all(loads.kinetic_energy >= 0)
         errors[name] = tr.replay("puma560", m, n=50)
-    assert all(e.error < 1e-5 for e in errors.values())
+        tight = tr.replay("puma560", m, n=50, rtol=1e-10, atol=1e-12)
+        # the open-loop replay follows the plan to the integrator's tolerance: 100x tighter, >= 30x closer
+        assert errors[name].error < 1e-4 and tight.error < 1e-7 and tight.error < errors[name].error / 30, name
     # the piecewise profile's jumps in acceleration cost the integrator the most work
     assert errors["const-accel"].evaluations > max(errors["peisekah"].evaluations, errors["gutman"].evaluations)
 
