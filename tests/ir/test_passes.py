@@ -4,7 +4,8 @@ import sympy as sp
 
 import pytest
 
-from kinegen.ir import Builder, Kernel, Tensor, cse, optimize, propagate_copies, remove_dead, rename, share_trig
+from kinegen.ir import (Builder, Kernel, Tensor, cse, factor_constants, optimize, propagate_copies, remove_dead, rename,
+                        reuse_values, share_trig)
 from kinegen.opcount import count_kernel
 
 q1, q2, a = sp.symbols("q1 q2 a", real=True)
@@ -58,6 +59,33 @@ def test_cse_reduces_count_and_preserves_values():
     assert count_kernel(k).flops < count_kernel(raw).flops
     values = {q1: 0.3, q2: -1.2, a: 0.7}
     assert evaluate(k, values) == evaluate(raw, values)
+
+
+def test_reuse_values_takes_an_assigned_value_and_its_negation():
+    """w1*w2 written again inside a sum, and -(t - wd) written as -t + wd, take the assigned names."""
+    b = Builder()
+    t = b.let(q1 * q2)
+    u = b.let(t - a)
+    v = b.let(sp.cos(q1) * (q1 * q2 + a) + sp.sin(q2) * (-t + a))
+    raw = make([u, v], b.assignments)
+    k = reuse_values(raw)
+    rhs = dict(k.assignments)[v]
+    assert rhs == sp.cos(q1) * (t + a) - sp.sin(q2) * u
+    values = {q1: 0.3, q2: -1.2, a: 0.7}
+    assert evaluate(k, values) == pytest.approx(evaluate(raw, values), rel=1e-15)
+
+
+def test_factor_constants_multiplies_each_coefficient_once():
+    """0.3 a - 0.3 b + 0.3 c costs three products; 0.3 (a - b + c) one (the bracket named)."""
+    c = sp.Rational(3, 10)
+    e = c * q1 * q2 - c * sp.cos(q1) + c * a + 2 * q2 + 2 * a * q1 + 7 * q1
+    raw = make([e], [])
+    k = factor_constants(raw)
+    assert count_kernel(k).mul == count_kernel(raw).mul - 3 and count_kernel(k).add == count_kernel(raw).add
+    values = {q1: 0.3, q2: -1.2, a: 0.7}
+    assert evaluate(k, values) == pytest.approx(evaluate(raw, values), rel=1e-14)
+    plain = make([q1 * q2 + 2 * a], [])
+    assert factor_constants(plain) is plain  # nothing to factor: the same kernel
 
 
 def test_optimize_preserves_values_on_random_expressions():

@@ -27,7 +27,7 @@ def test_cli_generate_build_ops_show(capsys, tmp_path):
     assert code == 0 and "built tssm_merlet (inverse_kinematics, inverse_jacobian" in out
     code, out, _ = run(capsys, "ops", "tssm_merlet", "--format", "json")
     data = json.loads(out)
-    assert data["numeric"] is True and data["kernels"]["inverse_kinematics"]["mul"] == 27
+    assert data["numeric"] is True and data["kernels"]["inverse_kinematics"]["mul"] == 23
 
 
 def test_cli_demo_solves_by_every_method(capsys, tmp_path):

@@ -1,5 +1,5 @@
 """Passes over a Kernel: exact zero/one folding with copy propagation, dead-assignment removal,
-sin/cos sharing, reuse of assigned values, common-subexpression elimination and deterministic renaming.
+sin/cos sharing, factoring of numeric coefficients, reuse of assigned values, common-subexpression elimination and deterministic renaming.
 
 SymPy folds ``0*x``, ``1*x`` and ``x + 0`` exactly whenever an expression is rebuilt, so folding is
 done by propagating constants and copies forward and rebuilding each right-hand side.
@@ -70,21 +70,87 @@ def share_trig(k: Kernel) -> Kernel:
     return k.with_body(schedule(head + body, k.outputs), outputs)
 
 
+def factor_constants(k: Kernel) -> Kernel:
+    """Undo SymPy's distribution of numbers over sums: in every sum, the terms whose numeric
+    coefficients are equal up to sign are written c (x + y - z), the bracket a new assignment
+    (``0.3 a - 0.3 b`` costs two products, ``0.3 (a - b)`` one). Exact: only the rounding of the
+    float operations changes."""
+    taken = {s.name for s in k.input_symbols} | {lhs.name for lhs, _ in k.assignments}
+    names = (sp.Symbol(f"_f{i}", real=True) for i in _count() if f"_f{i}" not in taken)
+
+    def visit(e: sp.Expr, new: list) -> sp.Expr:
+        if e.is_Atom:
+            return e
+        args = [visit(a, new) for a in e.args]
+        if any(x is not y for x, y in zip(args, e.args)):
+            e = e.func(*args)
+        if not e.is_Add:
+            return e
+        groups: dict[sp.Expr, list[sp.Expr]] = {}
+        for term in e.args:
+            c, rest = term.as_coeff_Mul()
+            if c.is_Number and abs(c) != 1 and rest != 1:
+                groups.setdefault(abs(c), []).append(term)
+        if all(len(g) < 2 for g in groups.values()):
+            return e
+        kept, factored = list(e.args), []
+        for c, terms in groups.items():
+            if len(terms) > 1:
+                bracket = next(names)
+                new.append((bracket, sp.Add(*[t / c for t in terms])))
+                factored.append(c * bracket)
+                kept = [t for t in kept if t not in terms]
+        return sp.Add(*kept, *factored)
+
+    body: list[tuple[sp.Symbol, sp.Expr]] = []
+    for lhs, rhs in k.assignments:
+        new: list = []
+        rhs = visit(rhs, new)
+        body += new + [(lhs, rhs)]
+    outputs = []
+    for t in k.outputs:
+        entries = []
+        for e in t.entries:
+            new = []
+            entries.append(visit(e, new))
+            body += new
+        outputs.append(Tensor(t.name, t.shape, tuple(entries)))
+    if len(body) == len(k.assignments):
+        return k  # nothing to factor
+    outputs = tuple(outputs)
+    return k.with_body(schedule(body, outputs), outputs)
+
+
 def reuse_values(k: Kernel) -> Kernel:
     """Value numbering over the assignments in order: a subexpression equal to an earlier right-hand
-    side, or to its negation, becomes that assignment's symbol (``w1*w2 + wd3`` where ``t = w1*w2`` and
-    ``u = t + wd3`` are assigned; ``-t + wd3`` where ``t - wd3`` is). Derivations that write the same
-    product in two places (Euler's equation beside U) then share it, which sympy.cse alone misses when
-    one copy already sits behind an assigned name."""
+    side, or to its negation, or to one times a number, becomes that assignment's symbol (``w1*w2 +
+    wd3`` where ``t = w1*w2`` and ``u = t + wd3`` are assigned; ``-t + wd3`` where ``t - wd3`` is;
+    ``0.3*w1*w2`` as ``0.3*t``). Derivations that write the same product in two places (Euler's
+    equation beside U) then share it, which sympy.cse alone misses when one copy already sits behind
+    an assigned name."""
     known: dict[sp.Expr, sp.Expr] = {}
     body = []
     for lhs, rhs in k.assignments:
-        rhs = rhs.xreplace(known) if known else rhs
+        rhs = _share(rhs, known) if known else rhs
         body.append((lhs, rhs))
         if not is_trivial(rhs) and rhs not in known:
             known[rhs] = lhs
             known.setdefault(-rhs, -lhs)
-    return k.with_body(body, _map_outputs(k.outputs, lambda e: e.xreplace(known) if known else e))
+    return k.with_body(body, _map_outputs(k.outputs, lambda e: _share(e, known) if known else e))
+
+
+def _share(e: sp.Expr, known: dict) -> sp.Expr:
+    hit = known.get(e)
+    if hit is not None:
+        return hit
+    if e.is_Atom:
+        return e
+    if e.is_Mul:
+        c, rest = e.as_coeff_Mul()
+        if c.is_Number and c != 1 and rest in known:
+            return c * known[rest]
+    args = tuple(_share(a, known) for a in e.args)
+    return e.func(*args) if any(x is not y for x, y in zip(args, e.args)) else e
 
 
 def _angle_tag(arg: sp.Expr) -> str:
@@ -181,20 +247,37 @@ def rename(k: Kernel) -> Kernel:
     return k.with_body(body, _map_outputs(k.outputs, lambda e: e.xreplace(mapping)))
 
 
+# The second round only for kernels of at most this many assignments after the first: sympy.cse
+# costs about as much the second time, and the gains are in the small kinematic kernels and the
+# mass matrix (PUMA 560 link_jacobians 104 -> 86 Mu + Ad, mass_matrix 243 -> 234, jacobian 65 -> 62);
+# on every kernel it cost 40 % more optimize time, on the Panda's rnea_derivatives 4 s for 0.05 %
+SECOND_ROUND_UP_TO = 150
+
+
 def optimize(k: Kernel) -> Kernel:
-    """The standard pipeline: fold, share trig, reuse assigned values, CSE, fold and reuse again (CSE's
-    new names expose more repeats, negated ones among them), drop dead code, rename."""
+    """The standard pipeline: fold, share trig, then two rounds of reuse assigned values, CSE, fold and
+    reuse again (CSE's new names expose more repeats, negated ones among them); the second round
+    first factors numeric coefficients (its brackets are often shared) and finds what folding the
+    first exposed (PUMA 560 link_jacobians 104 -> 86 Mu + Ad, mass_matrix 243 -> 234; a third round
+    gained nothing on the arms tried; kernels larger than SECOND_ROUND_UP_TO get one round); drop
+    dead code, rename."""
     with phase("fold"):
         k = remove_dead(propagate_copies(k))
     with phase("share_trig"):
         k = share_trig(k)
+    k = _cse_round(k)
+    if len(k.assignments) <= SECOND_ROUND_UP_TO:
+        k = _cse_round(factor_constants(k))
+    with phase("rename"):
+        return rename(k)
+
+
+def _cse_round(k: Kernel) -> Kernel:
     with phase("cse"):
         k = cse(reuse_values(k))
     with phase("fold"):
         k = remove_dead(propagate_copies(k))
-        k = remove_dead(propagate_copies(reuse_values(k)))
-    with phase("rename"):
-        return rename(k)
+        return remove_dead(propagate_copies(reuse_values(k)))
 
 
 def _map_outputs(outputs: tuple[Tensor, ...], f) -> tuple[Tensor, ...]:
