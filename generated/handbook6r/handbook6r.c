@@ -9,15 +9,15 @@
  *   handbook6r_star_matrices         54 Mu + 26 Ad, 0 Div, 0 sqrt, 10 calls
  *   handbook6r_star_rates            137 Mu + 80 Ad, 0 Div, 0 sqrt, 10 calls
  *   handbook6r_jacobian              44 Mu + 19 Ad, 0 Div, 0 sqrt, 12 calls
- *   handbook6r_link_jacobians        53 Mu + 25 Ad, 0 Div, 0 sqrt, 12 calls
+ *   handbook6r_link_jacobians        49 Mu + 21 Ad, 0 Div, 0 sqrt, 12 calls
  *   handbook6r_link_velocities       103 Mu + 70 Ad, 0 Div, 0 sqrt, 10 calls
  *   handbook6r_link_accelerations    266 Mu + 204 Ad, 0 Div, 0 sqrt, 10 calls
  *   handbook6r_statics               103 Mu + 92 Ad, 0 Div, 0 sqrt, 10 calls
- *   handbook6r_statics_virtual_work  110 Mu + 83 Ad, 0 Div, 0 sqrt, 12 calls
+ *   handbook6r_statics_virtual_work  106 Mu + 79 Ad, 0 Div, 0 sqrt, 12 calls
  *   handbook6r_jacobian_det          8 Mu + 4 Ad, 0 Div, 0 sqrt, 6 calls
  *   handbook6r_analytic_ik           257 Mu + 149 Ad, 6 Div, 7 sqrt, 41 calls
  *   handbook6r_jacobian_bias         187 Mu + 124 Ad, 0 Div, 0 sqrt, 10 calls
- *   handbook6r_inverse_velocity      66 Mu + 33 Ad, 2 Div, 0 sqrt, 10 calls
+ *   handbook6r_inverse_velocity      66 Mu + 31 Ad, 2 Div, 0 sqrt, 10 calls
  *   handbook6r_inverse_acceleration  249 Mu + 162 Ad, 2 Div, 0 sqrt, 12 calls
  *   handbook6r_rnea                  0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   handbook6r_denoc                 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
@@ -898,7 +898,7 @@ void handbook6r_jacobian_batch(size_t n, const double *restrict q_all, const dou
 }
 
 /* Member Jacobians [U_m; W_m] of each link frame origin (eqs. 40, 51, 53).
- * 53 Mu + 25 Ad, 0 Div, 0 sqrt, 12 calls
+ * 49 Mu + 21 Ad, 0 Div, 0 sqrt, 12 calls
  * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
  * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
@@ -954,10 +954,6 @@ static inline void handbook6r_link_jacobians_core(const double *restrict q, cons
     const double t32 = params[2]*t6 - params[3]*t5;
     const double t33 = params[2]*t8 - params[3]*t7;
     const double t34 = -c23*params[2] + params[3]*s23;
-    const double t35 = -s1*t27 + t19;
-    const double t36 = c1*t27 - t21;
-    const double t37 = -s1*t27 + t19;
-    const double t38 = c1*t27 - t21;
     J[0] = 0.0;
     J[1] = 0.0;
     J[2] = 0.0;
@@ -1102,13 +1098,13 @@ static inline void handbook6r_link_jacobians_core(const double *restrict q, cons
     J[141] = -c23;
     J[142] = 0.0;
     J[143] = 0.0;
-    J[144] = t35;
+    J[144] = t28;
     J[145] = t30;
     J[146] = t32;
     J[147] = 0.0;
     J[148] = 0.0;
     J[149] = 0.0;
-    J[150] = t36;
+    J[150] = t29;
     J[151] = t31;
     J[152] = t33;
     J[153] = 0.0;
@@ -1138,13 +1134,13 @@ static inline void handbook6r_link_jacobians_core(const double *restrict q, cons
     J[177] = -c23;
     J[178] = -t14;
     J[179] = 0.0;
-    J[180] = t37;
+    J[180] = t28;
     J[181] = t30;
     J[182] = t32;
     J[183] = 0.0;
     J[184] = 0.0;
     J[185] = 0.0;
-    J[186] = t38;
+    J[186] = t29;
     J[187] = t31;
     J[188] = t33;
     J[189] = 0.0;
@@ -1747,7 +1743,7 @@ void handbook6r_statics_batch(size_t n, const double *restrict q_all, const doub
 }
 
 /* Static actuator torques by virtual work, -sum J_n^T [F_n; M_n] (eq. 89).
- * 110 Mu + 83 Ad, 0 Div, 0 sqrt, 12 calls
+ * 106 Mu + 79 Ad, 0 Div, 0 sqrt, 12 calls
  * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
  * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
@@ -1804,23 +1800,19 @@ static inline void handbook6r_statics_virtual_work_core(const double *restrict q
     const double t32 = params[2]*t6 - params[3]*t5;
     const double t33 = params[2]*t8 - params[3]*t7;
     const double t34 = -c23*params[2] + params[3]*s23;
-    const double t35 = -s1*t27 + t19;
-    const double t36 = c1*t27 - t21;
-    const double t37 = -s1*t27 + t19;
-    const double t38 = c1*t27 - t21;
-    const double t39 = -t20*w[12] - t22*w[13] - t28*w[18] - t29*w[19] - t35*w[24] - t36*w[25] - t37*w[30] - t38*w[31] - w[11] - w[17] - w[23] - w[29] - w[35] - w[5];
-    const double t40 = c1*w[16] + c1*w[22] + c1*w[28] + c1*w[34] - s1*w[15] - s1*w[21] - s1*w[27] - s1*w[33];
-    const double t41 = -c1*w[10] + s1*w[9] + t18*w[14] - t23*w[12] - t24*w[13] + t27*w[20] + t27*w[26] + t27*w[32] - t30*w[18] - t30*w[24] - t30*w[30] - t31*w[19] - t31*w[25] - t31*w[31] - t40;
-    const double t42 = -t32*w[18] - t32*w[24] - t32*w[30] - t33*w[19] - t33*w[25] - t33*w[31] - t34*w[20] - t34*w[26] - t34*w[32] - t40;
-    const double t43 = c23*w[23] + c23*w[29] + c23*w[35] - t6*w[21] - t6*w[27] - t6*w[33] - t8*w[22] - t8*w[28] - t8*w[34];
-    const double t44 = t10*w[27] + t10*w[33] + t12*w[28] + t12*w[34] + t14*w[29] + t14*w[35];
-    const double t45 = -t15*w[33] - t16*w[34] - t17*w[35];
-    tau[0] = t39;
-    tau[1] = t41;
-    tau[2] = t42;
-    tau[3] = t43;
-    tau[4] = t44;
-    tau[5] = t45;
+    const double t35 = -t20*w[12] - t22*w[13] - t28*w[18] - t28*w[24] - t28*w[30] - t29*w[19] - t29*w[25] - t29*w[31] - w[11] - w[17] - w[23] - w[29] - w[35] - w[5];
+    const double t36 = c1*w[16] + c1*w[22] + c1*w[28] + c1*w[34] - s1*w[15] - s1*w[21] - s1*w[27] - s1*w[33];
+    const double t37 = -c1*w[10] + s1*w[9] + t18*w[14] - t23*w[12] - t24*w[13] + t27*w[20] + t27*w[26] + t27*w[32] - t30*w[18] - t30*w[24] - t30*w[30] - t31*w[19] - t31*w[25] - t31*w[31] - t36;
+    const double t38 = -t32*w[18] - t32*w[24] - t32*w[30] - t33*w[19] - t33*w[25] - t33*w[31] - t34*w[20] - t34*w[26] - t34*w[32] - t36;
+    const double t39 = c23*w[23] + c23*w[29] + c23*w[35] - t6*w[21] - t6*w[27] - t6*w[33] - t8*w[22] - t8*w[28] - t8*w[34];
+    const double t40 = t10*w[27] + t10*w[33] + t12*w[28] + t12*w[34] + t14*w[29] + t14*w[35];
+    const double t41 = -t15*w[33] - t16*w[34] - t17*w[35];
+    tau[0] = t35;
+    tau[1] = t37;
+    tau[2] = t38;
+    tau[3] = t39;
+    tau[4] = t40;
+    tau[5] = t41;
 }
 
 void handbook6r_statics_virtual_work(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau)
@@ -2408,7 +2400,7 @@ void handbook6r_jacobian_bias_batch(size_t n, const double *restrict q_all, cons
 }
 
 /* Joint rates q̇ = J⁻¹ V of a tool twist V = [v; omega] (block-triangular solve at the wrist centre).
- * 66 Mu + 33 Ad, 2 Div, 0 sqrt, 10 calls
+ * 66 Mu + 31 Ad, 2 Div, 0 sqrt, 10 calls
  * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
  * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
@@ -2445,16 +2437,16 @@ static inline void handbook6r_inverse_velocity_core(const double *restrict q, co
     const double t14 = s4*s5;
     const double t15 = -c23*params[1];
     const double t16 = params[1]*s23;
-    const double t17 = c23*(params[2] - t11) - s23*(params[3] - t12);
+    const double t17 = params[2] - t11;
     const double t18 = -params[3] + t12;
-    const double t19 = params[2] - t11;
-    const double t20 = params[2]*t17;
+    const double t19 = c23*t17 + s23*t18;
+    const double t20 = params[2]*t19;
     const double t21 = -t17*t19;
-    const double t22 = params[3]*t17;
-    const double t23 = t17*t18;
-    const double t24 = params[2]*t18 + params[3]*t19;
+    const double t22 = params[3]*t19;
+    const double t23 = t18*t19;
+    const double t24 = params[2]*t18 + params[3]*t17;
     const double t25 = -params[2]*t15 - params[3]*t16;
-    const double t26 = t15*t19 - t16*t18;
+    const double t26 = t15*t17 - t16*t18;
     const double t27 = -params[3]*t21 + t18*t20;
     const double t28 = 1.0/(t27);
     const double t29 = t24*t28*t7;

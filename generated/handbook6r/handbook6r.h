@@ -9,15 +9,15 @@
  *   handbook6r_star_matrices         54 Mu + 26 Ad, 0 Div, 0 sqrt, 10 calls
  *   handbook6r_star_rates            137 Mu + 80 Ad, 0 Div, 0 sqrt, 10 calls
  *   handbook6r_jacobian              44 Mu + 19 Ad, 0 Div, 0 sqrt, 12 calls
- *   handbook6r_link_jacobians        53 Mu + 25 Ad, 0 Div, 0 sqrt, 12 calls
+ *   handbook6r_link_jacobians        49 Mu + 21 Ad, 0 Div, 0 sqrt, 12 calls
  *   handbook6r_link_velocities       103 Mu + 70 Ad, 0 Div, 0 sqrt, 10 calls
  *   handbook6r_link_accelerations    266 Mu + 204 Ad, 0 Div, 0 sqrt, 10 calls
  *   handbook6r_statics               103 Mu + 92 Ad, 0 Div, 0 sqrt, 10 calls
- *   handbook6r_statics_virtual_work  110 Mu + 83 Ad, 0 Div, 0 sqrt, 12 calls
+ *   handbook6r_statics_virtual_work  106 Mu + 79 Ad, 0 Div, 0 sqrt, 12 calls
  *   handbook6r_jacobian_det          8 Mu + 4 Ad, 0 Div, 0 sqrt, 6 calls
  *   handbook6r_analytic_ik           257 Mu + 149 Ad, 6 Div, 7 sqrt, 41 calls
  *   handbook6r_jacobian_bias         187 Mu + 124 Ad, 0 Div, 0 sqrt, 10 calls
- *   handbook6r_inverse_velocity      66 Mu + 33 Ad, 2 Div, 0 sqrt, 10 calls
+ *   handbook6r_inverse_velocity      66 Mu + 31 Ad, 2 Div, 0 sqrt, 10 calls
  *   handbook6r_inverse_acceleration  249 Mu + 162 Ad, 2 Div, 0 sqrt, 12 calls
  *   handbook6r_rnea                  0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   handbook6r_denoc                 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls

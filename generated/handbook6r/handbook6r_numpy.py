@@ -9,15 +9,15 @@
 #   handbook6r_star_matrices         54 Mu + 26 Ad, 0 Div, 0 sqrt, 10 calls
 #   handbook6r_star_rates            137 Mu + 80 Ad, 0 Div, 0 sqrt, 10 calls
 #   handbook6r_jacobian              44 Mu + 19 Ad, 0 Div, 0 sqrt, 12 calls
-#   handbook6r_link_jacobians        53 Mu + 25 Ad, 0 Div, 0 sqrt, 12 calls
+#   handbook6r_link_jacobians        49 Mu + 21 Ad, 0 Div, 0 sqrt, 12 calls
 #   handbook6r_link_velocities       103 Mu + 70 Ad, 0 Div, 0 sqrt, 10 calls
 #   handbook6r_link_accelerations    266 Mu + 204 Ad, 0 Div, 0 sqrt, 10 calls
 #   handbook6r_statics               103 Mu + 92 Ad, 0 Div, 0 sqrt, 10 calls
-#   handbook6r_statics_virtual_work  110 Mu + 83 Ad, 0 Div, 0 sqrt, 12 calls
+#   handbook6r_statics_virtual_work  106 Mu + 79 Ad, 0 Div, 0 sqrt, 12 calls
 #   handbook6r_jacobian_det          8 Mu + 4 Ad, 0 Div, 0 sqrt, 6 calls
 #   handbook6r_analytic_ik           257 Mu + 149 Ad, 6 Div, 7 sqrt, 41 calls
 #   handbook6r_jacobian_bias         187 Mu + 124 Ad, 0 Div, 0 sqrt, 10 calls
-#   handbook6r_inverse_velocity      66 Mu + 33 Ad, 2 Div, 0 sqrt, 10 calls
+#   handbook6r_inverse_velocity      66 Mu + 31 Ad, 2 Div, 0 sqrt, 10 calls
 #   handbook6r_inverse_acceleration  249 Mu + 162 Ad, 2 Div, 0 sqrt, 12 calls
 #   handbook6r_rnea                  0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
 #   handbook6r_denoc                 0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
@@ -658,7 +658,7 @@ def jacobian(q, params):
 
 
 def link_jacobians(q, params):
-    """Member Jacobians [U_m; W_m] of each link frame origin (eqs. 40, 51, 53). 53 Mu + 25 Ad, 0 Div, 0 sqrt, 12 calls."""
+    """Member Jacobians [U_m; W_m] of each link frame origin (eqs. 40, 51, 53). 49 Mu + 21 Ad, 0 Div, 0 sqrt, 12 calls."""
     s1 = sin(q[..., 0])
     c1 = cos(q[..., 0])
     c2 = cos(q[..., 1])
@@ -706,10 +706,6 @@ def link_jacobians(q, params):
     t32 = params[2]*t6 - params[3]*t5
     t33 = params[2]*t8 - params[3]*t7
     t34 = -c23*params[2] + params[3]*s23
-    t35 = -s1*t27 + t19
-    t36 = c1*t27 - t21
-    t37 = -s1*t27 + t19
-    t38 = c1*t27 - t21
     J = np.empty(q.shape[:-1] + (6, 6, 6))
     J[..., 0, 0, 0] = 0.0
     J[..., 0, 0, 1] = 0.0
@@ -855,13 +851,13 @@ def link_jacobians(q, params):
     J[..., 3, 5, 3] = -c23
     J[..., 3, 5, 4] = 0.0
     J[..., 3, 5, 5] = 0.0
-    J[..., 4, 0, 0] = t35
+    J[..., 4, 0, 0] = t28
     J[..., 4, 0, 1] = t30
     J[..., 4, 0, 2] = t32
     J[..., 4, 0, 3] = 0.0
     J[..., 4, 0, 4] = 0.0
     J[..., 4, 0, 5] = 0.0
-    J[..., 4, 1, 0] = t36
+    J[..., 4, 1, 0] = t29
     J[..., 4, 1, 1] = t31
     J[..., 4, 1, 2] = t33
     J[..., 4, 1, 3] = 0.0
@@ -891,13 +887,13 @@ def link_jacobians(q, params):
     J[..., 4, 5, 3] = -c23
     J[..., 4, 5, 4] = -t14
     J[..., 4, 5, 5] = 0.0
-    J[..., 5, 0, 0] = t37
+    J[..., 5, 0, 0] = t28
     J[..., 5, 0, 1] = t30
     J[..., 5, 0, 2] = t32
     J[..., 5, 0, 3] = 0.0
     J[..., 5, 0, 4] = 0.0
     J[..., 5, 0, 5] = 0.0
-    J[..., 5, 1, 0] = t38
+    J[..., 5, 1, 0] = t29
     J[..., 5, 1, 1] = t31
     J[..., 5, 1, 2] = t33
     J[..., 5, 1, 3] = 0.0
@@ -1322,7 +1318,7 @@ def statics(q, w, params):
 
 
 def statics_virtual_work(q, w, params):
-    """Static actuator torques by virtual work, -sum J_n^T [F_n; M_n] (eq. 89). 110 Mu + 83 Ad, 0 Div, 0 sqrt, 12 calls."""
+    """Static actuator torques by virtual work, -sum J_n^T [F_n; M_n] (eq. 89). 106 Mu + 79 Ad, 0 Div, 0 sqrt, 12 calls."""
     s1 = sin(q[..., 0])
     c1 = cos(q[..., 0])
     c2 = cos(q[..., 1])
@@ -1370,24 +1366,20 @@ def statics_virtual_work(q, w, params):
     t32 = params[2]*t6 - params[3]*t5
     t33 = params[2]*t8 - params[3]*t7
     t34 = -c23*params[2] + params[3]*s23
-    t35 = -s1*t27 + t19
-    t36 = c1*t27 - t21
-    t37 = -s1*t27 + t19
-    t38 = c1*t27 - t21
-    t39 = -t20*w[..., 2, 0] - t22*w[..., 2, 1] - t28*w[..., 3, 0] - t29*w[..., 3, 1] - t35*w[..., 4, 0] - t36*w[..., 4, 1] - t37*w[..., 5, 0] - t38*w[..., 5, 1] - w[..., 0, 5] - w[..., 1, 5] - w[..., 2, 5] - w[..., 3, 5] - w[..., 4, 5] - w[..., 5, 5]
-    t40 = c1*w[..., 2, 4] + c1*w[..., 3, 4] + c1*w[..., 4, 4] + c1*w[..., 5, 4] - s1*w[..., 2, 3] - s1*w[..., 3, 3] - s1*w[..., 4, 3] - s1*w[..., 5, 3]
-    t41 = -c1*w[..., 1, 4] + s1*w[..., 1, 3] + t18*w[..., 2, 2] - t23*w[..., 2, 0] - t24*w[..., 2, 1] + t27*w[..., 3, 2] + t27*w[..., 4, 2] + t27*w[..., 5, 2] - t30*w[..., 3, 0] - t30*w[..., 4, 0] - t30*w[..., 5, 0] - t31*w[..., 3, 1] - t31*w[..., 4, 1] - t31*w[..., 5, 1] - t40
-    t42 = -t32*w[..., 3, 0] - t32*w[..., 4, 0] - t32*w[..., 5, 0] - t33*w[..., 3, 1] - t33*w[..., 4, 1] - t33*w[..., 5, 1] - t34*w[..., 3, 2] - t34*w[..., 4, 2] - t34*w[..., 5, 2] - t40
-    t43 = c23*w[..., 3, 5] + c23*w[..., 4, 5] + c23*w[..., 5, 5] - t6*w[..., 3, 3] - t6*w[..., 4, 3] - t6*w[..., 5, 3] - t8*w[..., 3, 4] - t8*w[..., 4, 4] - t8*w[..., 5, 4]
-    t44 = t10*w[..., 4, 3] + t10*w[..., 5, 3] + t12*w[..., 4, 4] + t12*w[..., 5, 4] + t14*w[..., 4, 5] + t14*w[..., 5, 5]
-    t45 = -t15*w[..., 5, 3] - t16*w[..., 5, 4] - t17*w[..., 5, 5]
+    t35 = -t20*w[..., 2, 0] - t22*w[..., 2, 1] - t28*w[..., 3, 0] - t28*w[..., 4, 0] - t28*w[..., 5, 0] - t29*w[..., 3, 1] - t29*w[..., 4, 1] - t29*w[..., 5, 1] - w[..., 0, 5] - w[..., 1, 5] - w[..., 2, 5] - w[..., 3, 5] - w[..., 4, 5] - w[..., 5, 5]
+    t36 = c1*w[..., 2, 4] + c1*w[..., 3, 4] + c1*w[..., 4, 4] + c1*w[..., 5, 4] - s1*w[..., 2, 3] - s1*w[..., 3, 3] - s1*w[..., 4, 3] - s1*w[..., 5, 3]
+    t37 = -c1*w[..., 1, 4] + s1*w[..., 1, 3] + t18*w[..., 2, 2] - t23*w[..., 2, 0] - t24*w[..., 2, 1] + t27*w[..., 3, 2] + t27*w[..., 4, 2] + t27*w[..., 5, 2] - t30*w[..., 3, 0] - t30*w[..., 4, 0] - t30*w[..., 5, 0] - t31*w[..., 3, 1] - t31*w[..., 4, 1] - t31*w[..., 5, 1] - t36
+    t38 = -t32*w[..., 3, 0] - t32*w[..., 4, 0] - t32*w[..., 5, 0] - t33*w[..., 3, 1] - t33*w[..., 4, 1] - t33*w[..., 5, 1] - t34*w[..., 3, 2] - t34*w[..., 4, 2] - t34*w[..., 5, 2] - t36
+    t39 = c23*w[..., 3, 5] + c23*w[..., 4, 5] + c23*w[..., 5, 5] - t6*w[..., 3, 3] - t6*w[..., 4, 3] - t6*w[..., 5, 3] - t8*w[..., 3, 4] - t8*w[..., 4, 4] - t8*w[..., 5, 4]
+    t40 = t10*w[..., 4, 3] + t10*w[..., 5, 3] + t12*w[..., 4, 4] + t12*w[..., 5, 4] + t14*w[..., 4, 5] + t14*w[..., 5, 5]
+    t41 = -t15*w[..., 5, 3] - t16*w[..., 5, 4] - t17*w[..., 5, 5]
     tau = np.empty(q.shape[:-1] + (6,))
-    tau[..., 0] = t39
-    tau[..., 1] = t41
-    tau[..., 2] = t42
-    tau[..., 3] = t43
-    tau[..., 4] = t44
-    tau[..., 5] = t45
+    tau[..., 0] = t35
+    tau[..., 1] = t37
+    tau[..., 2] = t38
+    tau[..., 3] = t39
+    tau[..., 4] = t40
+    tau[..., 5] = t41
     return tau
 
 
@@ -1825,7 +1817,7 @@ def jacobian_bias(q, qd, params):
 
 
 def inverse_velocity(q, V, params):
-    """Joint rates q̇ = J⁻¹ V of a tool twist V = [v; omega] (block-triangular solve at the wrist centre). 66 Mu + 33 Ad, 2 Div, 0 sqrt, 10 calls."""
+    """Joint rates q̇ = J⁻¹ V of a tool twist V = [v; omega] (block-triangular solve at the wrist centre). 66 Mu + 31 Ad, 2 Div, 0 sqrt, 10 calls."""
     s1 = sin(q[..., 0])
     c1 = cos(q[..., 0])
     t0 = q[..., 1] + q[..., 2]
@@ -1853,16 +1845,16 @@ def inverse_velocity(q, V, params):
     t14 = s4*s5
     t15 = -c23*params[1]
     t16 = params[1]*s23
-    t17 = c23*(params[2] - t11) - s23*(params[3] - t12)
+    t17 = params[2] - t11
     t18 = -params[3] + t12
-    t19 = params[2] - t11
-    t20 = params[2]*t17
+    t19 = c23*t17 + s23*t18
+    t20 = params[2]*t19
     t21 = -t17*t19
-    t22 = params[3]*t17
-    t23 = t17*t18
-    t24 = params[2]*t18 + params[3]*t19
+    t22 = params[3]*t19
+    t23 = t18*t19
+    t24 = params[2]*t18 + params[3]*t17
     t25 = -params[2]*t15 - params[3]*t16
-    t26 = t15*t19 - t16*t18
+    t26 = t15*t17 - t16*t18
     t27 = -params[3]*t21 + t18*t20
     t28 = 1.0/(t27)
     t29 = t24*t28*t7

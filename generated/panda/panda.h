@@ -8,23 +8,23 @@
  *   panda_star_matrices         97 Mu + 50 Ad, 0 Div, 0 sqrt, 12 calls
  *   panda_star_rates            217 Mu + 131 Ad, 0 Div, 0 sqrt, 12 calls
  *   panda_jacobian              95 Mu + 46 Ad, 0 Div, 0 sqrt, 12 calls
- *   panda_link_jacobians        137 Mu + 61 Ad, 0 Div, 0 sqrt, 12 calls
+ *   panda_link_jacobians        126 Mu + 55 Ad, 0 Div, 0 sqrt, 12 calls
  *   panda_link_velocities       163 Mu + 111 Ad, 0 Div, 0 sqrt, 12 calls
  *   panda_link_accelerations    389 Mu + 297 Ad, 0 Div, 0 sqrt, 12 calls
  *   panda_statics               238 Mu + 205 Ad, 0 Div, 0 sqrt, 14 calls
  *   panda_statics_virtual_work  410 Mu + 283 Ad, 0 Div, 0 sqrt, 14 calls
  *   panda_jacobian_bias         278 Mu + 186 Ad, 0 Div, 0 sqrt, 12 calls
- *   panda_rnea                  360 Mu + 288 Ad, 0 Div, 0 sqrt, 12 calls
+ *   panda_rnea                  314 Mu + 291 Ad, 0 Div, 0 sqrt, 12 calls
  *   panda_denoc                 1063 Mu + 860 Ad, 0 Div, 0 sqrt, 14 calls
  *   panda_gravity               57 Mu + 34 Ad, 0 Div, 0 sqrt, 12 calls
- *   panda_coriolis              350 Mu + 269 Ad, 0 Div, 0 sqrt, 12 calls
+ *   panda_coriolis              304 Mu + 267 Ad, 0 Div, 0 sqrt, 12 calls
  *   panda_mass_matrix           252 Mu + 173 Ad, 0 Div, 0 sqrt, 12 calls
- *   panda_kinetic_energy        192 Mu + 116 Ad, 0 Div, 0 sqrt, 12 calls
- *   panda_forward_dynamics      769 Mu + 551 Ad, 7 Div, 0 sqrt, 12 calls
- *   panda_rnea_tool             489 Mu + 369 Ad, 0 Div, 0 sqrt, 14 calls
+ *   panda_kinetic_energy        172 Mu + 114 Ad, 0 Div, 0 sqrt, 12 calls
+ *   panda_forward_dynamics      723 Mu + 549 Ad, 7 Div, 0 sqrt, 12 calls
+ *   panda_rnea_tool             443 Mu + 372 Ad, 0 Div, 0 sqrt, 14 calls
  *   panda_rnea_action           1130 Mu + 913 Ad, 0 Div, 0 sqrt, 14 calls
- *   panda_equivalent_inertia    133 Mu + 98 Ad, 0 Div, 0 sqrt, 12 calls
- *   panda_link_kinetic_energy   241 Mu + 150 Ad, 0 Div, 0 sqrt, 12 calls
+ *   panda_equivalent_inertia    124 Mu + 98 Ad, 0 Div, 0 sqrt, 12 calls
+ *   panda_link_kinetic_energy   213 Mu + 148 Ad, 0 Div, 0 sqrt, 12 calls
  * Shapes: q (dof,); transforms (4, 4) row-major; batch forms take n samples contiguous.
  */
 #ifndef KINEGEN_PANDA_H

@@ -23,13 +23,13 @@
  *   planar2r_denoc                 42 Mu + 35 Ad, 0 Div, 0 sqrt, 4 calls
  *   planar2r_gravity               0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   planar2r_coriolis              10 Mu + 2 Ad, 0 Div, 0 sqrt, 1 calls
- *   planar2r_mass_matrix           13 Mu + 6 Ad, 0 Div, 0 sqrt, 1 calls
+ *   planar2r_mass_matrix           12 Mu + 6 Ad, 0 Div, 0 sqrt, 1 calls
  *   planar2r_kinetic_energy        19 Mu + 7 Ad, 0 Div, 0 sqrt, 1 calls
- *   planar2r_forward_dynamics      28 Mu + 13 Ad, 2 Div, 0 sqrt, 2 calls
+ *   planar2r_forward_dynamics      27 Mu + 13 Ad, 2 Div, 0 sqrt, 2 calls
  *   planar2r_rnea_tool             31 Mu + 21 Ad, 0 Div, 0 sqrt, 6 calls
- *   planar2r_rnea_action           92 Mu + 50 Ad, 0 Div, 0 sqrt, 4 calls
+ *   planar2r_rnea_action           90 Mu + 50 Ad, 0 Div, 0 sqrt, 4 calls
  *   planar2r_equivalent_inertia    12 Mu + 5 Ad, 0 Div, 0 sqrt, 1 calls
- *   planar2r_link_kinetic_energy   24 Mu + 7 Ad, 0 Div, 0 sqrt, 2 calls
+ *   planar2r_link_kinetic_energy   23 Mu + 7 Ad, 0 Div, 0 sqrt, 2 calls
  * Shapes: q (dof,); transforms (4, 4) row-major; batch forms take n samples contiguous.
  */
 #include <math.h>
@@ -1472,7 +1472,7 @@ void planar2r_coriolis_batch(size_t n, const double *restrict q_all, const doubl
 }
 
 /* Joint-space inertia matrix M(q) (composite rigid body).
- * 13 Mu + 6 Ad, 0 Div, 0 sqrt, 1 calls
+ * 12 Mu + 6 Ad, 0 Div, 0 sqrt, 1 calls
  * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
  * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
@@ -1488,11 +1488,12 @@ static inline void planar2r_mass_matrix_core(const double *restrict q, const dou
     const double t2 = 0.5*params[1]*params[3];
     const double t3 = 0.25*(params[1]*params[1])*params[3] + params[5];
     const double t4 = c2*t2;
-    const double t5 = 2.0*params[0]*t4 + params[3]*t0 + t1 + t3;
-    const double t6 = params[0]*t4 + t3;
-    M[0] = t5;
-    M[1] = t6;
-    M[2] = t6;
+    const double t5 = params[0]*t4;
+    const double t6 = params[3]*t0 + t1 + t3 + 2.0*t5;
+    const double t7 = t3 + t5;
+    M[0] = t6;
+    M[1] = t7;
+    M[2] = t7;
     M[3] = t3;
 }
 
@@ -1589,7 +1590,7 @@ void planar2r_kinetic_energy_batch(size_t n, const double *restrict q_all, const
 }
 
 /* Forward dynamics qdd = M^-1 (tau - C qd - g) by L D L^T (no inverse).
- * 28 Mu + 13 Ad, 2 Div, 0 sqrt, 2 calls
+ * 27 Mu + 13 Ad, 2 Div, 0 sqrt, 2 calls
  * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
  * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
@@ -1616,18 +1617,19 @@ static inline void planar2r_forward_dynamics_core(const double *restrict q, cons
     const double t6 = 0.25*params[2]*t5 + params[3]*t5 + params[4];
     const double t7 = 0.25*(params[1]*params[1])*params[3] + params[5];
     const double t8 = c2*t0;
-    const double t9 = 2.0*params[0]*t8 + t6 + t7;
-    const double t10 = params[0]*t8 + t7;
-    const double t11 = 1.0/(t9);
-    const double t12 = t10*t11;
-    const double t13 = -(t12*t12)*t9 + t7;
-    const double t14 = 1.0/(t13);
-    const double t15 = -t4 + tau[0];
-    const double t16 = -N2_z - t12*t15 + tau[1];
-    const double t17 = t14*t16;
-    const double t18 = t11*t15 - t12*t17;
-    qdd[0] = t18;
-    qdd[1] = t17;
+    const double t9 = params[0]*t8;
+    const double t10 = t6 + t7 + 2.0*t9;
+    const double t11 = t7 + t9;
+    const double t12 = 1.0/(t10);
+    const double t13 = t11*t12;
+    const double t14 = -t10*(t13*t13) + t7;
+    const double t15 = 1.0/(t14);
+    const double t16 = -t4 + tau[0];
+    const double t17 = -N2_z - t13*t16 + tau[1];
+    const double t18 = t15*t17;
+    const double t19 = t12*t16 - t13*t18;
+    qdd[0] = t19;
+    qdd[1] = t18;
 }
 
 void planar2r_forward_dynamics(const double *restrict q, const double *restrict qd, const double *restrict tau, const double *restrict params, double *restrict qdd)
@@ -1749,7 +1751,7 @@ void planar2r_rnea_tool_batch(size_t n, const double *restrict q_all, const doub
 }
 
 /* Inverse dynamics by action matrices (Legnani; PUMA report Section 4.1).
- * 92 Mu + 50 Ad, 0 Div, 0 sqrt, 4 calls
+ * 90 Mu + 50 Ad, 0 Div, 0 sqrt, 4 calls
  * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
  * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
@@ -1785,7 +1787,7 @@ static inline void planar2r_rnea_action_core(const double *restrict q, const dou
     const double t18 = params[3]*t17;
     const double t19 = -c12*t18 + params[3]*t3;
     const double t20 = 0.25*(params[1]*params[1])*params[3] + t16;
-    const double t21 = c12*t20 - params[3]*t17*t3;
+    const double t21 = c12*t20 - t18*t3;
     const double t22 = c12*t21 + (s12*s12)*t16 + t19*t3;
     const double t23 = -c12*s12*t16;
     const double t24 = s12*t21 + t19*t4 + t23;
@@ -1812,7 +1814,7 @@ static inline void planar2r_rnea_action_core(const double *restrict q, const dou
     const double t45 = -c1*s1*t37;
     const double t46 = s1*t43 + t2*t41 + t45;
     const double t47 = params[2]*t2 - s1*t40;
-    const double t48 = -params[2]*t2*t39 + s1*t42;
+    const double t48 = s1*t42 - t2*t40;
     const double t49 = c1*t48 + t1*t47 + t45;
     const double t50 = (c1*c1)*t37 + s1*t48 + t2*t47;
     const double t51 = qdd[0]*t50 - t36*t46;
@@ -1914,7 +1916,7 @@ void planar2r_equivalent_inertia_batch(size_t n, const double *restrict q_all, c
 }
 
 /* Kinetic energy of every link, 1/2 v_k^T I_k v_k.
- * 24 Mu + 7 Ad, 0 Div, 0 sqrt, 2 calls
+ * 23 Mu + 7 Ad, 0 Div, 0 sqrt, 2 calls
  * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
  * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
@@ -1936,9 +1938,10 @@ static inline void planar2r_link_kinetic_energy_core(const double *restrict q, c
     const double t6 = s2*t5;
     const double t7 = c2*t5;
     const double t8 = qd[0] + qd[1];
-    const double t9 = t1*(t6*t6) + 0.5*t7*(params[3]*t7 + t2*t8) + 0.5*t8*(t2*t7 + t3*t8);
+    const double t9 = t7*(params[3]*t7 + t2*t8) + t8*(t2*t7 + t3*t8);
+    const double t10 = t1*(t6*t6) + 0.5*t9;
     T[0] = t4;
-    T[1] = t9;
+    T[1] = t10;
 }
 
 void planar2r_link_kinetic_energy(const double *restrict q, const double *restrict qd, const double *restrict params, double *restrict T)

@@ -23,13 +23,13 @@
  *   planar2r_denoc                 42 Mu + 35 Ad, 0 Div, 0 sqrt, 4 calls
  *   planar2r_gravity               0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   planar2r_coriolis              10 Mu + 2 Ad, 0 Div, 0 sqrt, 1 calls
- *   planar2r_mass_matrix           13 Mu + 6 Ad, 0 Div, 0 sqrt, 1 calls
+ *   planar2r_mass_matrix           12 Mu + 6 Ad, 0 Div, 0 sqrt, 1 calls
  *   planar2r_kinetic_energy        19 Mu + 7 Ad, 0 Div, 0 sqrt, 1 calls
- *   planar2r_forward_dynamics      28 Mu + 13 Ad, 2 Div, 0 sqrt, 2 calls
+ *   planar2r_forward_dynamics      27 Mu + 13 Ad, 2 Div, 0 sqrt, 2 calls
  *   planar2r_rnea_tool             31 Mu + 21 Ad, 0 Div, 0 sqrt, 6 calls
- *   planar2r_rnea_action           92 Mu + 50 Ad, 0 Div, 0 sqrt, 4 calls
+ *   planar2r_rnea_action           90 Mu + 50 Ad, 0 Div, 0 sqrt, 4 calls
  *   planar2r_equivalent_inertia    12 Mu + 5 Ad, 0 Div, 0 sqrt, 1 calls
- *   planar2r_link_kinetic_energy   24 Mu + 7 Ad, 0 Div, 0 sqrt, 2 calls
+ *   planar2r_link_kinetic_energy   23 Mu + 7 Ad, 0 Div, 0 sqrt, 2 calls
  * Shapes: q (dof,); transforms (4, 4) row-major; batch forms take n samples contiguous.
  */
 #ifndef KINEGEN_PLANAR2R_H

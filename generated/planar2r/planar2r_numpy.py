@@ -23,13 +23,13 @@
 #   planar2r_denoc                 42 Mu + 35 Ad, 0 Div, 0 sqrt, 4 calls
 #   planar2r_gravity               0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
 #   planar2r_coriolis              10 Mu + 2 Ad, 0 Div, 0 sqrt, 1 calls
-#   planar2r_mass_matrix           13 Mu + 6 Ad, 0 Div, 0 sqrt, 1 calls
+#   planar2r_mass_matrix           12 Mu + 6 Ad, 0 Div, 0 sqrt, 1 calls
 #   planar2r_kinetic_energy        19 Mu + 7 Ad, 0 Div, 0 sqrt, 1 calls
-#   planar2r_forward_dynamics      28 Mu + 13 Ad, 2 Div, 0 sqrt, 2 calls
+#   planar2r_forward_dynamics      27 Mu + 13 Ad, 2 Div, 0 sqrt, 2 calls
 #   planar2r_rnea_tool             31 Mu + 21 Ad, 0 Div, 0 sqrt, 6 calls
-#   planar2r_rnea_action           92 Mu + 50 Ad, 0 Div, 0 sqrt, 4 calls
+#   planar2r_rnea_action           90 Mu + 50 Ad, 0 Div, 0 sqrt, 4 calls
 #   planar2r_equivalent_inertia    12 Mu + 5 Ad, 0 Div, 0 sqrt, 1 calls
-#   planar2r_link_kinetic_energy   24 Mu + 7 Ad, 0 Div, 0 sqrt, 2 calls
+#   planar2r_link_kinetic_energy   23 Mu + 7 Ad, 0 Div, 0 sqrt, 2 calls
 # Shapes: q (dof,); transforms (4, 4) row-major; batch forms take n samples contiguous.
 """NumPy kernels of planar2r, vectorised over a leading batch axis: q has shape (..., 2)."""
 import numpy as np
@@ -678,19 +678,20 @@ def coriolis(q, qd, params):
 
 
 def mass_matrix(q, params):
-    """Joint-space inertia matrix M(q) (composite rigid body). 13 Mu + 6 Ad, 0 Div, 0 sqrt, 1 calls."""
+    """Joint-space inertia matrix M(q) (composite rigid body). 12 Mu + 6 Ad, 0 Div, 0 sqrt, 1 calls."""
     c2 = cos(q[..., 1])
     t0 = (params[0]*params[0])
     t1 = 0.25*params[2]*t0 + params[4]
     t2 = 0.5*params[1]*params[3]
     t3 = 0.25*(params[1]*params[1])*params[3] + params[5]
     t4 = c2*t2
-    t5 = 2.0*params[0]*t4 + params[3]*t0 + t1 + t3
-    t6 = params[0]*t4 + t3
+    t5 = params[0]*t4
+    t6 = params[3]*t0 + t1 + t3 + 2.0*t5
+    t7 = t3 + t5
     M = np.empty(q.shape[:-1] + (2, 2))
-    M[..., 0, 0] = t5
-    M[..., 0, 1] = t6
-    M[..., 1, 0] = t6
+    M[..., 0, 0] = t6
+    M[..., 0, 1] = t7
+    M[..., 1, 0] = t7
     M[..., 1, 1] = t3
     return M
 
@@ -714,7 +715,7 @@ def kinetic_energy(q, qd, params):
 
 
 def forward_dynamics(q, qd, tau, params):
-    """Forward dynamics qdd = M^-1 (tau - C qd - g) by L D L^T (no inverse). 28 Mu + 13 Ad, 2 Div, 0 sqrt, 2 calls."""
+    """Forward dynamics qdd = M^-1 (tau - C qd - g) by L D L^T (no inverse). 27 Mu + 13 Ad, 2 Div, 0 sqrt, 2 calls."""
     s2 = sin(q[..., 1])
     c2 = cos(q[..., 1])
     t0 = 0.5*params[1]*params[3]
@@ -730,19 +731,20 @@ def forward_dynamics(q, qd, tau, params):
     t6 = 0.25*params[2]*t5 + params[3]*t5 + params[4]
     t7 = 0.25*(params[1]*params[1])*params[3] + params[5]
     t8 = c2*t0
-    t9 = 2.0*params[0]*t8 + t6 + t7
-    t10 = params[0]*t8 + t7
-    t11 = 1.0/(t9)
-    t12 = t10*t11
-    t13 = -(t12*t12)*t9 + t7
-    t14 = 1.0/(t13)
-    t15 = -t4 + tau[..., 0]
-    t16 = -N2_z - t12*t15 + tau[..., 1]
-    t17 = t14*t16
-    t18 = t11*t15 - t12*t17
+    t9 = params[0]*t8
+    t10 = t6 + t7 + 2.0*t9
+    t11 = t7 + t9
+    t12 = 1.0/(t10)
+    t13 = t11*t12
+    t14 = -t10*(t13*t13) + t7
+    t15 = 1.0/(t14)
+    t16 = -t4 + tau[..., 0]
+    t17 = -N2_z - t13*t16 + tau[..., 1]
+    t18 = t15*t17
+    t19 = t12*t16 - t13*t18
     qdd = np.empty(q.shape[:-1] + (2,))
-    qdd[..., 0] = t18
-    qdd[..., 1] = t17
+    qdd[..., 0] = t19
+    qdd[..., 1] = t18
     return qdd
 
 
@@ -786,7 +788,7 @@ def rnea_tool(q, qd, qdd, f, params):
 
 
 def rnea_action(q, qd, qdd, params):
-    """Inverse dynamics by action matrices (Legnani; PUMA report Section 4.1). 92 Mu + 50 Ad, 0 Div, 0 sqrt, 4 calls."""
+    """Inverse dynamics by action matrices (Legnani; PUMA report Section 4.1). 90 Mu + 50 Ad, 0 Div, 0 sqrt, 4 calls."""
     s1 = sin(q[..., 0])
     c1 = cos(q[..., 0])
     t0 = q[..., 0] + q[..., 1]
@@ -812,7 +814,7 @@ def rnea_action(q, qd, qdd, params):
     t18 = params[3]*t17
     t19 = -c12*t18 + params[3]*t3
     t20 = 0.25*(params[1]*params[1])*params[3] + t16
-    t21 = c12*t20 - params[3]*t17*t3
+    t21 = c12*t20 - t18*t3
     t22 = c12*t21 + (s12*s12)*t16 + t19*t3
     t23 = -c12*s12*t16
     t24 = s12*t21 + t19*t4 + t23
@@ -839,7 +841,7 @@ def rnea_action(q, qd, qdd, params):
     t45 = -c1*s1*t37
     t46 = s1*t43 + t2*t41 + t45
     t47 = params[2]*t2 - s1*t40
-    t48 = -params[2]*t2*t39 + s1*t42
+    t48 = s1*t42 - t2*t40
     t49 = c1*t48 + t1*t47 + t45
     t50 = (c1*c1)*t37 + s1*t48 + t2*t47
     t51 = qdd[..., 0]*t50 - t36*t46
@@ -867,7 +869,7 @@ def equivalent_inertia(q, params):
 
 
 def link_kinetic_energy(q, qd, params):
-    """Kinetic energy of every link, 1/2 v_k^T I_k v_k. 24 Mu + 7 Ad, 0 Div, 0 sqrt, 2 calls."""
+    """Kinetic energy of every link, 1/2 v_k^T I_k v_k. 23 Mu + 7 Ad, 0 Div, 0 sqrt, 2 calls."""
     c2 = cos(q[..., 1])
     s2 = sin(q[..., 1])
     t0 = 0.25*(params[0]*params[0])*params[2] + params[4]
@@ -879,8 +881,9 @@ def link_kinetic_energy(q, qd, params):
     t6 = s2*t5
     t7 = c2*t5
     t8 = qd[..., 0] + qd[..., 1]
-    t9 = t1*(t6*t6) + 0.5*t7*(params[3]*t7 + t2*t8) + 0.5*t8*(t2*t7 + t3*t8)
+    t9 = t7*(params[3]*t7 + t2*t8) + t8*(t2*t7 + t3*t8)
+    t10 = t1*(t6*t6) + 0.5*t9
     T = np.empty(q.shape[:-1] + (2,))
     T[..., 0] = t4
-    T[..., 1] = t9
+    T[..., 1] = t10
     return T

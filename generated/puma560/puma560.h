@@ -9,33 +9,33 @@
  *   puma560_points                29 Mu + 17 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_star_matrices         57 Mu + 27 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_star_rates            146 Mu + 85 Ad, 0 Div, 0 sqrt, 10 calls
- *   puma560_jacobian              46 Mu + 19 Ad, 0 Div, 0 sqrt, 12 calls
- *   puma560_link_jacobians        72 Mu + 32 Ad, 0 Div, 0 sqrt, 12 calls
- *   puma560_point_jacobians       81 Mu + 39 Ad, 0 Div, 0 sqrt, 12 calls
+ *   puma560_jacobian              44 Mu + 18 Ad, 0 Div, 0 sqrt, 12 calls
+ *   puma560_link_jacobians        60 Mu + 26 Ad, 0 Div, 0 sqrt, 12 calls
+ *   puma560_point_jacobians       77 Mu + 37 Ad, 0 Div, 0 sqrt, 12 calls
  *   puma560_link_velocities       114 Mu + 78 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_link_accelerations    297 Mu + 229 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_point_velocities      99 Mu + 64 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_point_accelerations   246 Mu + 180 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_statics               140 Mu + 125 Ad, 0 Div, 0 sqrt, 10 calls
- *   puma560_statics_virtual_work  198 Mu + 143 Ad, 0 Div, 0 sqrt, 12 calls
+ *   puma560_statics_virtual_work  190 Mu + 139 Ad, 0 Div, 0 sqrt, 12 calls
  *   puma560_jacobian_det          8 Mu + 4 Ad, 0 Div, 0 sqrt, 6 calls
  *   puma560_analytic_ik           257 Mu + 151 Ad, 6 Div, 7 sqrt, 41 calls
  *   puma560_jacobian_bias         198 Mu + 131 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_inverse_velocity      69 Mu + 34 Ad, 2 Div, 0 sqrt, 10 calls
  *   puma560_inverse_acceleration  263 Mu + 170 Ad, 2 Div, 0 sqrt, 12 calls
- *   puma560_rnea                  225 Mu + 178 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_rnea                  206 Mu + 178 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_denoc                 669 Mu + 510 Ad, 0 Div, 0 sqrt, 12 calls
  *   puma560_gravity               25 Mu + 11 Ad, 0 Div, 0 sqrt, 8 calls
- *   puma560_coriolis              207 Mu + 150 Ad, 0 Div, 0 sqrt, 10 calls
- *   puma560_mass_matrix           145 Mu + 98 Ad, 0 Div, 0 sqrt, 8 calls
- *   puma560_kinetic_energy        114 Mu + 78 Ad, 0 Div, 0 sqrt, 8 calls
- *   puma560_forward_dynamics      446 Mu + 300 Ad, 6 Div, 0 sqrt, 10 calls
- *   puma560_rnea_tool             290 Mu + 218 Ad, 0 Div, 0 sqrt, 14 calls
+ *   puma560_coriolis              191 Mu + 148 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_mass_matrix           137 Mu + 97 Ad, 0 Div, 0 sqrt, 8 calls
+ *   puma560_kinetic_energy        108 Mu + 77 Ad, 0 Div, 0 sqrt, 8 calls
+ *   puma560_forward_dynamics      430 Mu + 298 Ad, 6 Div, 0 sqrt, 10 calls
+ *   puma560_rnea_tool             271 Mu + 218 Ad, 0 Div, 0 sqrt, 14 calls
  *   puma560_rnea_action           806 Mu + 616 Ad, 0 Div, 0 sqrt, 12 calls
- *   puma560_equivalent_inertia    78 Mu + 56 Ad, 0 Div, 0 sqrt, 8 calls
- *   puma560_link_kinetic_energy   166 Mu + 99 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_equivalent_inertia    74 Mu + 55 Ad, 0 Div, 0 sqrt, 8 calls
+ *   puma560_link_kinetic_energy   150 Mu + 99 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_drive_torques         30 Mu + 18 Ad, 0 Div, 0 sqrt, 6 calls
- *   puma560_actuator_torques      255 Mu + 202 Ad, 0 Div, 0 sqrt, 16 calls
+ *   puma560_actuator_torques      236 Mu + 202 Ad, 0 Div, 0 sqrt, 16 calls
  * Shapes: q (dof,); transforms (4, 4) row-major; batch forms take n samples contiguous.
  */
 #ifndef KINEGEN_PUMA560_H

@@ -10,7 +10,7 @@
  *   puma560_poe_star_matrices         59 Mu + 31 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_poe_star_rates            148 Mu + 89 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_poe_jacobian              44 Mu + 21 Ad, 0 Div, 0 sqrt, 12 calls
- *   puma560_poe_link_jacobians        74 Mu + 36 Ad, 0 Div, 0 sqrt, 12 calls
+ *   puma560_poe_link_jacobians        63 Mu + 31 Ad, 0 Div, 0 sqrt, 12 calls
  *   puma560_poe_point_jacobians       80 Mu + 38 Ad, 0 Div, 0 sqrt, 12 calls
  *   puma560_poe_link_velocities       112 Mu + 79 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_poe_link_accelerations    289 Mu + 224 Ad, 0 Div, 0 sqrt, 10 calls
@@ -23,19 +23,19 @@
  *   puma560_poe_jacobian_bias         200 Mu + 135 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_poe_inverse_velocity      69 Mu + 35 Ad, 2 Div, 0 sqrt, 10 calls
  *   puma560_poe_inverse_acceleration  265 Mu + 175 Ad, 2 Div, 0 sqrt, 12 calls
- *   puma560_poe_rnea                  230 Mu + 184 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_poe_rnea                  211 Mu + 184 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_poe_denoc                 672 Mu + 514 Ad, 0 Div, 0 sqrt, 12 calls
  *   puma560_poe_gravity               26 Mu + 16 Ad, 0 Div, 0 sqrt, 8 calls
- *   puma560_poe_coriolis              212 Mu + 156 Ad, 0 Div, 0 sqrt, 10 calls
- *   puma560_poe_mass_matrix           153 Mu + 107 Ad, 0 Div, 0 sqrt, 8 calls
- *   puma560_poe_kinetic_energy        116 Mu + 81 Ad, 0 Div, 0 sqrt, 8 calls
- *   puma560_poe_forward_dynamics      458 Mu + 314 Ad, 6 Div, 0 sqrt, 10 calls
- *   puma560_poe_rnea_tool             293 Mu + 225 Ad, 0 Div, 0 sqrt, 14 calls
+ *   puma560_poe_coriolis              196 Mu + 154 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_poe_mass_matrix           143 Mu + 104 Ad, 0 Div, 0 sqrt, 8 calls
+ *   puma560_poe_kinetic_energy        110 Mu + 80 Ad, 0 Div, 0 sqrt, 8 calls
+ *   puma560_poe_forward_dynamics      442 Mu + 312 Ad, 6 Div, 0 sqrt, 10 calls
+ *   puma560_poe_rnea_tool             274 Mu + 225 Ad, 0 Div, 0 sqrt, 14 calls
  *   puma560_poe_rnea_action           825 Mu + 629 Ad, 0 Div, 0 sqrt, 12 calls
- *   puma560_poe_equivalent_inertia    80 Mu + 60 Ad, 0 Div, 0 sqrt, 8 calls
- *   puma560_poe_link_kinetic_energy   174 Mu + 106 Ad, 0 Div, 0 sqrt, 10 calls
+ *   puma560_poe_equivalent_inertia    76 Mu + 59 Ad, 0 Div, 0 sqrt, 8 calls
+ *   puma560_poe_link_kinetic_energy   155 Mu + 104 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_poe_drive_torques         30 Mu + 18 Ad, 0 Div, 0 sqrt, 6 calls
- *   puma560_poe_actuator_torques      260 Mu + 208 Ad, 0 Div, 0 sqrt, 16 calls
+ *   puma560_poe_actuator_torques      241 Mu + 208 Ad, 0 Div, 0 sqrt, 16 calls
  * Shapes: q (dof,); transforms (4, 4) row-major; batch forms take n samples contiguous.
  */
 #ifndef KINEGEN_PUMA560_POE_H

@@ -8,12 +8,12 @@
  *   puma560_report_link_transforms       55 Mu + 26 Ad, 0 Div, 0 sqrt, 12 calls
  *   puma560_report_star_matrices         57 Mu + 27 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_report_star_rates            146 Mu + 85 Ad, 0 Div, 0 sqrt, 10 calls
- *   puma560_report_jacobian              63 Mu + 28 Ad, 0 Div, 0 sqrt, 12 calls
- *   puma560_report_link_jacobians        72 Mu + 32 Ad, 0 Div, 0 sqrt, 12 calls
+ *   puma560_report_jacobian              61 Mu + 27 Ad, 0 Div, 0 sqrt, 12 calls
+ *   puma560_report_link_jacobians        60 Mu + 26 Ad, 0 Div, 0 sqrt, 12 calls
  *   puma560_report_link_velocities       114 Mu + 78 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_report_link_accelerations    297 Mu + 229 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_report_statics               114 Mu + 103 Ad, 0 Div, 0 sqrt, 10 calls
- *   puma560_report_statics_virtual_work  137 Mu + 98 Ad, 0 Div, 0 sqrt, 12 calls
+ *   puma560_report_statics_virtual_work  125 Mu + 92 Ad, 0 Div, 0 sqrt, 12 calls
  *   puma560_report_jacobian_det          8 Mu + 4 Ad, 0 Div, 0 sqrt, 6 calls
  *   puma560_report_analytic_ik           258 Mu + 154 Ad, 6 Div, 7 sqrt, 45 calls
  *   puma560_report_jacobian_bias         201 Mu + 134 Ad, 0 Div, 0 sqrt, 10 calls
@@ -25,7 +25,7 @@
  *   puma560_report_coriolis              0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   puma560_report_mass_matrix           0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   puma560_report_kinetic_energy        0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
- *   puma560_report_rnea_tool             88 Mu + 49 Ad, 0 Div, 0 sqrt, 12 calls
+ *   puma560_report_rnea_tool             86 Mu + 48 Ad, 0 Div, 0 sqrt, 12 calls
  *   puma560_report_rnea_action           0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   puma560_report_equivalent_inertia    0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   puma560_report_link_kinetic_energy   0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
@@ -803,7 +803,7 @@ void puma560_report_star_rates_batch(size_t n, const double *restrict q_all, con
 }
 
 /* Manipulator Jacobian at the tool point, rows [v; omega], base frame (eq. 53).
- * 63 Mu + 28 Ad, 0 Div, 0 sqrt, 12 calls
+ * 61 Mu + 27 Ad, 0 Div, 0 sqrt, 12 calls
  * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
  * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
@@ -854,36 +854,36 @@ static inline void puma560_report_jacobian_core(const double *restrict q, const 
     const double t27 = params[3] + t22;
     const double t28 = -c2*params[1];
     const double t29 = -params[1]*s2;
-    const double t30 = c2*t25 - s2*t26 + t28;
-    const double t31 = c2*t26 + s2*t25 + t29;
-    const double t32 = -c1*t30 - s1*t27;
-    const double t33 = c1*t27 - s1*t30;
-    const double t34 = c1*t31;
-    const double t35 = s1*t31;
-    const double t36 = -t1*t26 + t2*t25;
-    const double t37 = t25*t4 - t26*t3;
-    const double t38 = c2*t25 - s2*t26;
+    const double t30 = c2*t25 - s2*t26;
+    const double t31 = t28 + t30;
+    const double t32 = c2*t26 + s2*t25 + t29;
+    const double t33 = -c1*t31 - s1*t27;
+    const double t34 = c1*t27 - s1*t31;
+    const double t35 = c1*t32;
+    const double t36 = s1*t32;
+    const double t37 = -t1*t26 + t2*t25;
+    const double t38 = t25*t4 - t26*t3;
     const double t39 = -s1*t21 - t22*t5;
     const double t40 = c1*t21 - t22*t7;
     const double t41 = -s23*t22;
     const double t42 = t18*t6 - t19*t9;
     const double t43 = -t11*t19 + t18*t8;
     const double t44 = -c23*t18 - t13*t19;
-    J[0] = -t33;
-    J[1] = t34;
-    J[2] = t36;
+    J[0] = -t34;
+    J[1] = t35;
+    J[2] = t37;
     J[3] = t39;
     J[4] = t42;
     J[5] = 0.0;
-    J[6] = t32;
-    J[7] = t35;
-    J[8] = t37;
+    J[6] = t33;
+    J[7] = t36;
+    J[8] = t38;
     J[9] = t40;
     J[10] = t43;
     J[11] = 0.0;
     J[12] = 0.0;
-    J[13] = t30;
-    J[14] = t38;
+    J[13] = t31;
+    J[14] = t30;
     J[15] = t41;
     J[16] = t44;
     J[17] = 0.0;
@@ -948,7 +948,7 @@ void puma560_report_jacobian_batch(size_t n, const double *restrict q_all, const
 }
 
 /* Member Jacobians [U_m; W_m] of each link frame origin (eqs. 40, 51, 53).
- * 72 Mu + 32 Ad, 0 Div, 0 sqrt, 12 calls
+ * 60 Mu + 26 Ad, 0 Div, 0 sqrt, 12 calls
  * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
  * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
@@ -995,36 +995,28 @@ static inline void puma560_report_link_jacobians_core(const double *restrict q, 
     const double t23 = s1*t19;
     const double t24 = -c3*params[2];
     const double t25 = -params[2]*s3;
-    const double t26 = c2*t24 - s2*t25 + t18;
-    const double t27 = c2*t25 + s2*t24 + t19;
-    const double t28 = -params[3]*s1;
-    const double t29 = -c1*t26 + t28;
-    const double t30 = c1*params[3];
-    const double t31 = -s1*t26 + t30;
-    const double t32 = c1*t27;
-    const double t33 = s1*t27;
-    const double t34 = -t1*t25 + t2*t24;
-    const double t35 = t24*t4 - t25*t3;
-    const double t36 = c2*t24 - s2*t25;
+    const double t26 = c2*t24 - s2*t25;
+    const double t27 = t18 + t26;
+    const double t28 = c2*t25 + s2*t24 + t19;
+    const double t29 = -params[3]*s1;
+    const double t30 = -c1*t27 + t29;
+    const double t31 = c1*params[3];
+    const double t32 = -s1*t27 + t31;
+    const double t33 = c1*t28;
+    const double t34 = s1*t28;
+    const double t35 = -t1*t25 + t2*t24;
+    const double t36 = t24*t4 - t25*t3;
     const double t37 = params[4]*s3 + t24;
     const double t38 = -c3*params[4] + t25;
-    const double t39 = c2*t37 - s2*t38 + t18;
-    const double t40 = c2*t38 + s2*t37 + t19;
-    const double t41 = -c1*t39 + t28;
-    const double t42 = -s1*t39 + t30;
-    const double t43 = c1*t40;
-    const double t44 = s1*t40;
-    const double t45 = -t1*t38 + t2*t37;
-    const double t46 = -t3*t38 + t37*t4;
-    const double t47 = c2*t37 - s2*t38;
-    const double t48 = -c1*t39 + t28;
-    const double t49 = -s1*t39 + t30;
-    const double t50 = c1*t40;
-    const double t51 = s1*t40;
-    const double t52 = -c1*t39 + t28;
-    const double t53 = -s1*t39 + t30;
-    const double t54 = c1*t40;
-    const double t55 = s1*t40;
+    const double t39 = c2*t37 - s2*t38;
+    const double t40 = t18 + t39;
+    const double t41 = c2*t38 + s2*t37 + t19;
+    const double t42 = -c1*t40 + t29;
+    const double t43 = -s1*t40 + t31;
+    const double t44 = c1*t41;
+    const double t45 = s1*t41;
+    const double t46 = -t1*t38 + t2*t37;
+    const double t47 = -t3*t38 + t37*t4;
     J[0] = 0.0;
     J[1] = 0.0;
     J[2] = 0.0;
@@ -1097,21 +1089,21 @@ static inline void puma560_report_link_jacobians_core(const double *restrict q, 
     J[69] = 0.0;
     J[70] = 0.0;
     J[71] = 0.0;
-    J[72] = -t31;
-    J[73] = t32;
-    J[74] = t34;
+    J[72] = -t32;
+    J[73] = t33;
+    J[74] = t35;
     J[75] = 0.0;
     J[76] = 0.0;
     J[77] = 0.0;
-    J[78] = t29;
-    J[79] = t33;
-    J[80] = t35;
+    J[78] = t30;
+    J[79] = t34;
+    J[80] = t36;
     J[81] = 0.0;
     J[82] = 0.0;
     J[83] = 0.0;
     J[84] = 0.0;
-    J[85] = t26;
-    J[86] = t36;
+    J[85] = t27;
+    J[86] = t26;
     J[87] = 0.0;
     J[88] = 0.0;
     J[89] = 0.0;
@@ -1133,21 +1125,21 @@ static inline void puma560_report_link_jacobians_core(const double *restrict q, 
     J[105] = 0.0;
     J[106] = 0.0;
     J[107] = 0.0;
-    J[108] = -t42;
-    J[109] = t43;
-    J[110] = t45;
+    J[108] = -t43;
+    J[109] = t44;
+    J[110] = t46;
     J[111] = 0.0;
     J[112] = 0.0;
     J[113] = 0.0;
-    J[114] = t41;
-    J[115] = t44;
-    J[116] = t46;
+    J[114] = t42;
+    J[115] = t45;
+    J[116] = t47;
     J[117] = 0.0;
     J[118] = 0.0;
     J[119] = 0.0;
     J[120] = 0.0;
-    J[121] = t39;
-    J[122] = t47;
+    J[121] = t40;
+    J[122] = t39;
     J[123] = 0.0;
     J[124] = 0.0;
     J[125] = 0.0;
@@ -1169,21 +1161,21 @@ static inline void puma560_report_link_jacobians_core(const double *restrict q, 
     J[141] = -c23;
     J[142] = 0.0;
     J[143] = 0.0;
-    J[144] = -t49;
-    J[145] = t50;
-    J[146] = t45;
+    J[144] = -t43;
+    J[145] = t44;
+    J[146] = t46;
     J[147] = 0.0;
     J[148] = 0.0;
     J[149] = 0.0;
-    J[150] = t48;
-    J[151] = t51;
-    J[152] = t46;
+    J[150] = t42;
+    J[151] = t45;
+    J[152] = t47;
     J[153] = 0.0;
     J[154] = 0.0;
     J[155] = 0.0;
     J[156] = 0.0;
-    J[157] = t39;
-    J[158] = t47;
+    J[157] = t40;
+    J[158] = t39;
     J[159] = 0.0;
     J[160] = 0.0;
     J[161] = 0.0;
@@ -1205,21 +1197,21 @@ static inline void puma560_report_link_jacobians_core(const double *restrict q, 
     J[177] = -c23;
     J[178] = t14;
     J[179] = 0.0;
-    J[180] = -t53;
-    J[181] = t54;
-    J[182] = t45;
+    J[180] = -t43;
+    J[181] = t44;
+    J[182] = t46;
     J[183] = 0.0;
     J[184] = 0.0;
     J[185] = 0.0;
-    J[186] = t52;
-    J[187] = t55;
-    J[188] = t46;
+    J[186] = t42;
+    J[187] = t45;
+    J[188] = t47;
     J[189] = 0.0;
     J[190] = 0.0;
     J[191] = 0.0;
     J[192] = 0.0;
-    J[193] = t39;
-    J[194] = t47;
+    J[193] = t40;
+    J[194] = t39;
     J[195] = 0.0;
     J[196] = 0.0;
     J[197] = 0.0;
@@ -1857,7 +1849,7 @@ void puma560_report_statics_batch(size_t n, const double *restrict q_all, const 
 }
 
 /* Static actuator torques by virtual work, -sum J_n^T [F_n; M_n] (eq. 89).
- * 137 Mu + 98 Ad, 0 Div, 0 sqrt, 12 calls
+ * 125 Mu + 92 Ad, 0 Div, 0 sqrt, 12 calls
  * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
  * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
@@ -1905,49 +1897,41 @@ static inline void puma560_report_statics_virtual_work_core(const double *restri
     const double t23 = s1*t19;
     const double t24 = -c3*params[2];
     const double t25 = -params[2]*s3;
-    const double t26 = c2*t24 - s2*t25 + t18;
-    const double t27 = c2*t25 + s2*t24 + t19;
-    const double t28 = -params[3]*s1;
-    const double t29 = -c1*t26 + t28;
-    const double t30 = c1*params[3];
-    const double t31 = -s1*t26 + t30;
-    const double t32 = c1*t27;
-    const double t33 = s1*t27;
-    const double t34 = -t1*t25 + t2*t24;
-    const double t35 = t24*t4 - t25*t3;
-    const double t36 = c2*t24 - s2*t25;
+    const double t26 = c2*t24 - s2*t25;
+    const double t27 = t18 + t26;
+    const double t28 = c2*t25 + s2*t24 + t19;
+    const double t29 = -params[3]*s1;
+    const double t30 = -c1*t27 + t29;
+    const double t31 = c1*params[3];
+    const double t32 = -s1*t27 + t31;
+    const double t33 = c1*t28;
+    const double t34 = s1*t28;
+    const double t35 = -t1*t25 + t2*t24;
+    const double t36 = t24*t4 - t25*t3;
     const double t37 = params[4]*s3 + t24;
     const double t38 = -c3*params[4] + t25;
-    const double t39 = c2*t37 - s2*t38 + t18;
-    const double t40 = c2*t38 + s2*t37 + t19;
-    const double t41 = -c1*t39 + t28;
-    const double t42 = -s1*t39 + t30;
-    const double t43 = c1*t40;
-    const double t44 = s1*t40;
-    const double t45 = -t1*t38 + t2*t37;
-    const double t46 = -t3*t38 + t37*t4;
-    const double t47 = c2*t37 - s2*t38;
-    const double t48 = -c1*t39 + t28;
-    const double t49 = -s1*t39 + t30;
-    const double t50 = c1*t40;
-    const double t51 = s1*t40;
-    const double t52 = -c1*t39 + t28;
-    const double t53 = -s1*t39 + t30;
-    const double t54 = c1*t40;
-    const double t55 = s1*t40;
-    const double t56 = -t20*w[7] + t21*w[6] - t29*w[13] + t31*w[12] - t41*w[19] + t42*w[18] - t48*w[25] + t49*w[24] - t52*w[31] + t53*w[30] - w[11] - w[17] - w[23] - w[29] - w[35] - w[5];
-    const double t57 = c1*w[16] + c1*w[22] + c1*w[28] + c1*w[34] - s1*w[15] - s1*w[21] - s1*w[27] - s1*w[33];
-    const double t58 = -c1*w[10] + s1*w[9] - t18*w[8] - t22*w[6] - t23*w[7] - t26*w[14] - t32*w[12] - t33*w[13] - t39*w[20] - t39*w[26] - t39*w[32] - t43*w[18] - t44*w[19] - t50*w[24] - t51*w[25] - t54*w[30] - t55*w[31] - t57;
-    const double t59 = -t34*w[12] - t35*w[13] - t36*w[14] - t45*w[18] - t45*w[24] - t45*w[30] - t46*w[19] - t46*w[25] - t46*w[31] - t47*w[20] - t47*w[26] - t47*w[32] - t57;
-    const double t60 = c23*w[23] + c23*w[29] + c23*w[35] - t6*w[21] - t6*w[27] - t6*w[33] - t8*w[22] - t8*w[28] - t8*w[34];
-    const double t61 = -t10*w[27] - t10*w[33] - t12*w[28] - t12*w[34] - t14*w[29] - t14*w[35];
-    const double t62 = -t15*w[33] - t16*w[34] - t17*w[35];
-    tau[0] = t56;
-    tau[1] = t58;
-    tau[2] = t59;
-    tau[3] = t60;
-    tau[4] = t61;
-    tau[5] = t62;
+    const double t39 = c2*t37 - s2*t38;
+    const double t40 = t18 + t39;
+    const double t41 = c2*t38 + s2*t37 + t19;
+    const double t42 = -c1*t40 + t29;
+    const double t43 = -s1*t40 + t31;
+    const double t44 = c1*t41;
+    const double t45 = s1*t41;
+    const double t46 = -t1*t38 + t2*t37;
+    const double t47 = -t3*t38 + t37*t4;
+    const double t48 = -t20*w[7] + t21*w[6] - t30*w[13] + t32*w[12] - t42*w[19] - t42*w[25] - t42*w[31] + t43*w[18] + t43*w[24] + t43*w[30] - w[11] - w[17] - w[23] - w[29] - w[35] - w[5];
+    const double t49 = c1*w[16] + c1*w[22] + c1*w[28] + c1*w[34] - s1*w[15] - s1*w[21] - s1*w[27] - s1*w[33];
+    const double t50 = -c1*w[10] + s1*w[9] - t18*w[8] - t22*w[6] - t23*w[7] - t27*w[14] - t33*w[12] - t34*w[13] - t40*w[20] - t40*w[26] - t40*w[32] - t44*w[18] - t44*w[24] - t44*w[30] - t45*w[19] - t45*w[25] - t45*w[31] - t49;
+    const double t51 = -t26*w[14] - t35*w[12] - t36*w[13] - t39*w[20] - t39*w[26] - t39*w[32] - t46*w[18] - t46*w[24] - t46*w[30] - t47*w[19] - t47*w[25] - t47*w[31] - t49;
+    const double t52 = c23*w[23] + c23*w[29] + c23*w[35] - t6*w[21] - t6*w[27] - t6*w[33] - t8*w[22] - t8*w[28] - t8*w[34];
+    const double t53 = -t10*w[27] - t10*w[33] - t12*w[28] - t12*w[34] - t14*w[29] - t14*w[35];
+    const double t54 = -t15*w[33] - t16*w[34] - t17*w[35];
+    tau[0] = t48;
+    tau[1] = t50;
+    tau[2] = t51;
+    tau[3] = t52;
+    tau[4] = t53;
+    tau[5] = t54;
 }
 
 void puma560_report_statics_virtual_work(const double *restrict q, const double *restrict w, const double *restrict params, double *restrict tau)
@@ -3185,7 +3169,7 @@ void puma560_report_kinetic_energy_batch(size_t n, const double *restrict q_all,
 }
 
 /* Inverse dynamics plus the tool wrench: rnea + J^T [F; M] (base frame).
- * 88 Mu + 49 Ad, 0 Div, 0 sqrt, 12 calls
+ * 86 Mu + 48 Ad, 0 Div, 0 sqrt, 12 calls
  * The arithmetic after the sines and cosines, shared by the one-sample and the batch form; sin and
  * cos of angle j are kg_sin[j * ks] and kg_cos[j * ks].
  */
@@ -3239,25 +3223,25 @@ static inline void puma560_report_rnea_tool_core(const double *restrict q, const
     const double t27 = params[3] + t22;
     const double t28 = -c2*params[1];
     const double t29 = -params[1]*s2;
-    const double t30 = c2*t25 - s2*t26 + t28;
-    const double t31 = c2*t26 + s2*t25 + t29;
-    const double t32 = -c1*t30 - s1*t27;
-    const double t33 = c1*t27 - s1*t30;
-    const double t34 = c1*t31;
-    const double t35 = s1*t31;
-    const double t36 = -t1*t26 + t2*t25;
-    const double t37 = t25*t4 - t26*t3;
-    const double t38 = c2*t25 - s2*t26;
+    const double t30 = c2*t25 - s2*t26;
+    const double t31 = t28 + t30;
+    const double t32 = c2*t26 + s2*t25 + t29;
+    const double t33 = -c1*t31 - s1*t27;
+    const double t34 = c1*t27 - s1*t31;
+    const double t35 = c1*t32;
+    const double t36 = s1*t32;
+    const double t37 = -t1*t26 + t2*t25;
+    const double t38 = t25*t4 - t26*t3;
     const double t39 = -s1*t21 - t22*t5;
     const double t40 = c1*t21 - t22*t7;
     const double t41 = -s23*t22;
     const double t42 = t18*t6 - t19*t9;
     const double t43 = -t11*t19 + t18*t8;
     const double t44 = -c23*t18 - t13*t19;
-    const double t45 = -f[0]*t33 + f[1]*t32 + f[5];
+    const double t45 = -f[0]*t34 + f[1]*t33 + f[5];
     const double t46 = c1*f[4] - f[3]*s1;
-    const double t47 = f[0]*t34 + f[1]*t35 + f[2]*t30 + t46;
-    const double t48 = f[0]*t36 + f[1]*t37 + f[2]*t38 + t46;
+    const double t47 = f[0]*t35 + f[1]*t36 + f[2]*t31 + t46;
+    const double t48 = f[0]*t37 + f[1]*t38 + f[2]*t30 + t46;
     const double t49 = -c23*f[5] + f[0]*t39 + f[1]*t40 + f[2]*t41 + f[3]*t6 + f[4]*t8;
     const double t50 = f[0]*t42 + f[1]*t43 + f[2]*t44 + f[3]*t10 + f[4]*t12 + f[5]*t14;
     const double t51 = f[3]*t15 + f[4]*t16 + f[5]*t17;

@@ -8,12 +8,12 @@
  *   puma560_report_link_transforms       55 Mu + 26 Ad, 0 Div, 0 sqrt, 12 calls
  *   puma560_report_star_matrices         57 Mu + 27 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_report_star_rates            146 Mu + 85 Ad, 0 Div, 0 sqrt, 10 calls
- *   puma560_report_jacobian              63 Mu + 28 Ad, 0 Div, 0 sqrt, 12 calls
- *   puma560_report_link_jacobians        72 Mu + 32 Ad, 0 Div, 0 sqrt, 12 calls
+ *   puma560_report_jacobian              61 Mu + 27 Ad, 0 Div, 0 sqrt, 12 calls
+ *   puma560_report_link_jacobians        60 Mu + 26 Ad, 0 Div, 0 sqrt, 12 calls
  *   puma560_report_link_velocities       114 Mu + 78 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_report_link_accelerations    297 Mu + 229 Ad, 0 Div, 0 sqrt, 10 calls
  *   puma560_report_statics               114 Mu + 103 Ad, 0 Div, 0 sqrt, 10 calls
- *   puma560_report_statics_virtual_work  137 Mu + 98 Ad, 0 Div, 0 sqrt, 12 calls
+ *   puma560_report_statics_virtual_work  125 Mu + 92 Ad, 0 Div, 0 sqrt, 12 calls
  *   puma560_report_jacobian_det          8 Mu + 4 Ad, 0 Div, 0 sqrt, 6 calls
  *   puma560_report_analytic_ik           258 Mu + 154 Ad, 6 Div, 7 sqrt, 45 calls
  *   puma560_report_jacobian_bias         201 Mu + 134 Ad, 0 Div, 0 sqrt, 10 calls
@@ -25,7 +25,7 @@
  *   puma560_report_coriolis              0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   puma560_report_mass_matrix           0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   puma560_report_kinetic_energy        0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
- *   puma560_report_rnea_tool             88 Mu + 49 Ad, 0 Div, 0 sqrt, 12 calls
+ *   puma560_report_rnea_tool             86 Mu + 48 Ad, 0 Div, 0 sqrt, 12 calls
  *   puma560_report_rnea_action           0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   puma560_report_equivalent_inertia    0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
  *   puma560_report_link_kinetic_energy   0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls

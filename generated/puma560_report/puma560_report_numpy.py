@@ -8,12 +8,12 @@
 #   puma560_report_link_transforms       55 Mu + 26 Ad, 0 Div, 0 sqrt, 12 calls
 #   puma560_report_star_matrices         57 Mu + 27 Ad, 0 Div, 0 sqrt, 10 calls
 #   puma560_report_star_rates            146 Mu + 85 Ad, 0 Div, 0 sqrt, 10 calls
-#   puma560_report_jacobian              63 Mu + 28 Ad, 0 Div, 0 sqrt, 12 calls
-#   puma560_report_link_jacobians        72 Mu + 32 Ad, 0 Div, 0 sqrt, 12 calls
+#   puma560_report_jacobian              61 Mu + 27 Ad, 0 Div, 0 sqrt, 12 calls
+#   puma560_report_link_jacobians        60 Mu + 26 Ad, 0 Div, 0 sqrt, 12 calls
 #   puma560_report_link_velocities       114 Mu + 78 Ad, 0 Div, 0 sqrt, 10 calls
 #   puma560_report_link_accelerations    297 Mu + 229 Ad, 0 Div, 0 sqrt, 10 calls
 #   puma560_report_statics               114 Mu + 103 Ad, 0 Div, 0 sqrt, 10 calls
-#   puma560_report_statics_virtual_work  137 Mu + 98 Ad, 0 Div, 0 sqrt, 12 calls
+#   puma560_report_statics_virtual_work  125 Mu + 92 Ad, 0 Div, 0 sqrt, 12 calls
 #   puma560_report_jacobian_det          8 Mu + 4 Ad, 0 Div, 0 sqrt, 6 calls
 #   puma560_report_analytic_ik           258 Mu + 154 Ad, 6 Div, 7 sqrt, 45 calls
 #   puma560_report_jacobian_bias         201 Mu + 134 Ad, 0 Div, 0 sqrt, 10 calls
@@ -25,7 +25,7 @@
 #   puma560_report_coriolis              0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
 #   puma560_report_mass_matrix           0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
 #   puma560_report_kinetic_energy        0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
-#   puma560_report_rnea_tool             88 Mu + 49 Ad, 0 Div, 0 sqrt, 12 calls
+#   puma560_report_rnea_tool             86 Mu + 48 Ad, 0 Div, 0 sqrt, 12 calls
 #   puma560_report_rnea_action           0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
 #   puma560_report_equivalent_inertia    0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
 #   puma560_report_link_kinetic_energy   0 Mu + 0 Ad, 0 Div, 0 sqrt, 0 calls
@@ -609,7 +609,7 @@ def star_rates(q, qd, params):
 
 
 def jacobian(q, params):
-    """Manipulator Jacobian at the tool point, rows [v; omega], base frame (eq. 53). 63 Mu + 28 Ad, 0 Div, 0 sqrt, 12 calls."""
+    """Manipulator Jacobian at the tool point, rows [v; omega], base frame (eq. 53). 61 Mu + 27 Ad, 0 Div, 0 sqrt, 12 calls."""
     c1 = cos(q[..., 0])
     s1 = sin(q[..., 0])
     s2 = sin(q[..., 1])
@@ -652,15 +652,15 @@ def jacobian(q, params):
     t27 = params[3] + t22
     t28 = -c2*params[1]
     t29 = -params[1]*s2
-    t30 = c2*t25 - s2*t26 + t28
-    t31 = c2*t26 + s2*t25 + t29
-    t32 = -c1*t30 - s1*t27
-    t33 = c1*t27 - s1*t30
-    t34 = c1*t31
-    t35 = s1*t31
-    t36 = -t1*t26 + t2*t25
-    t37 = t25*t4 - t26*t3
-    t38 = c2*t25 - s2*t26
+    t30 = c2*t25 - s2*t26
+    t31 = t28 + t30
+    t32 = c2*t26 + s2*t25 + t29
+    t33 = -c1*t31 - s1*t27
+    t34 = c1*t27 - s1*t31
+    t35 = c1*t32
+    t36 = s1*t32
+    t37 = -t1*t26 + t2*t25
+    t38 = t25*t4 - t26*t3
     t39 = -s1*t21 - t22*t5
     t40 = c1*t21 - t22*t7
     t41 = -s23*t22
@@ -668,21 +668,21 @@ def jacobian(q, params):
     t43 = -t11*t19 + t18*t8
     t44 = -c23*t18 - t13*t19
     J = np.empty(q.shape[:-1] + (6, 6))
-    J[..., 0, 0] = -t33
-    J[..., 0, 1] = t34
-    J[..., 0, 2] = t36
+    J[..., 0, 0] = -t34
+    J[..., 0, 1] = t35
+    J[..., 0, 2] = t37
     J[..., 0, 3] = t39
     J[..., 0, 4] = t42
     J[..., 0, 5] = 0.0
-    J[..., 1, 0] = t32
-    J[..., 1, 1] = t35
-    J[..., 1, 2] = t37
+    J[..., 1, 0] = t33
+    J[..., 1, 1] = t36
+    J[..., 1, 2] = t38
     J[..., 1, 3] = t40
     J[..., 1, 4] = t43
     J[..., 1, 5] = 0.0
     J[..., 2, 0] = 0.0
-    J[..., 2, 1] = t30
-    J[..., 2, 2] = t38
+    J[..., 2, 1] = t31
+    J[..., 2, 2] = t30
     J[..., 2, 3] = t41
     J[..., 2, 4] = t44
     J[..., 2, 5] = 0.0
@@ -708,7 +708,7 @@ def jacobian(q, params):
 
 
 def link_jacobians(q, params):
-    """Member Jacobians [U_m; W_m] of each link frame origin (eqs. 40, 51, 53). 72 Mu + 32 Ad, 0 Div, 0 sqrt, 12 calls."""
+    """Member Jacobians [U_m; W_m] of each link frame origin (eqs. 40, 51, 53). 60 Mu + 26 Ad, 0 Div, 0 sqrt, 12 calls."""
     c1 = cos(q[..., 0])
     s1 = sin(q[..., 0])
     s2 = sin(q[..., 1])
@@ -747,36 +747,28 @@ def link_jacobians(q, params):
     t23 = s1*t19
     t24 = -c3*params[2]
     t25 = -params[2]*s3
-    t26 = c2*t24 - s2*t25 + t18
-    t27 = c2*t25 + s2*t24 + t19
-    t28 = -params[3]*s1
-    t29 = -c1*t26 + t28
-    t30 = c1*params[3]
-    t31 = -s1*t26 + t30
-    t32 = c1*t27
-    t33 = s1*t27
-    t34 = -t1*t25 + t2*t24
-    t35 = t24*t4 - t25*t3
-    t36 = c2*t24 - s2*t25
+    t26 = c2*t24 - s2*t25
+    t27 = t18 + t26
+    t28 = c2*t25 + s2*t24 + t19
+    t29 = -params[3]*s1
+    t30 = -c1*t27 + t29
+    t31 = c1*params[3]
+    t32 = -s1*t27 + t31
+    t33 = c1*t28
+    t34 = s1*t28
+    t35 = -t1*t25 + t2*t24
+    t36 = t24*t4 - t25*t3
     t37 = params[4]*s3 + t24
     t38 = -c3*params[4] + t25
-    t39 = c2*t37 - s2*t38 + t18
-    t40 = c2*t38 + s2*t37 + t19
-    t41 = -c1*t39 + t28
-    t42 = -s1*t39 + t30
-    t43 = c1*t40
-    t44 = s1*t40
-    t45 = -t1*t38 + t2*t37
-    t46 = -t3*t38 + t37*t4
-    t47 = c2*t37 - s2*t38
-    t48 = -c1*t39 + t28
-    t49 = -s1*t39 + t30
-    t50 = c1*t40
-    t51 = s1*t40
-    t52 = -c1*t39 + t28
-    t53 = -s1*t39 + t30
-    t54 = c1*t40
-    t55 = s1*t40
+    t39 = c2*t37 - s2*t38
+    t40 = t18 + t39
+    t41 = c2*t38 + s2*t37 + t19
+    t42 = -c1*t40 + t29
+    t43 = -s1*t40 + t31
+    t44 = c1*t41
+    t45 = s1*t41
+    t46 = -t1*t38 + t2*t37
+    t47 = -t3*t38 + t37*t4
     J = np.empty(q.shape[:-1] + (6, 6, 6))
     J[..., 0, 0, 0] = 0.0
     J[..., 0, 0, 1] = 0.0
@@ -850,21 +842,21 @@ def link_jacobians(q, params):
     J[..., 1, 5, 3] = 0.0
     J[..., 1, 5, 4] = 0.0
     J[..., 1, 5, 5] = 0.0
-    J[..., 2, 0, 0] = -t31
-    J[..., 2, 0, 1] = t32
-    J[..., 2, 0, 2] = t34
+    J[..., 2, 0, 0] = -t32
+    J[..., 2, 0, 1] = t33
+    J[..., 2, 0, 2] = t35
     J[..., 2, 0, 3] = 0.0
     J[..., 2, 0, 4] = 0.0
     J[..., 2, 0, 5] = 0.0
-    J[..., 2, 1, 0] = t29
-    J[..., 2, 1, 1] = t33
-    J[..., 2, 1, 2] = t35
+    J[..., 2, 1, 0] = t30
+    J[..., 2, 1, 1] = t34
+    J[..., 2, 1, 2] = t36
     J[..., 2, 1, 3] = 0.0
     J[..., 2, 1, 4] = 0.0
     J[..., 2, 1, 5] = 0.0
     J[..., 2, 2, 0] = 0.0
-    J[..., 2, 2, 1] = t26
-    J[..., 2, 2, 2] = t36
+    J[..., 2, 2, 1] = t27
+    J[..., 2, 2, 2] = t26
     J[..., 2, 2, 3] = 0.0
     J[..., 2, 2, 4] = 0.0
     J[..., 2, 2, 5] = 0.0
@@ -886,21 +878,21 @@ def link_jacobians(q, params):
     J[..., 2, 5, 3] = 0.0
     J[..., 2, 5, 4] = 0.0
     J[..., 2, 5, 5] = 0.0
-    J[..., 3, 0, 0] = -t42
-    J[..., 3, 0, 1] = t43
-    J[..., 3, 0, 2] = t45
+    J[..., 3, 0, 0] = -t43
+    J[..., 3, 0, 1] = t44
+    J[..., 3, 0, 2] = t46
     J[..., 3, 0, 3] = 0.0
     J[..., 3, 0, 4] = 0.0
     J[..., 3, 0, 5] = 0.0
-    J[..., 3, 1, 0] = t41
-    J[..., 3, 1, 1] = t44
-    J[..., 3, 1, 2] = t46
+    J[..., 3, 1, 0] = t42
+    J[..., 3, 1, 1] = t45
+    J[..., 3, 1, 2] = t47
     J[..., 3, 1, 3] = 0.0
     J[..., 3, 1, 4] = 0.0
     J[..., 3, 1, 5] = 0.0
     J[..., 3, 2, 0] = 0.0
-    J[..., 3, 2, 1] = t39
-    J[..., 3, 2, 2] = t47
+    J[..., 3, 2, 1] = t40
+    J[..., 3, 2, 2] = t39
     J[..., 3, 2, 3] = 0.0
     J[..., 3, 2, 4] = 0.0
     J[..., 3, 2, 5] = 0.0
@@ -922,21 +914,21 @@ def link_jacobians(q, params):
     J[..., 3, 5, 3] = -c23
     J[..., 3, 5, 4] = 0.0
     J[..., 3, 5, 5] = 0.0
-    J[..., 4, 0, 0] = -t49
-    J[..., 4, 0, 1] = t50
-    J[..., 4, 0, 2] = t45
+    J[..., 4, 0, 0] = -t43
+    J[..., 4, 0, 1] = t44
+    J[..., 4, 0, 2] = t46
     J[..., 4, 0, 3] = 0.0
     J[..., 4, 0, 4] = 0.0
     J[..., 4, 0, 5] = 0.0
-    J[..., 4, 1, 0] = t48
-    J[..., 4, 1, 1] = t51
-    J[..., 4, 1, 2] = t46
+    J[..., 4, 1, 0] = t42
+    J[..., 4, 1, 1] = t45
+    J[..., 4, 1, 2] = t47
     J[..., 4, 1, 3] = 0.0
     J[..., 4, 1, 4] = 0.0
     J[..., 4, 1, 5] = 0.0
     J[..., 4, 2, 0] = 0.0
-    J[..., 4, 2, 1] = t39
-    J[..., 4, 2, 2] = t47
+    J[..., 4, 2, 1] = t40
+    J[..., 4, 2, 2] = t39
     J[..., 4, 2, 3] = 0.0
     J[..., 4, 2, 4] = 0.0
     J[..., 4, 2, 5] = 0.0
@@ -958,21 +950,21 @@ def link_jacobians(q, params):
     J[..., 4, 5, 3] = -c23
     J[..., 4, 5, 4] = t14
     J[..., 4, 5, 5] = 0.0
-    J[..., 5, 0, 0] = -t53
-    J[..., 5, 0, 1] = t54
-    J[..., 5, 0, 2] = t45
+    J[..., 5, 0, 0] = -t43
+    J[..., 5, 0, 1] = t44
+    J[..., 5, 0, 2] = t46
     J[..., 5, 0, 3] = 0.0
     J[..., 5, 0, 4] = 0.0
     J[..., 5, 0, 5] = 0.0
-    J[..., 5, 1, 0] = t52
-    J[..., 5, 1, 1] = t55
-    J[..., 5, 1, 2] = t46
+    J[..., 5, 1, 0] = t42
+    J[..., 5, 1, 1] = t45
+    J[..., 5, 1, 2] = t47
     J[..., 5, 1, 3] = 0.0
     J[..., 5, 1, 4] = 0.0
     J[..., 5, 1, 5] = 0.0
     J[..., 5, 2, 0] = 0.0
-    J[..., 5, 2, 1] = t39
-    J[..., 5, 2, 2] = t47
+    J[..., 5, 2, 1] = t40
+    J[..., 5, 2, 2] = t39
     J[..., 5, 2, 3] = 0.0
     J[..., 5, 2, 4] = 0.0
     J[..., 5, 2, 5] = 0.0
@@ -1432,7 +1424,7 @@ def statics(q, w, params):
 
 
 def statics_virtual_work(q, w, params):
-    """Static actuator torques by virtual work, -sum J_n^T [F_n; M_n] (eq. 89). 137 Mu + 98 Ad, 0 Div, 0 sqrt, 12 calls."""
+    """Static actuator torques by virtual work, -sum J_n^T [F_n; M_n] (eq. 89). 125 Mu + 92 Ad, 0 Div, 0 sqrt, 12 calls."""
     c1 = cos(q[..., 0])
     s1 = sin(q[..., 0])
     s2 = sin(q[..., 1])
@@ -1471,50 +1463,42 @@ def statics_virtual_work(q, w, params):
     t23 = s1*t19
     t24 = -c3*params[2]
     t25 = -params[2]*s3
-    t26 = c2*t24 - s2*t25 + t18
-    t27 = c2*t25 + s2*t24 + t19
-    t28 = -params[3]*s1
-    t29 = -c1*t26 + t28
-    t30 = c1*params[3]
-    t31 = -s1*t26 + t30
-    t32 = c1*t27
-    t33 = s1*t27
-    t34 = -t1*t25 + t2*t24
-    t35 = t24*t4 - t25*t3
-    t36 = c2*t24 - s2*t25
+    t26 = c2*t24 - s2*t25
+    t27 = t18 + t26
+    t28 = c2*t25 + s2*t24 + t19
+    t29 = -params[3]*s1
+    t30 = -c1*t27 + t29
+    t31 = c1*params[3]
+    t32 = -s1*t27 + t31
+    t33 = c1*t28
+    t34 = s1*t28
+    t35 = -t1*t25 + t2*t24
+    t36 = t24*t4 - t25*t3
     t37 = params[4]*s3 + t24
     t38 = -c3*params[4] + t25
-    t39 = c2*t37 - s2*t38 + t18
-    t40 = c2*t38 + s2*t37 + t19
-    t41 = -c1*t39 + t28
-    t42 = -s1*t39 + t30
-    t43 = c1*t40
-    t44 = s1*t40
-    t45 = -t1*t38 + t2*t37
-    t46 = -t3*t38 + t37*t4
-    t47 = c2*t37 - s2*t38
-    t48 = -c1*t39 + t28
-    t49 = -s1*t39 + t30
-    t50 = c1*t40
-    t51 = s1*t40
-    t52 = -c1*t39 + t28
-    t53 = -s1*t39 + t30
-    t54 = c1*t40
-    t55 = s1*t40
-    t56 = -t20*w[..., 1, 1] + t21*w[..., 1, 0] - t29*w[..., 2, 1] + t31*w[..., 2, 0] - t41*w[..., 3, 1] + t42*w[..., 3, 0] - t48*w[..., 4, 1] + t49*w[..., 4, 0] - t52*w[..., 5, 1] + t53*w[..., 5, 0] - w[..., 0, 5] - w[..., 1, 5] - w[..., 2, 5] - w[..., 3, 5] - w[..., 4, 5] - w[..., 5, 5]
-    t57 = c1*w[..., 2, 4] + c1*w[..., 3, 4] + c1*w[..., 4, 4] + c1*w[..., 5, 4] - s1*w[..., 2, 3] - s1*w[..., 3, 3] - s1*w[..., 4, 3] - s1*w[..., 5, 3]
-    t58 = -c1*w[..., 1, 4] + s1*w[..., 1, 3] - t18*w[..., 1, 2] - t22*w[..., 1, 0] - t23*w[..., 1, 1] - t26*w[..., 2, 2] - t32*w[..., 2, 0] - t33*w[..., 2, 1] - t39*w[..., 3, 2] - t39*w[..., 4, 2] - t39*w[..., 5, 2] - t43*w[..., 3, 0] - t44*w[..., 3, 1] - t50*w[..., 4, 0] - t51*w[..., 4, 1] - t54*w[..., 5, 0] - t55*w[..., 5, 1] - t57
-    t59 = -t34*w[..., 2, 0] - t35*w[..., 2, 1] - t36*w[..., 2, 2] - t45*w[..., 3, 0] - t45*w[..., 4, 0] - t45*w[..., 5, 0] - t46*w[..., 3, 1] - t46*w[..., 4, 1] - t46*w[..., 5, 1] - t47*w[..., 3, 2] - t47*w[..., 4, 2] - t47*w[..., 5, 2] - t57
-    t60 = c23*w[..., 3, 5] + c23*w[..., 4, 5] + c23*w[..., 5, 5] - t6*w[..., 3, 3] - t6*w[..., 4, 3] - t6*w[..., 5, 3] - t8*w[..., 3, 4] - t8*w[..., 4, 4] - t8*w[..., 5, 4]
-    t61 = -t10*w[..., 4, 3] - t10*w[..., 5, 3] - t12*w[..., 4, 4] - t12*w[..., 5, 4] - t14*w[..., 4, 5] - t14*w[..., 5, 5]
-    t62 = -t15*w[..., 5, 3] - t16*w[..., 5, 4] - t17*w[..., 5, 5]
+    t39 = c2*t37 - s2*t38
+    t40 = t18 + t39
+    t41 = c2*t38 + s2*t37 + t19
+    t42 = -c1*t40 + t29
+    t43 = -s1*t40 + t31
+    t44 = c1*t41
+    t45 = s1*t41
+    t46 = -t1*t38 + t2*t37
+    t47 = -t3*t38 + t37*t4
+    t48 = -t20*w[..., 1, 1] + t21*w[..., 1, 0] - t30*w[..., 2, 1] + t32*w[..., 2, 0] - t42*w[..., 3, 1] - t42*w[..., 4, 1] - t42*w[..., 5, 1] + t43*w[..., 3, 0] + t43*w[..., 4, 0] + t43*w[..., 5, 0] - w[..., 0, 5] - w[..., 1, 5] - w[..., 2, 5] - w[..., 3, 5] - w[..., 4, 5] - w[..., 5, 5]
+    t49 = c1*w[..., 2, 4] + c1*w[..., 3, 4] + c1*w[..., 4, 4] + c1*w[..., 5, 4] - s1*w[..., 2, 3] - s1*w[..., 3, 3] - s1*w[..., 4, 3] - s1*w[..., 5, 3]
+    t50 = -c1*w[..., 1, 4] + s1*w[..., 1, 3] - t18*w[..., 1, 2] - t22*w[..., 1, 0] - t23*w[..., 1, 1] - t27*w[..., 2, 2] - t33*w[..., 2, 0] - t34*w[..., 2, 1] - t40*w[..., 3, 2] - t40*w[..., 4, 2] - t40*w[..., 5, 2] - t44*w[..., 3, 0] - t44*w[..., 4, 0] - t44*w[..., 5, 0] - t45*w[..., 3, 1] - t45*w[..., 4, 1] - t45*w[..., 5, 1] - t49
+    t51 = -t26*w[..., 2, 2] - t35*w[..., 2, 0] - t36*w[..., 2, 1] - t39*w[..., 3, 2] - t39*w[..., 4, 2] - t39*w[..., 5, 2] - t46*w[..., 3, 0] - t46*w[..., 4, 0] - t46*w[..., 5, 0] - t47*w[..., 3, 1] - t47*w[..., 4, 1] - t47*w[..., 5, 1] - t49
+    t52 = c23*w[..., 3, 5] + c23*w[..., 4, 5] + c23*w[..., 5, 5] - t6*w[..., 3, 3] - t6*w[..., 4, 3] - t6*w[..., 5, 3] - t8*w[..., 3, 4] - t8*w[..., 4, 4] - t8*w[..., 5, 4]
+    t53 = -t10*w[..., 4, 3] - t10*w[..., 5, 3] - t12*w[..., 4, 4] - t12*w[..., 5, 4] - t14*w[..., 4, 5] - t14*w[..., 5, 5]
+    t54 = -t15*w[..., 5, 3] - t16*w[..., 5, 4] - t17*w[..., 5, 5]
     tau = np.empty(q.shape[:-1] + (6,))
-    tau[..., 0] = t56
-    tau[..., 1] = t58
-    tau[..., 2] = t59
-    tau[..., 3] = t60
-    tau[..., 4] = t61
-    tau[..., 5] = t62
+    tau[..., 0] = t48
+    tau[..., 1] = t50
+    tau[..., 2] = t51
+    tau[..., 3] = t52
+    tau[..., 4] = t53
+    tau[..., 5] = t54
     return tau
 
 
@@ -2375,7 +2359,7 @@ def kinetic_energy(q, qd, params):
 
 
 def rnea_tool(q, qd, qdd, f, params):
-    """Inverse dynamics plus the tool wrench: rnea + J^T [F; M] (base frame). 88 Mu + 49 Ad, 0 Div, 0 sqrt, 12 calls."""
+    """Inverse dynamics plus the tool wrench: rnea + J^T [F; M] (base frame). 86 Mu + 48 Ad, 0 Div, 0 sqrt, 12 calls."""
     c1 = cos(q[..., 0])
     s1 = sin(q[..., 0])
     s2 = sin(q[..., 1])
@@ -2418,25 +2402,25 @@ def rnea_tool(q, qd, qdd, f, params):
     t27 = params[3] + t22
     t28 = -c2*params[1]
     t29 = -params[1]*s2
-    t30 = c2*t25 - s2*t26 + t28
-    t31 = c2*t26 + s2*t25 + t29
-    t32 = -c1*t30 - s1*t27
-    t33 = c1*t27 - s1*t30
-    t34 = c1*t31
-    t35 = s1*t31
-    t36 = -t1*t26 + t2*t25
-    t37 = t25*t4 - t26*t3
-    t38 = c2*t25 - s2*t26
+    t30 = c2*t25 - s2*t26
+    t31 = t28 + t30
+    t32 = c2*t26 + s2*t25 + t29
+    t33 = -c1*t31 - s1*t27
+    t34 = c1*t27 - s1*t31
+    t35 = c1*t32
+    t36 = s1*t32
+    t37 = -t1*t26 + t2*t25
+    t38 = t25*t4 - t26*t3
     t39 = -s1*t21 - t22*t5
     t40 = c1*t21 - t22*t7
     t41 = -s23*t22
     t42 = t18*t6 - t19*t9
     t43 = -t11*t19 + t18*t8
     t44 = -c23*t18 - t13*t19
-    t45 = -f[..., 0]*t33 + f[..., 1]*t32 + f[..., 5]
+    t45 = -f[..., 0]*t34 + f[..., 1]*t33 + f[..., 5]
     t46 = c1*f[..., 4] - f[..., 3]*s1
-    t47 = f[..., 0]*t34 + f[..., 1]*t35 + f[..., 2]*t30 + t46
-    t48 = f[..., 0]*t36 + f[..., 1]*t37 + f[..., 2]*t38 + t46
+    t47 = f[..., 0]*t35 + f[..., 1]*t36 + f[..., 2]*t31 + t46
+    t48 = f[..., 0]*t37 + f[..., 1]*t38 + f[..., 2]*t30 + t46
     t49 = -c23*f[..., 5] + f[..., 0]*t39 + f[..., 1]*t40 + f[..., 2]*t41 + f[..., 3]*t6 + f[..., 4]*t8
     t50 = f[..., 0]*t42 + f[..., 1]*t43 + f[..., 2]*t44 + f[..., 3]*t10 + f[..., 4]*t12 + f[..., 5]*t14
     t51 = f[..., 3]*t15 + f[..., 4]*t16 + f[..., 5]*t17

@@ -3,10 +3,10 @@
  * Do not edit: regenerate with `kinegen generate tssm_merlet`.
  * Geometry baked in (base points A_i, platform points B_i of the robot file).
  * Operation counts (Mu, Ad, Div, sqrt, calls), as emitted:
- *   tssm_merlet_inverse_kinematics      27 Mu + 41 Ad, 0 Div, 6 sqrt, 0 calls
- *   tssm_merlet_inverse_jacobian        81 Mu + 59 Ad, 6 Div, 6 sqrt, 0 calls
- *   tssm_merlet_euler_leg_lengths       37 Mu + 45 Ad, 0 Div, 6 sqrt, 6 calls
- *   tssm_merlet_euler_inverse_jacobian  123 Mu + 81 Ad, 6 Div, 6 sqrt, 6 calls
+ *   tssm_merlet_inverse_kinematics      23 Mu + 37 Ad, 0 Div, 6 sqrt, 0 calls
+ *   tssm_merlet_inverse_jacobian        77 Mu + 55 Ad, 6 Div, 6 sqrt, 0 calls
+ *   tssm_merlet_euler_leg_lengths       33 Mu + 41 Ad, 0 Div, 6 sqrt, 6 calls
+ *   tssm_merlet_euler_inverse_jacobian  119 Mu + 77 Ad, 6 Div, 6 sqrt, 6 calls
  *   tssm_merlet_reduced_position        68 Mu + 54 Ad, 2 Div, 1 sqrt, 7 calls
  * Poses T (4, 4) row-major, platform frame in the base frame; batch forms take n samples contiguous.
  */

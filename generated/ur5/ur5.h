@@ -8,24 +8,24 @@
  *   ur5_star_matrices         50 Mu + 26 Ad, 0 Div, 0 sqrt, 10 calls
  *   ur5_star_rates            135 Mu + 82 Ad, 0 Div, 0 sqrt, 10 calls
  *   ur5_jacobian              57 Mu + 26 Ad, 0 Div, 0 sqrt, 14 calls
- *   ur5_link_jacobians        66 Mu + 26 Ad, 0 Div, 0 sqrt, 14 calls
+ *   ur5_link_jacobians        64 Mu + 26 Ad, 0 Div, 0 sqrt, 14 calls
  *   ur5_link_velocities       107 Mu + 78 Ad, 0 Div, 0 sqrt, 10 calls
  *   ur5_link_accelerations    286 Mu + 228 Ad, 0 Div, 0 sqrt, 10 calls
  *   ur5_statics               117 Mu + 109 Ad, 0 Div, 0 sqrt, 10 calls
- *   ur5_statics_virtual_work  138 Mu + 93 Ad, 0 Div, 0 sqrt, 14 calls
+ *   ur5_statics_virtual_work  136 Mu + 93 Ad, 0 Div, 0 sqrt, 14 calls
  *   ur5_jacobian_det          6 Mu + 4 Ad, 0 Div, 0 sqrt, 5 calls
  *   ur5_jacobian_bias         190 Mu + 131 Ad, 0 Div, 0 sqrt, 10 calls
- *   ur5_rnea                  185 Mu + 133 Ad, 0 Div, 0 sqrt, 10 calls
+ *   ur5_rnea                  171 Mu + 127 Ad, 0 Div, 0 sqrt, 10 calls
  *   ur5_denoc                 563 Mu + 426 Ad, 0 Div, 0 sqrt, 12 calls
  *   ur5_gravity               10 Mu + 6 Ad, 0 Div, 0 sqrt, 3 calls
- *   ur5_coriolis              167 Mu + 105 Ad, 0 Div, 0 sqrt, 10 calls
- *   ur5_mass_matrix           127 Mu + 75 Ad, 0 Div, 0 sqrt, 10 calls
- *   ur5_kinetic_energy        82 Mu + 45 Ad, 0 Div, 0 sqrt, 10 calls
- *   ur5_forward_dynamics      410 Mu + 253 Ad, 6 Div, 0 sqrt, 10 calls
- *   ur5_rnea_tool             264 Mu + 184 Ad, 0 Div, 0 sqrt, 16 calls
- *   ur5_rnea_action           706 Mu + 541 Ad, 0 Div, 0 sqrt, 12 calls
- *   ur5_equivalent_inertia    65 Mu + 36 Ad, 0 Div, 0 sqrt, 10 calls
- *   ur5_link_kinetic_energy   119 Mu + 59 Ad, 0 Div, 0 sqrt, 10 calls
+ *   ur5_coriolis              154 Mu + 100 Ad, 0 Div, 0 sqrt, 10 calls
+ *   ur5_mass_matrix           115 Mu + 73 Ad, 0 Div, 0 sqrt, 10 calls
+ *   ur5_kinetic_energy        77 Mu + 45 Ad, 0 Div, 0 sqrt, 10 calls
+ *   ur5_forward_dynamics      397 Mu + 248 Ad, 6 Div, 0 sqrt, 10 calls
+ *   ur5_rnea_tool             250 Mu + 178 Ad, 0 Div, 0 sqrt, 16 calls
+ *   ur5_rnea_action           702 Mu + 538 Ad, 0 Div, 0 sqrt, 12 calls
+ *   ur5_equivalent_inertia    59 Mu + 36 Ad, 0 Div, 0 sqrt, 10 calls
+ *   ur5_link_kinetic_energy   105 Mu + 59 Ad, 0 Div, 0 sqrt, 10 calls
  * Shapes: q (dof,); transforms (4, 4) row-major; batch forms take n samples contiguous.
  */
 #ifndef KINEGEN_UR5_H

@@ -217,7 +217,9 @@ def rnea_torques(b: Builder, robot: Robot, subs, qd, qdd, with_gravity: bool = T
 
     Gravity enters as an acceleration -g of the base. ``form='com'`` writes the link's force and
     moment at its centre of mass instead (F = m (a + U c), N = I_c omegad + omega x I_c omega + c x F),
-    which is cheaper when the inertia about the COM is diagonal; derivations try both."""
+    which is cheaper when the inertia about the COM is diagonal; ``'grouped'`` regroups the inertial
+    parameters first (:func:`group_parameters`), ``'linear'`` / ``'grouped-linear'`` write Euler's
+    equation linear in the inertia entries (:func:`euler_linear`); derivations try ``FORMS``."""
     links = link_inertias(robot, subs)
     if form.startswith("grouped"):
         links = group_parameters(robot, links)
@@ -248,7 +250,7 @@ def newton_euler(b: Builder, robot, links: list[Body], subs, qd, qdd, with_gravi
         w, dw, a, u = motions[k] = motion
         if form in LINEAR_FORMS:  # Euler's equation linear in the inertia entries (Khalil's K form)
             force = named(body.m * a + u * body.h, f"F{i}")
-            moment = named(euler_linear(body.I, w, dw) + body.h.cross(a), f"N{i}")
+            moment = named(euler_linear(body.I, w, dw, b.let) + body.h.cross(a), f"N{i}")
         elif form != "com" or body.c is None:  # first moments and inertia about the frame origin
             force = named(body.m * a + u * body.h, f"F{i}")
             iw = let(body.I * w)
@@ -305,7 +307,7 @@ def link_motions(b: Builder, robot, links: list[Body], subs, qd, qdd, with_gravi
         yield state[k]
 
 
-def euler_linear(inertia: sp.Matrix, w: Vec, dw: Vec) -> Vec:
+def euler_linear(inertia: sp.Matrix, w: Vec, dw: Vec, let=lambda e: e) -> Vec:
     """I dw + w x (I w) written linear in the six entries of I, over the products p_ij = w_i w_j that
     U already holds (Khalil & Dombre 2002, Sec. 9.3.3, the K vector):
 
@@ -313,15 +315,18 @@ def euler_linear(inertia: sp.Matrix, w: Vec, dw: Vec) -> Vec:
         y: YY wd_y + XY (wd_x + p_yz) + YZ (wd_z - p_xy) + XZ (p_zz - p_xx) + (XX - ZZ) p_xz
         z: ZZ wd_z + XZ (wd_x - p_yz) + YZ (wd_y + p_xz) + XY (p_xx - p_yy) + (YY - XX) p_xy
 
-    five products per component instead of I w, I dw and a cross product (seven)."""
+    five products per component instead of I w, I dw and a cross product (seven). ``let`` names each
+    bracket, so that a numeric inertia entry multiplies it once (SymPy distributes a number over a
+    sum: 0.3 (a - b) would print as 0.3 a - 0.3 b) and the brackets that are entries of U are shared."""
     xx, xy, xz, yy, yz, zz = (inertia[0, 0], inertia[0, 1], inertia[0, 2], inertia[1, 1], inertia[1, 2],
                               inertia[2, 2])
     p = lambda i, j: w[i] * w[j]
-    return Vec([xx * dw[0] + xy * (dw[1] - p(0, 2)) + xz * (dw[2] + p(0, 1)) + yz * (p(1, 1) - p(2, 2))
+    term = lambda coefficient, bracket: coefficient * let(bracket) if coefficient != 0 else sp.Integer(0)
+    return Vec([xx * dw[0] + term(xy, dw[1] - p(0, 2)) + term(xz, dw[2] + p(0, 1)) + term(yz, p(1, 1) - p(2, 2))
                 + (zz - yy) * p(1, 2),
-                yy * dw[1] + xy * (dw[0] + p(1, 2)) + yz * (dw[2] - p(0, 1)) + xz * (p(2, 2) - p(0, 0))
+                yy * dw[1] + term(xy, dw[0] + p(1, 2)) + term(yz, dw[2] - p(0, 1)) + term(xz, p(2, 2) - p(0, 0))
                 + (xx - zz) * p(0, 2),
-                zz * dw[2] + xz * (dw[0] - p(1, 2)) + yz * (dw[1] + p(0, 2)) + xy * (p(0, 0) - p(1, 1))
+                zz * dw[2] + term(xz, dw[0] - p(1, 2)) + term(yz, dw[1] + p(0, 2)) + term(xy, p(0, 0) - p(1, 1))
                 + (yy - xx) * p(0, 1)])
 
 
@@ -345,7 +350,10 @@ def _ins(robot: Robot, numeric: bool, *names: str) -> tuple[Tensor, ...]:
     return base[:1] + extra + base[1:]
 
 
-FORMS = ("origin", "com", "grouped")
+# grouped-linear: regrouped parameters and Euler's equation linear in them; with the brackets named
+# (euler_linear) it counted below "grouped" (I wd + w x I w) on every arm tried: PUMA 560 numeric
+# 199/151 -> 182/149, Panda 360/288 -> 314/291, UR5 185/133 -> 172/127, so it replaced it
+FORMS = ("origin", "com", "grouped-linear")
 LINEAR_FORMS = ("linear", "grouped-linear")  # Euler's equation by euler_linear
 
 
@@ -496,7 +504,7 @@ def _forward_dynamics(robot: Robot, numeric: bool, form: str) -> Kernel:
     n = robot.dof
     qd, tau = joint_symbols("qd", n), joint_symbols("tau", n)
     bias = rnea_torques(b, robot, subs, qd, _zeros(n), form=form)
-    M = mass_matrix_entries(b, robot, subs, grouped=form == "grouped")
+    M = mass_matrix_entries(b, robot, subs, grouped=form.startswith("grouped"))
     L = sp.eye(n)
     D, inv = [None] * n, [None] * n
     for j in range(n):
