@@ -7,11 +7,11 @@
  *   solo12_link_transforms             203 Mu + 140 Ad, 0 Div, 0 sqrt, 24 calls
  *   solo12_jacobian                    347 Mu + 272 Ad, 0 Div, 0 sqrt, 24 calls
  *   solo12_jacobian_bias               519 Mu + 357 Ad, 0 Div, 0 sqrt, 24 calls
- *   solo12_rnea                        826 Mu + 706 Ad, 0 Div, 0 sqrt, 24 calls
+ *   solo12_rnea                        766 Mu + 702 Ad, 0 Div, 0 sqrt, 24 calls
  *   solo12_gravity                     279 Mu + 205 Ad, 0 Div, 0 sqrt, 24 calls
- *   solo12_coriolis                    772 Mu + 641 Ad, 0 Div, 0 sqrt, 24 calls
+ *   solo12_coriolis                    722 Mu + 641 Ad, 0 Div, 0 sqrt, 24 calls
  *   solo12_mass_matrix                 461 Mu + 360 Ad, 0 Div, 0 sqrt, 24 calls
- *   solo12_forward_dynamics            1935 Mu + 1588 Ad, 14 Div, 0 sqrt, 24 calls
+ *   solo12_forward_dynamics            1885 Mu + 1588 Ad, 14 Div, 0 sqrt, 24 calls
  *   solo12_center_of_mass              332 Mu + 248 Ad, 0 Div, 0 sqrt, 24 calls
  *   solo12_com_jacobian                490 Mu + 356 Ad, 0 Div, 0 sqrt, 24 calls
  *   solo12_centroidal_momentum_matrix  980 Mu + 773 Ad, 0 Div, 0 sqrt, 24 calls

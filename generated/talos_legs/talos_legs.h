@@ -7,9 +7,9 @@
  *   talos_legs_link_transforms             182 Mu + 107 Ad, 0 Div, 0 sqrt, 24 calls
  *   talos_legs_jacobian                    284 Mu + 185 Ad, 0 Div, 0 sqrt, 24 calls
  *   talos_legs_jacobian_bias               416 Mu + 263 Ad, 0 Div, 0 sqrt, 24 calls
- *   talos_legs_rnea                        948 Mu + 849 Ad, 0 Div, 0 sqrt, 24 calls
+ *   talos_legs_rnea                        840 Mu + 813 Ad, 0 Div, 0 sqrt, 24 calls
  *   talos_legs_gravity                     291 Mu + 207 Ad, 0 Div, 0 sqrt, 24 calls
- *   talos_legs_coriolis                    908 Mu + 790 Ad, 0 Div, 0 sqrt, 24 calls
+ *   talos_legs_coriolis                    804 Mu + 758 Ad, 0 Div, 0 sqrt, 24 calls
  *   talos_legs_mass_matrix                 639 Mu + 467 Ad, 0 Div, 0 sqrt, 24 calls
  *   talos_legs_forward_dynamics            2309 Mu + 1882 Ad, 16 Div, 0 sqrt, 24 calls
  *   talos_legs_center_of_mass              374 Mu + 260 Ad, 0 Div, 0 sqrt, 24 calls

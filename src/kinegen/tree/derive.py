@@ -364,7 +364,10 @@ def jacobian_bias(robot: TreeRobot, numeric: bool = False) -> Kernel:
                    "Jdot v of every tip (n_tips x 6): classical acceleration [a; alpha] in world axes at a = 0, no gravity.")
 
 
-FORMS = ("origin", "com")  # Newton–Euler at each body's origin or centre of mass: the cheaper is kept
+# Newton–Euler at each body's origin, Euler's equation linear in the inertia entries (it counted below
+# I wd + w x Iw: Solo-12 rnea 858/738 -> 766/702, TALOS legs 948/849 -> 840/813), or at the centre of
+# mass: the cheaper is kept
+FORMS = ("linear", "com")
 
 
 def _by_form(robot: TreeRobot, build) -> Kernel:
