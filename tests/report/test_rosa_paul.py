@@ -72,9 +72,13 @@ def test_dynamics_counts_beside_the_literature(capsys):
     assert rnea["numeric"]["flops"] <= rnea["symbolic"]["flops"]
     assert rnea["numeric"]["mul"] < 499 and rnea["numeric"]["add"] < 401  # below SymPyBotics' PUMA tau
     assert data["kernels"]["mass_matrix"]["numeric"]["mul"] < 407
+    split = data["rnea_base_split"]  # every base parameter multiplies something; the motion part is the rest
+    assert split["parameters"] == 36 and 36 <= split["by_parameters"] < split["mul"]
+    assert split["mul"] == data["kernels"]["rnea_base"]["numeric"]["mul"]
     assert main(["ops", "puma560", "--paper", "dynamics"]) == 0
     out = capsys.readouterr().out
     assert "ARM, symbolically simplified PUMA RNE" in out and "| rnea " in out
+    assert f"rnea_base (numeric): {split['by_parameters']} of its {split['mul']} Mu multiply" in out
     assert main(["ops", "puma560_report", "--paper", "dynamics"]) == 0  # massless: forward dynamics absent
     assert "singular" in capsys.readouterr().out
 
@@ -101,3 +105,13 @@ def test_conclusions_are_checked_beside_the_claims(puma):
     assert "4.5 overall" in factor["kinegen"] and "6.3 for velocity plus acceleration" in factor["kinegen"]
     velocity = rows[rosa_paul.STATED["velocity_ratio"][0]]
     assert velocity["kinegen"] == "92/832 = 1/9.0" and "122/832 = 1/6.8" in velocity["why"]
+
+
+def test_parameter_products_count_the_factors_made_of_parameters_only():
+    import sympy as sp
+    from kinegen.ir import Kernel, Tensor
+    from kinegen.report.dynamics import parameter_products
+    b1, b2, x, y = sp.symbols("b1 b2 x y", real=True)
+    k = Kernel("k", (Tensor("x", (2,), (x, y)), Tensor("beta", (2,), (b1, b2))),
+               (Tensor("out", (3,), (b1 * x + (b1 - b2) * y, x * y, 2 * b2 * x * y)),), ())
+    assert parameter_products(k, (b1, b2)) == 3  # b1 x, (b1 - b2) y, b2 (2 x y); x y is not one

@@ -32,17 +32,40 @@ NOTES = {
 
 def compute(robot: Robot) -> dict:
     derive = kind_of(robot).derive
-    out = {}
+    out, split = {}, None
     for name in KERNELS:
         row = {}
         for mode, numeric in (("symbolic", False), ("numeric", True)):
             try:
-                row[mode] = count_kernel(derive(robot, name, numeric)).asdict()
+                kernel = derive(robot, name, numeric)
             except SingularError as exc:  # forward dynamics of massless links
                 row[mode] = {"error": str(exc)}
+                continue
+            row[mode] = count_kernel(kernel).asdict()
+            if name == "rnea_base" and numeric:
+                beta = next(t for t in kernel.inputs if t.name == "beta").entries
+                split = {"parameters": len(beta), "by_parameters": parameter_products(kernel, beta),
+                         "mul": row[mode]["mul"]}
         out[name] = row
-    return {"robot": robot.name, "dof": robot.dof, "kernels": out,
+    return {"robot": robot.name, "dof": robot.dof, "kernels": out, "rnea_base_split": split,
             "literature": [{"what": w, "kernel": k, "mul": m, "add": a} for w, k, (m, a) in LITERATURE]}
+
+
+def parameter_products(kernel, parameters) -> int:
+    """The multiplications of ``kernel`` with a factor made of ``parameters`` only (a base parameter
+    or a combination of them, such as XX2R - ZZ2R): in ``rnea_base``, the products by beta. Each
+    link's wrench is linear in its own parameters, so these are at least one per parameter per
+    wrench component it enters; the other products (the motion recursion and the force
+    transformations) do not involve the inertial data."""
+    names = set(parameters)
+
+    def visit(e) -> int:
+        if e.is_Atom:
+            return 0
+        own = e.is_Mul and any(not f.is_number and f.free_symbols <= names for f in e.args)
+        return int(own) + sum(visit(a) for a in e.args)
+
+    return sum(visit(e) for e in kernel.expressions())
 
 
 def markdown(data: dict) -> str:
@@ -64,6 +87,12 @@ def markdown(data: dict) -> str:
     errors = sorted({c["error"] for v in ours.values() for c in v.values() if "error" in c})
     out += ["", *errors] if errors else []
     out += ["", *(NOTES[k] for k in NOTES if k in ours)]
+    split = data.get("rnea_base_split")
+    if split:
+        out += ["", f"rnea_base (numeric): {split['by_parameters']} of its {split['mul']} Mu multiply one of the "
+                    f"{split['parameters']} base parameters (each link's force and moment are linear in its own); the "
+                    f"other {split['mul'] - split['by_parameters']} do not involve the inertial data (the motion "
+                    "recursion and the force transformations)."]
     return "\n".join(out) + "\n"
 
 
