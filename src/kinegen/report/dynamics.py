@@ -62,7 +62,8 @@ def parameter_products(kernel, parameters) -> int:
     def visit(e) -> int:
         if e.is_Atom:
             return 0
-        own = e.is_Mul and any(not f.is_number and f.free_symbols <= names for f in e.args)
+        kinds = [f.free_symbols <= names for f in e.args if not f.is_number] if e.is_Mul else []
+        own = any(kinds) and not all(kinds)  # a parameter factor times a state factor (-b2 is no product)
         return int(own) + sum(visit(a) for a in e.args)
 
     return sum(visit(e) for e in kernel.expressions())
