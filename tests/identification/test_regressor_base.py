@@ -155,6 +155,16 @@ def test_rnea_base_counts_are_reported():
     assert kinegen.count("puma560", "regressor_base", numeric=True).mul < kinegen.count("puma560", "regressor", numeric=True).mul
 
 
+def test_rx90_counts_below_opensymoro():
+    """OpenSYMORO 0.2.1's customized Newton-Euler for the RX-90 in standard parameters (its repository's
+    Robots/RX90/RX90_idm.txt) counts 325 Mu / 276 Ad once its friction, drive-inertia and tip-wrench terms
+    and two unused lines are removed, and it has no gravity term; kinegen's, with gravity and general
+    inertial data on the same symbolic geometry, and in the 36 base parameters, stays below."""
+    robot = kinegen.robot(DATA / "rx90.toml")
+    for c in (kinegen.count(robot, "rnea"), kinegen.count(robot, "rnea_base", numeric=True)):
+        assert c.mul < 325 and c.add < 276
+
+
 def test_against_pinocchio_regressor_rank():
     """Pinocchio's joint-torque regressor of the same URDF has the rank kinegen counts."""
     pin = pytest.importorskip("pinocchio")

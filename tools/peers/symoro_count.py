@@ -1,0 +1,84 @@
+#!/usr/bin/env python3
+"""Count an OpenSYMORO inverse-dynamic-model listing (``*_idm.txt``) by kinegen's conventions.
+
+    python tools/peers/symoro_count.py RX90_idm.txt [--drop IA FV FS FX FY FZ CX CY CZ]
+
+The listing is OpenSYMORO's output ("Equations:" ... "*=*", one ``NAME = expression`` per line, the
+joint torques ``GAM1`` ...). The symbols whose names start with a ``--drop`` prefix and end in a joint
+number are set to zero (default: friction, drive inertia and the tip wrench, which kinegen's ``rnea``
+does not have), copies are folded, lines no torque depends on are removed, and the rest is counted
+with :func:`kinegen.opcount.count_expr` (sin and cos lines are calls, not counted). A developer's tool
+for a listing you trust: each right-hand side goes through SymPy's ``parse_expr`` (which evaluates the
+parsed expression) with only plain symbols, the number types and sign/sin/cos in scope.
+"""
+from __future__ import annotations
+
+import argparse
+import re
+import sys
+from pathlib import Path
+
+import sympy as sp
+from sympy.parsing.sympy_parser import parse_expr
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "src"))
+from kinegen.opcount import count_expr  # noqa: E402
+
+NAME = re.compile(r"[A-Za-z_]\w*")
+
+
+def equations(text: str) -> list[tuple[sp.Symbol, sp.Expr]]:
+    if "Equations:" not in text:
+        raise SystemExit("not an OpenSYMORO listing: no 'Equations:' line")
+    body = text.split("Equations:", 1)[1].split("*=*", 1)[0]
+    out = []
+    for line in filter(None, (x.strip() for x in body.splitlines())):
+        lhs, rhs = (x.strip() for x in line.split("=", 1))
+        names = {n: sp.Symbol(n) for n in NAME.findall(rhs) if n not in ("sign", "sin", "cos")}
+        local = {**names, "sign": sp.sign, "sin": sp.sin, "cos": sp.cos}
+        out.append((sp.Symbol(lhs), parse_expr(rhs, local_dict=local, global_dict={"Integer": sp.Integer,
+                                                                                  "Float": sp.Float,
+                                                                                  "Rational": sp.Rational,
+                                                                                  "Symbol": sp.Symbol})))
+    return out
+
+
+def count(eqs, drop: tuple[str, ...]) -> tuple[int, int]:
+    dropped = re.compile(rf"^({'|'.join(map(re.escape, drop))})\d+$") if drop else None
+    subs: dict[sp.Symbol, sp.Expr] = {}
+    body = []
+    for lhs, e in eqs:
+        if dropped:
+            e = e.xreplace({s: 0 for s in e.free_symbols if dropped.match(s.name)})
+        e = e.xreplace(subs)
+        if e.is_Atom or (e.is_Mul and len(e.args) == 2 and e.args[0] == -1 and e.args[1].is_Atom):
+            subs[lhs] = e
+        else:
+            body.append((lhs, e))
+    torques = [s for s, _ in eqs if re.fullmatch(r"GAM\d+", s.name)]
+    live = set().union(*({t} if t not in subs else subs[t].free_symbols for t in torques))
+    mul = add = 0
+    for lhs, e in reversed(body):
+        if lhs in live:
+            live |= e.free_symbols
+            if not re.fullmatch(r"[CS]\d+", lhs.name):
+                c = count_expr(e)
+                mul, add = mul + c.mul, add + c.add
+    return mul, add
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("listing", type=Path)
+    parser.add_argument("--drop", nargs="*", default=["IA", "FV", "FS", "FX", "FY", "FZ", "CX", "CY", "CZ"])
+    args = parser.parse_args()
+    eqs = equations(args.listing.read_text())
+    full = count(eqs, ())
+    mul, add = count(eqs, tuple(args.drop))
+    print(f"{args.listing.name}: {full[0]} Mu + {full[1]} Ad as listed; {mul} Mu + {add} Ad without "
+          f"{', '.join(args.drop) or 'nothing'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
