@@ -17,8 +17,8 @@ LITERATURE = [
     ("ARM, symbolically simplified PUMA RNE (Corke's manual)", "rnea", (224, 174)),
     ("SymPyBotics, PUMA tau (measured)", "rnea", (499, 401)),
     ("SymPyBotics, PUMA M (measured)", "mass_matrix", (407, 323)),
-    ("Khalil, customized NE with grouped parameters (to be confirmed)", "rnea", (160, 113)),
-    ("Khalil, customized NE with grouped parameters (to be confirmed)", "rnea_base", (160, 113)),
+    ("Khalil, customized NE with grouped parameters (quoted in the issue, source not at hand)", "rnea", (160, 113)),
+    ("Khalil, customized NE with grouped parameters (quoted in the issue, source not at hand)", "rnea_base", (160, 113)),
     ("ARM, symbolically simplified PUMA RNE (Corke's manual)", "rnea_base", (224, 174)),
 ]
 KERNELS = ("rnea", "gravity", "coriolis", "mass_matrix", "kinetic_energy", "forward_dynamics", "rnea_base",
