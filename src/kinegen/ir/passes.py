@@ -1,5 +1,6 @@
 """Passes over a Kernel: exact zero/one folding with copy propagation, dead-assignment removal,
-sin/cos sharing, factoring of numeric coefficients, reuse of assigned values, common-subexpression elimination and deterministic renaming.
+sin/cos sharing, factoring of numeric coefficients, reuse of assigned values, common-subexpression
+elimination and deterministic renaming.
 
 SymPy folds ``0*x``, ``1*x`` and ``x + 0`` exactly whenever an expression is rebuilt, so folding is
 done by propagating constants and copies forward and rebuilding each right-hand side.
