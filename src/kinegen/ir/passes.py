@@ -141,17 +141,18 @@ def reuse_values(k: Kernel) -> Kernel:
 
 
 def _share(e: sp.Expr, known: dict) -> sp.Expr:
+    if e.is_Atom:  # never a key: reuse_values keeps no trivial right-hand side
+        return e
     hit = known.get(e)
     if hit is not None:
         return hit
-    if e.is_Atom:
-        return e
-    if e.is_Mul:
+    args = e.args
+    if e.is_Mul and args[0].is_Number:  # SymPy puts a Mul's number first
         c, rest = e.as_coeff_Mul()
-        if c.is_Number and c != 1 and rest in known:
+        if rest in known:
             return c * known[rest]
-    args = tuple(_share(a, known) for a in e.args)
-    return e.func(*args) if any(x is not y for x, y in zip(args, e.args)) else e
+    new = tuple(_share(a, known) for a in args)
+    return e.func(*new) if any(x is not y for x, y in zip(new, args)) else e
 
 
 def _angle_tag(arg: sp.Expr) -> str:
@@ -251,7 +252,8 @@ def rename(k: Kernel) -> Kernel:
 # The second round only for kernels of at most this many assignments after the first: sympy.cse
 # costs about as much the second time, and the gains are in the small kinematic kernels and the
 # mass matrix (PUMA 560 link_jacobians 104 -> 86 Mu + Ad, mass_matrix 243 -> 234, jacobian 65 -> 62);
-# on every kernel it cost 40 % more optimize time, on the Panda's rnea_derivatives 4 s for 0.05 %
+# on every kernel it cost 40 % more optimize time, on the Panda's rnea_derivatives (about 1200
+# assignments) 4 s for 0.05 %
 SECOND_ROUND_UP_TO = 150
 
 
