@@ -25,8 +25,8 @@ def test_the_same_expression_as_sympy(rng):
         assert expand_mod.exact_polynomial(e)
         got, want = expand_mod.expand(e), sp.expand(e)
         assert got == want and sp.srepr(got) == sp.srepr(want)
-        assert {s.assumptions0.get("real") for s in got.free_symbols} <= {True}  # the caller's symbols back
-        assert got.free_symbols == want.free_symbols  # (a product may cancel to a number: no symbols at all)
+        # the caller's symbols back (a product may cancel to a number: then there are none)
+        assert {s.assumptions0.get("real") for s in got.free_symbols} <= {True}
 
 
 def test_floats_and_other_functions_go_to_sympy(monkeypatch):

@@ -130,28 +130,40 @@ def reuse_values(k: Kernel) -> Kernel:
     equation beside U) then share it, which sympy.cse alone misses when one copy already sits behind
     an assigned name."""
     known: dict[sp.Expr, sp.Expr] = {}
+    negated: dict[frozenset, sp.Expr] = {}  # a sum's terms as (coefficient, rest), negated: no -rhs built
     body = []
     for lhs, rhs in k.assignments:
-        rhs = _share(rhs, known) if known else rhs
+        rhs = _share(rhs, known, negated) if known else rhs
         body.append((lhs, rhs))
         if not is_trivial(rhs) and rhs not in known:
             known[rhs] = lhs
-            known.setdefault(-rhs, -lhs)
-    return k.with_body(body, _map_outputs(k.outputs, lambda e: _share(e, known) if known else e))
+            if rhs.is_Add:
+                negated.setdefault(frozenset((-c, r) for c, r in map(_coeff_mul, rhs.args)), lhs)
+            elif rhs.is_Mul and rhs.args[0].is_Number:  # -2 x y where 2 x y is assigned
+                known.setdefault(-rhs, -lhs)
+    return k.with_body(body, _map_outputs(k.outputs, lambda e: _share(e, known, negated) if known else e))
 
 
-def _share(e: sp.Expr, known: dict) -> sp.Expr:
+def _coeff_mul(term: sp.Expr) -> tuple[sp.Expr, sp.Expr]:
+    return term.as_coeff_Mul()
+
+
+def _share(e: sp.Expr, known: dict, negated: dict) -> sp.Expr:
     if e.is_Atom:  # never a key: reuse_values keeps no trivial right-hand side
         return e
     hit = known.get(e)
     if hit is not None:
         return hit
     args = e.args
-    if e.is_Mul and args[0].is_Number:  # SymPy puts a Mul's number first
+    if e.is_Add:
+        hit = negated.get(frozenset(map(_coeff_mul, args)))
+        if hit is not None:
+            return -hit
+    elif e.is_Mul and args[0].is_Number:  # SymPy puts a Mul's number first
         c, rest = e.as_coeff_Mul()
         if rest in known:
             return c * known[rest]
-    new = tuple(_share(a, known) for a in args)
+    new = tuple(_share(a, known, negated) for a in args)
     return e.func(*new) if any(x is not y for x, y in zip(new, args)) else e
 
 
