@@ -6,8 +6,9 @@
 The listing is OpenSYMORO's output ("Equations:" ... "*=*", one ``NAME = expression`` per line, the
 joint torques ``GAM1`` ...). The symbols whose names start with a ``--drop`` prefix and end in a joint
 number are set to zero (default: friction, drive inertia and the tip wrench, which kinegen's ``rnea``
-does not have), copies are folded, lines no torque depends on are removed, and the rest is counted
-with :func:`kinegen.opcount.count_expr` (sin and cos lines are calls, not counted). A developer's tool
+does not have); the listing then becomes a kinegen Kernel, folded and pruned by kinegen's own
+passes (``propagate_copies``, ``remove_dead``) and counted by ``count_kernel`` (sin and cos are calls,
+not Mu or Ad). A developer's tool
 for a listing you trust: each right-hand side goes through SymPy's ``parse_expr`` (which evaluates the
 parsed expression) with only plain symbols, the number types and sign/sin/cos in scope.
 """
@@ -22,7 +23,8 @@ import sympy as sp
 from sympy.parsing.sympy_parser import parse_expr
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "src"))
-from kinegen.opcount import count_expr  # noqa: E402
+from kinegen.ir import Kernel, Tensor, propagate_copies, remove_dead  # noqa: E402
+from kinegen.opcount import count_kernel  # noqa: E402
 
 NAME = re.compile(r"[A-Za-z_]\w*")
 
@@ -44,27 +46,18 @@ def equations(text: str) -> list[tuple[sp.Symbol, sp.Expr]]:
 
 
 def count(eqs, drop: tuple[str, ...]) -> tuple[int, int]:
+    """Mu and Ad of the listing as a kinegen Kernel (the torques its outputs), after kinegen's own
+    folding and dead-code passes."""
     dropped = re.compile(rf"^({'|'.join(map(re.escape, drop))})\d+$") if drop else None
-    subs: dict[sp.Symbol, sp.Expr] = {}
-    body = []
-    for lhs, e in eqs:
-        if dropped:
-            e = e.xreplace({s: 0 for s in e.free_symbols if dropped.match(s.name)})
-        e = e.xreplace(subs)
-        if e.is_Atom or (e.is_Mul and len(e.args) == 2 and e.args[0] == -1 and e.args[1].is_Atom):
-            subs[lhs] = e
-        else:
-            body.append((lhs, e))
-    torques = [s for s, _ in eqs if re.fullmatch(r"GAM\d+", s.name)]
-    live = set().union(*({t} if t not in subs else subs[t].free_symbols for t in torques))
-    mul = add = 0
-    for lhs, e in reversed(body):
-        if lhs in live:
-            live |= e.free_symbols
-            if not re.fullmatch(r"[CS]\d+", lhs.name):
-                c = count_expr(e)
-                mul, add = mul + c.mul, add + c.add
-    return mul, add
+    if dropped:
+        eqs = [(lhs, e.xreplace({s: 0 for s in e.free_symbols if dropped.match(s.name)})) for lhs, e in eqs]
+    defined = {lhs for lhs, _ in eqs}
+    free = sorted(set().union(*(e.free_symbols for _, e in eqs)) - defined, key=sp.default_sort_key)
+    torques = tuple(s for s, _ in eqs if re.fullmatch(r"GAM\d+", s.name))
+    kernel = Kernel("idm", (Tensor("inputs", (len(free),), tuple(free)),),
+                    (Tensor("tau", (len(torques),), torques),), tuple(eqs))
+    c = count_kernel(remove_dead(propagate_copies(kernel)))  # sin/cos lines are calls, not Mu or Ad
+    return c.mul, c.add
 
 
 def main() -> int:
